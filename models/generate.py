@@ -37,7 +37,11 @@ THESIS_BAR_T = 0.01         # blue bar thickness (ours), inside the 5 m square
 THESIS_NEST_FROM_WALL = 0.25
 THESIS_SOURCE_FROM_WALL = 0.50
 FLAT_MARKER = 0.05          # nest and source markers are 5 cm x 5 cm
-FLAT_MARKER_T = 0.002       # their thickness (ours)
+# Their thickness (ours): 1 cm, as the thesis' beacon markers. Chosen by measurement so that
+# they are seen from the thesis' 100-150 cm at our 128 px cube faces (`forager bench --mode
+# markers`): every azimuth up to 1.0 m, some up to 2 m. At 2 mm they were reliable to 0.5 m
+# only, because a flat marker's image height falls with the square of its distance.
+FLAT_MARKER_T = 0.01
 
 # Puck (ours: the thesis gives no size). Fits between the gripper cuboids with 2 mm each side
 # and is as high as the gripper so that a held puck shows over the chassis' front edge.
@@ -77,6 +81,21 @@ BUPIMO_FRAME_H = 0.32
 BUPIMO_FRAME_T = 0.05       # white frame thickness (ours)
 BUPIMO_WALL_MARKER = 0.14   # nest and source markers on the walls, 14 x 14 cm (ours)
 BUPIMO_WALL_MARKER_Z = 0.085
+BUPIMO_WALL_MARKER_T = 0.004
+# Their faces (thesis 4.6, Figure 5.10): an AprilTag 16h5 over a colour band, textures written
+# by `forager marker-texture` (cli/commands/marker_texture.cc) from libapriltag's own family:
+#   build/bin/forager marker-texture --tag 0 --band 255,255,0 --out models/textures/nest_marker.png
+#   build/bin/forager marker-texture --tag 1 --band 153,0,230 --out models/textures/source_marker.png
+# Ids and colours are the bupimo profile's defaults (nest yellow tag 0, source purple tag 1).
+BUPIMO_MARKER_TEXTURES = {'nest_marker': 'nest_marker.png', 'source_marker': 'source_marker.png'}
+
+# The Bupimo's Bubblescope as a doughnut image (thesis 4.7, Figure 4.16): `forager_camera`
+# (1024 x 768, the thesis' capture size; hfov and vfov unused) and `forager_camera_doughnut`:
+# centre and radii as the bupimo profile's default geometry and bridge/config/calibration.json,
+# elevation -50 degrees at the inner radius (the floor from 14 cm out: the thesis' 15 cm blind
+# spot) to +10 at the outer. 512 px faces: sharp enough for the tags at 15-75 cm (README).
+BUPIMO_CAMERA = (1024, 768, 360, 60, 512)
+BUPIMO_DOUGHNUT = (511.5, 383.5, 100, 370, -50, 10)
 
 # Bupimo (3.1, 5.3.2.1): 17 x 10 x 19 cm overall.
 BP_LEN, BP_WID, BP_HGT = 0.17, 0.10, 0.19
@@ -591,10 +610,12 @@ def puck(j, x, y, mat):
 # ---------------------------------------------------------------------------------------------
 
 
-def scene(model, header, settings, include, custom, world, actuators, sensors=None):
+def scene(model, header, settings, include, custom, world, actuators, sensors=None, asset=None):
   root = E('mujoco', ('model', model))
   root.children.extend(settings)
   root.add(E('include', ('file', include)))
+  if asset is not None:
+    root.add(asset)
   root.add(custom)
   root.add(E('worldbody', children=world))
   root.add(E('actuator', children=actuators))
@@ -683,19 +704,46 @@ def bupimo_positions():
   return (half, 0.0), (-half, 0.0)   # wall faces the markers hang on
 
 
-def bupimo_scene(model, hsi):
+def bupimo_marker_assets(textures_dir):
+  """Textures and materials of the wall markers; textures_dir is relative to the scene file."""
+  asset = E('asset')
+  for name, png in BUPIMO_MARKER_TEXTURES.items():
+    asset.add(E('texture', ('name', name), ('type', '2d'), ('file', textures_dir + png)))
+    asset.add(E('material', ('name', name), ('texture', name), ('rgba', (1, 1, 1, 1)),
+                ('specular', 0), ('shininess', 0), ('reflectance', 0)))
+  return asset
+
+
+def bupimo_markers():
+  """Nest (east wall) and source (west wall) markers, tag and band facing into the arena.
+
+  MuJoCo maps a 2d texture onto a box's local +-z faces (local x across, local y up), so each
+  marker's local z points into the arena and its local y up."""
   (nwx, nwy), (swx, swy) = bupimo_positions()
   m = BUPIMO_WALL_MARKER
-  t = 0.004
+  t = BUPIMO_WALL_MARKER_T
+  return [
+      'Nest (east wall) and source (west wall) markers hang on the walls: an AprilTag 16h5 '
+      '(nest id 0, source id 1) over a colour band (thesis Figure 5.10).',
+      E('geom', ('name', 'nest_marker'), ('class', 'flat_marker'),
+        ('pos', (nwx - t / 2, nwy, BUPIMO_WALL_MARKER_Z)), ('xyaxes', (0, -1, 0, 0, 0, 1)),
+        ('size', (m / 2, m / 2, t / 2)), ('material', 'nest_marker')),
+      E('geom', ('name', 'source_marker'), ('class', 'flat_marker'),
+        ('pos', (swx + t / 2, swy, BUPIMO_WALL_MARKER_Z)), ('xyaxes', (0, 1, 0, 0, 0, 1)),
+        ('size', (m / 2, m / 2, t / 2)), ('material', 'source_marker')),
+  ]
+
+
+def bupimo_camera_numerics():
+  return [('forager_camera', BUPIMO_CAMERA), ('forager_camera_doughnut', BUPIMO_DOUGHNUT),
+          ('forager_camera_far', 3.0)]
+
+
+def bupimo_scene(model, hsi):
+  (nwx, nwy), (swx, swy) = bupimo_positions()
   actuators, sensors = [], []
   world = bupimo_arena()
-  world.append('Nest (east wall) and source (west wall) markers hang on the walls.')
-  world.append(E('geom', ('name', 'nest_marker'), ('class', 'flat_marker'),
-                 ('pos', (nwx - t / 2, nwy, BUPIMO_WALL_MARKER_Z)), ('size', (t / 2, m / 2, m / 2)),
-                 ('material', 'nest_yellow')))
-  world.append(E('geom', ('name', 'source_marker'), ('class', 'flat_marker'),
-                 ('pos', (swx + t / 2, swy, BUPIMO_WALL_MARKER_Z)), ('size', (t / 2, m / 2, m / 2)),
-                 ('material', 'source_purple')))
+  world += bupimo_markers()
   world.append('Four Bupimos near the nest, facing west.')
   for i, (x, y) in enumerate([(0.55, 0.15), (0.55, -0.15), (0.40, 0.40), (0.40, -0.40)]):
     world.append(bupimo_body(i, x, y, math.pi, actuators, sensors))
@@ -717,8 +765,8 @@ def bupimo_scene(model, hsi):
   custom = custom_block(
       [('forager_pucks_to_forage', 20), ('forager_pucks_total', 20),
        ('forager_pucks_at_source', 2), ('forager_source_radius', 0.35),
-       ('forager_nest_radius', 0.30), ('forager_control_hz', 10),
-       ('forager_camera', (1024, 768, 360, 60, 128)), ('forager_camera_far', 3.0)], texts)
+       ('forager_nest_radius', 0.30), ('forager_control_hz', 10)] + bupimo_camera_numerics(),
+      texts)
   header = [
       'Bupimo lab experiment, %s (thesis 5.3.2): 188 cm arena, 4 Bupimos%s, 20 green pucks.'
       % ('with HSI' if hsi else 'without HSI', ', 2 hand-held beacons' if hsi else ''),
@@ -726,7 +774,34 @@ def bupimo_scene(model, hsi):
       'west (x = %g).' % (nwx, swx),
   ]
   return scene(model, header, scene_settings(1.3, 0.03, 300), 'bupimo/bupimo_classes.xml', custom,
-               world, actuators, sensors)
+               world, actuators, sensors, bupimo_marker_assets('textures/'))
+
+
+def testing_bupimo_forager():
+  (nwx, nwy), (swx, swy) = bupimo_positions()
+  actuators, sensors = [], []
+  world = bupimo_arena()
+  world += bupimo_markers()
+  world.append('One Bupimo 55 cm from the source wall, facing it.')
+  world.append(bupimo_body(0, swx + 0.55, 0.0, math.pi, actuators, sensors))
+  world.append('Two pucks in front of the source, as in the Bupimo scenes; none parked.')
+  world.append(puck(0, swx + 0.20, 0.07, 'puck_green'))
+  world.append(puck(1, swx + 0.20, -0.07, 'puck_green'))
+  custom = custom_block(
+      [('forager_pucks_to_forage', 1), ('forager_pucks_total', 2),
+       ('forager_pucks_at_source', 2), ('forager_source_radius', 0.35),
+       ('forager_nest_radius', 0.30), ('forager_control_hz', 10)] + bupimo_camera_numerics(),
+      [('forager_profile', 'bupimo'), ('forager_params', '../params/bupimo.json'),
+       ('forager_operator', 'none')])
+  header = [
+      'Test scene: the Bupimo arena (thesis 5.3.2.1) with one Bupimo at (%g, 0) facing the '
+      'source' % (swx + 0.55),
+      'marker (west wall, x = %g), two green pucks in front of it; nest marker on the east wall '
+      '(x = %g).' % (swx, nwx),
+  ]
+  return scene('bupimo_forager', header, scene_settings(1.3, 0.03, 300),
+               '../bupimo/bupimo_classes.xml', custom, world, actuators, sensors,
+               bupimo_marker_assets('../textures/'))
 
 
 def testing_single_forager():
@@ -804,6 +879,7 @@ def outputs():
       'bupimo_hsi.xml': bupimo_scene('bupimo_hsi', hsi=True),
       'testing/single_forager.xml': testing_single_forager(),
       'testing/split.xml': testing_split(),
+      'testing/bupimo_forager.xml': testing_bupimo_forager(),
   }
 
 

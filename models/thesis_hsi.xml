@@ -56,10 +56,10 @@
     <geom name="bar_west" class="arena" pos="-2.495 0 0.025" size="0.005 2.49 0.025"
         material="wall_blue_bar"/>
     <!-- Nest: yellow 5 cm marker flat on the floor, 25 cm from the east wall. -->
-    <geom name="nest_marker" class="flat_marker" pos="2.25 0 0.001" size="0.025 0.025 0.001"
+    <geom name="nest_marker" class="flat_marker" pos="2.25 0 0.005" size="0.025 0.025 0.005"
         material="nest_yellow"/>
     <!-- Source: purple 5 cm marker flat on the floor, 50 cm from the west wall. -->
-    <geom name="source_marker" class="flat_marker" pos="-2 0 0.001" size="0.025 0.025 0.001"
+    <geom name="source_marker" class="flat_marker" pos="-2 0 0.005" size="0.025 0.025 0.005"
         material="source_purple"/>
     <!-- Six SimBots on a half circle of radius 0.3 m around the nest, facing out. -->
     <body name="simbot_0" childclass="simbot" pos="2.17235 0.289778 0"

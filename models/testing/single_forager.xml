@@ -48,9 +48,9 @@
         material="wall_blue_bar"/>
     <geom name="bar_west" class="arena" pos="-0.995 0 0.025" size="0.005 0.99 0.025"
         material="wall_blue_bar"/>
-    <geom name="nest_marker" class="flat_marker" pos="0.75 0 0.001" size="0.025 0.025 0.001"
+    <geom name="nest_marker" class="flat_marker" pos="0.75 0 0.005" size="0.025 0.025 0.005"
         material="nest_yellow"/>
-    <geom name="source_marker" class="flat_marker" pos="-0.5 0 0.001" size="0.025 0.025 0.001"
+    <geom name="source_marker" class="flat_marker" pos="-0.5 0 0.005" size="0.025 0.025 0.005"
         material="source_purple"/>
     <!-- One SimBot between nest and source, facing the source. -->
     <body name="simbot_0" childclass="simbot" pos="0.2 0 0" quat="6.12323e-17 0 0 1">

@@ -52,9 +52,9 @@
         material="wall_blue_bar"/>
     <geom name="bar_west" class="arena" pos="-2.495 0 0.025" size="0.005 2.49 0.025"
         material="wall_blue_bar"/>
-    <geom name="nest_marker" class="flat_marker" pos="2.25 0 0.001" size="0.025 0.025 0.001"
+    <geom name="nest_marker" class="flat_marker" pos="2.25 0 0.005" size="0.025 0.025 0.005"
         material="nest_yellow"/>
-    <geom name="source_marker" class="flat_marker" pos="-2 0 0.001" size="0.025 0.025 0.001"
+    <geom name="source_marker" class="flat_marker" pos="-2 0 0.005" size="0.025 0.025 0.005"
         material="source_purple"/>
     <!-- Two SimBots at the centre, each nearer the beacon it ranks second. -->
     <body name="simbot_0" childclass="simbot" pos="0 -0.15 0" quat="0.707107 0 0 0.707107">
