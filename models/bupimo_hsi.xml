@@ -16,6 +16,14 @@
     <rgba haze="0 0 0 1"/>
   </visual>
   <include file="bupimo/bupimo_classes.xml"/>
+  <asset>
+    <texture name="nest_marker" type="2d" file="textures/nest_marker.png"/>
+    <material name="nest_marker" texture="nest_marker" rgba="1 1 1 1" specular="0" shininess="0"
+        reflectance="0"/>
+    <texture name="source_marker" type="2d" file="textures/source_marker.png"/>
+    <material name="source_marker" texture="source_marker" rgba="1 1 1 1" specular="0"
+        shininess="0" reflectance="0"/>
+  </asset>
   <custom>
     <numeric name="forager_pucks_to_forage" data="20"/>
     <numeric name="forager_pucks_total" data="20"/>
@@ -23,7 +31,8 @@
     <numeric name="forager_source_radius" data="0.35"/>
     <numeric name="forager_nest_radius" data="0.3"/>
     <numeric name="forager_control_hz" data="10"/>
-    <numeric name="forager_camera" data="1024 768 360 60 128"/>
+    <numeric name="forager_camera" data="1024 768 360 60 512"/>
+    <numeric name="forager_camera_doughnut" data="511.5 383.5 100 370 -50 10"/>
     <numeric name="forager_camera_far" data="3"/>
     <text name="forager_profile" data="bupimo"/>
     <text name="forager_params" data="params/bupimo.json"/>
@@ -54,11 +63,12 @@
         material="wall_black"/>
     <geom name="wall_west" class="arena" pos="-0.945 0 0.0775" size="0.005 0.94 0.0775"
         material="wall_black"/>
-    <!-- Nest (east wall) and source (west wall) markers hang on the walls. -->
-    <geom name="nest_marker" class="flat_marker" pos="0.938 0 0.085" size="0.002 0.07 0.07"
-        material="nest_yellow"/>
-    <geom name="source_marker" class="flat_marker" pos="-0.938 0 0.085" size="0.002 0.07 0.07"
-        material="source_purple"/>
+    <!-- Nest (east wall) and source (west wall) markers hang on the walls: an AprilTag 16h5
+        (nest id 0, source id 1) over a colour band (thesis Figure 5.10). -->
+    <geom name="nest_marker" class="flat_marker" pos="0.938 0 0.085" xyaxes="0 -1 0 0 0 1"
+        size="0.07 0.07 0.002" material="nest_marker"/>
+    <geom name="source_marker" class="flat_marker" pos="-0.938 0 0.085" xyaxes="0 1 0 0 0 1"
+        size="0.07 0.07 0.002" material="source_marker"/>
     <!-- Four Bupimos near the nest, facing west. -->
     <body name="bupimo_0" childclass="bupimo" pos="0.55 0.15 0" quat="6.12323e-17 0 0 1">
       <freejoint name="bupimo_0_root"/>

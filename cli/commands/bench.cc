@@ -272,13 +272,8 @@ void PrintRow(const char* label, const Totals& totals, int robots) {
 }
 
 CameraConfig CameraFromScene(const SceneConfig& sc, int face_size) {
-  CameraConfig cam;
-  cam.width = sc.camera_width;
-  cam.height = sc.camera_height;
-  cam.hfov_deg = sc.camera_hfov_deg;
-  cam.vfov_deg = sc.camera_vfov_deg;
-  cam.face_size = face_size > 0 ? face_size : sc.camera_face_size;
-  cam.far = sc.camera_far;
+  CameraConfig cam = SceneCameraConfig(sc);
+  if (face_size > 0) cam.face_size = face_size;
   return cam;
 }
 

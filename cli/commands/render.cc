@@ -88,13 +88,8 @@ int Render(const RenderArgs& a) {
   }
   mj_forward(m.get(), d.get());
 
-  CameraConfig cam;
-  cam.width = sc.camera_width;
-  cam.height = sc.camera_height;
-  cam.hfov_deg = sc.camera_hfov_deg;
-  cam.vfov_deg = sc.camera_vfov_deg;
-  cam.face_size = a.face_size > 0 ? a.face_size : sc.camera_face_size;
-  cam.far = sc.camera_far;
+  CameraConfig cam = SceneCameraConfig(sc);
+  if (a.face_size > 0) cam.face_size = a.face_size;
   if (a.bilinear) cam.interpolation = Interpolation::kBilinear;
   std::vector<std::string> names;
   for (const auto& r : sc.robots) names.push_back(r.name);

@@ -92,10 +92,27 @@ Eigen::Vector3d FaceToDirection(CubeFace face, double x, double y) {
 
 std::string ValidateSphericalMapConfig(const SphericalMapConfig& c) {
   std::ostringstream msg;
+  const bool doughnut = c.projection == Projection::kDoughnut;
   if (c.width <= 0 || c.width > kMaxSide) {
     msg << "camera width must be in 1.." << kMaxSide << " pixels, got " << c.width;
   } else if (c.height <= 0 || c.height > kMaxSide) {
     msg << "camera height must be in 1.." << kMaxSide << " pixels, got " << c.height;
+  } else if (doughnut) {
+    if (!std::isfinite(c.doughnut_cx) || !std::isfinite(c.doughnut_cy)) {
+      msg << "camera doughnut centre must be finite, got (" << c.doughnut_cx << ", "
+          << c.doughnut_cy << ")";
+    } else if (!(c.inner_radius >= 0 && c.outer_radius > c.inner_radius &&
+                 c.outer_radius <= kMaxSide)) {
+      msg << "camera doughnut radii must satisfy 0 <= inner < outer <= " << kMaxSide
+          << " pixels, got inner " << c.inner_radius << ", outer " << c.outer_radius;
+    } else if (!(c.elev_inner_deg > -90 && c.elev_outer_deg < 90 &&
+                 c.elev_inner_deg < c.elev_outer_deg)) {
+      msg << "camera doughnut elevations must satisfy -90 < elev_inner < elev_outer < 90 "
+             "degrees (farther out = higher, so image distance grows with range), got inner "
+          << c.elev_inner_deg << ", outer " << c.elev_outer_deg;
+    } else if (c.face_size <= 0 || c.face_size > kMaxSide) {
+      msg << "camera face_size must be in 1.." << kMaxSide << " pixels, got " << c.face_size;
+    }
   } else if (!(c.hfov_deg > 0 && c.hfov_deg <= 360)) {
     msg << "camera hfov must be in (0, 360] degrees, got " << c.hfov_deg;
   } else if (!(c.vfov_deg > 0 && c.vfov_deg < 180)) {
@@ -106,8 +123,58 @@ std::string ValidateSphericalMapConfig(const SphericalMapConfig& c) {
   return msg.str();
 }
 
+Geometry CameraGeometry(const SphericalMapConfig& c, ProfileKind kind) {
+  Geometry g;
+  g.kind = kind;
+  g.width = c.width;
+  g.height = c.height;
+  if (c.projection == Projection::kDoughnut) {
+    g.projection = Projection::kDoughnut;
+    g.cx = c.doughnut_cx;
+    g.cy = c.doughnut_cy;
+    g.inner_radius = c.inner_radius;
+    g.outer_radius = c.outer_radius;
+    g.mirrored = c.doughnut_mirrored;
+  } else {
+    g.projection = Projection::kEquirectangular;
+    g.hfov = c.hfov_deg * kDegToRad;
+  }
+  return g;
+}
+
+namespace {
+
+// Doughnut: radius of an output point from the centre, and its offset (controller pixels:
+// the centre of output pixel (c, r) is (c, r), continuous (col, row) is (col - 0.5, row - 0.5)).
+void DoughnutOffset(const SphericalMapConfig& c, double col, double row, double* dx,
+                    double* dy) {
+  *dx = (col - 0.5) - c.doughnut_cx;
+  *dy = (row - 0.5) - c.doughnut_cy;
+}
+
+}  // namespace
+
+bool OutputPixelInView(const SphericalMapConfig& c, double col, double row) {
+  if (c.projection != Projection::kDoughnut) return true;
+  double dx, dy;
+  DoughnutOffset(c, col, row, &dx, &dy);
+  const double r = std::hypot(dx, dy);
+  return r >= c.inner_radius && r <= c.outer_radius;
+}
+
 void OutputPixelAngles(const SphericalMapConfig& c, double col, double row, double* azimuth,
                        double* elevation) {
+  if (c.projection == Projection::kDoughnut) {
+    // The same polar angle as forager::Geometry::BearingDistance: image y runs downwards, so
+    // the robot's left (positive azimuth) is towards the top (-dy) unless mirrored.
+    double dx, dy;
+    DoughnutOffset(c, col, row, &dx, &dy);
+    const double r = std::hypot(dx, dy);
+    *azimuth = (dx == 0 && dy == 0) ? 0.0 : std::atan2(c.doughnut_mirrored ? dy : -dy, dx);
+    const double t = (r - c.inner_radius) / (c.outer_radius - c.inner_radius);
+    *elevation = (c.elev_inner_deg + t * (c.elev_outer_deg - c.elev_inner_deg)) * kDegToRad;
+    return;
+  }
   // Mirrored: column grows with azimuth (the robot's right, negative azimuth, on the left).
   const double u = col / c.width - 0.5;
   *azimuth = (c.mirror ? 1.0 : -1.0) * u * c.hfov_deg * kDegToRad;
@@ -125,6 +192,17 @@ bool DirectionToOutputPixel(const SphericalMapConfig& c, const Eigen::Vector3d& 
                             double* col, double* row) {
   const double az = std::atan2(dir.y(), dir.x());
   const double el = std::atan2(dir.z(), std::hypot(dir.x(), dir.y()));
+  if (c.projection == Projection::kDoughnut) {
+    const double el_deg = el / kDegToRad;
+    // (A hair of slack so that the range's own ends, through trigonometry, stay in view.)
+    if (el_deg < c.elev_inner_deg - 1e-9 || el_deg > c.elev_outer_deg + 1e-9) return false;
+    const double t = (el_deg - c.elev_inner_deg) / (c.elev_outer_deg - c.elev_inner_deg);
+    const double r = c.inner_radius + t * (c.outer_radius - c.inner_radius);
+    const double dy = -r * std::sin(az);
+    *col = c.doughnut_cx + r * std::cos(az) + 0.5;
+    *row = c.doughnut_cy + (c.doughnut_mirrored ? -dy : dy) + 0.5;
+    return true;
+  }
   double u = (c.mirror ? 1.0 : -1.0) * az / (c.hfov_deg * kDegToRad);
   const double v = 0.5 - el / (c.vfov_deg * kDegToRad);
   // A full circle wraps: azimuth 180 degrees is the image's first column as much as its last.
@@ -161,8 +239,15 @@ std::optional<SphericalMap> SphericalMap::Create(const SphericalMapConfig& confi
   std::fill(min_y, min_y + kNumCubeFaces, INT_MAX);
   std::fill(max_x, max_x + kNumCubeFaces, INT_MIN);
   std::fill(max_y, max_y + kNumCubeFaces, INT_MIN);
+  std::vector<bool> in_view(count, true);
   for (int row = 0; row < config.height; ++row) {
     for (int col = 0; col < config.width; ++col) {
+      if (!OutputPixelInView(config, col + 0.5, row + 0.5)) {
+        // Black: it samples nothing, so it neither requires a face nor widens a window.
+        in_view[static_cast<size_t>(row) * config.width + col] = false;
+        map.black_.push_back(static_cast<uint32_t>(static_cast<size_t>(row) * config.width + col));
+        continue;
+      }
       const FacePoint p = DirectionToFace(OutputPixelDirection(config, col + 0.5, row + 0.5));
       // Continuous face pixel coordinates, (0, 0) at the face's top-left corner.
       const double px = (p.x + 1.0) * 0.5 * n;
@@ -222,10 +307,20 @@ std::optional<SphericalMap> SphericalMap::Create(const SphericalMapConfig& confi
     map.faces_.push_back(w);
   }
 
+  if (map.faces_.empty()) {
+    if (error) *error = "camera doughnut annulus lies wholly outside the image";
+    return std::nullopt;
+  }
+
   // Pass 3: face pixels to tile pixels.
   map.samples_.resize(count);
   for (size_t i = 0; i < count; ++i) {
     const Raw& r = raw[i];
+    if (!in_view[i]) {
+      // Any valid tile pixel (Remap overwrites it with black): the first window's corner.
+      map.samples_[i] = Sample{-1, -1, 0, 0, 0, 0};
+      continue;
+    }
     map.samples_[i] = Sample{r.ix + tile_x[r.face], r.iy + tile_y[r.face], r.dx, r.dy, r.wx, r.wy};
   }
   map.stride_px_ = map.tile_width_;
@@ -247,6 +342,8 @@ void SphericalMap::BuildOffsets() {
   for (size_t i = 0; i < samples_.size(); ++i) {
     const Sample& s = samples_[i];
     const auto offset = [&](int x, int y) {
+      // Out-of-view pixels read the tile's first pixel (always valid) and are blacked out.
+      if (x < 0 || y < 0) return int32_t{0};
       return static_cast<int32_t>(3 * static_cast<int64_t>(x) + row_step * y);
     };
     if (!bilinear) {
@@ -271,6 +368,7 @@ void SphericalMap::Remap(const uint8_t* tile_origin, uint8_t* out) const {
       dst[1] = src[1];
       dst[2] = src[2];
     }
+    for (uint32_t i : black_) std::memset(out + 3 * static_cast<size_t>(i), 0, 3);
     return;
   }
   for (size_t i = 0; i < count; ++i) {
@@ -287,10 +385,15 @@ void SphericalMap::Remap(const uint8_t* tile_origin, uint8_t* out) const {
                                     16);
     }
   }
+  for (uint32_t i : black_) std::memset(out + 3 * static_cast<size_t>(i), 0, 3);
 }
 
 void SphericalMap::SourcePixel(int col, int row, int* tile_x, int* tile_y) const {
   const Sample& s = samples_[static_cast<size_t>(row) * config_.width + col];
+  if (s.x < 0) {
+    *tile_x = *tile_y = -1;
+    return;
+  }
   *tile_x = s.x + (s.wx >= 128 ? s.dx : 0);
   *tile_y = s.y + (s.wy >= 128 ? s.dy : 0);
 }

@@ -65,12 +65,32 @@ const char* RobotKindName(RobotKind kind) {
   return "?";
 }
 
+CameraConfig SceneCameraConfig(const SceneConfig& c) {
+  CameraConfig cam;
+  cam.width = c.camera_width;
+  cam.height = c.camera_height;
+  cam.hfov_deg = c.camera_hfov_deg;
+  cam.vfov_deg = c.camera_vfov_deg;
+  cam.face_size = c.camera_face_size;
+  cam.far = c.camera_far;
+  if (c.camera_doughnut) {
+    cam.projection = Projection::kDoughnut;
+    cam.doughnut_cx = c.doughnut_cx;
+    cam.doughnut_cy = c.doughnut_cy;
+    cam.inner_radius = c.doughnut_inner_radius;
+    cam.outer_radius = c.doughnut_outer_radius;
+    cam.elev_inner_deg = c.doughnut_elev_inner_deg;
+    cam.elev_outer_deg = c.doughnut_elev_outer_deg;
+  }
+  return cam;
+}
+
 const std::vector<std::string>& KnownSceneKeys() {
   static const std::vector<std::string> keys = {
       "forager_pucks_to_forage", "forager_pucks_total", "forager_pucks_at_source",
       "forager_source_radius",   "forager_nest_radius", "forager_control_hz",
       "forager_camera",          "forager_camera_far",  "forager_profile",
-      "forager_params",          "forager_operator"};
+      "forager_params",          "forager_operator",    "forager_camera_doughnut"};
   return keys;
 }
 
@@ -117,6 +137,20 @@ bool ReadSceneConfig(const mjModel* m, const std::string& scene_path, SceneConfi
         c.camera_vfov_deg = v[3];
         c.camera_face_size = static_cast<int>(v[4]);
       }
+    } else if (key == "forager_camera_doughnut") {
+      if (n != 6) {
+        ok = false;
+        why = key + ": expected 6 numbers (cx cy inner_radius outer_radius elev_inner_deg "
+                    "elev_outer_deg), found " + std::to_string(n);
+      } else {
+        c.camera_doughnut = true;
+        c.doughnut_cx = v[0];
+        c.doughnut_cy = v[1];
+        c.doughnut_inner_radius = v[2];
+        c.doughnut_outer_radius = v[3];
+        c.doughnut_elev_inner_deg = v[4];
+        c.doughnut_elev_outer_deg = v[5];
+      }
     } else {
       ok = false;
       why = "unknown numeric custom field '" + key + "' (known: see docs/CONVENTIONS.md)";
@@ -143,6 +177,28 @@ bool ReadSceneConfig(const mjModel* m, const std::string& scene_path, SceneConfi
       priority_texts[key.substr(std::string(kPriorityPrefix).size())] = value;
     } else {
       return fail("unknown text custom field '" + key + "' (known: see docs/CONVENTIONS.md)");
+    }
+  }
+  if (c.camera_doughnut) {
+    SphericalMapConfig mc;
+    const CameraConfig cam = SceneCameraConfig(c);
+    mc.projection = cam.projection;
+    mc.width = cam.width;
+    mc.height = cam.height;
+    mc.face_size = cam.face_size;
+    mc.doughnut_cx = cam.doughnut_cx;
+    mc.doughnut_cy = cam.doughnut_cy;
+    mc.inner_radius = cam.inner_radius;
+    mc.outer_radius = cam.outer_radius;
+    mc.elev_inner_deg = cam.elev_inner_deg;
+    mc.elev_outer_deg = cam.elev_outer_deg;
+    const std::string problem = ValidateSphericalMapConfig(mc);
+    if (!problem.empty()) {
+      std::ostringstream msg;
+      msg << "forager_camera_doughnut (" << c.doughnut_cx << " " << c.doughnut_cy << " "
+          << c.doughnut_inner_radius << " " << c.doughnut_outer_radius << " "
+          << c.doughnut_elev_inner_deg << " " << c.doughnut_elev_outer_deg << "): " << problem;
+      return fail(msg.str());
     }
   }
   c.params_path = params_rel.empty() || params_rel[0] == '/'

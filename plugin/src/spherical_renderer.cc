@@ -40,6 +40,9 @@ SphericalRenderer::SphericalRenderer(const CameraConfig& config, SphericalMap ma
   mjv_defaultScene(&scn_);
   mjr_defaultContext(&con_);
   mjv_defaultOption(&opt_);
+  // Rangefinder rays are a debugging aid, not part of the world: drawn (yellow by default) they
+  // would be seen by every camera, e.g. as the Bupimo's yellow nest colour.
+  opt_.flags[mjVIS_RANGEFINDER] = 0;
   mjv_defaultCamera(&cam_);
 }
 
@@ -68,6 +71,13 @@ std::unique_ptr<SphericalRenderer> SphericalRenderer::Create(
   mc.mirror = config.mirror;
   mc.interpolation = config.interpolation;
   mc.crop = config.crop;
+  mc.projection = config.projection;
+  mc.doughnut_cx = config.doughnut_cx;
+  mc.doughnut_cy = config.doughnut_cy;
+  mc.inner_radius = config.inner_radius;
+  mc.outer_radius = config.outer_radius;
+  mc.elev_inner_deg = config.elev_inner_deg;
+  mc.elev_outer_deg = config.elev_outer_deg;
   std::string problem;
   auto map = SphericalMap::Create(mc, &problem);
   if (!map) {

@@ -164,6 +164,18 @@ std::unique_ptr<World> World::Create(mjModel* m, mjData* d, const WorldOptions& 
     nlohmann::ordered_json p = params;
     p["behaviour"]["approach"] = approach;
     p["behaviour"]["priorities"] = r.priorities;
+    if (c.camera_doughnut) {
+      // The controller measures bearings and distances in the doughnut the scene renders (one
+      // source of truth, as forager-bupimo's calibration file is on the robot).
+      p["vision"]["geometry"] = {{"projection", "doughnut"},
+                                 {"width", c.camera_width},
+                                 {"height", c.camera_height},
+                                 {"cx", c.doughnut_cx},
+                                 {"cy", c.doughnut_cy},
+                                 {"inner_radius", c.doughnut_inner_radius},
+                                 {"outer_radius", c.doughnut_outer_radius},
+                                 {"mirrored", false}};
+    }
     uint64_t seed = SplitMix64(options.seed ^ SplitMix64(i + 1));
     auto ctrl = w->library_->Create(p.dump(), seed, error);
     if (!ctrl) {
@@ -177,13 +189,7 @@ std::unique_ptr<World> World::Create(mjModel* m, mjData* d, const WorldOptions& 
   if (options.render) {
     std::vector<std::string> names;
     for (const auto& r : c.robots) names.push_back(r.name);
-    CameraConfig cam;
-    cam.width = c.camera_width;
-    cam.height = c.camera_height;
-    cam.hfov_deg = c.camera_hfov_deg;
-    cam.vfov_deg = c.camera_vfov_deg;
-    cam.face_size = c.camera_face_size;
-    cam.far = c.camera_far;
+    CameraConfig cam = SceneCameraConfig(c);
     w->renderer_ = SphericalRenderer::Create(m, names, cam, error);
     if (!w->renderer_) {
       *error = options.scene_path + ": camera: " + *error;

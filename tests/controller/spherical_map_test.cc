@@ -355,5 +355,220 @@ TEST(SphericalMapTest, BadConfigurationIsRefusedWithTheField) {
   }
 }
 
+// ---- The doughnut projection (the Bupimo's Bubblescope) and the controller's geometry ----
+
+// The Bupimo's doughnut: 1024 x 768, centre (511.5, 383.5), radii 100 and 370 px, elevation
+// -50 degrees at the inner radius to +10 at the outer.
+SphericalMapConfig Doughnut(bool mirrored = false) {
+  SphericalMapConfig c;
+  c.projection = Projection::kDoughnut;
+  c.width = 1024;
+  c.height = 768;
+  c.face_size = 64;  // small: the geometry does not depend on it
+  c.doughnut_cx = 511.5;
+  c.doughnut_cy = 383.5;
+  c.inner_radius = 100;
+  c.outer_radius = 370;
+  c.elev_inner_deg = -50;
+  c.elev_outer_deg = 10;
+  c.doughnut_mirrored = mirrored;
+  return c;
+}
+
+double WrapDeg(double a) {
+  while (a > 180) a -= 360;
+  while (a <= -180) a += 360;
+  return a;
+}
+
+struct GoldenDoughnut {
+  double az_deg, el_deg;  // direction, camera frame
+  double col, row;        // where it appears, continuous output coordinates (centres at +0.5)
+};
+
+// Worked by hand from the definition: r = 100 + (el + 50) / 60 * 270, x = cx + r cos(az),
+// y = cy - r sin(az) (controller pixels), col = x + 0.5, row = y + 0.5.
+const GoldenDoughnut kGoldenDoughnut[] = {
+    {0, -20, 747.0, 384.0},                 // ahead: right of the centre, r = 235
+    {90, 10, 512.0, 14.0},                  // left, outer edge: straight up, r = 370
+    {-90, -50, 512.0, 484.0},               // right, inner edge: straight down, r = 100
+    {180, -35, 344.5, 384.0},               // behind: left of the centre, r = 167.5
+    {45, -5, 725.8998, 170.1002},           // ahead-left, r = 302.5
+    {-135, 0, 282.1903, 613.8097},          // behind-right, r = 325
+};
+
+TEST(DoughnutMapTest, GoldenDirectionsLandOnTheirPixels) {
+  const SphericalMapConfig c = Doughnut();
+  for (const GoldenDoughnut& g : kGoldenDoughnut) {
+    double col, row;
+    ASSERT_TRUE(DirectionToOutputPixel(c, Dir(g.az_deg, g.el_deg), &col, &row)) << g.az_deg;
+    EXPECT_NEAR(col, g.col, 1e-3) << "az " << g.az_deg << " el " << g.el_deg;
+    EXPECT_NEAR(row, g.row, 1e-3) << "az " << g.az_deg << " el " << g.el_deg;
+    // And back: the pixel's own direction is the golden one.
+    double az, el;
+    OutputPixelAngles(c, col, row, &az, &el);
+    EXPECT_NEAR(WrapDeg(az / kDeg - g.az_deg), 0, 1e-9);
+    EXPECT_NEAR(el / kDeg, g.el_deg, 1e-9);
+    EXPECT_TRUE(OutputPixelInView(c, col, row));
+  }
+}
+
+// The controller computes a detection's bearing from its pixel with forager::Geometry
+// (profile.h). Fed the camera's own geometry, that bearing is the true azimuth, for every
+// golden direction and for a sweep, mirrored or not; and Geometry::Usable is the annulus.
+TEST(DoughnutMapTest, ControllerBearingEqualsTrueAzimuth) {
+  for (bool mirrored : {false, true}) {
+    const SphericalMapConfig c = Doughnut(mirrored);
+    const Geometry g = CameraGeometry(c, ProfileKind::kBupimo);
+    EXPECT_EQ(g.projection, Projection::kDoughnut);
+    EXPECT_EQ(g.width, 1024);
+    EXPECT_EQ(g.height, 768);
+    for (double az = -179; az <= 180; az += 7) {
+      for (double el = -49.5; el <= 9.5; el += 5.9) {
+        double col, row;
+        ASSERT_TRUE(DirectionToOutputPixel(c, Dir(az, el), &col, &row));
+        // Controller pixels: the centre of output pixel (i, j) is (i, j).
+        double bearing, distance;
+        g.BearingDistance(col - 0.5, row - 0.5, &bearing, &distance);
+        EXPECT_NEAR(WrapDeg(bearing / kDeg - az), 0, 1e-6)
+            << "az " << az << " el " << el << " mirrored " << mirrored;
+        const double r = c.inner_radius + (el + 50) / 60 * (c.outer_radius - c.inner_radius);
+        EXPECT_NEAR(distance, r / c.outer_radius, 1e-9);
+        EXPECT_TRUE(g.Usable(col - 0.5, row - 0.5));
+      }
+    }
+    // Usable() and the map's own view agree on every pixel centre of a coarse grid.
+    for (int row = 0; row < c.height; row += 9) {
+      for (int col = 0; col < c.width; col += 9) {
+        EXPECT_EQ(g.Usable(col, row), OutputPixelInView(c, col + 0.5, row + 0.5))
+            << col << ", " << row;
+      }
+    }
+  }
+  // Unmirrored, the robot's left (bearing +90 degrees) is the image's top.
+  double col, row;
+  ASSERT_TRUE(DirectionToOutputPixel(Doughnut(), Dir(90, -20), &col, &row));
+  EXPECT_LT(row, 383.5);
+  ASSERT_TRUE(DirectionToOutputPixel(Doughnut(true), Dir(90, -20), &col, &row));
+  EXPECT_GT(row, 383.5);
+}
+
+// Farther ground points appear farther out, so the controller's "distance" grows with range
+// (thesis Figure 4.16), for an eye 17 cm above the floor (the Bupimo's Bubblescope).
+TEST(DoughnutMapTest, ImageDistanceGrowsWithGroundRange) {
+  const SphericalMapConfig c = Doughnut();
+  const Geometry g = CameraGeometry(c, ProfileKind::kBupimo);
+  double last = -1;
+  for (double range = 0.15; range <= 3.0; range += 0.05) {
+    const Eigen::Vector3d to_ground(range * std::cos(0.3), range * std::sin(0.3), -0.17);
+    double col, row;
+    ASSERT_TRUE(DirectionToOutputPixel(c, to_ground, &col, &row)) << range;
+    double bearing, distance;
+    g.BearingDistance(col - 0.5, row - 0.5, &bearing, &distance);
+    EXPECT_GT(distance, last) << range;
+    EXPECT_NEAR(bearing, 0.3, 1e-9);
+    last = distance;
+  }
+  // Closer than the inner radius's elevation (-50 degrees: 14 cm) the floor is out of view.
+  EXPECT_FALSE(OutputPixelInView(c, 511.5 + 50 + 0.5, 383.5 + 0.5));
+  double col, row;
+  EXPECT_FALSE(DirectionToOutputPixel(c, Eigen::Vector3d(0.10, 0, -0.17), &col, &row));
+  EXPECT_FALSE(DirectionToOutputPixel(c, Dir(0, 11), &col, &row));
+}
+
+TEST(DoughnutMapTest, FacesFollowTheElevationRange) {
+  struct Case {
+    double lo, hi;
+    bool up, down;
+  };
+  // A side face reaches +-45 degrees at its centre column and +-35.26 at its corners.
+  for (const Case& k : {Case{-30, 20, false, false}, Case{-50, 10, false, true},
+                        Case{-20, 60, true, false}, Case{-70, 70, true, true}}) {
+    SphericalMapConfig c = Doughnut();
+    c.elev_inner_deg = k.lo;
+    c.elev_outer_deg = k.hi;
+    std::string error;
+    auto map = SphericalMap::Create(c, &error);
+    ASSERT_TRUE(map) << error;
+    const auto& req = map->RequiredFaces();
+    EXPECT_EQ(req[static_cast<int>(CubeFace::kUp)], k.up) << k.lo << ".." << k.hi;
+    EXPECT_EQ(req[static_cast<int>(CubeFace::kDown)], k.down) << k.lo << ".." << k.hi;
+    for (CubeFace f : {CubeFace::kFront, CubeFace::kLeft, CubeFace::kBack, CubeFace::kRight}) {
+      EXPECT_TRUE(req[static_cast<int>(f)]) << CubeFaceName(f);
+    }
+  }
+}
+
+// Remap over a tile painted from directions: a red patch at a golden direction appears at its
+// golden pixel, its controller bearing is the patch's azimuth, and outside the annulus the
+// image is black even where the tile is white.
+TEST(DoughnutMapTest, RemappedPatchSitsAtItsGoldenPixelAndOutsideIsBlack) {
+  SphericalMapConfig c = Doughnut();
+  c.face_size = 256;
+  auto map = SphericalMap::Create(c, nullptr);
+  ASSERT_TRUE(map);
+  const Geometry g = CameraGeometry(c, ProfileKind::kBupimo);
+  for (const GoldenDoughnut& gd : kGoldenDoughnut) {
+    if (gd.el_deg <= -47 || gd.el_deg >= 7) continue;  // patch would be cut by the annulus
+    const Eigen::Vector3d target = Dir(gd.az_deg, gd.el_deg);
+    auto tile = PaintTile(*map, [&](const Eigen::Vector3d& d, uint8_t* px) {
+      const bool red = d.dot(target) > std::cos(2 * kDeg);
+      px[0] = 255;
+      px[1] = px[2] = red ? 0 : 255;
+    });
+    std::vector<uint8_t> out(static_cast<size_t>(c.width) * c.height * 3, 7);
+    map->Remap(tile.data(), out.data());
+    double sc = 0, sr = 0;
+    int k = 0, white_outside = 0;
+    for (int row = 0; row < c.height; ++row) {
+      for (int col = 0; col < c.width; ++col) {
+        const uint8_t* px = out.data() + 3 * (static_cast<size_t>(row) * c.width + col);
+        if (!OutputPixelInView(c, col + 0.5, row + 0.5)) {
+          white_outside += px[0] != 0 || px[1] != 0 || px[2] != 0;
+          continue;
+        }
+        if (px[0] == 255 && px[1] == 0) sc += col + 0.5, sr += row + 0.5, ++k;
+      }
+    }
+    EXPECT_EQ(white_outside, 0);
+    ASSERT_GT(k, 20) << gd.az_deg;
+    // The patch's centroid (a disc warped by the projection) lies within a pixel or two.
+    EXPECT_NEAR(sc / k, gd.col, 2.0) << "az " << gd.az_deg << " el " << gd.el_deg;
+    EXPECT_NEAR(sr / k, gd.row, 2.0) << "az " << gd.az_deg << " el " << gd.el_deg;
+    double bearing, distance;
+    g.BearingDistance(sc / k - 0.5, sr / k - 0.5, &bearing, &distance);
+    EXPECT_NEAR(WrapDeg(bearing / kDeg - gd.az_deg), 0, 0.5);
+    int tx, ty;
+    map->SourcePixel(0, 0, &tx, &ty);
+    EXPECT_EQ(tx, -1);
+  }
+}
+
+TEST(DoughnutMapTest, BadDoughnutIsRefusedWithTheField) {
+  struct Case {
+    std::function<void(SphericalMapConfig*)> change;
+    const char* field;
+  };
+  const std::vector<Case> cases = {
+      {[](SphericalMapConfig* c) { c->outer_radius = 100; }, "radii"},
+      {[](SphericalMapConfig* c) { c->inner_radius = -1; }, "radii"},
+      {[](SphericalMapConfig* c) { c->elev_outer_deg = -60; }, "elevations"},
+      {[](SphericalMapConfig* c) { c->elev_inner_deg = -90; }, "elevations"},
+      {[](SphericalMapConfig* c) { c->doughnut_cx = std::nan(""); }, "centre"},
+      {[](SphericalMapConfig* c) { c->doughnut_cx = 5000; }, "outside the image"},
+  };
+  for (const Case& k : cases) {
+    SphericalMapConfig c = Doughnut();
+    k.change(&c);
+    std::string error;
+    EXPECT_FALSE(SphericalMap::Create(c, &error));
+    EXPECT_NE(error.find(k.field), std::string::npos) << error;
+  }
+  // hfov and vfov do not apply to the doughnut.
+  SphericalMapConfig c = Doughnut();
+  c.vfov_deg = 0;
+  EXPECT_TRUE(SphericalMap::Create(c, nullptr));
+}
+
 }  // namespace
 }  // namespace forager

@@ -236,7 +236,13 @@ TEST_P(ModelsSceneTest, RenderingIsCheapAndColoursDoNotDependOnPose) {
   EXPECT_LE(m->vis.quality.numslices, 16);
   EXPECT_LE(m->vis.quality.numstacks, 8);
   EXPECT_EQ(m->nlight, 0) << "lights make colours depend on pose";
-  EXPECT_EQ(m->ntex, 0) << "no skybox or other texture";
+  // No skybox or other texture, except the Bupimo arena's wall markers (AprilTag 16h5 over a
+  // colour band, thesis Figure 5.10): 2d textures, each on the marker material of its name.
+  for (int t = 0; t < m->ntex; ++t) {
+    const std::string name = mj_id2name(m.get(), mjOBJ_TEXTURE, t);
+    EXPECT_TRUE(name == "nest_marker" || name == "source_marker") << "texture " << name;
+    EXPECT_EQ(m->tex_type[t], mjTEXTURE_2D) << name;
+  }
   EXPECT_EQ(m->vis.headlight.active, 1);
   for (int k = 0; k < 3; ++k) {
     EXPECT_EQ(m->vis.headlight.specular[k], 0.0f);
@@ -257,7 +263,8 @@ TEST_P(ModelsSceneTest, RenderingIsCheapAndColoursDoNotDependOnPose) {
 TEST_P(ModelsSceneTest, SettingsUseOnlyKnownKeysAndRequiredOnesArePresent) {
   ModelPtr m = Load(GetParam());
   ASSERT_NE(m, nullptr);
-  const std::vector<std::string> numerics = {"forager_pucks_to_forage", "forager_pucks_total",
+  // forager_camera_doughnut is optional (the Bupimo scenes), so it is checked only where present.
+  std::vector<std::string> numerics = {"forager_pucks_to_forage", "forager_pucks_total",
                                              "forager_pucks_at_source", "forager_source_radius",
                                              "forager_nest_radius",     "forager_control_hz",
                                              "forager_camera",          "forager_camera_far"};
@@ -267,6 +274,11 @@ TEST_P(ModelsSceneTest, SettingsUseOnlyKnownKeysAndRequiredOnesArePresent) {
   EXPECT_EQ(camera_size, 5);
   for (const auto& key : {"forager_profile", "forager_params", "forager_operator"}) {
     EXPECT_NE(Text(m.get(), key), "") << key;
+  }
+  int doughnut_size = 0;
+  if (Numeric(m.get(), "forager_camera_doughnut", &doughnut_size) != nullptr) {
+    EXPECT_EQ(doughnut_size, 6);
+    numerics.push_back("forager_camera_doughnut");
   }
   for (int i = 0; i < m->nnumeric; ++i) {
     const std::string name = mj_id2name(m.get(), mjOBJ_NUMERIC, i);
@@ -559,11 +571,22 @@ TEST_P(ModelsBupimoTest, NestAndSourceHangOnOppositeWalls) {
   const int source = GeomId(m.get(), "source_marker");
   ASSERT_GE(nest, 0);
   ASSERT_GE(source, 0);
-  EXPECT_NEAR(m->geom_pos[3 * nest] + m->geom_size[3 * nest], 0.94, 1e-9) << "on the east wall";
-  EXPECT_NEAR(m->geom_pos[3 * source] - m->geom_size[3 * source], -0.94, 1e-9) << "west wall";
+  // Half extents along the world axes (the markers are rotated so that their textured face
+  // looks into the arena).
+  const auto half = [&](int g) {
+    mjtNum mat[9];
+    mju_quat2Mat(mat, m->geom_quat + 4 * g);
+    std::array<double, 3> h{};
+    for (int i = 0; i < 3; ++i) {
+      for (int j = 0; j < 3; ++j) h[i] += std::fabs(mat[3 * i + j]) * m->geom_size[3 * g + j];
+    }
+    return h;
+  };
+  EXPECT_NEAR(m->geom_pos[3 * nest] + half(nest)[0], 0.94, 1e-9) << "on the east wall";
+  EXPECT_NEAR(m->geom_pos[3 * source] - half(source)[0], -0.94, 1e-9) << "west wall";
   for (int g : {nest, source}) {
-    EXPECT_GT(m->geom_pos[3 * g + 2] - m->geom_size[3 * g + 2], 0.0) << "hangs, above floor";
-    EXPECT_LE(m->geom_pos[3 * g + 2] + m->geom_size[3 * g + 2], 0.155 + 1e-9) << "on the wall";
+    EXPECT_GT(m->geom_pos[3 * g + 2] - half(g)[2], 0.0) << "hangs, above floor";
+    EXPECT_LE(m->geom_pos[3 * g + 2] + half(g)[2], 0.155 + 1e-9) << "on the wall";
   }
 }
 

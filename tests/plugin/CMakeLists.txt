@@ -16,3 +16,8 @@ if(TARGET forager_viewer)
   forager_add_test(NAME plugin_keyboard_operator_test SOURCES keyboard_operator_test.cc
                    LIBS forager_viewer)
 endif()
+
+# The Bupimo in the loop (issue 9): doughnut camera, AprilTag wall markers, one forager.
+forager_add_test(NAME plugin_bupimo_loop_test SOURCES bupimo_loop_test.cc ../common/process.cc
+                 LIBS forager_plugin opencv_imgcodecs LABELS plugin egl TIMEOUT 600)
+add_dependencies(plugin_bupimo_loop_test forager forager_priority)

@@ -17,9 +17,21 @@
 // c covers x in [-1 + 2c/N, -1 + 2(c+1)/N], row r covers y in [1 - 2(r+1)/N, 1 - 2r/N], with N
 // the face size in pixels.
 //
-// Output image. Row 0 is the top (highest elevation), RGB8, tightly packed (width * 3 bytes a
-// row). The centre column looks forwards. Mirrored (the default, like V-REP's sensor): objects
-// on the robot's right appear on the image's left.
+// Output image. RGB8, tightly packed (width * 3 bytes a row), row 0 at the top. Two
+// projections (SphericalMapConfig::projection):
+//  - equirectangular (the SimBot's, thesis 4.1): row 0 is the highest elevation, the centre
+//    column looks forwards; mirrored (the default, like V-REP's sensor): objects on the robot's
+//    right appear on the image's left.
+//  - doughnut (the Bupimo's Bubblescope, thesis 4.7 and Figure 4.16): an annulus about the
+//    centre (cx, cy). A pixel at radius r from the centre, inner_radius <= r <= outer_radius,
+//    looks at elevation elev_inner + (r - inner_radius) / (outer_radius - inner_radius) *
+//    (elev_outer - elev_inner), linear in r, elev_outer > elev_inner: farther ground points
+//    lie farther out, so forager::Geometry's distance r / outer_radius grows with range. The
+//    angle about the centre is the azimuth: forwards along the image's +x axis, the robot's
+//    left (positive azimuth) towards the image's top unless `doughnut_mirrored`. Pixels
+//    outside the annulus are black. cx, cy and the radii are in the controller's pixel
+//    convention (forager/profile.h: the centre of pixel (i, j) is at (i, j)), so they are the
+//    numbers of a doughnut forager::Geometry (CameraGeometry()).
 #ifndef FORAGER_SPHERICAL_MAP_H_
 #define FORAGER_SPHERICAL_MAP_H_
 
@@ -29,6 +41,8 @@
 #include <optional>
 #include <string>
 #include <vector>
+
+#include "forager/profile.h"
 
 namespace forager {
 
@@ -76,14 +90,25 @@ enum class Interpolation {
 };
 
 // One spherical camera configuration. Matches the scene's `forager_camera` custom field
-// (width height hfov vfov face_size), see docs/CONVENTIONS.md.
+// (width height hfov vfov face_size) and, for the doughnut, `forager_camera_doughnut`
+// (cx cy inner_radius outer_radius elev_inner elev_outer), see docs/CONVENTIONS.md.
 struct SphericalMapConfig {
+  Projection projection = Projection::kEquirectangular;
   int width = 512;         // output image width, pixels (> 0)
   int height = 256;        // output image height, pixels (> 0)
-  double hfov_deg = 360;   // horizontal field of view, degrees, in (0, 360]
-  double vfov_deg = 60;    // vertical field of view, degrees, in (0, 180)
+  double hfov_deg = 360;   // equirectangular: horizontal field of view, degrees, in (0, 360]
+  double vfov_deg = 60;    // equirectangular: vertical field of view, degrees, in (0, 180)
   int face_size = 128;     // full cube-face width and height, pixels (> 0), for 90 degrees
-  bool mirror = true;      // true: the robot's right appears on the image's left (V-REP)
+  bool mirror = true;      // equirectangular: true puts the robot's right on the image's left
+  // Doughnut only (see the top of this file). Pixels, controller convention (pixel (i, j)'s
+  // centre at (i, j)); degrees, in (-90, 90), elev_inner_deg < elev_outer_deg.
+  double doughnut_cx = 511.5;
+  double doughnut_cy = 383.5;
+  double inner_radius = 100;
+  double outer_radius = 370;
+  double elev_inner_deg = -50;
+  double elev_outer_deg = 10;
+  bool doughnut_mirrored = false;  // true: the robot's left towards the image's bottom
   Interpolation interpolation = Interpolation::kNearest;
   // true: each face's window is cropped to the rows and columns the output samples; false: a
   // required face is rendered whole (face_size x face_size), e.g. for a baseline.
@@ -93,8 +118,18 @@ struct SphericalMapConfig {
 // Empty when `config` is usable; otherwise a message naming the bad field and its value.
 std::string ValidateSphericalMapConfig(const SphericalMapConfig& config);
 
+// The controller's image geometry (forager/profile.h) of this camera's image: doughnut
+// (centre, radii, mirrored) or equirectangular (size, hfov; mirrored as V-REP). A simulated
+// Bupimo's controller gets this, so that its bearings and distances are the camera's own.
+Geometry CameraGeometry(const SphericalMapConfig& config, ProfileKind kind);
+
+// True where output pixel coordinates (col, row) (continuous, centres at +0.5) see the world:
+// everywhere for equirectangular, inside the annulus for the doughnut.
+bool OutputPixelInView(const SphericalMapConfig& config, double col, double row);
+
 // Direction (unit, camera frame) of the ray through output pixel coordinates (col, row);
 // pixel centres sit at integer + 0.5 (so the centre of pixel (c, r) is (c + 0.5, r + 0.5)).
+// Doughnut: pixels outside the annulus get the direction of the linear mapping extended.
 Eigen::Vector3d OutputPixelDirection(const SphericalMapConfig& config, double col, double row);
 
 // Azimuth and elevation in radians of output pixel coordinates (col, row), as above.
@@ -102,7 +137,8 @@ void OutputPixelAngles(const SphericalMapConfig& config, double col, double row,
                        double* azimuth, double* elevation);
 
 // Output pixel coordinates (continuous, pixel centres at +0.5) at which a direction appears.
-// Returns false when the direction lies outside the field of view.
+// Returns false when the direction lies outside the field of view (doughnut: elevation outside
+// elev_inner..elev_outer).
 bool DirectionToOutputPixel(const SphericalMapConfig& config, const Eigen::Vector3d& dir,
                             double* col, double* row);
 
@@ -163,7 +199,8 @@ class SphericalMap {
   void Remap(const uint8_t* tile_origin, uint8_t* out) const;
 
   // The tile pixel (x, y), row 0 at the tile's top, that output pixel (col, row) takes its
-  // colour from (with bilinear: the nearest of its four). For tests and tools.
+  // colour from (with bilinear: the nearest of its four). For tests and tools. (-1, -1) for a
+  // pixel that is always black (doughnut: outside the annulus).
   void SourcePixel(int col, int row, int* tile_x, int* tile_y) const;
 
  private:
@@ -190,6 +227,8 @@ class SphericalMap {
     uint16_t wy;
   };
   std::vector<Sample> samples_;
+  // Output pixels outside the field of view (the doughnut's centre and corners): always black.
+  std::vector<uint32_t> black_;
   // Byte offsets from tile_origin, derived from samples_ and the stride: one per pixel
   // (nearest) or four per pixel (bilinear).
   std::vector<int32_t> offsets_;

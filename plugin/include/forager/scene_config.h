@@ -13,6 +13,8 @@
 #include <string>
 #include <vector>
 
+#include "forager/spherical_renderer.h"
+
 namespace forager {
 
 enum class RobotKind { kSimBot, kBupimo, kBeacon };
@@ -59,6 +61,16 @@ struct SceneConfig {
   double camera_vfov_deg = 60;
   int camera_face_size = 128;
   double camera_far = 3.0;  // m
+  // `forager_camera_doughnut` (cx cy inner_radius outer_radius elev_inner elev_outer): when
+  // present the image is the Bupimo's doughnut instead of equirectangular (pixels in the
+  // controller's convention, degrees); hfov and vfov of `forager_camera` are then unused.
+  bool camera_doughnut = false;
+  double doughnut_cx = 511.5;
+  double doughnut_cy = 383.5;
+  double doughnut_inner_radius = 100;
+  double doughnut_outer_radius = 370;
+  double doughnut_elev_inner_deg = -50;
+  double doughnut_elev_outer_deg = 10;
   std::string profile = "simbot";
   std::string params_path;  // absolute, resolved against the scene's folder
   std::string operator_spec = "scripted";
@@ -76,6 +88,10 @@ struct SceneConfig {
 // the field, body or actuator at fault.
 bool ReadSceneConfig(const mjModel* m, const std::string& scene_path, SceneConfig* out,
                      std::string* error);
+
+// The camera of every camera robot as the scene's `forager_camera`, `forager_camera_far` and
+// `forager_camera_doughnut` describe it (renderer defaults for everything else).
+CameraConfig SceneCameraConfig(const SceneConfig& config);
 
 // The settings' keys known to ReadSceneConfig, for documentation and tests.
 const std::vector<std::string>& KnownSceneKeys();

@@ -43,6 +43,16 @@ struct CameraConfig {
   double near = 0.01;     // m: near clipping distance from the eye (> 0)
   bool mirror = true;     // true: the robot's right appears on the image's left (V-REP)
   Interpolation interpolation = Interpolation::kNearest;
+  // The image's projection and, for the doughnut, its geometry: the SphericalMapConfig fields
+  // of the same names (the scene's `forager_camera_doughnut`). hfov/vfov apply only to the
+  // equirectangular image.
+  Projection projection = Projection::kEquirectangular;
+  double doughnut_cx = 511.5;
+  double doughnut_cy = 383.5;
+  double inner_radius = 100;
+  double outer_radius = 370;
+  double elev_inner_deg = -50;
+  double elev_outer_deg = 10;
   // A robot's own geoms (and sites: everything on its body tree) whose names end in one of
   // these suffixes stay visible in its own image; the rest (orb, chassis, wheels, casters) are
   // left out, as the thesis' sensor did not see its own body. The prop and the grippers stay:

@@ -1,0 +1,273 @@
+// The Bupimo in the loop (issue 9): the real controller library in its "bupimo" profile, real
+// MuJoCo physics, the Bubblescope simulated as a doughnut image through real EGL rendering,
+// and real libapriltag decoding the wall markers' 16h5 tags in that image.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "../common/process.h"
+#include "forager/mujoco_util.h"
+#include "forager/operator.h"
+#include "forager/params.h"
+#include "forager/scene_config.h"
+#include "forager/spherical_renderer.h"
+#include "forager/vision.h"
+#include "forager/world.h"
+
+namespace forager {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+const std::string kController = std::string(FORAGER_BINARY_DIR) + "/lib/libforager_priority.so";
+
+std::string ReadText(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+struct LoggedEvent {
+  double time = 0;
+  std::string name;
+  double x = 0, y = 0;  // the robot's position when the event was logged
+};
+
+// One Bupimo near the source (models/testing/bupimo_forager.xml): it picks a puck at the
+// source and deposits it at the nest, the events in the thesis' order, within 300 s.
+TEST(BupimoLoopTest, OneBupimoPicksAtTheSourceAndDepositsAtTheNest) {
+  InstallMujocoHandlers();
+  const std::string scene = "models/testing/bupimo_forager.xml";
+  std::string error;
+  ModelPtr m = LoadModel(scene, &error);
+  ASSERT_TRUE(m) << error;
+  DataPtr d(mj_makeData(m.get()));
+  WorldOptions o;
+  o.scene_path = scene;
+  o.seed = 1;
+  o.controller_path = kController;
+  auto world = World::Create(m.get(), d.get(), o, &error);
+  ASSERT_TRUE(world) << error;
+  ASSERT_EQ(world->config().robots.size(), 1u);
+  ASSERT_TRUE(world->config().camera_doughnut);
+  world->SetOperator(MakeOperator("none", *world, &error));
+  ASSERT_TRUE(error.empty()) << error;
+  std::vector<LoggedEvent> events;
+  const int body = world->config().robots[0].body;
+  world->SetEventObserver([&](int, const forager_event& e) {
+    events.push_back({e.time_s, world->EventName(e.kind), d->xpos[3 * body], d->xpos[3 * body + 1]});
+  });
+  const auto t0 = std::chrono::steady_clock::now();
+  const bool trace = std::getenv("FORAGER_TEST_TRACE") != nullptr;
+  double next_trace = 0;
+  while (!world->Done() && d->time < 300.0) {
+    ASSERT_TRUE(world->Step(&error)) << error;
+    if (trace && d->time >= next_trace) {
+      next_trace += std::atof(std::getenv("FORAGER_TEST_TRACE"));
+      const auto& r = world->config().robots[0];
+      std::printf("t %6.1f pos (%.3f, %.3f) heading %.0f deg, ctrl %.2f %.2f, proximity", d->time,
+                  d->xpos[3 * body], d->xpos[3 * body + 1],
+                  std::atan2(d->xmat[9 * body + 3], d->xmat[9 * body]) * 180 / kPi,
+                  d->ctrl[r.left_motor], d->ctrl[r.right_motor]);
+      for (int s : r.proximity_sensors) std::printf(" %.3f", d->sensordata[m->sensor_adr[s]]);
+      std::printf("\n");
+    }
+  }
+  const double wall_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::printf("bupimo_forager: %s at t = %.1f s sim, %.1f s wall, %zu events\n",
+              world->Done() ? "deposited" : "NOT deposited", d->time, wall_s, events.size());
+  for (const auto& e : events) std::printf("  %7.2f %-20s (%.2f, %.2f)\n", e.time, e.name.c_str(), e.x, e.y);
+  ASSERT_TRUE(world->Done()) << "no deposit within 300 s";
+  world->Finish();
+  EXPECT_EQ(world->deposited(), 1);
+
+  // In order: start, pick up, approach the nest, deposit, end.
+  const std::vector<std::string> want = {"experiment_start", "pick_up", "approach_nest",
+                                         "deposit", "experiment_end"};
+  size_t next = 0;
+  for (const auto& e : events) {
+    if (next < want.size() && e.name == want[next]) ++next;
+  }
+  EXPECT_EQ(next, want.size()) << "events out of order";
+  ASSERT_FALSE(events.empty());
+  EXPECT_EQ(events.front().name, "experiment_start");
+  EXPECT_EQ(events.back().name, "experiment_end");
+  // Picked at the source (west wall, x = -0.94), deposited at the nest (east wall, x = 0.94).
+  const WorldView v = world->View();
+  for (const auto& e : events) {
+    if (e.name == "pick_up") {
+      EXPECT_LT(std::hypot(e.x - v.source_x, e.y - v.source_y), 0.7) << "pick-up at t=" << e.time;
+    }
+    if (e.name == "deposit") {
+      EXPECT_LT(std::hypot(e.x - v.nest_x, e.y - v.nest_y), 0.6) << "deposit at t=" << e.time;
+    }
+  }
+}
+
+// Renders bupimo_0's doughnut in the Bupimo scene with the robot placed `range` metres (eye to
+// wall) in front of a wall marker, facing it, and runs the controller's vision (bupimo.json,
+// the scene's geometry) on it.
+class BupimoTagTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    InstallMujocoHandlers();
+    std::string error;
+    m_ = LoadModel(kScene, &error);
+    ASSERT_TRUE(m_) << error;
+    d_.reset(mj_makeData(m_.get()));
+    ASSERT_TRUE(ReadSceneConfig(m_.get(), kScene, &sc_, &error)) << error;
+    ASSERT_TRUE(sc_.camera_doughnut);
+    std::vector<std::string> names;
+    for (const auto& r : sc_.robots) names.push_back(r.name);
+    renderer_ = SphericalRenderer::Create(m_.get(), names, SceneCameraConfig(sc_), &error);
+    ASSERT_TRUE(renderer_) << error;
+    ControllerParams params;
+    ASSERT_TRUE(ParseControllerParams(ReadText(sc_.params_path), &params, &error)) << error;
+    // The geometry the simulation hands the controller (World: the scene's doughnut).
+    const SphericalMap& map = renderer_->map();
+    params.vision.geometry = CameraGeometry(map.config(), ProfileKind::kBupimo);
+    vision_ = std::make_unique<Vision>(params.vision);
+  }
+
+  // Places bupimo_0 facing the nest (east) or the source (west) marker, `range` m from its wall
+  // (eye to wall face), `lateral` m to the side and turned `yaw_off` rad; renders; perceives.
+  Percept Look(bool nest, double range, double lateral = 0, double yaw_off = 0,
+               const std::string& png = "") {
+    mj_resetData(m_.get(), d_.get());
+    const RobotSpec& r = sc_.robots[0];
+    const double wall_x = nest ? 0.94 : -0.94;
+    const double yaw = (nest ? 0.0 : kPi) + yaw_off;
+    double* q = d_->qpos + r.qpos_adr;
+    q[0] = wall_x + (nest ? -range : range);
+    q[1] = lateral;
+    q[3] = std::cos(yaw / 2);
+    q[4] = q[5] = 0;
+    q[6] = std::sin(yaw / 2);
+    mj_forward(m_.get(), d_.get());
+    std::string error;
+    const auto t0 = std::chrono::steady_clock::now();
+    EXPECT_TRUE(renderer_->Render(m_.get(), d_.get(), &error)) << error;
+    render_ms_ = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0)
+                     .count();
+    cv::Mat img(renderer_->height(), renderer_->width(), CV_8UC3,
+                const_cast<uint8_t*>(renderer_->Image(0)));
+    if (!png.empty()) {
+      cv::Mat bgr;
+      cv::cvtColor(img, bgr, cv::COLOR_RGB2BGR);
+      cv::imwrite(png, bgr);
+    }
+    Percept p;
+    EXPECT_TRUE(vision_->Perceive(img, PixelOrder::kRgb, &p, &error)) << error;
+    return p;
+  }
+
+  static const Tag* FindTag(const Percept& p, int id) {
+    for (const Tag& t : p.tags) {
+      if (t.id == id) return &t;
+    }
+    return nullptr;
+  }
+
+  const std::string kScene = "models/bupimo_si.xml";
+  ModelPtr m_;
+  DataPtr d_;
+  SceneConfig sc_;
+  std::unique_ptr<SphericalRenderer> renderer_;
+  std::unique_ptr<Vision> vision_;
+  double render_ms_ = 0;
+};
+
+// From about 40 cm facing the nest marker, its tag (16h5 id 0) is decoded in the doughnut, at
+// the true bearing (straight ahead), and the nest colour blob is confirmed by it.
+TEST_F(BupimoTagTest, NestMarkerTagIsDetectedFrom40cm) {
+  const char* dump = std::getenv("FORAGER_TEST_DUMP");
+  const Percept p = Look(true, 0.40, 0, 0, dump ? std::string(dump) + "/nest_40cm.png" : "");
+  const Tag* tag = FindTag(p, 0);
+  ASSERT_NE(tag, nullptr) << PerceptToJson(p).dump();
+  EXPECT_EQ(tag->colour, "nest");
+  EXPECT_NEAR(tag->bearing, 0.0, 2.0 * kPi / 180) << "bearing " << tag->bearing;
+  EXPECT_TRUE(tag->x > renderer_->map().config().doughnut_cx) << "ahead is the image's +x";
+  // The source marker is 1.5 m behind: if its tag is decoded at all, it is behind.
+  if (const Tag* source = FindTag(p, 1)) {
+    EXPECT_GT(std::fabs(source->bearing), 170 * kPi / 180) << source->bearing;
+    EXPECT_EQ(source->colour, "source");
+  }
+  ASSERT_FALSE(p.blobs.at("nest").empty());
+  EXPECT_EQ(p.blobs.at("nest")[0].tag_id, 0);
+  std::printf("render of the doughnut (first call excluded: this is the only call): %.1f ms\n",
+              render_ms_);
+}
+
+// Off to one side and turned, the bearing still matches the geometry: the tag at the robot's
+// left appears at a positive bearing equal to the true direction to the marker.
+TEST_F(BupimoTagTest, TagBearingIsTheTrueDirection) {
+  // 40 cm out, 10 cm to the south of the nest marker, facing 20 degrees south of east: the
+  // marker lies atan(0.10 / 0.40) = 14.0 degrees north of east, 34.0 degrees to the left.
+  const Percept p = Look(true, 0.40, -0.10, -20 * kPi / 180);
+  const Tag* tag = FindTag(p, 0);
+  ASSERT_NE(tag, nullptr) << PerceptToJson(p).dump();
+  const double want = std::atan2(0.10, 0.40) + 20 * kPi / 180;
+  EXPECT_NEAR(tag->bearing, want, 2.0 * kPi / 180);
+}
+
+// The thesis measured 16h5 tags from 15 to 75 cm (4.6). Both markers are decoded, with their
+// own ids, at every range from kNearCm to 75 cm in 5 cm steps (range: eye to wall). The sweep
+// goes on to 200 cm and prints where decoding holds, for the README.
+constexpr int kNearCm = 20;
+TEST_F(BupimoTagTest, BothMarkerTagsAreDecodedFrom20To75cm) {
+  for (bool nest : {true, false}) {
+    std::string seen;
+    for (int cm = 10; cm <= 200; cm += 5) {
+      const Percept p = Look(nest, cm / 100.0);
+      const Tag* tag = FindTag(p, nest ? 0 : 1);
+      seen += tag ? "+" : ".";
+      if (cm < kNearCm || cm > 75) continue;
+      EXPECT_NE(tag, nullptr) << (nest ? "nest" : "source") << " at " << cm << " cm: "
+                              << PerceptToJson(p).dump();
+      if (tag) {
+        EXPECT_EQ(tag->colour, nest ? "nest" : "source");
+        EXPECT_NEAR(tag->bearing, 0.0, 2.0 * kPi / 180) << cm << " cm";
+      }
+    }
+    std::printf("%s tag decoded at 10, 15, ..., 200 cm: %s\n", nest ? "nest" : "source",
+                seen.c_str());
+  }
+}
+
+// The committed marker textures are what `forager marker-texture` writes from libapriltag's
+// 16h5 family (nest: id 0 over yellow; source: id 1 over purple).
+TEST(BupimoMarkerTextureTest, CommittedTexturesMatchTheGenerator) {
+  const std::string dir = testing::MakeTempDir("marker");
+  struct Want {
+    const char* file;
+    int id;
+    const char* band;
+  };
+  for (const Want& w : {Want{"nest_marker.png", 0, "255,255,0"},
+                        Want{"source_marker.png", 1, "153,0,230"}}) {
+    const std::string out = dir + "/" + w.file;
+    auto r = testing::RunProcess({testing::ForagerExe(), "marker-texture", "--tag",
+                                  std::to_string(w.id), "--band", w.band, "--out", out},
+                                 60);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const cv::Mat made = cv::imread(out, cv::IMREAD_COLOR);
+    const cv::Mat committed = cv::imread(std::string("models/textures/") + w.file, cv::IMREAD_COLOR);
+    ASSERT_FALSE(committed.empty()) << w.file;
+    ASSERT_EQ(made.size(), committed.size());
+    EXPECT_EQ(cv::norm(made, committed, cv::NORM_INF), 0) << w.file << " is stale";
+  }
+}
+
+}  // namespace
+}  // namespace forager
