@@ -241,6 +241,11 @@ Command Forager::Step(double time_s, const Percept& percept, const Sensors& sens
   }
   const bool at_nest = nest.seen && nest.distance < p_.at_nest_distance;
   const bool at_source = source.seen && source.distance < p_.at_source_distance;
+  if (at_source) at_source_last_s_ = time_s;
+  // A pick-up under way keeps its licence while the puck hides the source for a moment.
+  const bool source_licence =
+      at_source || (previous == Behaviour::kPickUp &&
+                    time_s - at_source_last_s_ <= p_.pick_up_source_memory_s + kTimeEpsilon);
   const bool sees_puck = puck.seen || pixy_puck;
   Sighting beacon;
   std::string beacon_colour;
@@ -274,7 +279,7 @@ Command Forager::Step(double time_s, const Percept& percept, const Sensors& sens
   } else if (has_puck_ && nest.seen) {
     motion = GoTo(nest);
     SetBehaviour(time_s, Behaviour::kApproachNest, Event::kApproachNest, "", false, &out);
-  } else if (at_source && !has_puck_ && sees_puck) {
+  } else if (source_licence && !has_puck_ && sees_puck) {
     motion = PickUp(time_s, puck, pixy_puck, pixy_x);
     SetBehaviour(time_s, Behaviour::kPickUp, Event::kPickUp, "", false, &out);
   } else if (previous == Behaviour::kPickUp && !has_puck_ && pick_up_centred_ &&

@@ -5,6 +5,8 @@
 #include <fstream>
 #include <sstream>
 
+#include <nlohmann/json.hpp>
+
 namespace forager {
 namespace {
 
@@ -90,12 +92,13 @@ class ScriptedOperator : public BeaconOperator {
   std::vector<Vec> Path(size_t b, Phase phase) const {
     double lane = p_.lane_offset;
     double side = (b % 2 == 0 ? 1.0 : -1.0) * p_.wait_offset;
+    const double ns = p_.nest_stand_off, ss = p_.source_stand_off;
     if (phase == Phase::kToSource) {
-      return {nest_ + p_.stand_off * u_ + lane * v_, source_ - p_.stand_off * u_ + lane * v_,
-              source_ - p_.stand_off * u_ + side * v_};
+      return {nest_ + ns * u_ + lane * v_, source_ - ss * u_ + lane * v_,
+              source_ - ss * u_ + side * v_};
     }
-    return {source_ - p_.stand_off * u_ - lane * v_, nest_ + p_.stand_off * u_ - lane * v_,
-            nest_ + p_.stand_off * u_ + side * v_};
+    return {source_ - ss * u_ - lane * v_, nest_ + ns * u_ - lane * v_,
+            nest_ + ns * u_ + side * v_};
   }
 
   void StartLeg(size_t b, Phase phase, double now) {
@@ -268,6 +271,65 @@ bool ParseTimeline(const std::string& text, const std::string& name, std::vector
   return true;
 }
 
+bool ParseScriptedOperatorParams(const std::string& text, const std::string& name,
+                                 ScriptedOperatorParams* out, std::string* error) {
+  nlohmann::json doc;
+  try {
+    doc = nlohmann::json::parse(text);
+  } catch (const nlohmann::json::exception& e) {
+    *error = name + ": not JSON: " + e.what();
+    return false;
+  }
+  if (!doc.is_object()) {
+    *error = name + ": expected a JSON object of operator parameters";
+    return false;
+  }
+  ScriptedOperatorParams p = *out;
+  // Every field, its place, and whether it must be > 0 (all must be >= 0).
+  struct Field {
+    const char* key;
+    double* value;
+    bool positive;
+  };
+  const Field fields[] = {
+      {"lane_offset", &p.lane_offset, false},
+      {"source_stand_off", &p.source_stand_off, false},
+      {"nest_stand_off", &p.nest_stand_off, false},
+      {"arrive_radius", &p.arrive_radius, true},
+      {"heading_tolerance", &p.heading_tolerance, true},
+      {"sight", &p.sight, true},
+      {"keep_within", &p.keep_within, true},
+      {"herd_until", &p.herd_until, true},
+      {"wait_offset", &p.wait_offset, false},
+      {"source_wait_some", &p.source_wait_some, false},
+      {"source_wait_max", &p.source_wait_max, false},
+      {"nest_wait_max", &p.nest_wait_max, false},
+  };
+  for (const auto& [key, value] : doc.items()) {
+    const Field* f = nullptr;
+    for (const Field& candidate : fields) {
+      if (key == candidate.key) f = &candidate;
+    }
+    if (f == nullptr) {
+      std::string known;
+      for (const Field& candidate : fields) {
+        known += std::string(known.empty() ? "" : ", ") + candidate.key;
+      }
+      *error = name + ": unknown key '" + key + "' (known: " + known + ")";
+      return false;
+    }
+    if (!value.is_number() || !std::isfinite(value.get<double>()) || value.get<double>() < 0 ||
+        (f->positive && value.get<double>() == 0)) {
+      *error = name + ": '" + key + "' must be a number " + (f->positive ? "> 0" : ">= 0") +
+               ", found " + value.dump();
+      return false;
+    }
+    *f->value = value.get<double>();
+  }
+  *out = p;
+  return true;
+}
+
 std::unique_ptr<BeaconOperator> MakeScriptedOperator(const ScriptedOperatorParams& params) {
   return std::make_unique<ScriptedOperator>(params);
 }
@@ -281,6 +343,20 @@ std::unique_ptr<BeaconOperator> MakeOperator(const std::string& spec, const Worl
   error->clear();
   if (spec == "none") return nullptr;
   if (spec == "scripted") return MakeScriptedOperator(ScriptedOperatorParams());
+  const std::string scripted = "scripted:";
+  if (spec.rfind(scripted, 0) == 0) {
+    std::string path = spec.substr(scripted.size());
+    std::ifstream in(path);
+    if (!in) {
+      *error = "cannot read operator parameter file '" + path + "'";
+      return nullptr;
+    }
+    std::stringstream ss;
+    ss << in.rdbuf();
+    ScriptedOperatorParams params;
+    if (!ParseScriptedOperatorParams(ss.str(), path, &params, error)) return nullptr;
+    return MakeScriptedOperator(params);
+  }
   const std::string prefix = "timeline:";
   if (spec.rfind(prefix, 0) == 0) {
     std::string path = spec.substr(prefix.size());
@@ -296,7 +372,7 @@ std::unique_ptr<BeaconOperator> MakeOperator(const std::string& spec, const Worl
     return MakeTimelineOperator(std::move(events));
   }
   (void)world;
-  *error = "expected scripted, none or timeline:FILE, found '" + spec + "'";
+  *error = "expected scripted, scripted:FILE, none or timeline:FILE, found '" + spec + "'";
   return nullptr;
 }
 

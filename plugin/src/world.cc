@@ -232,6 +232,17 @@ std::unique_ptr<World> World::Create(mjModel* m, mjData* d, const WorldOptions& 
       ++in_zone;
     }
   }
+  for (size_t p = 0; p < c.pucks.size(); ++p) {
+    const PuckSpec& ps = c.pucks[p];
+    std::array<mjtNum, 7> q;
+    std::copy(d->qpos + ps.qpos_adr, d->qpos + ps.qpos_adr + 7, q.begin());
+    w->parked_qpos_.push_back(q);
+    w->puck_contact_bits_.push_back({m->geom_contype[ps.geom], m->geom_conaffinity[ps.geom]});
+    if (w->puck_state_[p] == PuckState::kParked) {
+      m->geom_contype[ps.geom] = 0;
+      m->geom_conaffinity[ps.geom] = 0;
+    }
+  }
   w->RefillSource();
   mj_forward(m, d);
 
@@ -375,7 +386,18 @@ void World::RefillSource() {
     qpos[3] = 1;
     qpos[4] = qpos[5] = qpos[6] = 0;
     for (int k = 0; k < 6; ++k) d_->qvel[p.qvel_adr + k] = 0;
+    m_->geom_contype[p.geom] = puck_contact_bits_[next][0];
+    m_->geom_conaffinity[p.geom] = puck_contact_bits_[next][1];
     puck_state_[next] = PuckState::kSupply;
+  }
+}
+
+void World::PinParked() {
+  for (size_t p = 0; p < puck_state_.size(); ++p) {
+    if (puck_state_[p] != PuckState::kParked) continue;
+    const PuckSpec& ps = config_.pucks[p];
+    std::copy(parked_qpos_[p].begin(), parked_qpos_[p].end(), d_->qpos + ps.qpos_adr);
+    std::fill(d_->qvel + ps.qvel_adr, d_->qvel + ps.qvel_adr + 6, 0.0);
   }
 }
 
@@ -486,6 +508,7 @@ bool World::Step(std::string* error) {
   if (!ControlIfDue(error)) return false;
   auto t0 = Clock::now();
   mj_step(m_, d_);
+  PinParked();
   timing_.physics_ms += MsSince(t0);
   ++timing_.physics_steps;
   if (d_->warning[mjWARN_BADQACC].number > 0) {

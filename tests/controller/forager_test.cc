@@ -31,6 +31,7 @@ BehaviourParams TestParams() {
   p.at_beacon_distance = 0.43;
   p.pick_up_centre_bearing = 0.10;
   p.pick_up_blind_drive_s = 0.5;
+  p.pick_up_source_memory_s = 0.3;
   p.deposit_backup_s = 1.5;
   p.deposit_leave_s = 1.0;
   p.has_puck_source = HasPuckSource::kGripperImage;
@@ -497,6 +498,36 @@ TEST(PickUpTest, BlindDriveWhenACentredPuckDropsOutOfSight) {
   }
   Command c = f.Step(6 * kTick, AtSourceWithPucks({}), Sensors());
   EXPECT_EQ(BehaviourEvent(c)->kind, Event::kApproachSource);
+}
+
+TEST(PickUpTest, APickUpOutlivesTheSourceHiddenForUpToItsMemory) {
+  Forager f(TestParams(), 1);
+  // At the source, an uncentred puck ahead to the left, a beacon in view.
+  Percept at = AtSourceWithPucks({At(0.5, 0.1)});
+  at.blobs["green"] = {At(-2.0, 0.6)};
+  f.Step(0, at, Sensors());
+  EXPECT_EQ(f.last_decision().behaviour, Behaviour::kPickUp);
+  // The puck hides the source marker: the pick-up goes on for 0.3 s (3 ticks).
+  Percept hidden = at;
+  hidden.blobs.erase("source");
+  for (int i = 1; i <= 3; ++i) {
+    Command c = f.Step(i * kTick, hidden, Sensors());
+    EXPECT_EQ(f.last_decision().behaviour, Behaviour::kPickUp) << i;
+    EXPECT_MOTION(f, c, Motion::kTurnLeft);
+  }
+  // Beyond it the robot follows the beacon, as Algorithm 5.4 says without a source.
+  f.Step(4 * kTick, hidden, Sensors());
+  EXPECT_EQ(f.last_decision().behaviour, Behaviour::kFollowBeacon);
+  // The memory licenses only a pick-up under way, never a new one.
+  f.Step(5 * kTick, hidden, Sensors());
+  EXPECT_EQ(f.last_decision().behaviour, Behaviour::kFollowBeacon);
+  // With the memory off, the first hidden tick ends the pick-up.
+  BehaviourParams literal = TestParams();
+  literal.pick_up_source_memory_s = 0;
+  Forager g(literal, 1);
+  g.Step(0, at, Sensors());
+  g.Step(kTick, hidden, Sensors());
+  EXPECT_EQ(g.last_decision().behaviour, Behaviour::kFollowBeacon);
 }
 
 TEST(PickUpTest, NoBlindDriveForAnUncentredPuck) {

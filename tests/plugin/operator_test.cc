@@ -4,6 +4,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
+#include <sstream>
+#include <string>
 
 #include "forager/beacon_keys.h"
 
@@ -86,11 +89,6 @@ TEST(TimelineTest, TimelineOperatorPressesAtTheRecordedTime) {
   EXPECT_EQ(keys[0].move, BeaconMove::kRight);
 }
 
-}  // namespace
-}  // namespace forager
-
-namespace forager {
-namespace {
 
 // An arena like the thesis': nest at x=-2, source at x=+2, beacon 0 green, beacon 1 cyan;
 // robots 0,1 rank green first, robots 2,3 cyan first.
@@ -120,12 +118,12 @@ TEST(ScriptedOperatorTest, FirstBeaconLeadsOutAlongItsLaneSecondHolds) {
   WorldView v = ScriptedView();
   std::vector<BeaconKey> keys;
   op->Update(v, &keys);
-  // Beacon 0 heads for its first waypoint (nest + 0.9 u + 0.7 v = (-1.1, 0.7)): to its left.
+  // Beacon 0 heads for its first waypoint (nest + 0.6 u + 0.7 v = (-1.4, 0.7)): to its left.
   EXPECT_EQ(LastMove(keys, 0, BeaconMove::kStop), BeaconMove::kLeft);
   EXPECT_EQ(LastMove(keys, 1, BeaconMove::kStop), BeaconMove::kStop);
   // Facing the waypoint, it drives forwards; only changes are sent, like key presses.
   keys.clear();
-  v.beacons[0].heading = std::atan2(0.7 - 0.3, -1.1 + 1.5);
+  v.beacons[0].heading = std::atan2(0.7 - 0.3, -1.4 + 1.5);
   op->Update(v, &keys);
   EXPECT_EQ(LastMove(keys, 0, BeaconMove::kStop), BeaconMove::kForwards);
   keys.clear();
@@ -136,7 +134,7 @@ TEST(ScriptedOperatorTest, FirstBeaconLeadsOutAlongItsLaneSecondHolds) {
 TEST(ScriptedOperatorTest, WaitsForALaggingFollowerAndHerdsALostOne) {
   auto op = MakeScriptedOperator(ScriptedOperatorParams());
   WorldView v = ScriptedView();
-  v.beacons[0].heading = std::atan2(0.4, 0.4);
+  v.beacons[0].heading = std::atan2(0.4, 0.1);
   std::vector<BeaconKey> keys;
   op->Update(v, &keys);
   EXPECT_EQ(LastMove(keys, 0, BeaconMove::kStop), BeaconMove::kForwards);
@@ -146,10 +144,62 @@ TEST(ScriptedOperatorTest, WaitsForALaggingFollowerAndHerdsALostOne) {
   op->Update(v, &keys);
   EXPECT_EQ(LastMove(keys, 0, BeaconMove::kForwards), BeaconMove::kStop);
   // A follower 2 m away has lost the beacon: the beacon turns back towards it.
-  v.robots[1] = {-1.5, 2.3, 0};
+  v.robots[1] = {-2.5, 2.0, 0};
   keys.clear();
   op->Update(v, &keys);
   EXPECT_EQ(LastMove(keys, 0, BeaconMove::kStop), BeaconMove::kLeft);
+}
+
+std::string ReadFile(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+TEST(ScriptedOperatorParamsTest, TheShippedFileHoldsTheDefaults) {
+  const std::string path = std::string(FORAGER_SOURCE_DIR) + "/models/operator/scripted.json";
+  const std::string text = ReadFile(path);
+  ASSERT_FALSE(text.empty()) << path;
+  ScriptedOperatorParams p;
+  p.lane_offset = p.source_stand_off = p.nest_stand_off = p.wait_offset = -1;
+  std::string error;
+  ASSERT_TRUE(ParseScriptedOperatorParams(text, path, &p, &error)) << error;
+  const ScriptedOperatorParams d;
+  EXPECT_EQ(p.lane_offset, d.lane_offset);
+  EXPECT_EQ(p.source_stand_off, d.source_stand_off);
+  EXPECT_EQ(p.nest_stand_off, d.nest_stand_off);
+  EXPECT_EQ(p.arrive_radius, d.arrive_radius);
+  EXPECT_EQ(p.heading_tolerance, d.heading_tolerance);
+  EXPECT_EQ(p.sight, d.sight);
+  EXPECT_EQ(p.keep_within, d.keep_within);
+  EXPECT_EQ(p.herd_until, d.herd_until);
+  EXPECT_EQ(p.wait_offset, d.wait_offset);
+  EXPECT_EQ(p.source_wait_some, d.source_wait_some);
+  EXPECT_EQ(p.source_wait_max, d.source_wait_max);
+  EXPECT_EQ(p.nest_wait_max, d.nest_wait_max);
+}
+
+TEST(ScriptedOperatorParamsTest, AMissingKeyKeepsItsDefaultABadOneIsNamed) {
+  ScriptedOperatorParams p;
+  std::string error;
+  ASSERT_TRUE(ParseScriptedOperatorParams(R"({"nest_stand_off": 0.4})", "op.json", &p, &error));
+  EXPECT_EQ(p.nest_stand_off, 0.4);
+  EXPECT_EQ(p.source_stand_off, ScriptedOperatorParams().source_stand_off);
+
+  EXPECT_FALSE(ParseScriptedOperatorParams(R"({"stand_off": 0.4})", "op.json", &p, &error));
+  EXPECT_NE(error.find("op.json: unknown key 'stand_off'"), std::string::npos) << error;
+  EXPECT_NE(error.find("nest_stand_off"), std::string::npos) << error;  // lists the known keys
+  EXPECT_FALSE(ParseScriptedOperatorParams(R"({"sight": 0})", "op.json", &p, &error));
+  EXPECT_NE(error.find("'sight' must be a number > 0, found 0"), std::string::npos) << error;
+  EXPECT_FALSE(ParseScriptedOperatorParams(R"({"lane_offset": "far"})", "op.json", &p, &error));
+  EXPECT_NE(error.find("'lane_offset'"), std::string::npos) << error;
+  EXPECT_FALSE(ParseScriptedOperatorParams("[1, 2]", "op.json", &p, &error));
+  EXPECT_NE(error.find("op.json: expected a JSON object"), std::string::npos) << error;
+  EXPECT_FALSE(ParseScriptedOperatorParams("{\"sight\": ", "op.json", &p, &error));
+  EXPECT_NE(error.find("op.json: not JSON"), std::string::npos) << error;
+  // A failed parse leaves the parameters as they were.
+  EXPECT_EQ(p.nest_stand_off, 0.4);
 }
 
 }  // namespace

@@ -154,6 +154,7 @@ class Forager {
   // Pick-up: when a centred puck was last seen, for the blind drive.
   bool pick_up_centred_ = false;
   double pick_up_last_seen_s_ = -1;
+  double at_source_last_s_ = -1e9;  // last tick at which the robot was at a source
 
   Decision decision_;
 };

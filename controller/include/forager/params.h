@@ -63,6 +63,12 @@ struct BehaviourParams {
   // Pick-up: after a centred puck drops out of sight (below the camera), keep driving forwards
   // for at most this long (s) while no puck is held yet. 0 disables.
   double pick_up_blind_drive_s = 0.5;
+  // Pick-up: a pick-up under way goes on while the source marker has been "at" within this
+  // long (s), although it is not seen now. The puck being approached lies between the robot
+  // and the flat source marker and hides it; without this memory the robot drops the pick-up
+  // every other tick (measured in thesis_hsi, where a beacon then pulls it away). 0: literal
+  // Algorithm 5.3 (at the source on this very tick).
+  double pick_up_source_memory_s = 2.0;
 
   // Deposit: back up for deposit_backup_s, then AVOID COLLISION for deposit_leave_s.
   double deposit_backup_s = 1.5;

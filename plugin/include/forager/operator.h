@@ -6,6 +6,9 @@
 //    thesis' keyPublisher; a release changes nothing).
 //  - "scripted": a stand-in for the thesis' human operator playing the strategy of thesis
 //    Figure 5.5 (see ScriptedOperatorParams and the README's "scripted operator" section).
+//  - "scripted:FILE": the same with parameters from a JSON object whose keys are the field
+//    names of ScriptedOperatorParams (models/operator/scripted.json holds the defaults); a
+//    missing key keeps its default, an unknown key or a bad value is refused by name.
 #ifndef FORAGER_OPERATOR_H_
 #define FORAGER_OPERATOR_H_
 
@@ -35,7 +38,9 @@ inline constexpr const char* kTimelineHeader = "time_s,key,action";
 // Parameters of the scripted operator. Lengths in metres, times in seconds.
 struct ScriptedOperatorParams {
   double lane_offset = 0.7;      // the two paths run this far either side of the nest-source line
-  double stand_off = 0.9;        // waits this far short of the nest or source marker
+  double source_stand_off = 0.6; // waits this far short of the source marker (its robots then
+                                 // see it within the 1 m a flat marker is reliably seen from)
+  double nest_stand_off = 0.6;   // the same at the nest marker
   double arrive_radius = 0.15;   // a waypoint is reached within this distance
   double heading_tolerance = 0.35;  // rad; beyond it the beacon turns on the spot
   double sight = 1.5;            // a follower farther than this has lost its beacon
@@ -53,6 +58,11 @@ std::unique_ptr<BeaconOperator> MakeOperator(const std::string& spec, const Worl
                                              std::string* error);
 
 std::unique_ptr<BeaconOperator> MakeScriptedOperator(const ScriptedOperatorParams& params);
+
+// Reads ScriptedOperatorParams from JSON text (see "scripted:FILE" above); `name` names the
+// file in messages. Returns false with *error naming the key on a bad document.
+bool ParseScriptedOperatorParams(const std::string& text, const std::string& name,
+                                 ScriptedOperatorParams* out, std::string* error);
 std::unique_ptr<BeaconOperator> MakeTimelineOperator(std::vector<KeyEvent> events);
 
 }  // namespace forager

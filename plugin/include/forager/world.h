@@ -10,6 +10,7 @@
 
 #include <mujoco/mujoco.h>
 
+#include <array>
 #include <cstdint>
 #include <cstdio>
 #include <functional>
@@ -159,6 +160,12 @@ class World {
   enum class PuckState { kParked, kSupply, kTaken, kDeposited };
   std::vector<PuckState> puck_state_;
   std::vector<double> puck_rest_since_;  // time the puck came to rest in the nest, or -1
+  // Parked pucks are out of the physics: no contacts, and pinned where they lie (PinParked)
+  // until RefillSource brings them into play with their own contype and conaffinity again.
+  // Otherwise every parked puck's floor contacts cost solver time each step for nothing.
+  std::vector<std::array<mjtNum, 7>> parked_qpos_;
+  std::vector<std::array<int, 2>> puck_contact_bits_;  // contype, conaffinity from the model
+  void PinParked();
   int taken_ = 0;
   int deposited_ = 0;
   int target_ = 0;
