@@ -198,8 +198,8 @@ Registrar reg("run", "Run one headless experiment on a scene and write its resul
                 sub.add_option("--controller", a->controller,
                                "Controller library (default: build/lib/libforager_priority.so)");
                 sub.add_option("--operator", a->op,
-                               "Beacon operator: scripted, none or timeline:FILE (default: the "
-                               "scene's forager_operator)");
+                               "Beacon operator: scripted, scripted:PARAMS.json, none or "
+                               "timeline:FILE (default: the scene's forager_operator)");
                 sub.add_flag("--quiet", a->quiet, "Print nothing but errors");
                 return [a]() { return Run(*a); };
               });

@@ -90,8 +90,8 @@ Registrar reg(
                      "Write every applied key press and release to this timeline file "
                      "(time_s,key,action), replayable with forager run --operator timeline:FILE");
       sub.add_option("--operator", a->op,
-                     "Beacon operator under the keyboard: scripted, none or timeline:FILE "
-                     "(default: the keyboard alone)");
+                     "Beacon operator under the keyboard: scripted, scripted:PARAMS.json, none "
+                     "or timeline:FILE (default: the keyboard alone)");
       sub.add_option("--speed", a->speed,
                      "Simulated seconds per wall-clock second (keys + and -); 0 = as fast as "
                      "possible")

@@ -225,7 +225,11 @@ Command Forager::Step(double time_s, const Percept& percept, const Sensors& sens
   can_forwards_ = percept.can_move_forwards;
   can_left_ = percept.can_turn_left;
   can_right_ = percept.can_turn_right;
+  had_puck_ = has_puck_;
   has_puck_ = HasPuck(percept, sensors);
+  if (has_puck_ && !had_puck_ && previous == Behaviour::kPickUp) {
+    seat_until_s_ = time_s + p_.pick_up_seat_s;
+  }
   const Sighting nest = Marker(percept, p_.nest_colour);
   const Sighting source = Marker(percept, p_.source_colour);
   const Sighting puck = NearestBlob(percept, p_.puck_colour);
@@ -270,6 +274,11 @@ Command Forager::Step(double time_s, const Percept& percept, const Sensors& sens
     // A deposit, once started, runs to its end.
     motion = Deposit(time_s);
     SetBehaviour(time_s, Behaviour::kDeposit, Event::kDeposit, "", false, &out);
+  } else if (has_puck_ && previous == Behaviour::kPickUp &&
+             time_s < seat_until_s_ - kTimeEpsilon) {
+    // The puck just entered the gripper: drive on to seat it before turning anywhere.
+    motion = can_forwards_ ? Motion::kForwards : AvoidCollision();
+    SetBehaviour(time_s, Behaviour::kPickUp, Event::kPickUp, "", false, &out);
   } else if (has_puck_ && at_nest) {
     // A new deposit is always logged, even right after another one: deposits are counted.
     depositing_ = true;

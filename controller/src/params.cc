@@ -213,6 +213,7 @@ bool ParseBehaviourParams(const nlohmann::json& j, BehaviourParams* out, std::st
   s.Number("pick_up_centre_bearing", &p.pick_up_centre_bearing, 0, M_PI, true);
   s.Number("pick_up_blind_drive_s", &p.pick_up_blind_drive_s, 0, 60);
   s.Number("pick_up_source_memory_s", &p.pick_up_source_memory_s, 0, 60);
+  s.Number("pick_up_seat_s", &p.pick_up_seat_s, 0, 60);
   s.Number("deposit_backup_s", &p.deposit_backup_s, 0, 60);
   s.Number("deposit_leave_s", &p.deposit_leave_s, 0, 60);
 
@@ -255,6 +256,7 @@ BehaviourParams DefaultBehaviourParams(ProfileKind kind) {
     p.at_beacon_distance = 0.55;
     p.pick_up_centre_bearing = 0.15;
     p.pick_up_blind_drive_s = 0;  // the Pixy covers the blind spot
+    p.pick_up_seat_s = 0;         // the servo closes on the puck
     p.has_puck_source = HasPuckSource::kProximity;
     p.pixy_enabled = true;
   }

@@ -32,6 +32,7 @@ BehaviourParams TestParams() {
   p.pick_up_centre_bearing = 0.10;
   p.pick_up_blind_drive_s = 0.5;
   p.pick_up_source_memory_s = 0.3;
+  p.pick_up_seat_s = 0.2;
   p.deposit_backup_s = 1.5;
   p.deposit_leave_s = 1.0;
   p.has_puck_source = HasPuckSource::kGripperImage;
@@ -446,10 +447,16 @@ TEST(PickUpTest, SteersToTheNearestPuckThenDrivesOntoIt) {
   c = f.Step(3 * kTick, AtSourceWithPucks({At(0.05, 0.2)}), Sensors());
   EXPECT_MOTION(f, c, Motion::kForwards);
   EXPECT_TRUE(c.events.empty());
-  // The puck is in the gripper: pick-up is over, the robot looks for the nest.
+  // The puck is in the gripper: seated for pick_up_seat_s (0.2 s), then the pick-up is over
+  // and the robot looks for the nest.
   Percept held = AtSourceWithPucks({At(0.0, 0.02)});
   held.gripper_filled = true;
-  c = f.Step(4 * kTick, held, Sensors());
+  for (int i = 4; i <= 5; ++i) {
+    c = f.Step(i * kTick, held, Sensors());
+    EXPECT_MOTION(f, c, Motion::kForwards);
+    EXPECT_TRUE(c.events.empty());
+  }
+  c = f.Step(6 * kTick, held, Sensors());
   ASSERT_EQ(c.events.size(), 1u);
   EXPECT_EQ(c.events[0].kind, Event::kWanderWithPuck);
   EXPECT_EQ(c.gripper, Gripper::kClose);
@@ -527,6 +534,31 @@ TEST(PickUpTest, APickUpOutlivesTheSourceHiddenForUpToItsMemory) {
   Forager g(literal, 1);
   g.Step(0, at, Sensors());
   g.Step(kTick, hidden, Sensors());
+  EXPECT_EQ(g.last_decision().behaviour, Behaviour::kFollowBeacon);
+}
+
+TEST(PickUpTest, AFreshlyHeldPuckIsSeatedBeforeAnyTurn) {
+  Forager f(TestParams(), 1);
+  // A beacon far to the right; a centred puck at the source.
+  Percept p = AtSourceWithPucks({At(0.0, 0.1)});
+  p.blobs["green"] = {At(-2.0, 0.6)};
+  f.Step(0, p, Sensors());
+  EXPECT_EQ(f.last_decision().behaviour, Behaviour::kPickUp);
+  // The puck shows as held: 0.2 s (2 ticks) more forwards, still pick_up, no event.
+  p.gripper_filled = true;
+  for (int i = 1; i <= 2; ++i) {
+    Command c = f.Step(i * kTick, p, Sensors());
+    EXPECT_EQ(f.last_decision().behaviour, Behaviour::kPickUp) << i;
+    EXPECT_MOTION(f, c, Motion::kForwards);
+    EXPECT_TRUE(c.events.empty());
+  }
+  // Then the holder turns towards its beacon (no nest in view).
+  Command c = f.Step(3 * kTick, p, Sensors());
+  EXPECT_EQ(f.last_decision().behaviour, Behaviour::kFollowBeacon);
+  EXPECT_MOTION(f, c, Motion::kTurnRight);
+  // A puck that shows as held outside a pick-up (pushed in while wandering) is not seated.
+  Forager g(TestParams(), 1);
+  g.Step(0, p, Sensors());
   EXPECT_EQ(g.last_decision().behaviour, Behaviour::kFollowBeacon);
 }
 

@@ -155,6 +155,8 @@ class Forager {
   bool pick_up_centred_ = false;
   double pick_up_last_seen_s_ = -1;
   double at_source_last_s_ = -1e9;  // last tick at which the robot was at a source
+  bool had_puck_ = false;           // has_puck_ of the previous tick
+  double seat_until_s_ = -1e9;      // a pick-up seats its puck until then
 
   Decision decision_;
 };

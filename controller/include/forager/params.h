@@ -69,6 +69,11 @@ struct BehaviourParams {
   // every other tick (measured in thesis_hsi, where a beacon then pulls it away). 0: literal
   // Algorithm 5.3 (at the source on this very tick).
   double pick_up_source_memory_s = 2.0;
+  // Pick-up: once the puck is first seen held, drive on forwards this long (s) to seat it
+  // against the prop. The SimBot's gripper is passive: the image shows a puck as held while it
+  // still sits 2-3 cm out in the gripper's mouth, where the next turn (towards a beacon, under
+  // HSI) loses it. 0: none (the Bupimo's servo closes on the puck instead).
+  double pick_up_seat_s = 0.3;
 
   // Deposit: back up for deposit_backup_s, then AVOID COLLISION for deposit_leave_s.
   double deposit_backup_s = 1.5;
