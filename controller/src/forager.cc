@@ -225,7 +225,11 @@ Command Forager::Step(double time_s, const Percept& percept, const Sensors& sens
   can_forwards_ = percept.can_move_forwards;
   can_left_ = percept.can_turn_left;
   can_right_ = percept.can_turn_right;
+  had_puck_ = has_puck_;
   has_puck_ = HasPuck(percept, sensors);
+  if (has_puck_ && !had_puck_ && previous == Behaviour::kPickUp) {
+    seat_until_s_ = time_s + p_.pick_up_seat_s;
+  }
   const Sighting nest = Marker(percept, p_.nest_colour);
   const Sighting source = Marker(percept, p_.source_colour);
   const Sighting puck = NearestBlob(percept, p_.puck_colour);
@@ -241,6 +245,11 @@ Command Forager::Step(double time_s, const Percept& percept, const Sensors& sens
   }
   const bool at_nest = nest.seen && nest.distance < p_.at_nest_distance;
   const bool at_source = source.seen && source.distance < p_.at_source_distance;
+  if (at_source) at_source_last_s_ = time_s;
+  // A pick-up under way keeps its licence while the puck hides the source for a moment.
+  const bool source_licence =
+      at_source || (previous == Behaviour::kPickUp &&
+                    time_s - at_source_last_s_ <= p_.pick_up_source_memory_s + kTimeEpsilon);
   const bool sees_puck = puck.seen || pixy_puck;
   Sighting beacon;
   std::string beacon_colour;
@@ -265,6 +274,11 @@ Command Forager::Step(double time_s, const Percept& percept, const Sensors& sens
     // A deposit, once started, runs to its end.
     motion = Deposit(time_s);
     SetBehaviour(time_s, Behaviour::kDeposit, Event::kDeposit, "", false, &out);
+  } else if (has_puck_ && previous == Behaviour::kPickUp &&
+             time_s < seat_until_s_ - kTimeEpsilon) {
+    // The puck just entered the gripper: drive on to seat it before turning anywhere.
+    motion = can_forwards_ ? Motion::kForwards : AvoidCollision();
+    SetBehaviour(time_s, Behaviour::kPickUp, Event::kPickUp, "", false, &out);
   } else if (has_puck_ && at_nest) {
     // A new deposit is always logged, even right after another one: deposits are counted.
     depositing_ = true;
@@ -274,7 +288,7 @@ Command Forager::Step(double time_s, const Percept& percept, const Sensors& sens
   } else if (has_puck_ && nest.seen) {
     motion = GoTo(nest);
     SetBehaviour(time_s, Behaviour::kApproachNest, Event::kApproachNest, "", false, &out);
-  } else if (at_source && !has_puck_ && sees_puck) {
+  } else if (source_licence && !has_puck_ && sees_puck) {
     motion = PickUp(time_s, puck, pixy_puck, pixy_x);
     SetBehaviour(time_s, Behaviour::kPickUp, Event::kPickUp, "", false, &out);
   } else if (previous == Behaviour::kPickUp && !has_puck_ && pick_up_centred_ &&
