@@ -8,7 +8,9 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <iostream>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <opencv2/core/version.hpp>
 
@@ -35,7 +37,33 @@ struct RunArgs {
   std::string controller;
   std::string op;
   bool quiet = false;
+  double trajectory_s = 0;  // > 0: write DIR/trajectory.csv every this many simulated seconds
 };
+
+// DIR/trajectory.csv: where every robot, beacon and puck in play is, one row each per sample.
+// `state` is "puck" for a robot holding one, the puck's state for a puck.
+constexpr const char* kTrajectoryHeader = "time_s,kind,name,x,y,heading_rad,state";
+
+void WriteTrajectory(std::FILE* f, const World& w) {
+  const WorldView v = w.View();
+  const SceneConfig& c = w.config();
+  for (size_t i = 0; i < v.robots.size(); ++i) {
+    std::fprintf(f, "%.3f,robot,%s,%.4f,%.4f,%.4f,%s\n", v.time, c.robots[i].name.c_str(),
+                 v.robots[i].x, v.robots[i].y, v.robots[i].heading,
+                 v.robot_has_puck[i] ? "puck" : "");
+  }
+  for (size_t b = 0; b < v.beacons.size(); ++b) {
+    std::fprintf(f, "%.3f,beacon,%s,%.4f,%.4f,%.4f,%s\n", v.time, c.beacons[b].name.c_str(),
+                 v.beacons[b].x, v.beacons[b].y, v.beacons[b].heading,
+                 v.beacon_colours[b].c_str());
+  }
+  for (size_t p = 0; p < v.pucks.size(); ++p) {
+    if (std::strcmp(v.puck_states[p], "parked") == 0) continue;
+    std::fprintf(f, "%.3f,puck,%s,%.4f,%.4f,%.4f,%s\n", v.time, c.pucks[p].name.c_str(),
+                 v.pucks[p].x, v.pucks[p].y, v.pucks[p].heading, v.puck_states[p]);
+  }
+  std::fflush(f);
+}
 
 nlohmann::ordered_json SettingsJson(const World& w) {
   const SceneConfig& c = w.config();
@@ -108,8 +136,20 @@ int Run(const RunArgs& a) {
   std::signal(SIGTERM, OnSignal);
   auto wall0 = std::chrono::steady_clock::now();
   double next_report = 60;
+  std::unique_ptr<std::FILE, int (*)(std::FILE*)> trajectory(nullptr, std::fclose);
+  double next_sample = 0;
+  if (a.trajectory_s > 0) {
+    const std::string path = a.out + "/trajectory.csv";
+    trajectory.reset(std::fopen(path.c_str(), "w"));
+    if (!trajectory) throw BadInput("--trajectory: cannot write " + path);
+    std::fprintf(trajectory.get(), "%s\n", kTrajectoryHeader);
+  }
   std::string failure;
   while (!world->Done() && world->time() < a.max_time && !g_stop) {
+    if (trajectory && world->time() + 1e-9 >= next_sample) {
+      WriteTrajectory(trajectory.get(), *world);
+      next_sample += a.trajectory_s;
+    }
     if (!world->Step(&failure)) break;
     if (!a.quiet && world->time() >= next_report) {
       double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
@@ -133,6 +173,7 @@ int Run(const RunArgs& a) {
   run["real_time_factor"] = world->time() / std::max(wall, 1e-9);
   run["deposited"] = world->deposited();
   run["taken_from_source"] = world->taken_from_source();
+  run["returned_to_source"] = world->returned_to_source();
   run["mujoco_warnings"] = MujocoWarnings().size();
   {
     // Where the wall time went, per control tick.
@@ -182,6 +223,10 @@ Registrar reg("run", "Run one headless experiment on a scene and write its resul
                     ->required();
                 sub.add_option("--seed", a->seed, "Seed of every random choice")
                     ->capture_default_str();
+                sub.add_option("--trajectory", a->trajectory_s,
+                               "Also write DIR/trajectory.csv (robots, beacons, pucks in play) "
+                               "every this many simulated seconds")
+                    ->check(CLI::PositiveNumber);
                 sub.add_option("--max-time", a->max_time,
                                "Stop (status incomplete, exit 3) after this many simulated "
                                "seconds")

@@ -704,6 +704,7 @@ void Viewer::Finish(const std::string& failure) {
   run["sim_time_s"] = world_->time();
   run["deposited"] = world_->deposited();
   run["taken_from_source"] = world_->taken_from_source();
+  run["returned_to_source"] = world_->returned_to_source();
   run["replay"] = replay;
   std::string tmp = o_.out + "/run.json.tmp";
   {

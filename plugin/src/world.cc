@@ -34,6 +34,11 @@ constexpr double kBeaconSpeed = 0.15;
 constexpr double kRestSpeed = 0.01;
 // ... and as deposited after resting this long in the nest zone outside any gripper, s.
 constexpr double kRestTime = 0.5;
+// A lost or stuck puck goes back to the source's stock after lying idle this long, s.
+constexpr double kReturnAfter = 30.0;
+// A supply puck whose centre lies this close to a wall's inner face is stuck there, m (a
+// robot's obstacle rule stops it a few cm short of the wall, so its gripper cannot reach it).
+constexpr double kStuckAtWall = 0.06;
 // Refilled pucks are placed this far from the source marker at most, m.
 constexpr double kRefillRadius = 0.45;
 // ... at least this far from it (so they do not hide the marker), m.
@@ -228,6 +233,7 @@ std::unique_ptr<World> World::Create(mjModel* m, mjData* d, const WorldOptions& 
   }
   w->puck_state_.assign(c.pucks.size(), PuckState::kParked);
   w->puck_rest_since_.assign(c.pucks.size(), -1);
+  w->puck_idle_since_.assign(c.pucks.size(), -1);
   int in_zone = 0;
   for (size_t p = 0; p < c.pucks.size(); ++p) {
     const mjtNum* pos = d->xpos + 3 * c.pucks[p].body;
@@ -240,8 +246,12 @@ std::unique_ptr<World> World::Create(mjModel* m, mjData* d, const WorldOptions& 
   }
   for (size_t p = 0; p < c.pucks.size(); ++p) {
     const PuckSpec& ps = c.pucks[p];
-    std::array<mjtNum, 7> q;
-    std::copy(d->qpos + ps.qpos_adr, d->qpos + ps.qpos_adr + 7, q.begin());
+    // A parked puck stays where the scene parks it; one that starts in play is parked, when it
+    // is returned (ReturnIdlePucks), 1 m under the floor, where no camera sees it.
+    std::array<mjtNum, 7> q = {0, 0, -1, 1, 0, 0, 0};
+    if (w->puck_state_[p] == PuckState::kParked) {
+      std::copy(d->qpos + ps.qpos_adr, d->qpos + ps.qpos_adr + 7, q.begin());
+    }
     w->parked_qpos_.push_back(q);
     w->puck_contact_bits_.push_back({m->geom_contype[ps.geom], m->geom_conaffinity[ps.geom]});
     if (w->puck_state_[p] == PuckState::kParked) {
@@ -330,6 +340,11 @@ WorldView World::View() const {
       held = puck_state_[p] == PuckState::kTaken && PuckInGripper(p, i);
     }
     v.robot_has_puck.push_back(held);
+  }
+  static const char* const kStateNames[] = {"parked", "supply", "taken", "deposited"};
+  for (size_t p = 0; p < config_.pucks.size(); ++p) {
+    v.pucks.push_back(BodyPose(d_, config_.pucks[p].body));
+    v.puck_states.push_back(kStateNames[static_cast<int>(puck_state_[p])]);
   }
   v.deposited = deposited_;
   v.target = target_;
@@ -441,8 +456,47 @@ void World::UpdatePucks() {
       }
     }
   }
+  ReturnIdlePucks();
   RefillSource();
   if (source_present_ && taken_ >= c.pucks_total) RemoveSource();
+}
+
+void World::ReturnIdlePucks() {
+  const SceneConfig& c = config_;
+  for (size_t p = 0; p < c.pucks.size(); ++p) {
+    const PuckState state = puck_state_[p];
+    if (state != PuckState::kTaken && state != PuckState::kSupply) {
+      puck_idle_since_[p] = -1;
+      continue;
+    }
+    const mjtNum* pos = d_->xpos + 3 * c.pucks[p].body;
+    const mjtNum* v = d_->qvel + c.pucks[p].qvel_adr;
+    bool idle = std::hypot(v[0], v[1]) < kRestSpeed;
+    for (size_t r = 0; r < c.robots.size() && idle; ++r) idle = !PuckInGripper(p, r);
+    if (idle && state == PuckState::kTaken) {
+      idle = std::hypot(pos[0] - nest_x_, pos[1] - nest_y_) >= c.nest_radius;
+    } else if (idle) {
+      idle = std::fabs(pos[0]) > arena_half_x_ - kStuckAtWall ||
+             std::fabs(pos[1]) > arena_half_y_ - kStuckAtWall;
+    }
+    if (!idle) {
+      puck_idle_since_[p] = -1;
+      continue;
+    }
+    if (puck_idle_since_[p] < 0) puck_idle_since_[p] = d_->time;
+    if (d_->time - puck_idle_since_[p] < kReturnAfter) continue;
+    // Back to its parking spot, out of the physics, to be laid out again by RefillSource.
+    if (state == PuckState::kTaken) --taken_;
+    puck_state_[p] = PuckState::kParked;
+    puck_idle_since_[p] = -1;
+    puck_rest_since_[p] = -1;
+    const PuckSpec& ps = c.pucks[p];
+    std::copy(parked_qpos_[p].begin(), parked_qpos_[p].end(), d_->qpos + ps.qpos_adr);
+    std::fill(d_->qvel + ps.qvel_adr, d_->qvel + ps.qvel_adr + 6, 0.0);
+    m_->geom_contype[ps.geom] = 0;
+    m_->geom_conaffinity[ps.geom] = 0;
+    ++returned_;
+  }
 }
 
 void World::WriteEvents(int robot, const forager_command& cmd) {

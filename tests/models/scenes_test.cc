@@ -373,7 +373,9 @@ TEST_P(ModelsThesisTest, NestAndSourceMarkersLieFlatAtTheirDistancesFromTheWalls
     const auto size = Sorted(BoxSize(m.get(), g));
     EXPECT_NEAR(size[1], 0.05, 1e-9);
     EXPECT_NEAR(size[2], 0.05, 1e-9);
-    EXPECT_LT(size[0], 0.005) << "flat";
+    // 1 cm thick (ours, as the beacons' markers): seen from the thesis' 100-150 cm.
+    EXPECT_NEAR(size[0], 0.01, 1e-9) << "flat, 1 cm";
+    EXPECT_NEAR(m->geom_pos[3 * g + 2], size[0] / 2, 1e-9) << "on the floor";
     EXPECT_NEAR(BoxSize(m.get(), g)[2], size[0], 1e-12) << "lying, not standing";
     EXPECT_EQ(m->geom_contype[g] | m->geom_conaffinity[g], 0) << "robots drive over it";
   }

@@ -10,6 +10,8 @@ forager_add_test(NAME spherical_renderer_test SOURCES spherical_renderer_test.cc
 forager_add_test(NAME plugin_closed_loop_test SOURCES closed_loop_test.cc ../common/process.cc
                  LIBS forager_plugin TIMEOUT 1200)
 add_dependencies(plugin_closed_loop_test forager forager_priority)
+forager_add_test(NAME plugin_world_rules_test SOURCES world_rules_test.cc LIBS forager_plugin)
+add_dependencies(plugin_world_rules_test forager_priority)
 
 # The live viewer's keyboard operator and timeline recorder (no display needed).
 if(TARGET forager_viewer)

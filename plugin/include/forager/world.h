@@ -57,6 +57,9 @@ struct WorldView {
   std::vector<Pose2> robots;
   std::vector<std::vector<std::string>> robot_priorities;
   std::vector<bool> robot_has_puck;  // a puck rests in the robot's gripper (world's view)
+  // Every puck in play or parked: pose and state ("parked", "supply", "taken", "deposited").
+  std::vector<Pose2> pucks;
+  std::vector<const char*> puck_states;
   int deposited = 0;
   int target = 0;
 };
@@ -120,6 +123,8 @@ class World {
   int deposited() const { return deposited_; }
   int target() const { return target_; }
   int taken_from_source() const { return taken_; }
+  // Pucks put back into the source's stock (see ReturnIdlePucks), so far.
+  int returned_to_source() const { return returned_; }
   double time() const { return d_->time; }
   std::string controller_name() const { return library_->name(); }
   std::string controller_path() const { return library_->path(); }
@@ -166,6 +171,12 @@ class World {
   std::vector<std::array<mjtNum, 7>> parked_qpos_;
   std::vector<std::array<int, 2>> puck_contact_bits_;  // contype, conaffinity from the model
   void PinParked();
+  // Lost and stuck pucks go back to the source's stock, as the experimenter would put them
+  // back: a taken puck lying idle outside the nest (dropped on the way), or a supply puck
+  // lying idle against a wall (pushed where no gripper can reach it), for kReturnAfter.
+  void ReturnIdlePucks();
+  std::vector<double> puck_idle_since_;  // time the puck came to lie idle so, or -1
+  int returned_ = 0;
   int taken_ = 0;
   int deposited_ = 0;
   int target_ = 0;

@@ -1,0 +1,139 @@
+// The world's puck rules on the thesis scene, with real MuJoCo physics and the real controller
+// library (cameras off: these rules do not depend on what the robots see).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <string>
+
+#include "forager/mujoco_util.h"
+#include "forager/world.h"
+
+namespace forager {
+namespace {
+
+const std::string kController = std::string(FORAGER_BINARY_DIR) + "/lib/libforager_priority.so";
+const std::string kScene = "models/thesis_si.xml";
+
+class WorldRulesTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    InstallMujocoHandlers();
+    std::string error;
+    m_ = LoadModel(kScene, &error);
+    ASSERT_TRUE(m_) << error;
+    d_.reset(mj_makeData(m_.get()));
+    WorldOptions o;
+    o.scene_path = kScene;
+    o.controller_path = kController;
+    o.render = false;
+    world_ = World::Create(m_.get(), d_.get(), o, &error);
+    ASSERT_TRUE(world_) << error;
+  }
+
+  void StepTo(double t) {
+    std::string error;
+    while (d_->time < t) ASSERT_TRUE(world_->Step(&error)) << error;
+  }
+
+  int Count(const char* state) const {
+    int n = 0;
+    for (const char* s : world_->View().puck_states) n += std::strcmp(s, state) == 0;
+    return n;
+  }
+
+  // Index of the first puck in `state`, or -1.
+  int First(const char* state) const {
+    const auto states = world_->View().puck_states;
+    for (size_t p = 0; p < states.size(); ++p) {
+      if (std::strcmp(states[p], state) == 0) return static_cast<int>(p);
+    }
+    return -1;
+  }
+
+  // Puts puck p at (x, y) on the floor, at rest.
+  void Place(int p, double x, double y) {
+    const PuckSpec& ps = world_->config().pucks[p];
+    mjtNum* q = d_->qpos + ps.qpos_adr;
+    q[0] = x, q[1] = y, q[2] = m_->geom_size[3 * ps.geom + 1] + 0.0005;
+    q[3] = 1, q[4] = q[5] = q[6] = 0;
+    for (int k = 0; k < 6; ++k) d_->qvel[ps.qvel_adr + k] = 0;
+    mj_forward(m_.get(), d_.get());
+  }
+
+  ModelPtr m_;
+  DataPtr d_;
+  std::unique_ptr<World> world_;
+};
+
+TEST_F(WorldRulesTest, ParkedPucksStayOutOfThePhysicsAndLaidOutOnesJoinIt) {
+  const WorldView v0 = world_->View();
+  ASSERT_EQ(Count("supply"), 3);
+  ASSERT_EQ(Count("parked"), 27);
+  for (size_t p = 0; p < v0.pucks.size(); ++p) {
+    const int g = world_->config().pucks[p].geom;
+    const bool parked = std::strcmp(v0.puck_states[p], "parked") == 0;
+    EXPECT_EQ(m_->geom_contype[g] == 0 && m_->geom_conaffinity[g] == 0, parked) << p;
+  }
+  StepTo(5.0);
+  // Without contacts a parked puck would fall through the floor; it stays pinned instead.
+  const WorldView v1 = world_->View();
+  for (size_t p = 0; p < v1.pucks.size(); ++p) {
+    if (std::strcmp(v1.puck_states[p], "parked") != 0) continue;
+    EXPECT_EQ(v1.pucks[p].x, v0.pucks[p].x) << p;
+    EXPECT_EQ(v1.pucks[p].y, v0.pucks[p].y) << p;
+    EXPECT_NEAR(d_->xpos[3 * world_->config().pucks[p].body + 2], 0.015, 1e-9) << p;
+  }
+  // A supply puck lies on the floor under physics: it did not sink either.
+  const int s = First("supply");
+  EXPECT_NEAR(d_->xpos[3 * world_->config().pucks[s].body + 2], 0.015, 2e-3);
+}
+
+TEST_F(WorldRulesTest, ASupplyPuckStuckAtTheWallGoesBackToTheSourceAfter30s) {
+  StepTo(1.0);
+  const int p = First("supply");
+  ASSERT_GE(p, 0);
+  // Against the west wall's bar (inner face at x = -2.49), 0.56 m from the source: still in
+  // the supply zone, but out of any gripper's reach.
+  Place(p, -2.47, 0.30);
+  StepTo(30.5);
+  EXPECT_EQ(world_->returned_to_source(), 0) << "not before 30 s";
+  StepTo(32.0);
+  EXPECT_EQ(world_->returned_to_source(), 1);
+  EXPECT_EQ(world_->taken_from_source(), 0);
+  // Three pucks lie at the source again, none of them at the wall.
+  const WorldView v = world_->View();
+  int supply = 0;
+  for (size_t q = 0; q < v.pucks.size(); ++q) {
+    if (std::strcmp(v.puck_states[q], "supply") != 0) continue;
+    ++supply;
+    EXPECT_LT(std::hypot(v.pucks[q].x - v.source_x, v.pucks[q].y - v.source_y), 0.75) << q;
+    EXPECT_GT(v.pucks[q].x, -2.49 + 0.1) << q;
+  }
+  EXPECT_EQ(supply, 3);
+}
+
+TEST_F(WorldRulesTest, ADroppedPuckIsReturnedADepositedOneIsNot) {
+  StepTo(1.0);
+  const int dropped = First("supply");
+  Place(dropped, -1.0, 2.0);  // in the arena, away from every robot: taken, then lying idle
+  StepTo(1.3);
+  EXPECT_EQ(world_->taken_from_source(), 1);
+  EXPECT_STREQ(world_->View().puck_states[dropped], "taken");
+  const int deposited = First("supply");
+  const WorldView v = world_->View();
+  Place(deposited, v.nest_x + 0.1, v.nest_y - 0.25);  // at rest inside the nest zone
+  StepTo(3.0);
+  EXPECT_STREQ(world_->View().puck_states[deposited], "deposited");
+  EXPECT_EQ(world_->deposited(), 1);
+  StepTo(40.0);
+  EXPECT_EQ(world_->returned_to_source(), 1);
+  EXPECT_STREQ(world_->View().puck_states[deposited], "deposited");
+  // The dropped puck went back to the stock: one taken fewer, and three at the source.
+  EXPECT_EQ(world_->taken_from_source(), 1);  // the deposited one
+  EXPECT_EQ(Count("supply"), 3);
+  EXPECT_EQ(world_->deposited(), 1);
+}
+
+}  // namespace
+}  // namespace forager
