@@ -118,12 +118,12 @@ TEST(ScriptedOperatorTest, FirstBeaconLeadsOutAlongItsLaneSecondHolds) {
   WorldView v = ScriptedView();
   std::vector<BeaconKey> keys;
   op->Update(v, &keys);
-  // Beacon 0 heads for its first waypoint (nest + 0.6 u + 0.7 v = (-1.4, 0.7)): to its left.
+  // Beacon 0 heads for its first waypoint (nest + 0.35 u + 0.7 v = (-1.65, 0.7)): to its left.
   EXPECT_EQ(LastMove(keys, 0, BeaconMove::kStop), BeaconMove::kLeft);
   EXPECT_EQ(LastMove(keys, 1, BeaconMove::kStop), BeaconMove::kStop);
   // Facing the waypoint, it drives forwards; only changes are sent, like key presses.
   keys.clear();
-  v.beacons[0].heading = std::atan2(0.7 - 0.3, -1.4 + 1.5);
+  v.beacons[0].heading = std::atan2(0.7 - 0.3, -1.65 + 1.5);
   op->Update(v, &keys);
   EXPECT_EQ(LastMove(keys, 0, BeaconMove::kStop), BeaconMove::kForwards);
   keys.clear();
@@ -134,7 +134,7 @@ TEST(ScriptedOperatorTest, FirstBeaconLeadsOutAlongItsLaneSecondHolds) {
 TEST(ScriptedOperatorTest, WaitsForALaggingFollowerAndHerdsALostOne) {
   auto op = MakeScriptedOperator(ScriptedOperatorParams());
   WorldView v = ScriptedView();
-  v.beacons[0].heading = std::atan2(0.4, 0.1);
+  v.beacons[0].heading = std::atan2(0.4, -0.15);
   std::vector<BeaconKey> keys;
   op->Update(v, &keys);
   EXPECT_EQ(LastMove(keys, 0, BeaconMove::kStop), BeaconMove::kForwards);
@@ -144,7 +144,7 @@ TEST(ScriptedOperatorTest, WaitsForALaggingFollowerAndHerdsALostOne) {
   op->Update(v, &keys);
   EXPECT_EQ(LastMove(keys, 0, BeaconMove::kForwards), BeaconMove::kStop);
   // A follower 2 m away has lost the beacon: the beacon turns back towards it.
-  v.robots[1] = {-2.5, 2.0, 0};
+  v.robots[1] = {-3.0, 1.2, 0};
   keys.clear();
   op->Update(v, &keys);
   EXPECT_EQ(LastMove(keys, 0, BeaconMove::kStop), BeaconMove::kLeft);

@@ -40,7 +40,8 @@ struct ScriptedOperatorParams {
   double lane_offset = 0.7;      // the two paths run this far either side of the nest-source line
   double source_stand_off = 0.6; // waits this far short of the source marker (its robots then
                                  // see it within the 1 m a flat marker is reliably seen from)
-  double nest_stand_off = 0.6;   // the same at the nest marker
+  double nest_stand_off = 0.35;  // the same at the nest marker: closer, since the holders
+                                 // around a beacon hide the 1 cm nest marker from each other
   double arrive_radius = 0.15;   // a waypoint is reached within this distance
   double heading_tolerance = 0.35;  // rad; beyond it the beacon turns on the spot
   double sight = 1.5;            // a follower farther than this has lost its beacon
