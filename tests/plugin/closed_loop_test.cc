@@ -160,22 +160,51 @@ TEST_F(ClosedLoopTest, ThesisHsiSceneWithScriptedOperatorForagesThreePucks) {
 // runs it).
 TEST(ClosedLoopCliTest, SameSeedSameLogOtherSeedOtherLog) {
   std::string dir = testing::MakeTempDir("seed");
-  auto run = [&](int seed, const std::string& out) {
-    auto r = testing::RunProcess({testing::ForagerExe(), "run", "models/thesis_si.xml", "--seed",
-                                  std::to_string(seed), "--max-time", "40", "--out", out,
-                                  "--controller", kController, "--quiet"},
-                                 300);
+  auto run = [&](int seed, const std::string& out, bool trajectory = false) {
+    std::vector<std::string> argv = {testing::ForagerExe(), "run", "models/thesis_si.xml",
+                                     "--seed", std::to_string(seed), "--max-time", "40",
+                                     "--out", out, "--controller", kController, "--quiet"};
+    if (trajectory) argv.insert(argv.end(), {"--trajectory", "5"});
+    auto r = testing::RunProcess(argv, 300);
     EXPECT_EQ(r.exit_code, 3) << r.err;  // incomplete: stopped by --max-time
     return testing::ReadFile(out + "/events.csv");
   };
-  std::string a = run(7, dir + "/a");
-  std::string b = run(7, dir + "/b");
+  std::string a = run(7, dir + "/a", true);
+  std::string b = run(7, dir + "/b");  // writing the trajectory changes nothing of the run
   std::string c = run(8, dir + "/c");
   ASSERT_GT(a.size(), 100u);
   EXPECT_EQ(a, b);
   EXPECT_NE(a, c);
   std::string run_json = testing::ReadFile(dir + "/a/run.json");
   EXPECT_NE(run_json.find("\"status\": \"incomplete\""), std::string::npos) << run_json;
+
+  // The trajectory: samples at 0, 5, ..., 35 s; six robots each, the three supply pucks at
+  // the source; no parked puck.
+  std::istringstream traj(testing::ReadFile(dir + "/a/trajectory.csv"));
+  std::string line;
+  ASSERT_TRUE(std::getline(traj, line));
+  EXPECT_EQ(line, "time_s,kind,name,x,y,heading_rad,state");
+  int robots = 0, pucks = 0;
+  std::vector<double> times;
+  while (std::getline(traj, line)) {
+    std::vector<std::string> f;
+    std::stringstream ss(line);
+    for (std::string cell; std::getline(ss, cell, ',');) f.push_back(cell);
+    if (line.back() == ',') f.push_back("");
+    ASSERT_EQ(f.size(), 7u) << line;
+    double t = std::stod(f[0]);
+    if (times.empty() || times.back() != t) times.push_back(t);
+    if (f[1] == "robot") ++robots;
+    if (f[1] == "puck") {
+      ++pucks;
+      EXPECT_NE(f[6], "parked") << line;
+      if (f[6] == "supply") EXPECT_LT(Dist(std::stod(f[3]), std::stod(f[4]), -2.0, 0.0), 0.75);
+    }
+  }
+  ASSERT_EQ(times.size(), 8u);
+  for (size_t k = 0; k < times.size(); ++k) EXPECT_NEAR(times[k], 5.0 * k, 0.01);
+  EXPECT_EQ(robots, 6 * 8);
+  EXPECT_GE(pucks, 3 * 8);
 }
 
 }  // namespace
