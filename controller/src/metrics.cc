@@ -165,6 +165,7 @@ bool ComputeMetrics(const std::vector<EventRow>& rows, const std::string& name, 
     RobotMetrics rm;
     rm.robot = robot;
     double wander_s = 0, active_s = 0, last_deposit_s = 0;
+    bool picked = false;  // a pick_up since the last counted deposit
     for (size_t i = 0; i < log.rows.size(); ++i) {
       const EventRow& r = *log.rows[i];
       // The behaviour lasts until the robot's next row, the last one until the run's end.
@@ -172,9 +173,13 @@ bool ComputeMetrics(const std::vector<EventRow>& rows, const std::string& name, 
       const double dt = std::max(0.0, until - r.time_s);
       if (IsWandering(r.event)) wander_s += dt;
       if (IsActive(r.event)) active_s += dt;
-      if (r.event == Event::kDeposit) {
+      if (r.event == Event::kPickUp) picked = true;
+      if (r.event == Event::kDeposit && picked) {
         ++rm.deposits;
         last_deposit_s = r.time_s;
+        picked = false;
+      } else if (r.event == Event::kDeposit) {
+        ++rm.repeat_deposits;
       }
     }
     const double robot_start_s = log.start != nullptr ? log.start->time_s : start_s;
@@ -196,6 +201,7 @@ bool ComputeMetrics(const std::vector<EventRow>& rows, const std::string& name, 
   int with_deposits = 0;
   for (const RobotMetrics& r : m.robots) {
     s.deposits_total += r.deposits;
+    s.repeat_deposits_total += r.repeat_deposits;
     s.wandering_time_min += r.wandering_time_min;
     s.active_time_min += r.active_time_min;
     if (r.avg_time_per_deposit_min) {
@@ -241,6 +247,7 @@ nlohmann::json MetricsToJson(const RunMetrics& m) {
   for (const RobotMetrics& r : m.robots) {
     robots.push_back({{"robot", r.robot},
                       {"deposits", r.deposits},
+                      {"repeat_deposits", r.repeat_deposits},
                       {"avg_time_per_deposit_min", opt(r.avg_time_per_deposit_min)},
                       {"wandering_time_min", r.wandering_time_min},
                       {"active_time_min", r.active_time_min}});
@@ -248,6 +255,7 @@ nlohmann::json MetricsToJson(const RunMetrics& m) {
   const SwarmMetrics& s = m.swarm;
   json swarm = {{"robots", s.robots},
                 {"deposits_total", s.deposits_total},
+                {"repeat_deposits_total", s.repeat_deposits_total},
                 {"deposits_mean", s.deposits_mean},
                 {"deposits_sd", s.deposits_sd},
                 {"avg_time_per_deposit_min", opt(s.avg_time_per_deposit_min)},
@@ -307,6 +315,10 @@ std::string FormatMetricsTable(const RunMetrics& m) {
          num(s.wandering_time_min, 11) + num(s.active_time_min, 11) + "\n";
   out += "deposits: " + std::to_string(s.deposits_total) + " in all, sd over robots " +
          num(s.deposits_sd, 0) + "\n";
+  if (s.repeat_deposits_total > 0) {
+    out += "repeat deposits (no pick-up since the last deposit; not counted): " +
+           std::to_string(s.repeat_deposits_total) + "\n";
+  }
   return out;
 }
 

@@ -88,6 +88,37 @@ TEST(MetricsTest, HandWorkedLog) {
   EXPECT_NEAR(m.swarm.active_time_min, 2.05, 1e-12);
 }
 
+TEST(MetricsTest, ADepositCountsOnlyAfterAPickUp) {
+  // simbot_0 picks up once and deposits three times (the puck it left in the nest, pushed
+  // into its gripper again): one deposit, two repeats. simbot_1 deposits without ever
+  // picking up: none. Repeats stay active time.
+  RunMetrics m;
+  std::string error;
+  ASSERT_TRUE(Compute("time_s,robot,event,detail\n"
+                      "0,simbot_0,experiment_start,\n0,simbot_1,experiment_start,\n"
+                      "0,simbot_0,pick_up,\n0,simbot_1,wander_with_puck,\n"
+                      "30,simbot_0,deposit,\n40,simbot_0,deposit,\n50,simbot_0,deposit,\n"
+                      "60,simbot_1,deposit,\n"
+                      "120,simbot_0,experiment_end,\n120,simbot_1,experiment_end,\n",
+                      &m, &error))
+      << error;
+  ASSERT_EQ(m.robots.size(), 2u);
+  EXPECT_EQ(m.robots[0].deposits, 1);
+  EXPECT_EQ(m.robots[0].repeat_deposits, 2);
+  EXPECT_NEAR(*m.robots[0].avg_time_per_deposit_min, 0.5, 1e-12);  // 30 s for one deposit
+  EXPECT_NEAR(m.robots[0].active_time_min, 2.0, 1e-12);
+  EXPECT_EQ(m.robots[1].deposits, 0);
+  EXPECT_EQ(m.robots[1].repeat_deposits, 1);
+  EXPECT_FALSE(m.robots[1].avg_time_per_deposit_min.has_value());
+  EXPECT_EQ(m.swarm.deposits_total, 1);
+  EXPECT_EQ(m.swarm.repeat_deposits_total, 3);
+  EXPECT_EQ(MetricsToJson(m)["swarm"]["repeat_deposits_total"], 3);
+  EXPECT_NE(FormatMetricsTable(m).find("repeat deposits (no pick-up since the last deposit; "
+                                       "not counted): 3"),
+            std::string::npos)
+      << FormatMetricsTable(m);
+}
+
 TEST(MetricsTest, JsonShape) {
   RunMetrics m;
   std::string error;

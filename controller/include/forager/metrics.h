@@ -37,7 +37,12 @@ struct EventRow {
 
 struct RobotMetrics {
   std::string robot;
+  // Deposits of a puck the robot picked up: a deposit counts when a pick_up of the robot comes
+  // after its previous counted deposit (or the start). A deposit without one is a puck
+  // already lying in the nest pushed into the gripper and left again; it is active time but
+  // delivers nothing, and is counted in repeat_deposits instead.
   int deposits = 0;
+  int repeat_deposits = 0;
   std::optional<double> avg_time_per_deposit_min;  // none when deposits == 0
   double wandering_time_min = 0;
   double active_time_min = 0;
@@ -46,6 +51,7 @@ struct RobotMetrics {
 struct SwarmMetrics {
   int robots = 0;
   int deposits_total = 0;
+  int repeat_deposits_total = 0;  // not in deposits_total (see RobotMetrics)
   double deposits_mean = 0;  // per robot
   double deposits_sd = 0;    // sample standard deviation over robots (0 for one robot)
   // Mean over the robots with at least one deposit; none if no robot deposited.
@@ -82,9 +88,11 @@ bool ParseEventsFile(const std::string& path, RunMetrics* out, std::string* erro
 
 // The JSON form (documented in controller/README.md, "metrics.json"):
 //   {"units": "minutes", "start_s", "end_s", "total_time_min",
-//    "robots": [{"robot", "deposits", "avg_time_per_deposit_min" (number or null),
+//    "robots": [{"robot", "deposits", "repeat_deposits",
+//                "avg_time_per_deposit_min" (number or null),
 //                "wandering_time_min", "active_time_min"}, ...],
-//    "swarm": {"robots", "deposits_total", "deposits_mean", "deposits_sd",
+//    "swarm": {"robots", "deposits_total", "repeat_deposits_total", "deposits_mean",
+//              "deposits_sd",
 //              "avg_time_per_deposit_min" (number or null), "wandering_time_min",
 //              "active_time_min"}}
 nlohmann::json MetricsToJson(const RunMetrics& m);
