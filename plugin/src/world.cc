@@ -424,8 +424,14 @@ void World::PinParked() {
 
 void World::RemoveSource() {
   // The source marker leaves the arena: moved far below the floor, so no camera sees it.
+  source_marker_z_ = m_->geom_pos[3 * config_.source_geom + 2];
   m_->geom_pos[3 * config_.source_geom + 2] = -10;
   source_present_ = false;
+}
+
+void World::RestoreSource() {
+  m_->geom_pos[3 * config_.source_geom + 2] = source_marker_z_;
+  source_present_ = true;
 }
 
 void World::UpdatePucks() {
@@ -457,6 +463,8 @@ void World::UpdatePucks() {
     }
   }
   ReturnIdlePucks();
+  // A puck returned after the source ran out puts the source back, with its marker.
+  if (!source_present_ && taken_ < c.pucks_total) RestoreSource();
   RefillSource();
   if (source_present_ && taken_ >= c.pucks_total) RemoveSource();
 }

@@ -135,5 +135,49 @@ TEST_F(WorldRulesTest, ADroppedPuckIsReturnedADepositedOneIsNot) {
   EXPECT_EQ(world_->deposited(), 1);
 }
 
+TEST(WorldRulesSourceTest, APuckReturnedAfterTheSourceRanOutPutsTheSourceBack) {
+  // single_forager: 3 pucks in all, all at the source. Take all three (the marker goes), then
+  // let one lie idle away from the nest: it returns, and the source comes back with it.
+  InstallMujocoHandlers();
+  const std::string scene = "models/testing/single_forager.xml";
+  std::string error;
+  ModelPtr m = LoadModel(scene, &error);
+  ASSERT_TRUE(m) << error;
+  DataPtr d(mj_makeData(m.get()));
+  WorldOptions o;
+  o.scene_path = scene;
+  o.controller_path = kController;
+  o.render = false;
+  auto world = World::Create(m.get(), d.get(), o, &error);
+  ASSERT_TRUE(world) << error;
+  ASSERT_EQ(world->config().pucks_total, 3);
+  const int marker = world->config().source_geom;
+  const double marker_z = m->geom_pos[3 * marker + 2];
+  auto step_to = [&](double t) {
+    while (d->time < t) ASSERT_TRUE(world->Step(&error)) << error;
+  };
+  step_to(0.5);
+  // Out of the supply zone, far from the nest and the robot, spread along the north wall's
+  // side of the arena but not at it.
+  const double spots[3][2] = {{-0.5, 0.85}, {-0.3, 0.85}, {-0.1, 0.85}};
+  for (int p = 0; p < 3; ++p) {
+    const PuckSpec& ps = world->config().pucks[p];
+    mjtNum* q = d->qpos + ps.qpos_adr;
+    q[0] = spots[p][0], q[1] = spots[p][1], q[2] = 0.0155;
+    q[3] = 1, q[4] = q[5] = q[6] = 0;
+    for (int k = 0; k < 6; ++k) d->qvel[ps.qvel_adr + k] = 0;
+  }
+  mj_forward(m.get(), d.get());
+  step_to(1.0);
+  EXPECT_EQ(world->taken_from_source(), 3);
+  EXPECT_FALSE(world->View().source_present);
+  EXPECT_LT(m->geom_pos[3 * marker + 2], -1) << "the marker left the arena";
+  step_to(32.0);
+  EXPECT_GE(world->returned_to_source(), 1);
+  EXPECT_TRUE(world->View().source_present);
+  EXPECT_EQ(m->geom_pos[3 * marker + 2], marker_z) << "the marker is back";
+  EXPECT_LT(world->taken_from_source(), 3);
+}
+
 }  // namespace
 }  // namespace forager

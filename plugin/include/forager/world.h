@@ -143,6 +143,8 @@ class World {
   void UpdatePucks();
   void RefillSource();
   void RemoveSource();
+  void RestoreSource();  // after RemoveSource, when a returned puck refills the source
+  double source_marker_z_ = 0;
   void ApplyBeaconMoves();
   void WriteEvents(int robot, const forager_command& cmd);
   bool PuckInGripper(int puck, int robot) const;
