@@ -413,12 +413,15 @@ void World::RefillSource() {
   }
 }
 
+void World::HoldAtParking(int p) {
+  const PuckSpec& ps = config_.pucks[p];
+  std::copy(parked_qpos_[p].begin(), parked_qpos_[p].end(), d_->qpos + ps.qpos_adr);
+  std::fill(d_->qvel + ps.qvel_adr, d_->qvel + ps.qvel_adr + 6, 0.0);
+}
+
 void World::PinParked() {
   for (size_t p = 0; p < puck_state_.size(); ++p) {
-    if (puck_state_[p] != PuckState::kParked) continue;
-    const PuckSpec& ps = config_.pucks[p];
-    std::copy(parked_qpos_[p].begin(), parked_qpos_[p].end(), d_->qpos + ps.qpos_adr);
-    std::fill(d_->qvel + ps.qvel_adr, d_->qvel + ps.qvel_adr + 6, 0.0);
+    if (puck_state_[p] == PuckState::kParked) HoldAtParking(static_cast<int>(p));
   }
 }
 
@@ -499,8 +502,7 @@ void World::ReturnIdlePucks() {
     puck_idle_since_[p] = -1;
     puck_rest_since_[p] = -1;
     const PuckSpec& ps = c.pucks[p];
-    std::copy(parked_qpos_[p].begin(), parked_qpos_[p].end(), d_->qpos + ps.qpos_adr);
-    std::fill(d_->qvel + ps.qvel_adr, d_->qvel + ps.qvel_adr + 6, 0.0);
+    HoldAtParking(static_cast<int>(p));
     m_->geom_contype[ps.geom] = 0;
     m_->geom_conaffinity[ps.geom] = 0;
     ++returned_;

@@ -173,6 +173,7 @@ class World {
   std::vector<std::array<mjtNum, 7>> parked_qpos_;
   std::vector<std::array<int, 2>> puck_contact_bits_;  // contype, conaffinity from the model
   void PinParked();
+  void HoldAtParking(int puck);  // puts it on its parking pose, at rest
   // Lost and stuck pucks go back to the source's stock, as the experimenter would put them
   // back: a taken puck lying idle outside the nest (dropped on the way), or a supply puck
   // lying idle against a wall (pushed where no gripper can reach it), for kReturnAfter.
