@@ -145,9 +145,11 @@ int Run(const RunArgs& a) {
     std::fprintf(trajectory.get(), "%s\n", kTrajectoryHeader);
   }
   std::string failure;
+  double last_sample = -1;
   while (!world->Done() && world->time() < a.max_time && !g_stop) {
-    if (trajectory && world->time() + 1e-9 >= next_sample) {
+    if (trajectory && world->time() + 1e-9 >= next_sample && next_sample < a.max_time - 1e-6) {
       WriteTrajectory(trajectory.get(), *world);
+      last_sample = world->time();
       next_sample += a.trajectory_s;
     }
     if (!world->Step(&failure)) break;
@@ -159,6 +161,8 @@ int Run(const RunArgs& a) {
       next_report += 60;
     }
   }
+  // The trajectory ends with the run's last state.
+  if (trajectory && world->time() > last_sample + 1e-6) WriteTrajectory(trajectory.get(), *world);
   world->Finish();
   double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
 

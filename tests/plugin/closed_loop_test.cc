@@ -178,8 +178,8 @@ TEST(ClosedLoopCliTest, SameSeedSameLogOtherSeedOtherLog) {
   std::string run_json = testing::ReadFile(dir + "/a/run.json");
   EXPECT_NE(run_json.find("\"status\": \"incomplete\""), std::string::npos) << run_json;
 
-  // The trajectory: samples at 0, 5, ..., 35 s; six robots each, the three supply pucks at
-  // the source; no parked puck.
+  // The trajectory: samples at 0, 5, ..., 35 s and at the run's end (40 s); six robots each,
+  // the three supply pucks at the source; no parked puck.
   std::istringstream traj(testing::ReadFile(dir + "/a/trajectory.csv"));
   std::string line;
   ASSERT_TRUE(std::getline(traj, line));
@@ -198,13 +198,15 @@ TEST(ClosedLoopCliTest, SameSeedSameLogOtherSeedOtherLog) {
     if (f[1] == "puck") {
       ++pucks;
       EXPECT_NE(f[6], "parked") << line;
-      if (f[6] == "supply") EXPECT_LT(Dist(std::stod(f[3]), std::stod(f[4]), -2.0, 0.0), 0.75);
+      if (f[6] == "supply") {
+        EXPECT_LT(Dist(std::stod(f[3]), std::stod(f[4]), -2.0, 0.0), 0.75) << line;
+      }
     }
   }
-  ASSERT_EQ(times.size(), 8u);
+  ASSERT_EQ(times.size(), 9u);
   for (size_t k = 0; k < times.size(); ++k) EXPECT_NEAR(times[k], 5.0 * k, 0.01);
-  EXPECT_EQ(robots, 6 * 8);
-  EXPECT_GE(pucks, 3 * 8);
+  EXPECT_EQ(robots, 6 * 9);
+  EXPECT_GE(pucks, 3 * 9);
 }
 
 }  // namespace
