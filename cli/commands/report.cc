@@ -569,9 +569,10 @@ int Report(const ReportArgs& a) {
        << " | " << f3(t.hsi.mean) << " ± " << f3(t.hsi.sd) << " | " << f3(t.si.mean) << " ± "
        << f3(t.si.sd) << " | " << f3(t.hsi.mean / t.si.mean) << " |\n";
   }
-  md << "\nThe mean deposits per robot of a complete run is always pucks / robots, so its sd "
-        "over runs is 0; the thesis' ± for deposits (Tables 6.2, 6.7) is most likely the "
-        "spread over robots, which the last row gives (n = robots of all averaged runs).\n\n";
+  md << "\nA complete run's mean deposits per robot is about pucks / robots (above it when a "
+        "dropped puck was picked up and delivered again), so its sd over runs is small; the "
+        "thesis' ± for deposits (Tables 6.2, 6.7) is most likely the spread over robots, which "
+        "the last row gives (n = robots of all averaged runs).\n\n";
   {
     const BoxStats& h = stats_of("hsi", 0);
     const BoxStats& s = stats_of("si", 0);
