@@ -338,6 +338,24 @@ std::unique_ptr<BeaconOperator> MakeTimelineOperator(std::vector<KeyEvent> event
   return std::make_unique<TimelineOperator>(std::move(events));
 }
 
+namespace {
+
+// The whole of the file at `path`, or false with *error naming what it is (`what`) and where.
+bool ReadWholeFile(const std::string& path, const char* what, std::string* text,
+                   std::string* error) {
+  std::ifstream in(path);
+  if (!in) {
+    *error = std::string("cannot read ") + what + " '" + path + "'";
+    return false;
+  }
+  std::stringstream ss;
+  ss << in.rdbuf();
+  *text = ss.str();
+  return true;
+}
+
+}  // namespace
+
 std::unique_ptr<BeaconOperator> MakeOperator(const std::string& spec, const World& world,
                                              std::string* error) {
   error->clear();
@@ -345,30 +363,20 @@ std::unique_ptr<BeaconOperator> MakeOperator(const std::string& spec, const Worl
   if (spec == "scripted") return MakeScriptedOperator(ScriptedOperatorParams());
   const std::string scripted = "scripted:";
   if (spec.rfind(scripted, 0) == 0) {
-    std::string path = spec.substr(scripted.size());
-    std::ifstream in(path);
-    if (!in) {
-      *error = "cannot read operator parameter file '" + path + "'";
-      return nullptr;
-    }
-    std::stringstream ss;
-    ss << in.rdbuf();
+    const std::string path = spec.substr(scripted.size());
+    std::string text;
+    if (!ReadWholeFile(path, "operator parameter file", &text, error)) return nullptr;
     ScriptedOperatorParams params;
-    if (!ParseScriptedOperatorParams(ss.str(), path, &params, error)) return nullptr;
+    if (!ParseScriptedOperatorParams(text, path, &params, error)) return nullptr;
     return MakeScriptedOperator(params);
   }
   const std::string prefix = "timeline:";
   if (spec.rfind(prefix, 0) == 0) {
-    std::string path = spec.substr(prefix.size());
-    std::ifstream in(path);
-    if (!in) {
-      *error = "cannot read timeline file '" + path + "'";
-      return nullptr;
-    }
-    std::stringstream ss;
-    ss << in.rdbuf();
+    const std::string path = spec.substr(prefix.size());
+    std::string text;
+    if (!ReadWholeFile(path, "timeline file", &text, error)) return nullptr;
     std::vector<KeyEvent> events;
-    if (!ParseTimeline(ss.str(), path, &events, error)) return nullptr;
+    if (!ParseTimeline(text, path, &events, error)) return nullptr;
     return MakeTimelineOperator(std::move(events));
   }
   (void)world;

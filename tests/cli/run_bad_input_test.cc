@@ -147,6 +147,23 @@ TEST_F(RunBadInputTest, MissingControllerLibraryIsNamed) {
   EXPECT_NE(r.err.find("libnone.so"), std::string::npos) << r.err;
 }
 
+TEST_F(RunBadInputTest, MissingOrBadOperatorFilesAreNamed) {
+  const std::string scene = std::string(FORAGER_SOURCE_DIR) + "/models/thesis_hsi.xml";
+  auto r = Run({scene, "--operator", "scripted:" + dir_ + "/none.json"});
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("cannot read operator parameter file '" + dir_ + "/none.json'"),
+            std::string::npos)
+      << r.err;
+  WriteFile(dir_ + "/op.json", "{\"lane_offset\": 0.5, \"speed\": 2}\n");
+  r = Run({scene, "--operator", "scripted:" + dir_ + "/op.json"});
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("op.json: unknown key 'speed'"), std::string::npos) << r.err;
+  r = Run({scene, "--operator", "timeline:" + dir_ + "/none.csv"});
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("cannot read timeline file '" + dir_ + "/none.csv'"), std::string::npos)
+      << r.err;
+}
+
 TEST_F(RunBadInputTest, TooManyPucksRequested) {
   std::string path = dir_ + "/ok.xml";
   WriteFile(path, MiniScene());
