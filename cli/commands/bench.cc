@@ -68,6 +68,7 @@ struct BenchArgs {
   int robots = 0;  // 0: the scene's own
   double seconds = 3;
   int face_size = 0;
+  std::vector<int> tessellation;  // slices, stacks: overrides the scene's
   bool no_baseline = false;
   std::vector<std::string> without;  // optimisations to turn off, for comparisons
 };
@@ -280,6 +281,11 @@ CameraConfig CameraFromScene(const SceneConfig& sc, int face_size) {
 int BenchCamera(const BenchArgs& a, BenchScene& b) {
   const int ticks = std::max(1, static_cast<int>(std::lround(a.seconds * b.config.control_hz)));
   CameraConfig cam = CameraFromScene(b.config, a.face_size);
+  if (!a.tessellation.empty()) {
+    if (a.tessellation.size() != 2) throw BadInput("--tessellation: expected SLICES,STACKS");
+    cam.mesh_slices = a.tessellation[0];
+    cam.mesh_stacks = a.tessellation[1];
+  }
   for (const std::string& w : a.without) {
     if (w == "cull") {
       cam.cull = false;
@@ -289,9 +295,11 @@ int BenchCamera(const BenchArgs& a, BenchScene& b) {
       cam.fast = false;
     } else if (w == "keep_freed_memory") {
       cam.keep_freed_memory = false;
+    } else if (w == "single_thread_raster") {
+      cam.single_thread_raster = false;
     } else {
       throw BadInput("--without: unknown optimisation '" + w +
-                     "' (known: cull, crop, fast, keep_freed_memory)");
+                     "' (known: cull, crop, fast, keep_freed_memory, single_thread_raster)");
     }
   }
   std::string error;
@@ -304,8 +312,9 @@ int BenchCamera(const BenchArgs& a, BenchScene& b) {
   for (const FaceWindow& w : fast->map().faces()) {
     std::printf(" %s %dx%d", CubeFaceName(w.face), w.width, w.height);
   }
-  std::printf("; atlas %d x %d px; far %.2f m\n", fast->atlas_width(), fast->atlas_height(),
-              cam.far);
+  std::printf("; atlas %d x %d px; far %.2f m; round geoms %d slices x %d stacks\n",
+              fast->atlas_width(), fast->atlas_height(), cam.far, cam.mesh_slices,
+              cam.mesh_stacks);
   std::printf("%d ticks (%.1f s simulated) after 3 warm-up ticks; ms per tick, whole swarm, wall\n"
               "time except cpu (process CPU time in the renderer, all threads)\n\n",
               ticks, ticks / b.config.control_hz);
@@ -320,7 +329,8 @@ int BenchCamera(const BenchArgs& a, BenchScene& b) {
     // Baseline: bare mjr_render of the same faces, whole, no culling, MuJoCo's default render
     // flags and quality (multisampling, shadow map, fine built-in meshes).
     CameraConfig plain = cam;
-    plain.keep_freed_memory = false;  // (without effect once set for the process)
+    plain.keep_freed_memory = false;  // (these two: without effect once set for the process)
+    plain.single_thread_raster = false;
     plain.cull = false;
     plain.crop = false;
     plain.fast = false;
@@ -521,9 +531,13 @@ Registrar reg("bench", "Measure the cost of a control tick (spherical cameras, .
                 sub.add_option("--face-size", a->face_size,
                                "override the scene's cube-face size, pixels")
                     ->check(CLI::PositiveNumber);
+                sub.add_option("--tessellation", a->tessellation,
+                               "SLICES,STACKS of round geoms (overrides the scene's)")
+                    ->delimiter(',');
                 sub.add_flag("--no-baseline", a->no_baseline, "skip the baseline");
                 sub.add_option("--without", a->without,
-                               "optimisations to turn off: cull, crop, fast, keep_freed_memory")
+                               "optimisations to turn off: cull, crop, fast, keep_freed_memory, "
+                               "single_thread_raster")
                     ->delimiter(',');
                 return [a]() { return Bench(*a); };
               });

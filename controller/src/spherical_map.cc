@@ -329,22 +329,24 @@ std::optional<SphericalMap> SphericalMap::Create(const SphericalMapConfig& confi
   return map;
 }
 
-void SphericalMap::SetAtlasStride(int stride_px, bool rows_bottom_up) {
+void SphericalMap::SetAtlasStride(int stride_px, bool rows_bottom_up, TilePixels format) {
   stride_px_ = std::max(stride_px, tile_width_);
   bottom_up_ = rows_bottom_up;
+  format_ = format;
   BuildOffsets();
 }
 
 void SphericalMap::BuildOffsets() {
   const bool bilinear = config_.interpolation == Interpolation::kBilinear;
-  const int64_t row_step = (bottom_up_ ? -3 : 3) * static_cast<int64_t>(stride_px_);
+  const int64_t bpp = format_ == TilePixels::kBGRA8 ? 4 : 3;
+  const int64_t row_step = (bottom_up_ ? -bpp : bpp) * static_cast<int64_t>(stride_px_);
   offsets_.assign(samples_.size() * (bilinear ? 4 : 1), 0);
   for (size_t i = 0; i < samples_.size(); ++i) {
     const Sample& s = samples_[i];
     const auto offset = [&](int x, int y) {
       // Out-of-view pixels read the tile's first pixel (always valid) and are blacked out.
       if (x < 0 || y < 0) return int32_t{0};
-      return static_cast<int32_t>(3 * static_cast<int64_t>(x) + row_step * y);
+      return static_cast<int32_t>(bpp * static_cast<int64_t>(x) + row_step * y);
     };
     if (!bilinear) {
       offsets_[i] = offset(s.x, s.y);
@@ -355,18 +357,53 @@ void SphericalMap::BuildOffsets() {
       offsets_[4 * i + 3] = offset(s.x + s.dx, s.y + s.dy);
     }
   }
+  max_offset_ = offsets_.empty() ? 0 : *std::max_element(offsets_.begin(), offsets_.end());
 }
 
 void SphericalMap::Remap(const uint8_t* tile_origin, uint8_t* out) const {
   const size_t count = samples_.size();
+  const size_t wide = count > 0 ? count - 1 : 0;  // the last output pixel has no slack byte
+  const bool bgra = format_ == TilePixels::kBGRA8;
   if (config_.interpolation == Interpolation::kNearest) {
     const int32_t* off = offsets_.data();
-    for (size_t i = 0; i < count; ++i) {
-      const uint8_t* src = tile_origin + off[i];
-      uint8_t* dst = out + 3 * i;
-      dst[0] = src[0];
-      dst[1] = src[1];
-      dst[2] = src[2];
+    if (bgra) {
+      for (size_t i = 0; i < wide; ++i) {
+        uint32_t px;
+        std::memcpy(&px, tile_origin + off[i], 4);
+        // Little-endian B G R A in, R G B (and a byte the next pixel overwrites) out: a byte
+        // swap and a shift (half the cost of masking the three bytes into place).
+        const uint32_t rgb = __builtin_bswap32(px) >> 8;
+        std::memcpy(out + 3 * i, &rgb, 4);
+      }
+      for (size_t i = wide; i < count; ++i) {
+        const uint8_t* src = tile_origin + off[i];
+        uint8_t* dst = out + 3 * i;
+        dst[0] = src[2];
+        dst[1] = src[1];
+        dst[2] = src[0];
+      }
+    } else {
+      const int32_t last = max_offset_;
+      for (size_t i = 0; i < wide; ++i) {
+        const uint8_t* src = tile_origin + off[i];
+        uint8_t* dst = out + 3 * i;
+        if (off[i] != last) {
+          uint32_t px;
+          std::memcpy(&px, src, 4);
+          std::memcpy(dst, &px, 4);
+        } else {
+          dst[0] = src[0];
+          dst[1] = src[1];
+          dst[2] = src[2];
+        }
+      }
+      for (size_t i = wide; i < count; ++i) {
+        const uint8_t* src = tile_origin + off[i];
+        uint8_t* dst = out + 3 * i;
+        dst[0] = src[0];
+        dst[1] = src[1];
+        dst[2] = src[2];
+      }
     }
     for (uint32_t i : black_) std::memset(out + 3 * static_cast<size_t>(i), 0, 3);
     return;
@@ -381,7 +418,8 @@ void SphericalMap::Remap(const uint8_t* tile_origin, uint8_t* out) const {
                   *d = tile_origin + off[3];
     uint8_t* dst = out + 3 * i;
     for (int k = 0; k < 3; ++k) {
-      dst[k] = static_cast<uint8_t>((a[k] * w00 + b[k] * w10 + c[k] * w01 + d[k] * w11 + 32768) >>
+      const int j = bgra ? 2 - k : k;
+      dst[k] = static_cast<uint8_t>((a[j] * w00 + b[j] * w10 + c[j] * w01 + d[j] * w11 + 32768) >>
                                     16);
     }
   }

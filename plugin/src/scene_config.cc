@@ -73,6 +73,8 @@ CameraConfig SceneCameraConfig(const SceneConfig& c) {
   cam.vfov_deg = c.camera_vfov_deg;
   cam.face_size = c.camera_face_size;
   cam.far = c.camera_far;
+  cam.mesh_slices = c.camera_mesh_slices;
+  cam.mesh_stacks = c.camera_mesh_stacks;
   if (c.camera_doughnut) {
     cam.projection = Projection::kDoughnut;
     cam.doughnut_cx = c.doughnut_cx;
@@ -90,7 +92,8 @@ const std::vector<std::string>& KnownSceneKeys() {
       "forager_pucks_to_forage", "forager_pucks_total", "forager_pucks_at_source",
       "forager_source_radius",   "forager_nest_radius", "forager_control_hz",
       "forager_camera",          "forager_camera_far",  "forager_profile",
-      "forager_params",          "forager_operator",    "forager_camera_doughnut"};
+      "forager_params",          "forager_operator",    "forager_camera_doughnut",
+      "forager_camera_tessellation"};
   return keys;
 }
 
@@ -136,6 +139,15 @@ bool ReadSceneConfig(const mjModel* m, const std::string& scene_path, SceneConfi
         c.camera_hfov_deg = v[2];
         c.camera_vfov_deg = v[3];
         c.camera_face_size = static_cast<int>(v[4]);
+      }
+    } else if (key == "forager_camera_tessellation") {
+      if (n != 2 || !(v[0] >= 3) || !(v[1] >= 2) || v[0] != std::floor(v[0]) ||
+          v[1] != std::floor(v[1])) {
+        ok = false;
+        why = key + ": expected 2 whole numbers (slices >= 3, stacks >= 2)";
+      } else {
+        c.camera_mesh_slices = static_cast<int>(v[0]);
+        c.camera_mesh_stacks = static_cast<int>(v[1]);
       }
     } else if (key == "forager_camera_doughnut") {
       if (n != 6) {

@@ -5,10 +5,15 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <sstream>
 
 #include "forager/egl_context.h"
+
+#include <EGL/egl.h>
+#include <GL/gl.h>
+#include <GL/glext.h>
 
 namespace forager {
 namespace {
@@ -91,6 +96,14 @@ std::unique_ptr<SphericalRenderer> SphericalRenderer::Create(
     *error = msg.str();
     return nullptr;
   }
+  if (config.mesh_slices < 3 || config.mesh_stacks < 2) {
+    // MuJoCo 2.2.2 draws nothing of a sphere or a cylinder with one stack.
+    std::ostringstream msg;
+    msg << "camera tessellation must be >= 3 slices and >= 2 stacks, got " << config.mesh_slices
+        << " slices, " << config.mesh_stacks << " stacks";
+    *error = msg.str();
+    return nullptr;
+  }
   if (!m) {
     *error = "no model";
     return nullptr;
@@ -158,13 +171,13 @@ std::unique_ptr<SphericalRenderer> SphericalRenderer::Create(
     r->robots_[k].tile_x = (k % per_row) * tw;
     r->robots_[k].tile_y = (k / per_row) * th;
   }
-  r->map_.SetAtlasStride(r->atlas_width_, /*rows_bottom_up=*/true);
 
   // Mesa frees and reallocates a large block at the top of the heap on every mjr_render; with
   // glibc's default trim threshold that block goes back to the kernel each time and comes back
   // as fresh zeroed pages: 0.4 ms of page faults a face on llvmpipe, 5x the cost of an empty
   // face. Keeping freed memory in the process removes it.
   if (config.keep_freed_memory) mallopt(M_TRIM_THRESHOLD, 512 << 20);
+  if (config.single_thread_raster) setenv("LP_NUM_THREADS", "0", /*overwrite=*/0);
 
   // EGL, then MuJoCo's render context on a copy of the model whose offscreen buffer is the
   // atlas (and, in fast mode, without multisampling and with coarse built-in meshes).
@@ -183,8 +196,8 @@ std::unique_ptr<SphericalRenderer> SphericalRenderer::Create(
   if (config.fast) {
     copy->vis.quality.offsamples = 0;
     copy->vis.quality.shadowsize = 0;
-    copy->vis.quality.numslices = std::min(copy->vis.quality.numslices, 12);
-    copy->vis.quality.numstacks = std::min(copy->vis.quality.numstacks, 6);
+    copy->vis.quality.numslices = std::min(copy->vis.quality.numslices, config.mesh_slices);
+    copy->vis.quality.numstacks = std::min(copy->vis.quality.numstacks, config.mesh_stacks);
     copy->vis.quality.numquads = 1;
     // A plane's display list is a grid of quads spaced geom_size[2] apart (a 7 m floor with a
     // 5 cm grid is 19600 quads: 6 ms a face on llvmpipe). Unlit by spot lights and untextured
@@ -229,7 +242,16 @@ std::unique_ptr<SphericalRenderer> SphericalRenderer::Create(
   r->scn_.stereo = mjSTEREO_NONE;
   r->scn_.enabletransform = 0;
 
-  r->atlas_.assign(static_cast<size_t>(r->atlas_width_) * r->atlas_height_ * 3, 0);
+  // Readback: without multisampling the faces are in MuJoCo's offscreen framebuffer itself,
+  // read as GL_BGRA, llvmpipe's own layout (0.13 ms for the thesis HSI atlas against 0.29 ms
+  // for mjr_readPixels' GL_RGB, which Mesa converts pixel by pixel); with multisampling
+  // mjr_readPixels resolves it first.
+  r->bind_framebuffer_ = reinterpret_cast<void (*)(unsigned, unsigned)>(
+      eglGetProcAddress("glBindFramebuffer"));
+  r->atlas_bpp_ = (r->con_.offSamples == 0 && r->bind_framebuffer_) ? 4 : 3;
+  r->map_.SetAtlasStride(r->atlas_width_, /*rows_bottom_up=*/true,
+                         r->atlas_bpp_ == 4 ? TilePixels::kBGRA8 : TilePixels::kRGB8);
+  r->atlas_.assign(static_cast<size_t>(r->atlas_width_) * r->atlas_height_ * r->atlas_bpp_, 0);
   r->images_.assign(n, std::vector<uint8_t>(static_cast<size_t>(config.width) * config.height * 3));
   return r;
 }
@@ -240,10 +262,17 @@ void SphericalRenderer::AtlasTileOrigin(int i, int* x, int* y) const {
 }
 
 std::vector<uint8_t> SphericalRenderer::FaceAtlas() const {
-  std::vector<uint8_t> out(atlas_.size());
-  const size_t row = static_cast<size_t>(atlas_width_) * 3;
+  std::vector<uint8_t> out(static_cast<size_t>(atlas_width_) * atlas_height_ * 3);
   for (int y = 0; y < atlas_height_; ++y) {
-    std::memcpy(out.data() + y * row, atlas_.data() + (atlas_height_ - 1 - y) * row, row);
+    const uint8_t* src =
+        atlas_.data() + static_cast<size_t>(atlas_height_ - 1 - y) * atlas_width_ * atlas_bpp_;
+    uint8_t* dst = out.data() + static_cast<size_t>(y) * atlas_width_ * 3;
+    for (int x = 0; x < atlas_width_; ++x, src += atlas_bpp_, dst += 3) {
+      const bool bgra = atlas_bpp_ == 4;
+      dst[0] = src[bgra ? 2 : 0];
+      dst[1] = src[1];
+      dst[2] = src[bgra ? 0 : 2];
+    }
   }
   return out;
 }
@@ -446,7 +475,18 @@ bool SphericalRenderer::Render(const mjModel* m, mjData* d, std::string* error) 
   const auto t2 = Clock::now();
 
   // 3. One readback for all faces.
-  mjr_readPixels(atlas_.data(), nullptr, mjrRect{0, 0, atlas_width_, atlas_height_}, &con_);
+  if (atlas_bpp_ == 4) {
+    bind_framebuffer_(GL_READ_FRAMEBUFFER, con_.offFBO);
+    glReadBuffer(GL_COLOR_ATTACHMENT0);
+    glPixelStorei(GL_PACK_ALIGNMENT, 4);
+    glReadPixels(0, 0, atlas_width_, atlas_height_, GL_BGRA, GL_UNSIGNED_BYTE, atlas_.data());
+    if (const GLenum e = glGetError(); e != GL_NO_ERROR) {
+      *error = "glReadPixels(GL_BGRA) of the face atlas failed: GL error " + std::to_string(e);
+      return false;
+    }
+  } else {
+    mjr_readPixels(atlas_.data(), nullptr, mjrRect{0, 0, atlas_width_, atlas_height_}, &con_);
+  }
   const auto t3 = Clock::now();
 
   // 4. Resampling, one table lookup per output pixel.
@@ -454,7 +494,8 @@ bool SphericalRenderer::Render(const mjModel* m, mjData* d, std::string* error) 
     const Robot& robot = robots_[k];
     const uint8_t* origin =
         atlas_.data() +
-        3 * (static_cast<size_t>(atlas_height_ - 1 - robot.tile_y) * atlas_width_ + robot.tile_x);
+        atlas_bpp_ *
+            (static_cast<size_t>(atlas_height_ - 1 - robot.tile_y) * atlas_width_ + robot.tile_x);
     map_.Remap(origin, images_[k].data());
   }
   const auto t4 = Clock::now();

@@ -114,6 +114,11 @@ TEST_F(RunBadInputTest, BadCustomValueIsNamed) {
   auto r = Run({path});
   EXPECT_EQ(r.exit_code, 2) << r.err;
   EXPECT_NE(r.err.find("forager_control_hz"), std::string::npos) << r.err;
+
+  WriteFile(path, MiniScene(R"(<numeric name="forager_camera_tessellation" data="8 1"/>)"));
+  r = Run({path});
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("forager_camera_tessellation"), std::string::npos) << r.err;
 }
 
 TEST_F(RunBadInputTest, MissingRobotPartIsNamed) {

@@ -290,6 +290,48 @@ TEST(SphericalMapTest, BottomUpAtlasGivesTheSameImage) {
   }
 }
 
+// The renderer reads its atlas back as BGRA (no conversion in Mesa) or RGB. Either gives the
+// image of the plain RGB tile, also when the tile ends the buffer (its top-right pixel is the
+// buffer's last: the 4-byte copies must not read past it).
+TEST(SphericalMapTest, AtlasFormatsGiveTheSameImageUpToTheBuffersEnd) {
+  for (auto interp : {Interpolation::kNearest, Interpolation::kBilinear}) {
+    for (auto format : {TilePixels::kRGB8, TilePixels::kBGRA8}) {
+      SphericalMapConfig c;
+      c.interpolation = interp;
+      auto map = SphericalMap::Create(c, nullptr);
+      ASSERT_TRUE(map);
+      auto tile = PaintTile(*map, [](const Eigen::Vector3d& d, uint8_t* px) {
+        px[0] = static_cast<uint8_t>(127 + 127 * d.x());
+        px[1] = static_cast<uint8_t>(127 + 127 * d.y());
+        px[2] = static_cast<uint8_t>(127 + 127 * d.z());
+      });
+      std::vector<uint8_t> want(512 * 256 * 3), got(512 * 256 * 3, 7);
+      map->Remap(tile.data(), want.data());
+
+      const int bpp = format == TilePixels::kBGRA8 ? 4 : 3;
+      const int tw = map->tile_width(), th = map->tile_height();
+      const int aw = tw + 5, ah = th, ox = 5;  // right edge; top row last in memory
+      std::vector<uint8_t> atlas(static_cast<size_t>(aw) * ah * bpp, 0);
+      for (int y = 0; y < th; ++y) {
+        const size_t mem_row = static_cast<size_t>(ah - 1 - y);
+        for (int x = 0; x < tw; ++x) {
+          const uint8_t* src = tile.data() + 3 * (static_cast<size_t>(y) * tw + x);
+          uint8_t* dst = atlas.data() + bpp * (mem_row * aw + ox + x);
+          if (format == TilePixels::kBGRA8) {
+            dst[0] = src[2], dst[1] = src[1], dst[2] = src[0], dst[3] = 255;
+          } else {
+            dst[0] = src[0], dst[1] = src[1], dst[2] = src[2];
+          }
+        }
+      }
+      map->SetAtlasStride(aw, true, format);
+      map->Remap(atlas.data() + bpp * (static_cast<size_t>(ah - 1) * aw + ox), got.data());
+      EXPECT_EQ(want, got) << "bilinear " << (interp == Interpolation::kBilinear) << ", bgra "
+                           << (format == TilePixels::kBGRA8);
+    }
+  }
+}
+
 TEST(SphericalMapTest, BilinearBlendsNeighboursAndKeepsFlatColours) {
   SphericalMapConfig c;
   c.interpolation = Interpolation::kBilinear;

@@ -422,6 +422,9 @@ TEST_F(SphericalRendererTest, BadConfigurationIsRefusedWithAClearMessage) {
   c = CameraConfig{};
   c.far = 0;
   cases.push_back({c, {"bot_0"}, "far"});
+  c = CameraConfig{};
+  c.mesh_stacks = 1;  // MuJoCo draws no sphere or cylinder at one stack
+  cases.push_back({c, {"bot_0"}, "tessellation"});
   cases.push_back({CameraConfig{}, {"target"}, "robot 'target' has no eye site 'target_eye'"});
   cases.push_back({CameraConfig{}, {}, "no camera robots"});
   for (const Case& k : cases) {

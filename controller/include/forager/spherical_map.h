@@ -168,6 +168,10 @@ struct FaceWindow {
 // The renderer draws each window of faces() into one tile of tile_width() x tile_height()
 // pixels, at (tile_x, tile_y), the window's top row at the tile's top; many robots' tiles may
 // sit in one larger atlas (see SetAtlasStride()).
+// How the renderer's tile stores a pixel: RGB8 (3 bytes) or BGRA8 (4 bytes, blue first, as
+// OpenGL reads GL_BGRA back without converting on Mesa's llvmpipe).
+enum class TilePixels { kRGB8, kBGRA8 };
+
 class SphericalMap {
  public:
   // Builds the map; std::nullopt with *error (if non-null) naming the bad field otherwise.
@@ -189,13 +193,15 @@ class SphericalMap {
 
   // Says how the tile's pixels lie in memory for Remap(): `stride_px` pixels from one tile row
   // to the next (>= tile_width(); an atlas width when tiles share a buffer), and whether rows
-  // run bottom-up in memory (true for OpenGL's glReadPixels). Default: tile_width(), top-down.
-  void SetAtlasStride(int stride_px, bool rows_bottom_up);
+  // run bottom-up in memory (true for OpenGL's glReadPixels), and the tile's pixel format.
+  // Default: tile_width(), top-down, RGB8.
+  void SetAtlasStride(int stride_px, bool rows_bottom_up,
+                      TilePixels format = TilePixels::kRGB8);
 
   // Fills `out` (width * height * 3 bytes, RGB8, row 0 at the top) from one tile.
-  // `tile_origin` points at the tile's top-left pixel (RGB8, 3 bytes a pixel): for a bottom-up
-  // atlas that is the first pixel of the tile's top row, which has the highest address of the
-  // tile's rows. Neither pointer is kept; the buffers must not overlap.
+  // `tile_origin` points at the tile's top-left pixel (in the format of SetAtlasStride()): for
+  // a bottom-up atlas that is the first pixel of the tile's top row, which has the highest
+  // address of the tile's rows. Neither pointer is kept; the buffers must not overlap.
   void Remap(const uint8_t* tile_origin, uint8_t* out) const;
 
   // The tile pixel (x, y), row 0 at the tile's top, that output pixel (col, row) takes its
@@ -214,6 +220,7 @@ class SphericalMap {
   int tile_height_ = 0;
   int stride_px_ = 0;
   bool bottom_up_ = false;
+  TilePixels format_ = TilePixels::kRGB8;
 
   // Per output pixel: the tile pixel (x, y) of the sample's top-left neighbour and, for
   // bilinear, the step to its right/lower neighbour (0 or 1, clamped at the window's edge) and
@@ -232,6 +239,10 @@ class SphericalMap {
   // Byte offsets from tile_origin, derived from samples_ and the stride: one per pixel
   // (nearest) or four per pixel (bilinear).
   std::vector<int32_t> offsets_;
+  // Nearest sampling copies 4 bytes a pixel (one load, one store whose fourth byte the next
+  // pixel overwrites). From an RGB8 tile only the source pixel at the highest offset could
+  // read past the tile's memory; it is copied byte by byte.
+  int32_t max_offset_ = 0;
 };
 
 }  // namespace forager

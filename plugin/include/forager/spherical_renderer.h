@@ -63,12 +63,26 @@ struct CameraConfig {
   bool cull = true;  // per-face frustum and `far` culling
   bool crop = true;  // render only the rows and columns of a face that the map samples
   bool fast = true;  // shadows, reflections, skybox, fog, haze, multisampling off; built-in
-                     // meshes at low tessellation (numslices <= 12, numstacks <= 6, numquads 1),
-                     // planes drawn as a few large quads instead of their grid
+                     // meshes at the tessellation below (numquads 1), planes drawn as a few
+                     // large quads instead of their grid
+  // Fast mode: the built-in spheres, cylinders and capsules of the camera's renders have at
+  // most this many slices (around the axis) and stacks (along it). llvmpipe's cost grows with
+  // the vertices drawn: round geoms at MuJoCo's 12 x 6 are most of a face's cost.
+  // 8 x 2 (measured: 12 x 6 costs 1.4x the face renders of 8 x 2 on the thesis HSI scene) keeps
+  // pucks and tyres round to a pixel at the camera's resolution; spheres (the black camera orbs
+  // of other robots) become octahedra, which no colour class of the vision sees.
+  int mesh_slices = 8;
+  int mesh_stacks = 2;
   // Process-wide: sets glibc's M_TRIM_THRESHOLD to 512 MiB so that freed heap memory stays in
   // the process. Mesa's llvmpipe frees and reallocates a large block per mjr_render; returned
   // to the kernel every time it costs ~0.4 ms of page faults per face (5x an empty face).
   bool keep_freed_memory = true;
+  // Process-wide: Mesa's llvmpipe rasterises in the calling thread (LP_NUM_THREADS=0) unless
+  // the environment already says otherwise. Measured on the thesis HSI scene: 10 % less wall
+  // time and 20 % less CPU per tick than its worker threads, whose hand-offs cost more than
+  // they save on these small faces; and no oversubscription when batch runs fill every core.
+  // Takes effect only if no llvmpipe context exists yet in the process.
+  bool single_thread_raster = true;
 };
 
 // Wall-clock cost of the last Render(), milliseconds, for the whole swarm.
@@ -165,7 +179,9 @@ class SphericalRenderer {
   std::vector<mjvGeom> face_geoms_;  // the geoms of the face being drawn
   int atlas_width_ = 0;
   int atlas_height_ = 0;
-  std::vector<uint8_t> atlas_;  // as read back: bottom row first
+  std::vector<uint8_t> atlas_;  // as read back: bottom row first, atlas_bpp_ bytes a pixel
+  int atlas_bpp_ = 3;           // 4: BGRA straight from the framebuffer (no multisampling)
+  void (*bind_framebuffer_)(unsigned target, unsigned framebuffer) = nullptr;
   std::vector<std::vector<uint8_t>> images_;
   RenderTiming timing_;
 };
