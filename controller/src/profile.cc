@@ -32,6 +32,10 @@ const char* ProjectionName(Projection projection) {
   return projection == Projection::kDoughnut ? "doughnut" : "equirectangular";
 }
 
+bool Geometry::WrapsColumns() const {
+  return projection == Projection::kEquirectangular && hfov >= 2 * kPi - 1e-9;
+}
+
 void Geometry::BearingDistance(double x, double y, double* bearing, double* distance) const {
   if (projection == Projection::kEquirectangular) {
     // Mirrored equirectangular image: the right half is the robot's left.

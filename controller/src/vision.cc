@@ -97,7 +97,7 @@ bool Vision::Perceive(const cv::Mat& image, PixelOrder order, Percept* out, std:
   } else {
     cv::cvtColor(image, hsv_, order == PixelOrder::kRgb ? cv::COLOR_RGB2HSV : cv::COLOR_BGR2HSV);
   }
-  DetectColours(image.cols, image.rows, out);
+  DetectColours(image.cols, image.rows, geometry.WrapsColumns(), out);
 
   // Drop what lies outside the usable image, then distance and bearing (thesis 4.7).
   for (auto& [name, blobs] : out->blobs) {
@@ -115,7 +115,7 @@ bool Vision::Perceive(const cv::Mat& image, PixelOrder order, Percept* out, std:
   return true;
 }
 
-void Vision::DetectColours(int width, int height, Percept* out) {
+void Vision::DetectColours(int width, int height, bool wraps_columns, Percept* out) {
   const cv::Rect ahead = RegionToPixels(params_.obstacle.ahead, width, height);
   const cv::Rect left = RegionToPixels(params_.obstacle.left, width, height);
   const cv::Rect right = RegionToPixels(params_.obstacle.right, width, height);
@@ -130,7 +130,8 @@ void Vision::DetectColours(int width, int height, Percept* out) {
       std::vector<Blob>& blobs = out->blobs[c.name];
       if (spans_[k].empty()) continue;
       MaskFromLabels(labels_, k, spans_[k], &mask_);
-      blobs = BlobsOfMask(mask_, params_.min_blob_area, cv::Point(0, spans_[k].first));
+      blobs = BlobsOfMask(mask_, params_.min_blob_area, cv::Point(0, spans_[k].first),
+                          wraps_columns);
     }
     if (obstacle_index_ >= 0) {
       out->can_move_forwards = CountLabel(labels_, obstacle_index_, ahead) == 0;
@@ -163,7 +164,9 @@ void Vision::DetectColours(int width, int height, Percept* out) {
     if (gripper && grip.area() > 0) {
       out->gripper_filled = cv::countNonZero(mask_(grip)) >= params_.gripper.fill * grip.area();
     }
-    if (c.blobs) out->blobs[c.name] = BlobsOfMask(mask_, params_.min_blob_area);
+    if (c.blobs) {
+      out->blobs[c.name] = BlobsOfMask(mask_, params_.min_blob_area, cv::Point(), wraps_columns);
+    }
   }
 }
 

@@ -85,29 +85,94 @@ void SortBlobs(std::vector<Blob>* blobs) {
   });
 }
 
-std::vector<Blob> BlobsOfMask(const cv::Mat& mask, double min_area, cv::Point offset) {
+std::vector<Blob> BlobsOfMask(const cv::Mat& mask, double min_area, cv::Point offset,
+                              bool wraps_columns) {
   std::vector<Blob> blobs;
   if (mask.empty()) return blobs;
   std::vector<std::vector<cv::Point>> contours;
   cv::findContours(mask, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_SIMPLE, offset);
-  blobs.reserve(contours.size());
-  for (const std::vector<cv::Point>& contour : contours) {
-    const cv::Moments m = cv::moments(contour);
-    if (m.m00 < min_area) continue;
-    Blob b;
-    b.area = m.m00;
+
+  // Per contour: area and centre (a one-pixel-wide blob has no polygon area: the mean of its
+  // contour points), before any merging or dropping.
+  struct Piece {
+    double area = 0, x = 0, y = 0;
+  };
+  std::vector<Piece> pieces(contours.size());
+  for (size_t i = 0; i < contours.size(); ++i) {
+    const cv::Moments m = cv::moments(contours[i]);
+    Piece& p = pieces[i];
+    p.area = m.m00;
     if (m.m00 > 0) {
-      b.x = m.m10 / m.m00;
-      b.y = m.m01 / m.m00;
+      p.x = m.m10 / m.m00;
+      p.y = m.m01 / m.m00;
     } else {
-      // A one-pixel-wide blob has no polygon area: use the mean of its contour points.
-      for (const cv::Point& p : contour) {
-        b.x += p.x;
-        b.y += p.y;
+      for (const cv::Point& q : contours[i]) {
+        p.x += q.x;
+        p.y += q.y;
       }
-      b.x /= static_cast<double>(contour.size());
-      b.y /= static_cast<double>(contour.size());
+      p.x /= static_cast<double>(contours[i].size());
+      p.y /= static_cast<double>(contours[i].size());
     }
+  }
+
+  // A 360-degree image's first and last columns are neighbours: an object on the seam is cut
+  // into a piece touching column 0 and one touching the last column. Pieces whose edge pixels
+  // touch across the seam (8-connected: rows one apart) are one blob.
+  std::vector<int> group(contours.size());
+  for (size_t i = 0; i < group.size(); ++i) group[i] = static_cast<int>(i);
+  const auto root = [&](int i) {
+    while (group[i] != i) i = group[i] = group[group[i]];
+    return i;
+  };
+  const int last = mask.cols - 1;
+  if (wraps_columns && last > 0) {
+    const auto piece_at = [&](int col, int row) {
+      const cv::Point pt(col + offset.x, row + offset.y);
+      for (size_t i = 0; i < contours.size(); ++i) {
+        const cv::Rect r = cv::boundingRect(contours[i]);
+        if (r.contains(pt) && cv::pointPolygonTest(contours[i], pt, false) >= 0) {
+          return static_cast<int>(i);
+        }
+      }
+      return -1;
+    };
+    for (int row = 0; row < mask.rows; ++row) {
+      if (mask.at<uint8_t>(row, 0) == 0) continue;
+      for (int r2 = std::max(0, row - 1); r2 <= std::min(mask.rows - 1, row + 1); ++r2) {
+        if (mask.at<uint8_t>(r2, last) == 0) continue;
+        const int a = piece_at(0, row), b = piece_at(last, r2);
+        if (a >= 0 && b >= 0 && root(a) != root(b)) group[root(a)] = root(b);
+      }
+    }
+  }
+
+  // One blob per group: areas add up; centres are area-weighted, the pieces on the seam's
+  // right side counted one image width to the left, the result wrapped into the image.
+  std::vector<int> members(contours.size(), 0);
+  for (size_t i = 0; i < group.size(); ++i) ++members[root(static_cast<int>(i))];
+  std::vector<Piece> merged(contours.size());
+  std::vector<double> weight(contours.size(), 0);
+  const double width = mask.cols;
+  for (size_t i = 0; i < contours.size(); ++i) {
+    const int g = root(static_cast<int>(i));
+    const Piece& p = pieces[i];
+    double x = p.x;
+    if (members[g] > 1 && x - offset.x > width / 2) x -= width;
+    const double w = p.area > 0 ? p.area : 1e-6;
+    merged[g].area += p.area;
+    merged[g].x += w * x;
+    merged[g].y += w * p.y;
+    weight[g] += w;
+  }
+  blobs.reserve(contours.size());
+  for (size_t g = 0; g < contours.size(); ++g) {
+    if (weight[g] == 0) continue;  // not a group's root
+    if (merged[g].area < min_area) continue;
+    Blob b;
+    b.area = merged[g].area;
+    b.x = merged[g].x / weight[g];
+    b.y = merged[g].y / weight[g];
+    if (b.x < offset.x - 0.5) b.x += width;
     blobs.push_back(b);
   }
   SortBlobs(&blobs);

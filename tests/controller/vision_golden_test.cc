@@ -22,6 +22,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -119,8 +120,12 @@ TEST(VisionGoldenTest, EveryExpectationFileMatches) {
         want = SortedByPosition(want);
         got = SortedByPosition(got);
         ASSERT_EQ(got.size(), want.size());
+        // Columns of a 360-degree image are compared round the circle (x = -0.5 is x = 511.5).
+        const bool wraps = params.geometry.Scaled(image.cols, image.rows).WrapsColumns();
         for (size_t i = 0; i < want.size(); ++i) {
-          EXPECT_NEAR(got[i].x, want[i].x, tol) << "blob " << i;
+          const double dx = got[i].x - want[i].x;
+          EXPECT_NEAR(wraps ? std::remainder(dx, image.cols) : dx, 0, tol)
+              << "blob " << i << ": x " << got[i].x << ", expected " << want[i].x;
           EXPECT_NEAR(got[i].y, want[i].y, tol) << "blob " << i;
           EXPECT_NEAR(got[i].area, want[i].area, area_tol * want[i].area) << "blob " << i;
         }

@@ -164,6 +164,41 @@ TEST(VisionTest, RectangleBlobsHaveExactCentresAndPolygonAreas) {
   EXPECT_TRUE(BlobsOf(p, "puck").empty());
 }
 
+// The 360-degree image's first and last columns are neighbours: an object behind the robot,
+// cut by the seam, is one blob (both methods), centred on the side holding most of it; objects
+// at the two edges in other rows stay apart; a narrower field of view has no seam.
+TEST(VisionTest, ABlobOnTheSeamIsOneBlob) {
+  cv::Mat img = Canvas();
+  cv::rectangle(img, cv::Point(506, 100), cv::Point(511, 119), kGreen, cv::FILLED);  // 6 wide
+  cv::rectangle(img, cv::Point(0, 100), cv::Point(9, 119), kGreen, cv::FILLED);      // 10 wide
+  cv::rectangle(img, cv::Point(0, 200), cv::Point(7, 209), kCyan, cv::FILLED);        // left only
+  cv::rectangle(img, cv::Point(504, 30), cv::Point(511, 39), kCyan, cv::FILLED);      // right only
+  for (ColourMethod m : {ColourMethod::kSinglePass, ColourMethod::kPerColour}) {
+    SCOPED_TRACE(m == ColourMethod::kSinglePass ? "single pass" : "per colour");
+    const Percept p = PerceiveImage(img, WithMethod(m));
+    ASSERT_EQ(BlobsOf(p, "green").size(), 1u);
+    const Blob& g = BlobsOf(p, "green")[0];
+    // Pieces: 5 x 19 about x 508.5 (= -3.5) and 9 x 19 about x 4.5.
+    EXPECT_NEAR(g.area, 95.0 + 171.0, 1e-9);
+    EXPECT_NEAR(g.x, (95.0 * -3.5 + 171.0 * 4.5) / 266.0, 1e-9);
+    EXPECT_NEAR(g.y, 109.5, 1e-9);
+    EXPECT_NEAR(std::abs(g.bearing), M_PI, 0.05);  // behind the robot
+    EXPECT_EQ(BlobsOf(p, "cyan").size(), 2u);
+
+    // Mostly on the right side: the centre wraps to the image's right end.
+    cv::Mat right = Canvas();
+    cv::rectangle(right, cv::Point(496, 100), cv::Point(511, 119), kGreen, cv::FILLED);
+    cv::rectangle(right, cv::Point(0, 100), cv::Point(2, 119), kGreen, cv::FILLED);
+    const Percept q = PerceiveImage(right, WithMethod(m));
+    ASSERT_EQ(BlobsOf(q, "green").size(), 1u);
+    EXPECT_NEAR(BlobsOf(q, "green")[0].x, (285.0 * 503.5 + 38.0 * (1.0 + 512)) / 323.0, 1e-9);
+
+    VisionParams narrow = WithMethod(m);
+    narrow.geometry.hfov = M_PI;
+    EXPECT_EQ(BlobsOf(PerceiveImage(img, narrow), "green").size(), 2u);
+  }
+}
+
 TEST(VisionTest, CircleBlobsCentreWithinHalfAPixelAndAreaWithinAFewPercent) {
   struct Disc {
     cv::Point centre;

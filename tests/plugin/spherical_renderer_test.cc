@@ -17,6 +17,7 @@
 #include "forager/egl_context.h"
 #include "forager/mujoco_util.h"
 #include "forager/spherical_map.h"
+#include "forager/vision.h"
 
 namespace forager {
 namespace {
@@ -71,7 +72,7 @@ Eigen::Vector3d Dir(double az_deg, double el_deg) {
                          std::sin(el_deg * kDeg));
 }
 
-struct Blob {
+struct ColourPixels {
   int count = 0;
   double col = 0, row = 0;
   int min_row = 1 << 30, max_row = -1;
@@ -79,8 +80,8 @@ struct Blob {
 
 // The pixels of one colour (channel `c` high, the others low); columns unwrapped around
 // `near_col` so that a blob across the seam has one centroid.
-Blob FindColour(const uint8_t* img, int w, int h, int c, double near_col) {
-  Blob b;
+ColourPixels FindColour(const uint8_t* img, int w, int h, int c, double near_col) {
+  ColourPixels b;
   for (int r = 0; r < h; ++r) {
     for (int x = 0; x < w; ++x) {
       const uint8_t* p = img + 3 * (static_cast<size_t>(r) * w + x);
@@ -162,7 +163,7 @@ TEST_P(GoldenGeometryTest, BoxAppearsAtItsAzimuthAndElevation) {
   SphericalMapConfig mc;  // the same defaults: 512 x 256, 360 x 60, mirrored
   double want_col, want_row;
   ASSERT_TRUE(DirectionToOutputPixel(mc, Dir(az, el), &want_col, &want_row));
-  const Blob b = FindColour(renderer_->Image(0), 512, 256, 0, want_col);
+  const ColourPixels b = FindColour(renderer_->Image(0), 512, 256, 0, want_col);
   ASSERT_GT(b.count, 0) << "target not seen";
   EXPECT_NEAR(b.col, want_col, 2.0);
   EXPECT_NEAR(b.row, want_row, 2.0);
@@ -176,10 +177,27 @@ INSTANTIATE_TEST_SUITE_P(AroundTheRobot, GoldenGeometryTest,
                                                               90.0, -90.0, 135.0, 180.0),
                                             ::testing::Values(0.0, 14.0, -18.0)));
 
+// Rendered behind the robot, the target straddles the image's seam; the controller's vision
+// sees one red blob there, straight behind (bearing +-pi), not two half blobs.
+TEST_F(SphericalRendererTest, TheVisionSeesATargetOnTheSeamAsOneBlob) {
+  ASSERT_NO_FATAL_FAILURE(Make(Scene(0, 0.05), CameraConfig{}));
+  ASSERT_NO_FATAL_FAILURE(PlaceAndRender(0, 180, 0));
+  const ColourPixels px = FindColour(renderer_->Image(0), 512, 256, 0, 0);
+  ASSERT_GT(px.count, 0);
+  ASSERT_LT(std::abs(px.col), 2.0) << "the test needs the target on the seam";
+  Vision vision{VisionParams(ProfileKind::kSimbot)};
+  const cv::Mat image(256, 512, CV_8UC3, const_cast<uint8_t*>(renderer_->Image(0)));
+  Percept p;
+  std::string error;
+  ASSERT_TRUE(vision.Perceive(image, PixelOrder::kRgb, &p, &error)) << error;
+  ASSERT_EQ(p.blobs["puck"].size(), 1u);
+  EXPECT_NEAR(std::abs(p.blobs["puck"][0].bearing), kPi, 0.03);
+}
+
 TEST_F(SphericalRendererTest, MirroredRightSideOnTheLeft) {
   ASSERT_NO_FATAL_FAILURE(Make(Scene(0), CameraConfig{}));
   ASSERT_NO_FATAL_FAILURE(PlaceAndRender(0, -60, 0));  // on the robot's right
-  Blob b = FindColour(renderer_->Image(0), 512, 256, 0, 128);
+  ColourPixels b = FindColour(renderer_->Image(0), 512, 256, 0, 128);
   ASSERT_GT(b.count, 0);
   EXPECT_LT(b.col, 256);
   ASSERT_NO_FATAL_FAILURE(PlaceAndRender(0, 60, 0));  // on its left
@@ -198,7 +216,7 @@ TEST_F(SphericalRendererTest, NoSeamGapAcrossFaceEdges) {
     ASSERT_NO_FATAL_FAILURE(PlaceAndRender(0, az, 0));
     double want_col, want_row;
     ASSERT_TRUE(DirectionToOutputPixel(SphericalMapConfig{}, Dir(az, 0), &want_col, &want_row));
-    const Blob edge = FindColour(renderer_->Image(0), 512, 256, 0, want_col);
+    const ColourPixels edge = FindColour(renderer_->Image(0), 512, 256, 0, want_col);
     // Nearest sampling of 128 px faces quantises each edge to a face pixel (up to 1.3 output
     // pixels at a face's centre): +-25 %. A missing half or a gap at the seam is far more.
     EXPECT_NEAR(edge.count, want_count, 0.25 * want_count) << "azimuth " << az;
@@ -238,7 +256,7 @@ TEST_F(SphericalRendererTest, OutputSizeAndFieldOfViewFollowTheConfiguration) {
     ASSERT_NO_FATAL_FAILURE(PlaceAndRender(0, az, el));
     double want_col, want_row;
     ASSERT_TRUE(DirectionToOutputPixel(mc, Dir(az, el), &want_col, &want_row));
-    const Blob b = FindColour(renderer_->Image(0), 300, 90, 0, want_col);
+    const ColourPixels b = FindColour(renderer_->Image(0), 300, 90, 0, want_col);
     ASSERT_GT(b.count, 0) << az << " " << el;
     EXPECT_NEAR(b.col, want_col, 2.0);
     EXPECT_NEAR(b.row, want_row, 2.0);
@@ -268,7 +286,7 @@ TEST_F(SphericalRendererTest, ConfigNeedingTheTopFaceRendersIt) {
     EXPECT_EQ(renderer_->last_timing().faces, 6);
     double want_col, want_row;
     ASSERT_TRUE(DirectionToOutputPixel(mc, Dir(30, el), &want_col, &want_row));
-    const Blob b = FindColour(renderer_->Image(0), 512, 256, 0, want_col);
+    const ColourPixels b = FindColour(renderer_->Image(0), 512, 256, 0, want_col);
     ASSERT_GT(b.count, 0) << "elevation " << el;
     EXPECT_NEAR(b.row, want_row, 2.0) << "elevation " << el;
     // Columns stretch near the pole: only check the column away from it.
@@ -307,7 +325,7 @@ TEST_F(SphericalRendererTest, OwnOrbAndChassisHiddenPropVisible) {
   for (size_t i = 0; i < 512 * 256 * 3; i += 3) grey += img[i] > 10 && img[i] == img[i + 1];
   EXPECT_EQ(grey, 0);
   // The prop, 7 cm ahead and 4 cm below the eye: green, centred on the middle column, low.
-  const Blob prop = FindColour(img, 512, 256, 1, 256);
+  const ColourPixels prop = FindColour(img, 512, 256, 1, 256);
   ASSERT_GT(prop.count, 0);
   EXPECT_NEAR(prop.col, 256, 2);
   EXPECT_GT(prop.row, 128 + 40);
@@ -320,7 +338,7 @@ TEST_F(SphericalRendererTest, HeldPuckInFrontShowsLowInTheMiddle) {
   ASSERT_NO_FATAL_FAILURE(Make(Scene(0, 0.015), CameraConfig{}));
   const double el = std::atan2(-0.05, 0.11) / kDeg;
   ASSERT_NO_FATAL_FAILURE(PlaceAndRender(0, 0, el, std::hypot(0.05, 0.11)));
-  const Blob puck = FindColour(renderer_->Image(0), 512, 256, 0, 256);
+  const ColourPixels puck = FindColour(renderer_->Image(0), 512, 256, 0, 256);
   ASSERT_GT(puck.count, 50);
   EXPECT_NEAR(puck.col, 256, 2);
   EXPECT_GT(puck.row, 128 + 64);  // in the lower quarter of the image
@@ -339,17 +357,17 @@ TEST_F(SphericalRendererTest, OtherRobotsAreSeenWholeAndEachRobotGetsItsOwnImage
   ASSERT_NO_FATAL_FAILURE(PlaceAndRender(0, 0, 0, 1.5));
   EXPECT_EQ(renderer_->last_timing().faces, 8);
   // bot_0 sees bot_1's blue chassis ahead, below the horizon.
-  const Blob chassis = FindColour(renderer_->Image(0), 512, 256, 2, 256);
+  const ColourPixels chassis = FindColour(renderer_->Image(0), 512, 256, 2, 256);
   ASSERT_GT(chassis.count, 0);
   EXPECT_NEAR(chassis.col, 256, 3);
   EXPECT_GT(chassis.row, 128);
   // bot_1 sees bot_0's chassis behind it (columns 0 / 511) and not its own.
-  const Blob behind = FindColour(renderer_->Image(1), 512, 256, 2, 0);
+  const ColourPixels behind = FindColour(renderer_->Image(1), 512, 256, 2, 0);
   ASSERT_GT(behind.count, 0);
   EXPECT_NEAR(behind.col, 0, 3);
   // bot_1 sees the target ahead, 0.9 m away: bigger than bot_0 sees it from 1.5 m.
-  const Blob near_view = FindColour(renderer_->Image(1), 512, 256, 0, 256);
-  const Blob far_view = FindColour(renderer_->Image(0), 512, 256, 0, 256);
+  const ColourPixels near_view = FindColour(renderer_->Image(1), 512, 256, 0, 256);
+  const ColourPixels far_view = FindColour(renderer_->Image(0), 512, 256, 0, 256);
   EXPECT_GT(near_view.count, far_view.count);
 }
 

@@ -59,6 +59,10 @@ struct Geometry {
   // inner_radius..outer_radius; equirectangular: everywhere).
   bool Usable(double x, double y) const;
 
+  // True for an equirectangular image covering the full circle: its first and last columns
+  // are neighbours, and a blob on that seam is one blob.
+  bool WrapsColumns() const;
+
   // The same geometry for an image of new_width x new_height pixels (the doughnut calibration
   // scales with the image; equirectangular only changes its size).
   Geometry Scaled(int new_width, int new_height) const;

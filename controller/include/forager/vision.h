@@ -77,7 +77,7 @@ class Vision {
   const VisionParams& params() const { return params_; }
 
  private:
-  void DetectColours(int width, int height, Percept* out);
+  void DetectColours(int width, int height, bool wraps_columns, Percept* out);
   void DetectTags(const cv::Mat& image, PixelOrder order, const Geometry& geometry, Percept* out);
 
   VisionParams params_;

@@ -38,8 +38,11 @@ void ThresholdColour(const cv::Mat& hsv, const ColourRange& colour, cv::Mat* mas
 // The blobs of a binary mask (CV_8UC1, non-zero = in): external contours, moments, centre and
 // area in pixels; blobs with area < min_area are dropped; `offset` is added to every centre
 // (pass the ROI's top-left corner when `mask` is a ROI). bearing and distance are left 0.
+// `wraps_columns`: the mask's first and last columns are neighbours (a 360-degree image); a
+// blob cut by that seam is reported once, its centre on the seam's side where most of it lies.
 // Sorted by area, largest first (ties: larger y, then smaller x).
-std::vector<Blob> BlobsOfMask(const cv::Mat& mask, double min_area, cv::Point offset = cv::Point());
+std::vector<Blob> BlobsOfMask(const cv::Mat& mask, double min_area, cv::Point offset = cv::Point(),
+                              bool wraps_columns = false);
 
 // Sorts blobs by area, largest first; ties by larger y, then smaller x (deterministic).
 void SortBlobs(std::vector<Blob>* blobs);
