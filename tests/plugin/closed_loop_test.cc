@@ -2,6 +2,7 @@
 // spherical cameras, on the project's scenes.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -111,18 +112,37 @@ TEST_F(ClosedLoopTest, SingleForagerPicksAPuckAndDepositsItAtTheNest) {
 
 TEST_F(ClosedLoopTest, ReversedPrioritiesSplitTheSwarmBetweenTwoBeacons) {
   // Thesis Figure 5.2: simbot_0 ranks green first and starts nearer cyan; simbot_1 the reverse.
+  // Each reaches its beacon in about 15 s and then circles it (at the beacon it wanders, sees
+  // the beacon again, comes back): judged on the distances over the last 40 s, not at one
+  // instant of that orbit.
   Open("models/testing/split.xml");
-  ASSERT_FALSE(RunUntil([] { return false; }, 60.0));
-  WorldView v = world_->View();
+  double own[2] = {0, 0}, other[2] = {0, 0}, farthest[2] = {0, 0};
+  int samples = 0;
+  ASSERT_FALSE(RunUntil(
+      [&] {
+        if (d_->time < 20.0) return false;
+        const WorldView v = world_->View();
+        for (int r = 0; r < 2; ++r) {
+          const auto& bot = v.robots[r];
+          const double mine = Dist(bot.x, bot.y, v.beacons[r].x, v.beacons[r].y);
+          own[r] += mine;
+          other[r] += Dist(bot.x, bot.y, v.beacons[1 - r].x, v.beacons[1 - r].y);
+          farthest[r] = std::max(farthest[r], mine);
+        }
+        ++samples;
+        return false;
+      },
+      60.0));
+  const WorldView v = world_->View();
   ASSERT_EQ(v.beacons.size(), 2u);
   ASSERT_EQ(v.beacon_colours[0], "green");
-  auto near = [&](int robot, int beacon) {
-    return Dist(v.robots[robot].x, v.robots[robot].y, v.beacons[beacon].x, v.beacons[beacon].y);
-  };
-  EXPECT_LT(near(0, 0), near(0, 1)) << "simbot_0 should end near the green beacon";
-  EXPECT_LT(near(1, 1), near(1, 0)) << "simbot_1 should end near the cyan beacon";
-  EXPECT_LT(near(0, 0), 0.6);
-  EXPECT_LT(near(1, 1), 0.6);
+  ASSERT_GT(samples, 0);
+  for (int r = 0; r < 2; ++r) {
+    SCOPED_TRACE("simbot_" + std::to_string(r) + " and beacon_" + std::to_string(r));
+    EXPECT_LT(own[r], other[r]) << "closer to the other beacon on average";
+    EXPECT_LT(own[r] / samples, 0.6) << "mean distance to its beacon, m";
+    EXPECT_LT(farthest[r], 1.0) << "strayed from its beacon, m";
+  }
   EXPECT_FALSE(Named("follow_beacon").empty());
 }
 
