@@ -222,16 +222,21 @@ TEST_F(BupimoTagTest, TagBearingIsTheTrueDirection) {
 }
 
 // The thesis measured 16h5 tags from 15 to 75 cm (4.6). Both markers are decoded, with their
-// own ids, at every range from kNearCm to 75 cm in 5 cm steps (range: eye to wall). The sweep
-// goes on to 200 cm and prints where decoding holds, for the README.
-constexpr int kNearCm = 20;
-TEST_F(BupimoTagTest, BothMarkerTagsAreDecodedFrom20To75cm) {
+// own ids, at every range from kNearCm to 75 cm in 5 cm steps (range: eye to wall), and no
+// other id is ever decoded. The sweep goes on to 200 cm and prints where decoding holds, for
+// the README. At 15 cm the doughnut bends the tag so much that one bit is read wrong: the
+// bupimo parameters correct one bit error (16h5's ids are 5 bits apart).
+constexpr int kNearCm = 15;
+TEST_F(BupimoTagTest, BothMarkerTagsAreDecodedFrom15To75cm) {
   for (bool nest : {true, false}) {
     std::string seen;
     for (int cm = 10; cm <= 200; cm += 5) {
       const Percept p = Look(nest, cm / 100.0);
       const Tag* tag = FindTag(p, nest ? 0 : 1);
       seen += tag ? "+" : ".";
+      for (const Tag& t : p.tags) {
+        EXPECT_TRUE(t.id == 0 || t.id == 1) << "spurious tag id " << t.id << " at " << cm << " cm";
+      }
       if (cm < kNearCm || cm > 75) continue;
       EXPECT_NE(tag, nullptr) << (nest ? "nest" : "source") << " at " << cm << " cm: "
                               << PerceptToJson(p).dump();
