@@ -98,18 +98,18 @@ std::string ValidateSphericalMapConfig(const SphericalMapConfig& c) {
   } else if (c.height <= 0 || c.height > kMaxSide) {
     msg << "camera height must be in 1.." << kMaxSide << " pixels, got " << c.height;
   } else if (doughnut) {
-    if (!std::isfinite(c.doughnut_cx) || !std::isfinite(c.doughnut_cy)) {
-      msg << "camera doughnut centre must be finite, got (" << c.doughnut_cx << ", "
-          << c.doughnut_cy << ")";
-    } else if (!(c.inner_radius >= 0 && c.outer_radius > c.inner_radius &&
-                 c.outer_radius <= kMaxSide)) {
+    if (!std::isfinite(c.doughnut.cx) || !std::isfinite(c.doughnut.cy)) {
+      msg << "camera doughnut centre must be finite, got (" << c.doughnut.cx << ", "
+          << c.doughnut.cy << ")";
+    } else if (!(c.doughnut.inner_radius >= 0 && c.doughnut.outer_radius > c.doughnut.inner_radius &&
+                 c.doughnut.outer_radius <= kMaxSide)) {
       msg << "camera doughnut radii must satisfy 0 <= inner < outer <= " << kMaxSide
-          << " pixels, got inner " << c.inner_radius << ", outer " << c.outer_radius;
-    } else if (!(c.elev_inner_deg > -90 && c.elev_outer_deg < 90 &&
-                 c.elev_inner_deg < c.elev_outer_deg)) {
+          << " pixels, got inner " << c.doughnut.inner_radius << ", outer " << c.doughnut.outer_radius;
+    } else if (!(c.doughnut.elev_inner_deg > -90 && c.doughnut.elev_outer_deg < 90 &&
+                 c.doughnut.elev_inner_deg < c.doughnut.elev_outer_deg)) {
       msg << "camera doughnut elevations must satisfy -90 < elev_inner < elev_outer < 90 "
              "degrees (farther out = higher, so image distance grows with range), got inner "
-          << c.elev_inner_deg << ", outer " << c.elev_outer_deg;
+          << c.doughnut.elev_inner_deg << ", outer " << c.doughnut.elev_outer_deg;
     } else if (c.face_size <= 0 || c.face_size > kMaxSide) {
       msg << "camera face_size must be in 1.." << kMaxSide << " pixels, got " << c.face_size;
     }
@@ -130,11 +130,11 @@ Geometry CameraGeometry(const SphericalMapConfig& c, ProfileKind kind) {
   g.height = c.height;
   if (c.projection == Projection::kDoughnut) {
     g.projection = Projection::kDoughnut;
-    g.cx = c.doughnut_cx;
-    g.cy = c.doughnut_cy;
-    g.inner_radius = c.inner_radius;
-    g.outer_radius = c.outer_radius;
-    g.mirrored = c.doughnut_mirrored;
+    g.cx = c.doughnut.cx;
+    g.cy = c.doughnut.cy;
+    g.inner_radius = c.doughnut.inner_radius;
+    g.outer_radius = c.doughnut.outer_radius;
+    g.mirrored = c.doughnut.mirrored;
   } else {
     g.projection = Projection::kEquirectangular;
     g.hfov = c.hfov_deg * kDegToRad;
@@ -148,8 +148,8 @@ namespace {
 // the centre of output pixel (c, r) is (c, r), continuous (col, row) is (col - 0.5, row - 0.5)).
 void DoughnutOffset(const SphericalMapConfig& c, double col, double row, double* dx,
                     double* dy) {
-  *dx = (col - 0.5) - c.doughnut_cx;
-  *dy = (row - 0.5) - c.doughnut_cy;
+  *dx = (col - 0.5) - c.doughnut.cx;
+  *dy = (row - 0.5) - c.doughnut.cy;
 }
 
 }  // namespace
@@ -159,7 +159,7 @@ bool OutputPixelInView(const SphericalMapConfig& c, double col, double row) {
   double dx, dy;
   DoughnutOffset(c, col, row, &dx, &dy);
   const double r = std::hypot(dx, dy);
-  return r >= c.inner_radius && r <= c.outer_radius;
+  return r >= c.doughnut.inner_radius && r <= c.doughnut.outer_radius;
 }
 
 void OutputPixelAngles(const SphericalMapConfig& c, double col, double row, double* azimuth,
@@ -170,9 +170,9 @@ void OutputPixelAngles(const SphericalMapConfig& c, double col, double row, doub
     double dx, dy;
     DoughnutOffset(c, col, row, &dx, &dy);
     const double r = std::hypot(dx, dy);
-    *azimuth = (dx == 0 && dy == 0) ? 0.0 : std::atan2(c.doughnut_mirrored ? dy : -dy, dx);
-    const double t = (r - c.inner_radius) / (c.outer_radius - c.inner_radius);
-    *elevation = (c.elev_inner_deg + t * (c.elev_outer_deg - c.elev_inner_deg)) * kDegToRad;
+    *azimuth = (dx == 0 && dy == 0) ? 0.0 : std::atan2(c.doughnut.mirrored ? dy : -dy, dx);
+    const double t = (r - c.doughnut.inner_radius) / (c.doughnut.outer_radius - c.doughnut.inner_radius);
+    *elevation = (c.doughnut.elev_inner_deg + t * (c.doughnut.elev_outer_deg - c.doughnut.elev_inner_deg)) * kDegToRad;
     return;
   }
   // Mirrored: column grows with azimuth (the robot's right, negative azimuth, on the left).
@@ -195,12 +195,12 @@ bool DirectionToOutputPixel(const SphericalMapConfig& c, const Eigen::Vector3d& 
   if (c.projection == Projection::kDoughnut) {
     const double el_deg = el / kDegToRad;
     // (A hair of slack so that the range's own ends, through trigonometry, stay in view.)
-    if (el_deg < c.elev_inner_deg - 1e-9 || el_deg > c.elev_outer_deg + 1e-9) return false;
-    const double t = (el_deg - c.elev_inner_deg) / (c.elev_outer_deg - c.elev_inner_deg);
-    const double r = c.inner_radius + t * (c.outer_radius - c.inner_radius);
+    if (el_deg < c.doughnut.elev_inner_deg - 1e-9 || el_deg > c.doughnut.elev_outer_deg + 1e-9) return false;
+    const double t = (el_deg - c.doughnut.elev_inner_deg) / (c.doughnut.elev_outer_deg - c.doughnut.elev_inner_deg);
+    const double r = c.doughnut.inner_radius + t * (c.doughnut.outer_radius - c.doughnut.inner_radius);
     const double dy = -r * std::sin(az);
-    *col = c.doughnut_cx + r * std::cos(az) + 0.5;
-    *row = c.doughnut_cy + (c.doughnut_mirrored ? -dy : dy) + 0.5;
+    *col = c.doughnut.cx + r * std::cos(az) + 0.5;
+    *row = c.doughnut.cy + (c.doughnut.mirrored ? -dy : dy) + 0.5;
     return true;
   }
   double u = (c.mirror ? 1.0 : -1.0) * az / (c.hfov_deg * kDegToRad);

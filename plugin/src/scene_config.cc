@@ -77,12 +77,7 @@ CameraConfig SceneCameraConfig(const SceneConfig& c) {
   cam.mesh_stacks = c.camera_mesh_stacks;
   if (c.camera_doughnut) {
     cam.projection = Projection::kDoughnut;
-    cam.doughnut_cx = c.doughnut_cx;
-    cam.doughnut_cy = c.doughnut_cy;
-    cam.inner_radius = c.doughnut_inner_radius;
-    cam.outer_radius = c.doughnut_outer_radius;
-    cam.elev_inner_deg = c.doughnut_elev_inner_deg;
-    cam.elev_outer_deg = c.doughnut_elev_outer_deg;
+    cam.doughnut = c.doughnut;
   }
   return cam;
 }
@@ -156,12 +151,12 @@ bool ReadSceneConfig(const mjModel* m, const std::string& scene_path, SceneConfi
                     "elev_outer_deg), found " + std::to_string(n);
       } else {
         c.camera_doughnut = true;
-        c.doughnut_cx = v[0];
-        c.doughnut_cy = v[1];
-        c.doughnut_inner_radius = v[2];
-        c.doughnut_outer_radius = v[3];
-        c.doughnut_elev_inner_deg = v[4];
-        c.doughnut_elev_outer_deg = v[5];
+        c.doughnut.cx = v[0];
+        c.doughnut.cy = v[1];
+        c.doughnut.inner_radius = v[2];
+        c.doughnut.outer_radius = v[3];
+        c.doughnut.elev_inner_deg = v[4];
+        c.doughnut.elev_outer_deg = v[5];
       }
     } else {
       ok = false;
@@ -198,18 +193,14 @@ bool ReadSceneConfig(const mjModel* m, const std::string& scene_path, SceneConfi
     mc.width = cam.width;
     mc.height = cam.height;
     mc.face_size = cam.face_size;
-    mc.doughnut_cx = cam.doughnut_cx;
-    mc.doughnut_cy = cam.doughnut_cy;
-    mc.inner_radius = cam.inner_radius;
-    mc.outer_radius = cam.outer_radius;
-    mc.elev_inner_deg = cam.elev_inner_deg;
-    mc.elev_outer_deg = cam.elev_outer_deg;
+    mc.doughnut = cam.doughnut;
     const std::string problem = ValidateSphericalMapConfig(mc);
     if (!problem.empty()) {
       std::ostringstream msg;
-      msg << "forager_camera_doughnut (" << c.doughnut_cx << " " << c.doughnut_cy << " "
-          << c.doughnut_inner_radius << " " << c.doughnut_outer_radius << " "
-          << c.doughnut_elev_inner_deg << " " << c.doughnut_elev_outer_deg << "): " << problem;
+      const DoughnutGeometry& g = c.doughnut;
+      msg << "forager_camera_doughnut (" << g.cx << " " << g.cy << " " << g.inner_radius << " "
+          << g.outer_radius << " " << g.elev_inner_deg << " " << g.elev_outer_deg
+          << "): " << problem;
       return fail(msg.str());
     }
   }

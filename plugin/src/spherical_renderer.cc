@@ -77,12 +77,7 @@ std::unique_ptr<SphericalRenderer> SphericalRenderer::Create(
   mc.interpolation = config.interpolation;
   mc.crop = config.crop;
   mc.projection = config.projection;
-  mc.doughnut_cx = config.doughnut_cx;
-  mc.doughnut_cy = config.doughnut_cy;
-  mc.inner_radius = config.inner_radius;
-  mc.outer_radius = config.outer_radius;
-  mc.elev_inner_deg = config.elev_inner_deg;
-  mc.elev_outer_deg = config.elev_outer_deg;
+  mc.doughnut = config.doughnut;
   std::string problem;
   auto map = SphericalMap::Create(mc, &problem);
   if (!map) {

@@ -175,11 +175,11 @@ std::unique_ptr<World> World::Create(mjModel* m, mjData* d, const WorldOptions& 
       p["vision"]["geometry"] = {{"projection", "doughnut"},
                                  {"width", c.camera_width},
                                  {"height", c.camera_height},
-                                 {"cx", c.doughnut_cx},
-                                 {"cy", c.doughnut_cy},
-                                 {"inner_radius", c.doughnut_inner_radius},
-                                 {"outer_radius", c.doughnut_outer_radius},
-                                 {"mirrored", false}};
+                                 {"cx", c.doughnut.cx},
+                                 {"cy", c.doughnut.cy},
+                                 {"inner_radius", c.doughnut.inner_radius},
+                                 {"outer_radius", c.doughnut.outer_radius},
+                                 {"mirrored", c.doughnut.mirrored}};
     }
     uint64_t seed = SplitMix64(options.seed ^ SplitMix64(i + 1));
     auto ctrl = w->library_->Create(p.dump(), seed, error);

@@ -407,13 +407,13 @@ SphericalMapConfig Doughnut(bool mirrored = false) {
   c.width = 1024;
   c.height = 768;
   c.face_size = 64;  // small: the geometry does not depend on it
-  c.doughnut_cx = 511.5;
-  c.doughnut_cy = 383.5;
-  c.inner_radius = 100;
-  c.outer_radius = 370;
-  c.elev_inner_deg = -50;
-  c.elev_outer_deg = 10;
-  c.doughnut_mirrored = mirrored;
+  c.doughnut.cx = 511.5;
+  c.doughnut.cy = 383.5;
+  c.doughnut.inner_radius = 100;
+  c.doughnut.outer_radius = 370;
+  c.doughnut.elev_inner_deg = -50;
+  c.doughnut.elev_outer_deg = 10;
+  c.doughnut.mirrored = mirrored;
   return c;
 }
 
@@ -474,8 +474,8 @@ TEST(DoughnutMapTest, ControllerBearingEqualsTrueAzimuth) {
         g.BearingDistance(col - 0.5, row - 0.5, &bearing, &distance);
         EXPECT_NEAR(WrapDeg(bearing / kDeg - az), 0, 1e-6)
             << "az " << az << " el " << el << " mirrored " << mirrored;
-        const double r = c.inner_radius + (el + 50) / 60 * (c.outer_radius - c.inner_radius);
-        EXPECT_NEAR(distance, r / c.outer_radius, 1e-9);
+        const double r = c.doughnut.inner_radius + (el + 50) / 60 * (c.doughnut.outer_radius - c.doughnut.inner_radius);
+        EXPECT_NEAR(distance, r / c.doughnut.outer_radius, 1e-9);
         EXPECT_TRUE(g.Usable(col - 0.5, row - 0.5));
       }
     }
@@ -527,8 +527,8 @@ TEST(DoughnutMapTest, FacesFollowTheElevationRange) {
   for (const Case& k : {Case{-30, 20, false, false}, Case{-50, 10, false, true},
                         Case{-20, 60, true, false}, Case{-70, 70, true, true}}) {
     SphericalMapConfig c = Doughnut();
-    c.elev_inner_deg = k.lo;
-    c.elev_outer_deg = k.hi;
+    c.doughnut.elev_inner_deg = k.lo;
+    c.doughnut.elev_outer_deg = k.hi;
     std::string error;
     auto map = SphericalMap::Create(c, &error);
     ASSERT_TRUE(map) << error;
@@ -592,12 +592,12 @@ TEST(DoughnutMapTest, BadDoughnutIsRefusedWithTheField) {
     const char* field;
   };
   const std::vector<Case> cases = {
-      {[](SphericalMapConfig* c) { c->outer_radius = 100; }, "radii"},
-      {[](SphericalMapConfig* c) { c->inner_radius = -1; }, "radii"},
-      {[](SphericalMapConfig* c) { c->elev_outer_deg = -60; }, "elevations"},
-      {[](SphericalMapConfig* c) { c->elev_inner_deg = -90; }, "elevations"},
-      {[](SphericalMapConfig* c) { c->doughnut_cx = std::nan(""); }, "centre"},
-      {[](SphericalMapConfig* c) { c->doughnut_cx = 5000; }, "outside the image"},
+      {[](SphericalMapConfig* c) { c->doughnut.outer_radius = 100; }, "radii"},
+      {[](SphericalMapConfig* c) { c->doughnut.inner_radius = -1; }, "radii"},
+      {[](SphericalMapConfig* c) { c->doughnut.elev_outer_deg = -60; }, "elevations"},
+      {[](SphericalMapConfig* c) { c->doughnut.elev_inner_deg = -90; }, "elevations"},
+      {[](SphericalMapConfig* c) { c->doughnut.cx = std::nan(""); }, "centre"},
+      {[](SphericalMapConfig* c) { c->doughnut.cx = 5000; }, "outside the image"},
   };
   for (const Case& k : cases) {
     SphericalMapConfig c = Doughnut();

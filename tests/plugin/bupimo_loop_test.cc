@@ -197,7 +197,7 @@ TEST_F(BupimoTagTest, NestMarkerTagIsDetectedFrom40cm) {
   ASSERT_NE(tag, nullptr) << PerceptToJson(p).dump();
   EXPECT_EQ(tag->colour, "nest");
   EXPECT_NEAR(tag->bearing, 0.0, 2.0 * kPi / 180) << "bearing " << tag->bearing;
-  EXPECT_TRUE(tag->x > renderer_->map().config().doughnut_cx) << "ahead is the image's +x";
+  EXPECT_TRUE(tag->x > renderer_->map().config().doughnut.cx) << "ahead is the image's +x";
   // The source marker is 1.5 m behind: if its tag is decoded at all, it is behind.
   if (const Tag* source = FindTag(p, 1)) {
     EXPECT_GT(std::fabs(source->bearing), 170 * kPi / 180) << source->bearing;

@@ -28,7 +28,7 @@
 //    (elev_outer - elev_inner), linear in r, elev_outer > elev_inner: farther ground points
 //    lie farther out, so forager::Geometry's distance r / outer_radius grows with range. The
 //    angle about the centre is the azimuth: forwards along the image's +x axis, the robot's
-//    left (positive azimuth) towards the image's top unless `doughnut_mirrored`. Pixels
+//    left (positive azimuth) towards the image's top unless `doughnut.mirrored`. Pixels
 //    outside the annulus are black. cx, cy and the radii are in the controller's pixel
 //    convention (forager/profile.h: the centre of pixel (i, j) is at (i, j)), so they are the
 //    numbers of a doughnut forager::Geometry (CameraGeometry()).
@@ -92,6 +92,20 @@ enum class Interpolation {
 // One spherical camera configuration. Matches the scene's `forager_camera` custom field
 // (width height hfov vfov face_size) and, for the doughnut, `forager_camera_doughnut`
 // (cx cy inner_radius outer_radius elev_inner elev_outer), see docs/CONVENTIONS.md.
+// The Bubblescope's doughnut image: where the annulus lies and which elevations its radii
+// see. Pixels, controller convention (pixel (i, j)'s centre at (i, j)); degrees, in (-90, 90),
+// elev_inner_deg < elev_outer_deg. One value type for the scene's `forager_camera_doughnut`,
+// the renderer's camera and the map.
+struct DoughnutGeometry {
+  double cx = 511.5;
+  double cy = 383.5;
+  double inner_radius = 100;
+  double outer_radius = 370;
+  double elev_inner_deg = -50;
+  double elev_outer_deg = 10;
+  bool mirrored = false;  // true: the robot's left towards the image's bottom
+};
+
 struct SphericalMapConfig {
   Projection projection = Projection::kEquirectangular;
   int width = 512;         // output image width, pixels (> 0)
@@ -100,15 +114,7 @@ struct SphericalMapConfig {
   double vfov_deg = 60;    // equirectangular: vertical field of view, degrees, in (0, 180)
   int face_size = 128;     // full cube-face width and height, pixels (> 0), for 90 degrees
   bool mirror = true;      // equirectangular: true puts the robot's right on the image's left
-  // Doughnut only (see the top of this file). Pixels, controller convention (pixel (i, j)'s
-  // centre at (i, j)); degrees, in (-90, 90), elev_inner_deg < elev_outer_deg.
-  double doughnut_cx = 511.5;
-  double doughnut_cy = 383.5;
-  double inner_radius = 100;
-  double outer_radius = 370;
-  double elev_inner_deg = -50;
-  double elev_outer_deg = 10;
-  bool doughnut_mirrored = false;  // true: the robot's left towards the image's bottom
+  DoughnutGeometry doughnut;  // doughnut only (see the top of this file)
   Interpolation interpolation = Interpolation::kNearest;
   // true: each face's window is cropped to the rows and columns the output samples; false: a
   // required face is rendered whole (face_size x face_size), e.g. for a baseline.

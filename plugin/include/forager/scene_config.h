@@ -67,12 +67,7 @@ struct SceneConfig {
   // present the image is the Bupimo's doughnut instead of equirectangular (pixels in the
   // controller's convention, degrees); hfov and vfov of `forager_camera` are then unused.
   bool camera_doughnut = false;
-  double doughnut_cx = 511.5;
-  double doughnut_cy = 383.5;
-  double doughnut_inner_radius = 100;
-  double doughnut_outer_radius = 370;
-  double doughnut_elev_inner_deg = -50;
-  double doughnut_elev_outer_deg = 10;
+  DoughnutGeometry doughnut;
   std::string profile = "simbot";
   std::string params_path;  // absolute, resolved against the scene's folder
   std::string operator_spec = "scripted";

@@ -47,12 +47,7 @@ struct CameraConfig {
   // of the same names (the scene's `forager_camera_doughnut`). hfov/vfov apply only to the
   // equirectangular image.
   Projection projection = Projection::kEquirectangular;
-  double doughnut_cx = 511.5;
-  double doughnut_cy = 383.5;
-  double inner_radius = 100;
-  double outer_radius = 370;
-  double elev_inner_deg = -50;
-  double elev_outer_deg = 10;
+  DoughnutGeometry doughnut;
   // A robot's own geoms (and sites: everything on its body tree) whose names end in one of
   // these suffixes stay visible in its own image; the rest (orb, chassis, wheels, casters) are
   // left out, as the thesis' sensor did not see its own body. The prop and the grippers stay:
