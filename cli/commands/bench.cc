@@ -66,6 +66,9 @@ struct BenchArgs {
   std::string scene = "models/thesis_hsi.xml";
   std::string mode = "camera";
   int robots = 0;  // 0: the scene's own
+  // --robots: one count, or several (camera mode): each benched in turn, then a table of how
+  // the cost grows with the swarm.
+  std::vector<int> robot_counts;
   double seconds = 3;
   int face_size = 0;
   std::vector<int> tessellation;  // slices, stacks: overrides the scene's
@@ -278,7 +281,17 @@ CameraConfig CameraFromScene(const SceneConfig& sc, int face_size) {
   return cam;
 }
 
-int BenchCamera(const BenchArgs& a, BenchScene& b) {
+// What one camera bench measured, for the scaling table.
+struct CameraSummary {
+  int robots = 0;
+  RenderTiming mean;
+};
+
+int BenchCameraInto(const BenchArgs& a, BenchScene& b, CameraSummary* summary);
+
+int BenchCamera(const BenchArgs& a, BenchScene& b) { return BenchCameraInto(a, b, nullptr); }
+
+int BenchCameraInto(const BenchArgs& a, BenchScene& b, CameraSummary* summary) {
   const int ticks = std::max(1, static_cast<int>(std::lround(a.seconds * b.config.control_hz)));
   CameraConfig cam = CameraFromScene(b.config, a.face_size);
   if (!a.tessellation.empty()) {
@@ -322,6 +335,10 @@ int BenchCamera(const BenchArgs& a, BenchScene& b) {
   const Totals ft = RunCamera(b, *fast, b.m.get(), ticks);
   const RenderTiming f = ft.Mean();
   fast.reset();
+  if (summary) {
+    summary->robots = static_cast<int>(b.robots.size());
+    summary->mean = f;
+  }
 
   Totals bt;
   RenderTiming base;
@@ -513,8 +530,43 @@ int Bench(const BenchArgs& a) {
     throw BadInput("--mode: unknown mode '" + a.mode + "' (known: " + known + ")");
   }
   if (!(a.seconds > 0)) throw BadInput("--seconds must be > 0");
-  BenchScene b = Prepare(a);
-  return mode->second(a, b);
+  for (int n : a.robot_counts) {
+    if (n <= 0) throw BadInput("--robots: counts must be positive, got " + std::to_string(n));
+  }
+  if (a.robot_counts.size() <= 1) {
+    BenchArgs one = a;
+    one.robots = a.robot_counts.empty() ? 0 : a.robot_counts[0];
+    BenchScene b = Prepare(one);
+    return mode->second(one, b);
+  }
+  if (a.mode != "camera") {
+    throw BadInput("--robots: several counts are for --mode camera only, got --mode " + a.mode);
+  }
+  // Each count in turn (the baseline, slow, only with the first), then how cost grows.
+  std::vector<CameraSummary> rows;
+  for (size_t k = 0; k < a.robot_counts.size(); ++k) {
+    BenchArgs one = a;
+    one.robots = a.robot_counts[k];
+    one.no_baseline = a.no_baseline || k > 0;
+    BenchScene b = Prepare(one);
+    CameraSummary row;
+    const int rc = BenchCameraInto(one, b, &row);
+    if (rc != kExitOk) return rc;
+    rows.push_back(row);
+    std::printf("\n");
+  }
+  std::printf("cost with the swarm's size (ms per tick, wall: face renders + readback + "
+              "resample + scene update):\n");
+  std::printf("  %7s %9s %10s %9s %15s\n", "robots", "total", "per robot", "geoms/f",
+              "per robot vs first");
+  const double first = rows[0].mean.total_ms() / std::max(1, rows[0].robots);
+  for (const CameraSummary& r : rows) {
+    const double per = r.mean.total_ms() / std::max(1, r.robots);
+    std::printf("  %7d %9.3f %10.3f %9.1f %14.2fx\n", r.robots, r.mean.total_ms(), per,
+                r.mean.faces ? double(r.mean.geoms_drawn) / r.mean.faces : 0.0,
+                per / std::max(first, 1e-9));
+  }
+  return kExitOk;
 }
 
 Registrar reg("bench", "Measure the cost of a control tick (spherical cameras, ...)",
@@ -523,9 +575,10 @@ Registrar reg("bench", "Measure the cost of a control tick (spherical cameras, .
                 sub.add_option("scene", a->scene, "MJCF scene file")->capture_default_str();
                 sub.add_option("--mode", a->mode, "what to measure: camera, markers, loop")
                     ->capture_default_str();
-                sub.add_option("--robots", a->robots,
-                               "camera robots to render (more than the scene has: copies added)")
-                    ->check(CLI::PositiveNumber);
+                sub.add_option("--robots", a->robot_counts,
+                               "camera robots to render (more than the scene has: copies "
+                               "added); several, e.g. 6,20,60: each in turn and how cost grows")
+                    ->delimiter(',');
                 sub.add_option("--seconds", a->seconds, "simulated seconds to measure")
                     ->capture_default_str();
                 sub.add_option("--face-size", a->face_size,

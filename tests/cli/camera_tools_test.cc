@@ -3,8 +3,11 @@
 // enough).
 #include <gtest/gtest.h>
 
+#include <cctype>
 #include <opencv2/imgcodecs.hpp>
+#include <sstream>
 #include <string>
+#include <vector>
 
 #include "../common/process.h"
 
@@ -55,6 +58,34 @@ TEST(BenchToolTest, CameraModePrintsTheSplitBaselineAndRatio) {
                            "resample", "speed-up over the baseline", "real-time factor"}) {
     EXPECT_NE(r.out.find(want), std::string::npos) << want << "\n" << r.out;
   }
+}
+
+// Several counts: each benched, then one table of the cost per robot against the first count.
+TEST(BenchToolTest, SeveralRobotCountsPrintHowCostGrows) {
+  auto r = Forager({"bench", kScene, "--seconds", "0.2", "--robots", "1,3", "--no-baseline"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("1 camera robots"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("3 camera robots (2 added)"), std::string::npos) << r.out;
+  const size_t table = r.out.find("cost with the swarm's size");
+  ASSERT_NE(table, std::string::npos) << r.out;
+  // Rows for 1 and 3 robots, the first at 1.00x of itself.
+  std::istringstream rows(r.out.substr(table));
+  std::string line;
+  std::vector<std::vector<std::string>> cells;
+  while (std::getline(rows, line)) {
+    std::istringstream words(line);
+    std::vector<std::string> w;
+    for (std::string x; words >> x;) w.push_back(x);
+    if (w.size() == 5 && std::isdigit(static_cast<unsigned char>(w[0][0]))) cells.push_back(w);
+  }
+  ASSERT_EQ(cells.size(), 2u) << r.out;
+  EXPECT_EQ(cells[0][0], "1");
+  EXPECT_EQ(cells[1][0], "3");
+  EXPECT_EQ(cells[0][4], "1.00x");
+  EXPECT_GT(std::stod(cells[1][1]), 0.0);
+  r = Forager({"bench", kScene, "--robots", "1,3", "--mode", "loop"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("camera only"), std::string::npos) << r.err;
 }
 
 TEST(BenchToolTest, BadModeAndValuesAreBadInput) {

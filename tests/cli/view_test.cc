@@ -538,6 +538,26 @@ TEST_F(ViewTest, ScriptedAndKeyboardSessionReplaysToTheSameEvents) {
   ExpectReplayIdentical(scene, "11", dir_ + "/ops.csv", dir_ + "/live", dir_ + "/replay");
 }
 
+// The viewer with the scripted operator alone (no key pressed) is the headless run: same
+// seed, same operator, same end time, byte-identical event logs.
+TEST_F(ViewTest, ScriptedViewEqualsTheHeadlessRun) {
+  const std::string scene = "models/thesis_hsi.xml";
+  Child v(ViewArgs({scene, "--seed", "7", "--operator", "scripted", "--speed", "0",
+                    "--max-time", "20", "--exit-at-end", "--out", dir_ + "/live", "--title",
+                    "forager-view-test-equal", "--width", "320", "--height", "240"}),
+          env_);
+  ASSERT_EQ(v.Wait(300), 0) << v.Err();
+  ProcessResult r = RunProcess({ForagerExe(), "run", scene, "--seed", "7", "--operator",
+                                "scripted", "--max-time", "20", "--out", dir_ + "/headless",
+                                "--quiet"},
+                               300, {"EGL_PLATFORM=surfaceless"});
+  ASSERT_TRUE(r.exit_code == 0 || r.exit_code == 3) << r.exit_code << "\n" << r.err;
+  const std::string live = ReadFile(dir_ + "/live/events.csv");
+  EXPECT_GT(live.size(), 30u);
+  EXPECT_EQ(live, ReadFile(dir_ + "/headless/events.csv"))
+      << "forager view's events differ from forager run's (" << dir_ << ")";
+}
+
 // --screenshot: a PNG of the window with the arena in it, then exit 0.
 TEST_F(ViewTest, ScreenshotShowsTheArena) {
   std::string png = dir_ + "/shot.png";
