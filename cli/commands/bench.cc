@@ -557,14 +557,16 @@ int Bench(const BenchArgs& a) {
   }
   std::printf("cost with the swarm's size (ms per tick, wall: face renders + readback + "
               "resample + scene update):\n");
-  std::printf("  %7s %9s %10s %9s %15s\n", "robots", "total", "per robot", "geoms/f",
-              "per robot vs first");
+  std::printf("  %7s %9s %10s %9s %15s %14s\n", "robots", "total", "per robot", "geoms/f",
+              "per robot vs first", "us per geom");
   const double first = rows[0].mean.total_ms() / std::max(1, rows[0].robots);
   for (const CameraSummary& r : rows) {
     const double per = r.mean.total_ms() / std::max(1, r.robots);
-    std::printf("  %7d %9.3f %10.3f %9.1f %14.2fx\n", r.robots, r.mean.total_ms(), per,
+    // Drawing cost per geom drawn: denser swarms put more geoms in every face.
+    std::printf("  %7d %9.3f %10.3f %9.1f %17.2fx %14.1f\n", r.robots, r.mean.total_ms(), per,
                 r.mean.faces ? double(r.mean.geoms_drawn) / r.mean.faces : 0.0,
-                per / std::max(first, 1e-9));
+                per / std::max(first, 1e-9),
+                1e3 * r.mean.render_ms / std::max(1, r.mean.geoms_drawn));
   }
   return kExitOk;
 }

@@ -68,7 +68,7 @@ TEST(BenchToolTest, SeveralRobotCountsPrintHowCostGrows) {
   EXPECT_NE(r.out.find("3 camera robots (2 added)"), std::string::npos) << r.out;
   const size_t table = r.out.find("cost with the swarm's size");
   ASSERT_NE(table, std::string::npos) << r.out;
-  // Rows for 1 and 3 robots, the first at 1.00x of itself.
+  // Rows for 1 and 3 robots, the first at 1.00x of itself, each with its cost per geom drawn.
   std::istringstream rows(r.out.substr(table));
   std::string line;
   std::vector<std::vector<std::string>> cells;
@@ -76,13 +76,14 @@ TEST(BenchToolTest, SeveralRobotCountsPrintHowCostGrows) {
     std::istringstream words(line);
     std::vector<std::string> w;
     for (std::string x; words >> x;) w.push_back(x);
-    if (w.size() == 5 && std::isdigit(static_cast<unsigned char>(w[0][0]))) cells.push_back(w);
+    if (w.size() == 6 && std::isdigit(static_cast<unsigned char>(w[0][0]))) cells.push_back(w);
   }
   ASSERT_EQ(cells.size(), 2u) << r.out;
   EXPECT_EQ(cells[0][0], "1");
   EXPECT_EQ(cells[1][0], "3");
   EXPECT_EQ(cells[0][4], "1.00x");
   EXPECT_GT(std::stod(cells[1][1]), 0.0);
+  EXPECT_GT(std::stod(cells[1][5]), 0.0);
   r = Forager({"bench", kScene, "--robots", "1,3", "--mode", "loop"});
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("camera only"), std::string::npos) << r.err;
