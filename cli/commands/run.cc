@@ -58,7 +58,8 @@ void WriteTrajectory(std::FILE* f, const World& w) {
                  v.beacon_colours[b].c_str());
   }
   for (size_t p = 0; p < v.pucks.size(); ++p) {
-    if (std::strcmp(v.puck_states[p], "parked") == 0) continue;
+    const char* state = v.puck_states[p];
+    if (std::strcmp(state, "parked") == 0 || std::strcmp(state, "cleared") == 0) continue;
     std::fprintf(f, "%.3f,puck,%s,%.4f,%.4f,%.4f,%s\n", v.time, c.pucks[p].name.c_str(),
                  v.pucks[p].x, v.pucks[p].y, v.pucks[p].heading, v.puck_states[p]);
   }

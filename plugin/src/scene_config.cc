@@ -86,6 +86,7 @@ const std::vector<std::string>& KnownSceneKeys() {
   static const std::vector<std::string> keys = {
       "forager_pucks_to_forage", "forager_pucks_total", "forager_pucks_at_source",
       "forager_source_radius",   "forager_nest_radius", "forager_control_hz",
+      "forager_nest_clear_after",
       "forager_camera",          "forager_camera_far",  "forager_profile",
       "forager_params",          "forager_operator",    "forager_camera_doughnut",
       "forager_camera_tessellation"};
@@ -117,6 +118,13 @@ bool ReadSceneConfig(const mjModel* m, const std::string& scene_path, SceneConfi
       ok = ReadCount(key, v, n, 1, &c.pucks_at_source, &why);
     } else if (key == "forager_source_radius") {
       ok = ReadPositive(key, v, n, &c.source_radius, &why);
+    } else if (key == "forager_nest_clear_after") {
+      if (n != 1 || !(v[0] >= 0) || !std::isfinite(v[0])) {
+        ok = false;
+        why = key + ": expected one number of seconds >= 0 (0: deposited pucks stay)";
+      } else {
+        c.nest_clear_after = v[0];
+      }
     } else if (key == "forager_nest_radius") {
       ok = ReadPositive(key, v, n, &c.nest_radius, &why);
     } else if (key == "forager_control_hz") {

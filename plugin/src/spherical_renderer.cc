@@ -1,5 +1,8 @@
 #include "forager/spherical_renderer.h"
 
+#include <EGL/egl.h>
+#include <GL/gl.h>
+#include <GL/glext.h>
 #include <malloc.h>
 
 #include <algorithm>
@@ -10,10 +13,6 @@
 #include <sstream>
 
 #include "forager/egl_context.h"
-
-#include <EGL/egl.h>
-#include <GL/gl.h>
-#include <GL/glext.h>
 
 namespace forager {
 namespace {
@@ -471,6 +470,8 @@ bool SphericalRenderer::Render(const mjModel* m, mjData* d, std::string* error) 
 
   // 3. One readback for all faces.
   if (atlas_bpp_ == 4) {
+    // Errors left by earlier calls are not the readback's.
+    while (glGetError() != GL_NO_ERROR) continue;
     bind_framebuffer_(GL_READ_FRAMEBUFFER, con_.offFBO);
     glReadBuffer(GL_COLOR_ATTACHMENT0);
     glPixelStorei(GL_PACK_ALIGNMENT, 4);

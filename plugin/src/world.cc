@@ -233,6 +233,7 @@ std::unique_ptr<World> World::Create(mjModel* m, mjData* d, const WorldOptions& 
   }
   w->puck_state_.assign(c.pucks.size(), PuckState::kParked);
   w->puck_rest_since_.assign(c.pucks.size(), -1);
+  w->puck_deposited_at_.assign(c.pucks.size(), -1);
   w->puck_idle_since_.assign(c.pucks.size(), -1);
   int in_zone = 0;
   for (size_t p = 0; p < c.pucks.size(); ++p) {
@@ -341,7 +342,7 @@ WorldView World::View() const {
     }
     v.robot_has_puck.push_back(held);
   }
-  static const char* const kStateNames[] = {"parked", "supply", "taken", "deposited"};
+  static const char* const kStateNames[] = {"parked", "supply", "taken", "deposited", "cleared"};
   for (size_t p = 0; p < config_.pucks.size(); ++p) {
     v.pucks.push_back(BodyPose(d_, config_.pucks[p].body));
     v.puck_states.push_back(kStateNames[static_cast<int>(puck_state_[p])]);
@@ -421,7 +422,9 @@ void World::HoldAtParking(int p) {
 
 void World::PinParked() {
   for (size_t p = 0; p < puck_state_.size(); ++p) {
-    if (puck_state_[p] == PuckState::kParked) HoldAtParking(static_cast<int>(p));
+    if (puck_state_[p] == PuckState::kParked || puck_state_[p] == PuckState::kCleared) {
+      HoldAtParking(static_cast<int>(p));
+    }
   }
 }
 
@@ -458,6 +461,7 @@ void World::UpdatePucks() {
         if (puck_rest_since_[p] < 0) puck_rest_since_[p] = d_->time;
         if (d_->time - puck_rest_since_[p] >= kRestTime) {
           puck_state_[p] = PuckState::kDeposited;
+          puck_deposited_at_[p] = d_->time;
           ++deposited_;
         }
       } else {
@@ -466,10 +470,29 @@ void World::UpdatePucks() {
     }
   }
   ReturnIdlePucks();
+  ClearDepositedPucks();
   // A puck returned after the source ran out puts the source back, with its marker.
   if (!source_present_ && taken_ < c.pucks_total) RestoreSource();
   RefillSource();
   if (source_present_ && taken_ >= c.pucks_total) RemoveSource();
+}
+
+void World::ClearDepositedPucks() {
+  const SceneConfig& c = config_;
+  if (!(c.nest_clear_after > 0)) return;
+  for (size_t p = 0; p < c.pucks.size(); ++p) {
+    if (puck_state_[p] != PuckState::kDeposited) continue;
+    if (d_->time - puck_deposited_at_[p] < c.nest_clear_after) continue;
+    bool held = false;
+    for (size_t r = 0; r < c.robots.size() && !held; ++r) held = PuckInGripper(p, r);
+    if (held) continue;  // pushed into a gripper again: cleared once it lies free
+    // Out of the arena and the physics, pinned on its parking pose; never laid out again.
+    puck_state_[p] = PuckState::kCleared;
+    const PuckSpec& ps = c.pucks[p];
+    HoldAtParking(static_cast<int>(p));
+    m_->geom_contype[ps.geom] = 0;
+    m_->geom_conaffinity[ps.geom] = 0;
+  }
 }
 
 void World::ReturnIdlePucks() {

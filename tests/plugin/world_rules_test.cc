@@ -4,6 +4,8 @@
 
 #include <cmath>
 #include <cstring>
+#include <fstream>
+#include <sstream>
 #include <string>
 
 #include "forager/mujoco_util.h"
@@ -133,6 +135,63 @@ TEST_F(WorldRulesTest, ADroppedPuckIsReturnedADepositedOneIsNot) {
   EXPECT_EQ(world_->taken_from_source(), 1);  // the deposited one
   EXPECT_EQ(Count("supply"), 3);
   EXPECT_EQ(world_->deposited(), 1);
+}
+
+// forager_nest_clear_after: a counted deposit leaves the arena after that many seconds (out of
+// the physics, never laid out again); the count stays. Without it (above) deposits stay.
+TEST(WorldRulesClearTest, ADepositedPuckLeavesTheArenaAfterTheClearTime) {
+  InstallMujocoHandlers();
+  std::ifstream in(kScene);
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string xml = text.str();
+  const std::string anchor = "<custom>";
+  ASSERT_NE(xml.find(anchor), std::string::npos);
+  xml.insert(xml.find(anchor) + anchor.size(),
+             R"(<numeric name="forager_nest_clear_after" data="2"/>)");
+  std::string error;
+  ModelPtr m = LoadModelFromString(xml, "thesis_si + clear", &error, "models");
+  ASSERT_TRUE(m) << error;
+  DataPtr d(mj_makeData(m.get()));
+  WorldOptions o;
+  o.scene_path = kScene;
+  o.controller_path = kController;
+  o.render = false;
+  auto world = World::Create(m.get(), d.get(), o, &error);
+  ASSERT_TRUE(world) << error;
+  ASSERT_DOUBLE_EQ(world->config().nest_clear_after, 2.0);
+  auto step_to = [&](double t) {
+    while (d->time < t) ASSERT_TRUE(world->Step(&error)) << error;
+  };
+  step_to(1.0);
+  const auto states = world->View().puck_states;
+  int p = -1;
+  for (size_t k = 0; k < states.size() && p < 0; ++k) {
+    if (std::strcmp(states[k], "supply") == 0) p = static_cast<int>(k);
+  }
+  ASSERT_GE(p, 0);
+  const PuckSpec& ps = world->config().pucks[p];
+  const WorldView v = world->View();
+  mjtNum* q = d->qpos + ps.qpos_adr;
+  q[0] = v.nest_x + 0.1, q[1] = v.nest_y - 0.25, q[2] = m->geom_size[3 * ps.geom + 1] + 0.0005;
+  q[3] = 1, q[4] = q[5] = q[6] = 0;
+  for (int k = 0; k < 6; ++k) d->qvel[ps.qvel_adr + k] = 0;
+  mj_forward(m.get(), d.get());
+  step_to(2.0);
+  ASSERT_STREQ(world->View().puck_states[p], "deposited");
+  EXPECT_EQ(world->deposited(), 1);
+  EXPECT_NE(m->geom_contype[ps.geom], 0);
+  step_to(4.0);  // counted at about 1.5 s; cleared 2 s later
+  EXPECT_STREQ(world->View().puck_states[p], "cleared");
+  EXPECT_EQ(world->deposited(), 1);
+  EXPECT_EQ(m->geom_contype[ps.geom], 0);
+  EXPECT_EQ(m->geom_conaffinity[ps.geom], 0);
+  const double dist_from_nest =
+      std::hypot(d->xpos[3 * ps.body] - v.nest_x, d->xpos[3 * ps.body + 1] - v.nest_y);
+  EXPECT_GT(dist_from_nest, 2.0) << "a cleared puck is off the arena";
+  step_to(60.0);
+  EXPECT_STREQ(world->View().puck_states[p], "cleared");  // never laid out again
+  EXPECT_EQ(world->deposited(), 1);
 }
 
 TEST(WorldRulesSourceTest, APuckReturnedAfterTheSourceRanOutPutsTheSourceBack) {

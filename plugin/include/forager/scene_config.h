@@ -54,6 +54,9 @@ struct SceneConfig {
   int pucks_at_source = 3;
   double source_radius = 0.75;  // m
   double nest_radius = 0.35;    // m
+  // `forager_nest_clear_after`: s after its deposit counts that a puck is taken out of the
+  // arena (as if collected from the nest); 0 (the default): deposited pucks stay.
+  double nest_clear_after = 0;
   double control_hz = 10;
   int camera_width = 512;
   int camera_height = 256;

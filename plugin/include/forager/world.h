@@ -57,7 +57,8 @@ struct WorldView {
   std::vector<Pose2> robots;
   std::vector<std::vector<std::string>> robot_priorities;
   std::vector<bool> robot_has_puck;  // a puck rests in the robot's gripper (world's view)
-  // Every puck in play or parked: pose and state ("parked", "supply", "taken", "deposited").
+  // Every puck in play or parked: pose and state ("parked", "supply", "taken", "deposited",
+  // "cleared").
   std::vector<Pose2> pucks;
   std::vector<const char*> puck_states;
   int deposited = 0;
@@ -164,9 +165,12 @@ class World {
   std::mt19937_64 rng_;
 
   // Puck states: parked (out of play), supply (near the source), free (taken or deposited).
-  enum class PuckState { kParked, kSupply, kTaken, kDeposited };
+  // kCleared: deposited and then taken out of the arena (forager_nest_clear_after).
+  enum class PuckState { kParked, kSupply, kTaken, kDeposited, kCleared };
   std::vector<PuckState> puck_state_;
   std::vector<double> puck_rest_since_;  // time the puck came to rest in the nest, or -1
+  std::vector<double> puck_deposited_at_;  // time its deposit counted, or -1
+  void ClearDepositedPucks();
   // Parked pucks are out of the physics: no contacts, and pinned where they lie (PinParked)
   // until RefillSource brings them into play with their own contype and conaffinity again.
   // Otherwise every parked puck's floor contacts cost solver time each step for nothing.
