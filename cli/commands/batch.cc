@@ -76,6 +76,7 @@ struct BatchArgs {
   std::string out;
   std::optional<double> max_time;
   std::optional<int> pucks;
+  std::optional<double> nest_clear_after;
   std::optional<double> timeout;
   std::string shard;
   std::vector<std::string> argv;  // for batch.json
@@ -255,6 +256,19 @@ void Batch::LoadExisting() {
                        "; use another --out or remove that directory");
       }
     }
+    if (a_.nest_clear_after) {
+      double clear = -1;
+      auto settings = run->find("settings");
+      if (settings != run->end() && settings->is_object()) {
+        clear = settings->value("nest_clear_after_s", -1.0);
+      }
+      if (clear != *a_.nest_clear_after) {
+        throw BadInput(r.path + "/run.json: complete run with nest_clear_after_s " +
+                       std::to_string(clear) + ", but --nest-clear-after is " +
+                       std::to_string(*a_.nest_clear_after) +
+                       "; use another --out or remove that directory");
+      }
+    }
     r.status = "complete";
     r.skipped = true;
     r.sim_s = run->value("sim_time_s", 0.0);
@@ -283,6 +297,11 @@ void Batch::Launch(RunState& r) {
     args.insert(args.end(), {"--max-time", buf});
   }
   if (a_.pucks) args.insert(args.end(), {"--pucks", std::to_string(*a_.pucks)});
+  if (a_.nest_clear_after) {
+    char buf[64];
+    std::snprintf(buf, sizeof(buf), "%.17g", *a_.nest_clear_after);
+    args.insert(args.end(), {"--nest-clear-after", buf});
+  }
   std::vector<char*> argv;
   for (auto& s : args) argv.push_back(s.data());
   argv.push_back(nullptr);
@@ -418,6 +437,8 @@ void Batch::WriteBatchJson() {
   j["jobs"] = a_.jobs;
   j["max_time_s"] = a_.max_time ? ordered_json(*a_.max_time) : ordered_json(nullptr);
   j["pucks"] = a_.pucks ? ordered_json(*a_.pucks) : ordered_json(nullptr);
+  j["nest_clear_after_s"] =
+      a_.nest_clear_after ? ordered_json(*a_.nest_clear_after) : ordered_json(nullptr);
   j["timeout_s"] = a_.timeout ? ordered_json(*a_.timeout) : ordered_json(nullptr);
   j["shard"] = a_.shard.empty() ? ordered_json(nullptr)
                                 : ordered_json({{"index", shard_}, {"count", shards_}});
@@ -673,6 +694,9 @@ Registrar reg(
       sub.add_option("--max-time", a->max_time,
                      "Passed to every run: stop it (incomplete) after this many simulated s");
       sub.add_option("--pucks", a->pucks, "Passed to every run: pucks to forage");
+      sub.add_option("--nest-clear-after", a->nest_clear_after,
+                     "Passed to every run: seconds after a deposit that the puck leaves the arena")
+          ->check(CLI::NonNegativeNumber);
       sub.add_option("--timeout", a->timeout,
                      "Kill a run (recorded as failed: timeout) after this many wall seconds");
       sub.add_option("--shard", a->shard,

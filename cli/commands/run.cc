@@ -33,6 +33,7 @@ struct RunArgs {
   double max_time = 4 * 3600;  // simulated seconds
   std::string out = "out/run";
   int pucks = 0;
+  double nest_clear_after = -1;  // < 0: the scene's
   std::string approach;
   std::string controller;
   std::string op;
@@ -74,6 +75,7 @@ nlohmann::ordered_json SettingsJson(const World& w) {
   s["pucks_at_source"] = c.pucks_at_source;
   s["source_radius_m"] = c.source_radius;
   s["nest_radius_m"] = c.nest_radius;
+  s["nest_clear_after_s"] = c.nest_clear_after;
   s["control_hz"] = c.control_hz;
   s["timestep_s"] = 0;  // filled by the caller
   s["camera"] = {{"width", c.camera_width},         {"height", c.camera_height},
@@ -102,6 +104,7 @@ int Run(const RunArgs& a) {
   options.scene_path = a.scene;
   options.seed = a.seed;
   options.pucks_to_forage = a.pucks;
+  options.nest_clear_after = a.nest_clear_after;
   options.approach = a.approach;
   options.controller_path = a.controller;
   options.events_path = a.out + "/events.csv";
@@ -241,6 +244,10 @@ Registrar reg("run", "Run one headless experiment on a scene and write its resul
                 sub.add_option("--pucks", a->pucks,
                                "Pucks to forage (overrides the scene's forager_pucks_to_forage)")
                     ->check(CLI::PositiveNumber);
+                sub.add_option("--nest-clear-after", a->nest_clear_after,
+                               "Seconds after a deposit counts that the puck leaves the arena; 0: "
+                               "it stays (overrides the scene's forager_nest_clear_after)")
+                    ->check(CLI::NonNegativeNumber);
                 sub.add_option("--approach", a->approach,
                                "si (Algorithm 5.3) or hsi (5.4); default: hsi if the scene has "
                                "beacons")

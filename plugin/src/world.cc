@@ -128,6 +128,7 @@ std::unique_ptr<World> World::Create(mjModel* m, mjData* d, const WorldOptions& 
   SceneConfig& c = w->config_;
   w->rng_.seed(SplitMix64(options.seed));
   w->target_ = options.pucks_to_forage > 0 ? options.pucks_to_forage : c.pucks_to_forage;
+  if (options.nest_clear_after >= 0) c.nest_clear_after = options.nest_clear_after;
   if (w->target_ > c.pucks_total) {
     *error = options.scene_path + ": " + std::to_string(w->target_) +
              " pucks to forage, but the source holds only " + std::to_string(c.pucks_total);

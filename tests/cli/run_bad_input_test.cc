@@ -137,6 +137,7 @@ TEST_F(RunBadInputTest, BadCliValuesExitTwo) {
            {scene, "--max-time", "-1"},
            {scene, "--approach", "sometimes"},
            {scene, "--pucks", "0"},
+           {scene, "--nest-clear-after", "-2"},
            {scene, "--no-such-flag"}}) {
     auto r = Run(args);
     EXPECT_EQ(r.exit_code, 2) << args[1] << " " << args[2 % args.size()] << ": " << r.err;

@@ -197,6 +197,15 @@ TEST(ClosedLoopCliTest, SameSeedSameLogOtherSeedOtherLog) {
   EXPECT_NE(a, c);
   std::string run_json = testing::ReadFile(dir + "/a/run.json");
   EXPECT_NE(run_json.find("\"status\": \"incomplete\""), std::string::npos) << run_json;
+  EXPECT_NE(run_json.find("\"nest_clear_after_s\": 0"), std::string::npos) << run_json;
+  // --nest-clear-after overrides the scene's (0) and is recorded with the settings.
+  auto cleared = testing::RunProcess(
+      {testing::ForagerExe(), "run", "models/thesis_si.xml", "--max-time", "2", "--out",
+       dir + "/clear", "--controller", kController, "--quiet", "--nest-clear-after", "3.5"},
+      300);
+  EXPECT_EQ(cleared.exit_code, 3) << cleared.err;
+  const std::string clear_json = testing::ReadFile(dir + "/clear/run.json");
+  EXPECT_NE(clear_json.find("\"nest_clear_after_s\": 3.5"), std::string::npos) << clear_json;
 
   // The trajectory: samples at 0, 5, ..., 35 s and at the run's end (40 s); six robots each,
   // the three supply pucks at the source; no parked puck.

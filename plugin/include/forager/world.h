@@ -34,6 +34,7 @@ struct WorldOptions {
   std::string scene_path;       // for messages and relative paths
   uint64_t seed = 1;            // every random choice of the run derives from it
   int pucks_to_forage = 0;      // > 0 overrides the scene's forager_pucks_to_forage
+  double nest_clear_after = -1;  // >= 0 overrides the scene's forager_nest_clear_after
   std::string approach;         // "", "si" or "hsi" ("" = what the scene contains)
   std::string controller_path;  // "" = ControllerLibrary::DefaultPath()
   std::string events_path;      // "" = no event log
