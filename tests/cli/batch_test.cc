@@ -220,6 +220,25 @@ TEST(BatchTest, TinyBatchCompletesThenResumesSkippingCompleteRuns) {
   EXPECT_NE(r.err.find("seed"), std::string::npos) << r.err;
 }
 
+// --nest-clear-after reaches every run (run.json settings, batch.json), and complete runs made
+// with another value (or none) are refused rather than mixed into the batch.
+TEST(BatchTest, NestClearAfterReachesEveryRunAndAnotherValueIsRefused) {
+  std::string dir = MakeTempDir("batch_clear") + "/b";
+  auto args = BatchArgs(dir, 2);
+  args.insert(args.end(), {"--nest-clear-after", "4"});
+  ProcessResult r = Forager(args);
+  ASSERT_EQ(r.exit_code, 0) << Describe(r);
+  for (int k = 0; k < 2; ++k) {
+    json rj = ReadJsonFile(dir + "/single_forager/run_" + std::to_string(k) + "/run.json");
+    EXPECT_EQ(rj["settings"]["nest_clear_after_s"].get<double>(), 4.0) << k;
+  }
+  EXPECT_EQ(ReadJsonFile(dir + "/batch.json")["nest_clear_after_s"].get<double>(), 4.0);
+  args.back() = "6";
+  r = Forager(args);
+  EXPECT_EQ(r.exit_code, 2) << Describe(r);
+  EXPECT_NE(r.err.find("--nest-clear-after"), std::string::npos) << r.err;
+}
+
 TEST(BatchTest, MaxTimeRunIsIncompleteAndReportListsItWithoutAveraging) {
   std::string dir = MakeTempDir("batch_maxtime") + "/b";
   auto args = BatchArgs(dir, 1, 1);
