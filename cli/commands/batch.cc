@@ -244,12 +244,14 @@ void Batch::LoadExisting() {
                      ", but this batch gives it seed " + std::to_string(r.plan.seed) +
                      " (another --seed?); use another --out or remove that directory");
     }
-    if (a_.pucks) {
-      int pucks = -1;
+    // A setting of the complete run (run.json "settings"), or `missing` when absent.
+    const auto setting = [&](const char* key, double missing) {
       auto settings = run->find("settings");
-      if (settings != run->end() && settings->is_object()) {
-        pucks = settings->value("pucks_to_forage", -1);
-      }
+      if (settings == run->end() || !settings->is_object()) return missing;
+      return settings->value(key, missing);
+    };
+    if (a_.pucks) {
+      const int pucks = static_cast<int>(setting("pucks_to_forage", -1));
       if (pucks != *a_.pucks) {
         throw BadInput(r.path + "/run.json: complete run with " + std::to_string(pucks) +
                        " pucks to forage, but --pucks is " + std::to_string(*a_.pucks) +
@@ -257,11 +259,7 @@ void Batch::LoadExisting() {
       }
     }
     if (a_.nest_clear_after) {
-      double clear = -1;
-      auto settings = run->find("settings");
-      if (settings != run->end() && settings->is_object()) {
-        clear = settings->value("nest_clear_after_s", -1.0);
-      }
+      const double clear = setting("nest_clear_after_s", -1);
       if (clear != *a_.nest_clear_after) {
         throw BadInput(r.path + "/run.json: complete run with nest_clear_after_s " +
                        std::to_string(clear) + ", but --nest-clear-after is " +
