@@ -5,7 +5,7 @@
     west (x = -0.94). -->
 <mujoco model="bupimo_hsi">
   <compiler angle="radian" autolimits="true"/>
-  <option timestep="0.004" cone="pyramidal" jacobian="sparse"/>
+  <option timestep="0.01" cone="pyramidal" jacobian="sparse"/>
   <size nconmax="300" njmax="1200"/>
   <statistic extent="1.3" center="0 0 0"/>
   <visual>
@@ -45,8 +45,8 @@
   <worldbody>
     <!-- Arena (thesis 5.3.2.1): 188 cm square; black walls 15.5 cm high inside a 32 cm white
         frame. -->
-    <geom name="floor" type="plane" size="1.54 1.54 0.05" material="floor_grey" condim="3"
-        friction="0.6 0.005 0.0001"/>
+    <geom name="floor" type="plane" size="1.54 1.54 0.05" material="floor_grey" contype="0"
+        conaffinity="0"/>
     <geom name="frame_north" class="arena" pos="0 0.975 0.16" size="1 0.025 0.16"
         material="frame_white"/>
     <geom name="frame_south" class="arena" pos="0 -0.975 0.16" size="1 0.025 0.16"
@@ -71,9 +71,14 @@
         size="0.07 0.07 0.002" material="source_marker"/>
     <!-- Four Bupimos near the nest, facing west. -->
     <body name="bupimo_0" childclass="bupimo" pos="0.55 0.15 0" quat="6.12323e-17 0 0 1">
-      <freejoint name="bupimo_0_root"/>
-      <geom name="bupimo_0_chassis" pos="0 0 0.025" size="0.05 0.05 0.015" mass="0.45"
-          material="bupimo_black"/>
+      <joint name="bupimo_0_x" type="slide" axis="-1 -1.22465e-16 0" ref="0.55" damping="0"/>
+      <joint name="bupimo_0_y" type="slide" axis="1.22465e-16 -1 0" ref="0.15" damping="0"/>
+      <joint name="bupimo_0_yaw" type="hinge" axis="0 0 1" ref="3.14159" damping="0"/>
+      <inertial pos="0 0 0.025" mass="0.46" diaginertia="0.000500224 0.000500224 0.000833707"/>
+      <site name="bupimo_0_left_wheel_contact" class="drive" pos="0 0.04 0"/>
+      <site name="bupimo_0_right_wheel_contact" class="drive" pos="0 -0.04 0"/>
+      <site name="bupimo_0_axle" class="drive" pos="0 0 0"/>
+      <geom name="bupimo_0_chassis" pos="0 0 0.025" size="0.05 0.05 0.015" material="bupimo_black"/>
       <geom name="bupimo_0_left_gripper" class="gripper" pos="0.085 0.027 0.02"
           size="0.035 0.005 0.015"/>
       <geom name="bupimo_0_right_gripper" class="gripper" pos="0.085 -0.027 0.02"
@@ -96,23 +101,18 @@
         <joint name="bupimo_0_gripper" class="gripper_servo"/>
         <geom name="bupimo_0_flap" class="gripper" pos="-0.015 0 0" size="0.015 0.021 0.002"/>
       </body>
-      <body name="bupimo_0_left_wheel_link" pos="0 0.04 0.02">
-        <joint name="bupimo_0_left_wheel" class="wheel"/>
-        <geom name="bupimo_0_left_tyre" class="wheel"/>
-        <geom name="bupimo_0_left_tyre_visual" class="wheel_visual" material="tyre_black"/>
-      </body>
-      <body name="bupimo_0_right_wheel_link" pos="0 -0.04 0.02">
-        <joint name="bupimo_0_right_wheel" class="wheel"/>
-        <geom name="bupimo_0_right_tyre" class="wheel"/>
-        <geom name="bupimo_0_right_tyre_visual" class="wheel_visual" material="tyre_black"/>
-      </body>
-      <geom name="bupimo_0_front_caster" class="caster" pos="0.035 0 0.005"/>
-      <geom name="bupimo_0_rear_caster" class="caster" pos="-0.035 0 0.005"/>
+      <geom name="bupimo_0_left_wheel" class="wheel" pos="0 0.04 0.02"/>
+      <geom name="bupimo_0_right_wheel" class="wheel" pos="0 -0.04 0.02"/>
     </body>
     <body name="bupimo_1" childclass="bupimo" pos="0.55 -0.15 0" quat="6.12323e-17 0 0 1">
-      <freejoint name="bupimo_1_root"/>
-      <geom name="bupimo_1_chassis" pos="0 0 0.025" size="0.05 0.05 0.015" mass="0.45"
-          material="bupimo_black"/>
+      <joint name="bupimo_1_x" type="slide" axis="-1 -1.22465e-16 0" ref="0.55" damping="0"/>
+      <joint name="bupimo_1_y" type="slide" axis="1.22465e-16 -1 0" ref="-0.15" damping="0"/>
+      <joint name="bupimo_1_yaw" type="hinge" axis="0 0 1" ref="3.14159" damping="0"/>
+      <inertial pos="0 0 0.025" mass="0.46" diaginertia="0.000500224 0.000500224 0.000833707"/>
+      <site name="bupimo_1_left_wheel_contact" class="drive" pos="0 0.04 0"/>
+      <site name="bupimo_1_right_wheel_contact" class="drive" pos="0 -0.04 0"/>
+      <site name="bupimo_1_axle" class="drive" pos="0 0 0"/>
+      <geom name="bupimo_1_chassis" pos="0 0 0.025" size="0.05 0.05 0.015" material="bupimo_black"/>
       <geom name="bupimo_1_left_gripper" class="gripper" pos="0.085 0.027 0.02"
           size="0.035 0.005 0.015"/>
       <geom name="bupimo_1_right_gripper" class="gripper" pos="0.085 -0.027 0.02"
@@ -135,23 +135,18 @@
         <joint name="bupimo_1_gripper" class="gripper_servo"/>
         <geom name="bupimo_1_flap" class="gripper" pos="-0.015 0 0" size="0.015 0.021 0.002"/>
       </body>
-      <body name="bupimo_1_left_wheel_link" pos="0 0.04 0.02">
-        <joint name="bupimo_1_left_wheel" class="wheel"/>
-        <geom name="bupimo_1_left_tyre" class="wheel"/>
-        <geom name="bupimo_1_left_tyre_visual" class="wheel_visual" material="tyre_black"/>
-      </body>
-      <body name="bupimo_1_right_wheel_link" pos="0 -0.04 0.02">
-        <joint name="bupimo_1_right_wheel" class="wheel"/>
-        <geom name="bupimo_1_right_tyre" class="wheel"/>
-        <geom name="bupimo_1_right_tyre_visual" class="wheel_visual" material="tyre_black"/>
-      </body>
-      <geom name="bupimo_1_front_caster" class="caster" pos="0.035 0 0.005"/>
-      <geom name="bupimo_1_rear_caster" class="caster" pos="-0.035 0 0.005"/>
+      <geom name="bupimo_1_left_wheel" class="wheel" pos="0 0.04 0.02"/>
+      <geom name="bupimo_1_right_wheel" class="wheel" pos="0 -0.04 0.02"/>
     </body>
     <body name="bupimo_2" childclass="bupimo" pos="0.4 0.4 0" quat="6.12323e-17 0 0 1">
-      <freejoint name="bupimo_2_root"/>
-      <geom name="bupimo_2_chassis" pos="0 0 0.025" size="0.05 0.05 0.015" mass="0.45"
-          material="bupimo_black"/>
+      <joint name="bupimo_2_x" type="slide" axis="-1 -1.22465e-16 0" ref="0.4" damping="0"/>
+      <joint name="bupimo_2_y" type="slide" axis="1.22465e-16 -1 0" ref="0.4" damping="0"/>
+      <joint name="bupimo_2_yaw" type="hinge" axis="0 0 1" ref="3.14159" damping="0"/>
+      <inertial pos="0 0 0.025" mass="0.46" diaginertia="0.000500224 0.000500224 0.000833707"/>
+      <site name="bupimo_2_left_wheel_contact" class="drive" pos="0 0.04 0"/>
+      <site name="bupimo_2_right_wheel_contact" class="drive" pos="0 -0.04 0"/>
+      <site name="bupimo_2_axle" class="drive" pos="0 0 0"/>
+      <geom name="bupimo_2_chassis" pos="0 0 0.025" size="0.05 0.05 0.015" material="bupimo_black"/>
       <geom name="bupimo_2_left_gripper" class="gripper" pos="0.085 0.027 0.02"
           size="0.035 0.005 0.015"/>
       <geom name="bupimo_2_right_gripper" class="gripper" pos="0.085 -0.027 0.02"
@@ -174,23 +169,18 @@
         <joint name="bupimo_2_gripper" class="gripper_servo"/>
         <geom name="bupimo_2_flap" class="gripper" pos="-0.015 0 0" size="0.015 0.021 0.002"/>
       </body>
-      <body name="bupimo_2_left_wheel_link" pos="0 0.04 0.02">
-        <joint name="bupimo_2_left_wheel" class="wheel"/>
-        <geom name="bupimo_2_left_tyre" class="wheel"/>
-        <geom name="bupimo_2_left_tyre_visual" class="wheel_visual" material="tyre_black"/>
-      </body>
-      <body name="bupimo_2_right_wheel_link" pos="0 -0.04 0.02">
-        <joint name="bupimo_2_right_wheel" class="wheel"/>
-        <geom name="bupimo_2_right_tyre" class="wheel"/>
-        <geom name="bupimo_2_right_tyre_visual" class="wheel_visual" material="tyre_black"/>
-      </body>
-      <geom name="bupimo_2_front_caster" class="caster" pos="0.035 0 0.005"/>
-      <geom name="bupimo_2_rear_caster" class="caster" pos="-0.035 0 0.005"/>
+      <geom name="bupimo_2_left_wheel" class="wheel" pos="0 0.04 0.02"/>
+      <geom name="bupimo_2_right_wheel" class="wheel" pos="0 -0.04 0.02"/>
     </body>
     <body name="bupimo_3" childclass="bupimo" pos="0.4 -0.4 0" quat="6.12323e-17 0 0 1">
-      <freejoint name="bupimo_3_root"/>
-      <geom name="bupimo_3_chassis" pos="0 0 0.025" size="0.05 0.05 0.015" mass="0.45"
-          material="bupimo_black"/>
+      <joint name="bupimo_3_x" type="slide" axis="-1 -1.22465e-16 0" ref="0.4" damping="0"/>
+      <joint name="bupimo_3_y" type="slide" axis="1.22465e-16 -1 0" ref="-0.4" damping="0"/>
+      <joint name="bupimo_3_yaw" type="hinge" axis="0 0 1" ref="3.14159" damping="0"/>
+      <inertial pos="0 0 0.025" mass="0.46" diaginertia="0.000500224 0.000500224 0.000833707"/>
+      <site name="bupimo_3_left_wheel_contact" class="drive" pos="0 0.04 0"/>
+      <site name="bupimo_3_right_wheel_contact" class="drive" pos="0 -0.04 0"/>
+      <site name="bupimo_3_axle" class="drive" pos="0 0 0"/>
+      <geom name="bupimo_3_chassis" pos="0 0 0.025" size="0.05 0.05 0.015" material="bupimo_black"/>
       <geom name="bupimo_3_left_gripper" class="gripper" pos="0.085 0.027 0.02"
           size="0.035 0.005 0.015"/>
       <geom name="bupimo_3_right_gripper" class="gripper" pos="0.085 -0.027 0.02"
@@ -213,159 +203,201 @@
         <joint name="bupimo_3_gripper" class="gripper_servo"/>
         <geom name="bupimo_3_flap" class="gripper" pos="-0.015 0 0" size="0.015 0.021 0.002"/>
       </body>
-      <body name="bupimo_3_left_wheel_link" pos="0 0.04 0.02">
-        <joint name="bupimo_3_left_wheel" class="wheel"/>
-        <geom name="bupimo_3_left_tyre" class="wheel"/>
-        <geom name="bupimo_3_left_tyre_visual" class="wheel_visual" material="tyre_black"/>
-      </body>
-      <body name="bupimo_3_right_wheel_link" pos="0 -0.04 0.02">
-        <joint name="bupimo_3_right_wheel" class="wheel"/>
-        <geom name="bupimo_3_right_tyre" class="wheel"/>
-        <geom name="bupimo_3_right_tyre_visual" class="wheel_visual" material="tyre_black"/>
-      </body>
-      <geom name="bupimo_3_front_caster" class="caster" pos="0.035 0 0.005"/>
-      <geom name="bupimo_3_rear_caster" class="caster" pos="-0.035 0 0.005"/>
+      <geom name="bupimo_3_left_wheel" class="wheel" pos="0 0.04 0.02"/>
+      <geom name="bupimo_3_right_wheel" class="wheel" pos="0 -0.04 0.02"/>
     </body>
     <!-- Two beacons, colour panels on wooden blocks that the operator moves (on a hidden
         drive): beacon_0 green, beacon_1 cyan. -->
     <body name="beacon_0" childclass="bupimo" pos="0 0.45 0" quat="6.12323e-17 0 0 1">
-      <freejoint name="beacon_0_root"/>
-      <geom name="beacon_0_block" pos="0 0 0.025" size="0.05 0.05 0.015" mass="0.15"
-          material="wood"/>
-      <geom name="beacon_0_marker" pos="0 0 0.09" size="0.01 0.05 0.05" mass="0.05"
-          material="beacon_green"/>
-      <body name="beacon_0_left_wheel_link" pos="0 0.04 0.02">
-        <joint name="beacon_0_left_wheel" class="wheel"/>
-        <geom name="beacon_0_left_tyre" class="wheel"/>
-        <geom name="beacon_0_left_tyre_visual" class="wheel_visual" material="tyre_black"/>
-      </body>
-      <body name="beacon_0_right_wheel_link" pos="0 -0.04 0.02">
-        <joint name="beacon_0_right_wheel" class="wheel"/>
-        <geom name="beacon_0_right_tyre" class="wheel"/>
-        <geom name="beacon_0_right_tyre_visual" class="wheel_visual" material="tyre_black"/>
-      </body>
-      <geom name="beacon_0_front_caster" class="caster" pos="0.035 0 0.005"/>
-      <geom name="beacon_0_rear_caster" class="caster" pos="-0.035 0 0.005"/>
+      <joint name="beacon_0_x" type="slide" axis="-1 -1.22465e-16 0" ref="0" damping="0"/>
+      <joint name="beacon_0_y" type="slide" axis="1.22465e-16 -1 0" ref="0.45" damping="0"/>
+      <joint name="beacon_0_yaw" type="hinge" axis="0 0 1" ref="3.14159" damping="0"/>
+      <inertial pos="0 0 0.025" mass="0.2" diaginertia="0.0002 0.0002 0.000333333"/>
+      <site name="beacon_0_left_wheel_contact" class="drive" pos="0 0.04 0"/>
+      <site name="beacon_0_right_wheel_contact" class="drive" pos="0 -0.04 0"/>
+      <site name="beacon_0_axle" class="drive" pos="0 0 0"/>
+      <geom name="beacon_0_block" pos="0 0 0.025" size="0.05 0.05 0.015" material="wood"/>
+      <geom name="beacon_0_marker" pos="0 0 0.09" size="0.01 0.05 0.05" material="beacon_green"/>
+      <geom name="beacon_0_left_wheel" class="wheel" pos="0 0.04 0.02"/>
+      <geom name="beacon_0_right_wheel" class="wheel" pos="0 -0.04 0.02"/>
     </body>
     <body name="beacon_1" childclass="bupimo" pos="0 -0.45 0" quat="6.12323e-17 0 0 1">
-      <freejoint name="beacon_1_root"/>
-      <geom name="beacon_1_block" pos="0 0 0.025" size="0.05 0.05 0.015" mass="0.15"
-          material="wood"/>
-      <geom name="beacon_1_marker" pos="0 0 0.09" size="0.01 0.05 0.05" mass="0.05"
-          material="beacon_cyan"/>
-      <body name="beacon_1_left_wheel_link" pos="0 0.04 0.02">
-        <joint name="beacon_1_left_wheel" class="wheel"/>
-        <geom name="beacon_1_left_tyre" class="wheel"/>
-        <geom name="beacon_1_left_tyre_visual" class="wheel_visual" material="tyre_black"/>
-      </body>
-      <body name="beacon_1_right_wheel_link" pos="0 -0.04 0.02">
-        <joint name="beacon_1_right_wheel" class="wheel"/>
-        <geom name="beacon_1_right_tyre" class="wheel"/>
-        <geom name="beacon_1_right_tyre_visual" class="wheel_visual" material="tyre_black"/>
-      </body>
-      <geom name="beacon_1_front_caster" class="caster" pos="0.035 0 0.005"/>
-      <geom name="beacon_1_rear_caster" class="caster" pos="-0.035 0 0.005"/>
+      <joint name="beacon_1_x" type="slide" axis="-1 -1.22465e-16 0" ref="0" damping="0"/>
+      <joint name="beacon_1_y" type="slide" axis="1.22465e-16 -1 0" ref="-0.45" damping="0"/>
+      <joint name="beacon_1_yaw" type="hinge" axis="0 0 1" ref="3.14159" damping="0"/>
+      <inertial pos="0 0 0.025" mass="0.2" diaginertia="0.0002 0.0002 0.000333333"/>
+      <site name="beacon_1_left_wheel_contact" class="drive" pos="0 0.04 0"/>
+      <site name="beacon_1_right_wheel_contact" class="drive" pos="0 -0.04 0"/>
+      <site name="beacon_1_axle" class="drive" pos="0 0 0"/>
+      <geom name="beacon_1_block" pos="0 0 0.025" size="0.05 0.05 0.015" material="wood"/>
+      <geom name="beacon_1_marker" pos="0 0 0.09" size="0.01 0.05 0.05" material="beacon_cyan"/>
+      <geom name="beacon_1_left_wheel" class="wheel" pos="0 0.04 0.02"/>
+      <geom name="beacon_1_right_wheel" class="wheel" pos="0 -0.04 0.02"/>
     </body>
     <!-- Pucks: 2 in play in front of the source; the other 18 parked in a row on the floor 3.3
         m south of the south frame (y = -4.25), beyond every camera's far distance. -->
     <body name="puck_00" pos="-0.74 0.07 0.015">
-      <freejoint name="puck_00_root"/>
+      <joint name="puck_00_x" type="slide" axis="1 0 0" ref="-0.74" damping="2"/>
+      <joint name="puck_00_y" type="slide" axis="0 1 0" ref="0.07" damping="2"/>
+      <joint name="puck_00_yaw" type="hinge" axis="0 0 1" ref="0" damping="0.0004"/>
       <geom name="puck_00" class="puck" material="puck_green"/>
     </body>
     <body name="puck_01" pos="-0.74 -0.07 0.015">
-      <freejoint name="puck_01_root"/>
+      <joint name="puck_01_x" type="slide" axis="1 0 0" ref="-0.74" damping="2"/>
+      <joint name="puck_01_y" type="slide" axis="0 1 0" ref="-0.07" damping="2"/>
+      <joint name="puck_01_yaw" type="hinge" axis="0 0 1" ref="0" damping="0.0004"/>
       <geom name="puck_01" class="puck" material="puck_green"/>
     </body>
     <body name="puck_02" pos="-0.85 -4.25 0.015">
-      <freejoint name="puck_02_root"/>
+      <joint name="puck_02_x" type="slide" axis="1 0 0" ref="-0.85" damping="2"/>
+      <joint name="puck_02_y" type="slide" axis="0 1 0" ref="-4.25" damping="2"/>
+      <joint name="puck_02_yaw" type="hinge" axis="0 0 1" ref="0" damping="0.0004"/>
       <geom name="puck_02" class="puck" material="puck_green"/>
     </body>
     <body name="puck_03" pos="-0.75 -4.25 0.015">
-      <freejoint name="puck_03_root"/>
+      <joint name="puck_03_x" type="slide" axis="1 0 0" ref="-0.75" damping="2"/>
+      <joint name="puck_03_y" type="slide" axis="0 1 0" ref="-4.25" damping="2"/>
+      <joint name="puck_03_yaw" type="hinge" axis="0 0 1" ref="0" damping="0.0004"/>
       <geom name="puck_03" class="puck" material="puck_green"/>
     </body>
     <body name="puck_04" pos="-0.65 -4.25 0.015">
-      <freejoint name="puck_04_root"/>
+      <joint name="puck_04_x" type="slide" axis="1 0 0" ref="-0.65" damping="2"/>
+      <joint name="puck_04_y" type="slide" axis="0 1 0" ref="-4.25" damping="2"/>
+      <joint name="puck_04_yaw" type="hinge" axis="0 0 1" ref="0" damping="0.0004"/>
       <geom name="puck_04" class="puck" material="puck_green"/>
     </body>
     <body name="puck_05" pos="-0.55 -4.25 0.015">
-      <freejoint name="puck_05_root"/>
+      <joint name="puck_05_x" type="slide" axis="1 0 0" ref="-0.55" damping="2"/>
+      <joint name="puck_05_y" type="slide" axis="0 1 0" ref="-4.25" damping="2"/>
+      <joint name="puck_05_yaw" type="hinge" axis="0 0 1" ref="0" damping="0.0004"/>
       <geom name="puck_05" class="puck" material="puck_green"/>
     </body>
     <body name="puck_06" pos="-0.45 -4.25 0.015">
-      <freejoint name="puck_06_root"/>
+      <joint name="puck_06_x" type="slide" axis="1 0 0" ref="-0.45" damping="2"/>
+      <joint name="puck_06_y" type="slide" axis="0 1 0" ref="-4.25" damping="2"/>
+      <joint name="puck_06_yaw" type="hinge" axis="0 0 1" ref="0" damping="0.0004"/>
       <geom name="puck_06" class="puck" material="puck_green"/>
     </body>
     <body name="puck_07" pos="-0.35 -4.25 0.015">
-      <freejoint name="puck_07_root"/>
+      <joint name="puck_07_x" type="slide" axis="1 0 0" ref="-0.35" damping="2"/>
+      <joint name="puck_07_y" type="slide" axis="0 1 0" ref="-4.25" damping="2"/>
+      <joint name="puck_07_yaw" type="hinge" axis="0 0 1" ref="0" damping="0.0004"/>
       <geom name="puck_07" class="puck" material="puck_green"/>
     </body>
     <body name="puck_08" pos="-0.25 -4.25 0.015">
-      <freejoint name="puck_08_root"/>
+      <joint name="puck_08_x" type="slide" axis="1 0 0" ref="-0.25" damping="2"/>
+      <joint name="puck_08_y" type="slide" axis="0 1 0" ref="-4.25" damping="2"/>
+      <joint name="puck_08_yaw" type="hinge" axis="0 0 1" ref="0" damping="0.0004"/>
       <geom name="puck_08" class="puck" material="puck_green"/>
     </body>
     <body name="puck_09" pos="-0.15 -4.25 0.015">
-      <freejoint name="puck_09_root"/>
+      <joint name="puck_09_x" type="slide" axis="1 0 0" ref="-0.15" damping="2"/>
+      <joint name="puck_09_y" type="slide" axis="0 1 0" ref="-4.25" damping="2"/>
+      <joint name="puck_09_yaw" type="hinge" axis="0 0 1" ref="0" damping="0.0004"/>
       <geom name="puck_09" class="puck" material="puck_green"/>
     </body>
     <body name="puck_10" pos="-0.05 -4.25 0.015">
-      <freejoint name="puck_10_root"/>
+      <joint name="puck_10_x" type="slide" axis="1 0 0" ref="-0.05" damping="2"/>
+      <joint name="puck_10_y" type="slide" axis="0 1 0" ref="-4.25" damping="2"/>
+      <joint name="puck_10_yaw" type="hinge" axis="0 0 1" ref="0" damping="0.0004"/>
       <geom name="puck_10" class="puck" material="puck_green"/>
     </body>
     <body name="puck_11" pos="0.05 -4.25 0.015">
-      <freejoint name="puck_11_root"/>
+      <joint name="puck_11_x" type="slide" axis="1 0 0" ref="0.05" damping="2"/>
+      <joint name="puck_11_y" type="slide" axis="0 1 0" ref="-4.25" damping="2"/>
+      <joint name="puck_11_yaw" type="hinge" axis="0 0 1" ref="0" damping="0.0004"/>
       <geom name="puck_11" class="puck" material="puck_green"/>
     </body>
     <body name="puck_12" pos="0.15 -4.25 0.015">
-      <freejoint name="puck_12_root"/>
+      <joint name="puck_12_x" type="slide" axis="1 0 0" ref="0.15" damping="2"/>
+      <joint name="puck_12_y" type="slide" axis="0 1 0" ref="-4.25" damping="2"/>
+      <joint name="puck_12_yaw" type="hinge" axis="0 0 1" ref="0" damping="0.0004"/>
       <geom name="puck_12" class="puck" material="puck_green"/>
     </body>
     <body name="puck_13" pos="0.25 -4.25 0.015">
-      <freejoint name="puck_13_root"/>
+      <joint name="puck_13_x" type="slide" axis="1 0 0" ref="0.25" damping="2"/>
+      <joint name="puck_13_y" type="slide" axis="0 1 0" ref="-4.25" damping="2"/>
+      <joint name="puck_13_yaw" type="hinge" axis="0 0 1" ref="0" damping="0.0004"/>
       <geom name="puck_13" class="puck" material="puck_green"/>
     </body>
     <body name="puck_14" pos="0.35 -4.25 0.015">
-      <freejoint name="puck_14_root"/>
+      <joint name="puck_14_x" type="slide" axis="1 0 0" ref="0.35" damping="2"/>
+      <joint name="puck_14_y" type="slide" axis="0 1 0" ref="-4.25" damping="2"/>
+      <joint name="puck_14_yaw" type="hinge" axis="0 0 1" ref="0" damping="0.0004"/>
       <geom name="puck_14" class="puck" material="puck_green"/>
     </body>
     <body name="puck_15" pos="0.45 -4.25 0.015">
-      <freejoint name="puck_15_root"/>
+      <joint name="puck_15_x" type="slide" axis="1 0 0" ref="0.45" damping="2"/>
+      <joint name="puck_15_y" type="slide" axis="0 1 0" ref="-4.25" damping="2"/>
+      <joint name="puck_15_yaw" type="hinge" axis="0 0 1" ref="0" damping="0.0004"/>
       <geom name="puck_15" class="puck" material="puck_green"/>
     </body>
     <body name="puck_16" pos="0.55 -4.25 0.015">
-      <freejoint name="puck_16_root"/>
+      <joint name="puck_16_x" type="slide" axis="1 0 0" ref="0.55" damping="2"/>
+      <joint name="puck_16_y" type="slide" axis="0 1 0" ref="-4.25" damping="2"/>
+      <joint name="puck_16_yaw" type="hinge" axis="0 0 1" ref="0" damping="0.0004"/>
       <geom name="puck_16" class="puck" material="puck_green"/>
     </body>
     <body name="puck_17" pos="0.65 -4.25 0.015">
-      <freejoint name="puck_17_root"/>
+      <joint name="puck_17_x" type="slide" axis="1 0 0" ref="0.65" damping="2"/>
+      <joint name="puck_17_y" type="slide" axis="0 1 0" ref="-4.25" damping="2"/>
+      <joint name="puck_17_yaw" type="hinge" axis="0 0 1" ref="0" damping="0.0004"/>
       <geom name="puck_17" class="puck" material="puck_green"/>
     </body>
     <body name="puck_18" pos="0.75 -4.25 0.015">
-      <freejoint name="puck_18_root"/>
+      <joint name="puck_18_x" type="slide" axis="1 0 0" ref="0.75" damping="2"/>
+      <joint name="puck_18_y" type="slide" axis="0 1 0" ref="-4.25" damping="2"/>
+      <joint name="puck_18_yaw" type="hinge" axis="0 0 1" ref="0" damping="0.0004"/>
       <geom name="puck_18" class="puck" material="puck_green"/>
     </body>
     <body name="puck_19" pos="0.85 -4.25 0.015">
-      <freejoint name="puck_19_root"/>
+      <joint name="puck_19_x" type="slide" axis="1 0 0" ref="0.85" damping="2"/>
+      <joint name="puck_19_y" type="slide" axis="0 1 0" ref="-4.25" damping="2"/>
+      <joint name="puck_19_yaw" type="hinge" axis="0 0 1" ref="0" damping="0.0004"/>
       <geom name="puck_19" class="puck" material="puck_green"/>
     </body>
   </worldbody>
   <actuator>
-    <velocity name="bupimo_0_left_motor" class="wheel" joint="bupimo_0_left_wheel"/>
-    <velocity name="bupimo_0_right_motor" class="wheel" joint="bupimo_0_right_wheel"/>
+    <velocity name="bupimo_0_left_motor" class="drive" site="bupimo_0_left_wheel_contact" kv="23"
+        forcerange="-2.2563 2.2563"/>
+    <velocity name="bupimo_0_right_motor" class="drive" site="bupimo_0_right_wheel_contact"
+        kv="23" forcerange="-2.2563 2.2563"/>
+    <velocity name="bupimo_0_lateral" class="drive" site="bupimo_0_axle" gear="0 1 0 0 0 0"
+        kv="46" ctrlrange="0 0" forcerange="-4.5126 4.5126"/>
     <position name="bupimo_0_gripper_servo" class="gripper_servo" joint="bupimo_0_gripper"/>
-    <velocity name="bupimo_1_left_motor" class="wheel" joint="bupimo_1_left_wheel"/>
-    <velocity name="bupimo_1_right_motor" class="wheel" joint="bupimo_1_right_wheel"/>
+    <velocity name="bupimo_1_left_motor" class="drive" site="bupimo_1_left_wheel_contact" kv="23"
+        forcerange="-2.2563 2.2563"/>
+    <velocity name="bupimo_1_right_motor" class="drive" site="bupimo_1_right_wheel_contact"
+        kv="23" forcerange="-2.2563 2.2563"/>
+    <velocity name="bupimo_1_lateral" class="drive" site="bupimo_1_axle" gear="0 1 0 0 0 0"
+        kv="46" ctrlrange="0 0" forcerange="-4.5126 4.5126"/>
     <position name="bupimo_1_gripper_servo" class="gripper_servo" joint="bupimo_1_gripper"/>
-    <velocity name="bupimo_2_left_motor" class="wheel" joint="bupimo_2_left_wheel"/>
-    <velocity name="bupimo_2_right_motor" class="wheel" joint="bupimo_2_right_wheel"/>
+    <velocity name="bupimo_2_left_motor" class="drive" site="bupimo_2_left_wheel_contact" kv="23"
+        forcerange="-2.2563 2.2563"/>
+    <velocity name="bupimo_2_right_motor" class="drive" site="bupimo_2_right_wheel_contact"
+        kv="23" forcerange="-2.2563 2.2563"/>
+    <velocity name="bupimo_2_lateral" class="drive" site="bupimo_2_axle" gear="0 1 0 0 0 0"
+        kv="46" ctrlrange="0 0" forcerange="-4.5126 4.5126"/>
     <position name="bupimo_2_gripper_servo" class="gripper_servo" joint="bupimo_2_gripper"/>
-    <velocity name="bupimo_3_left_motor" class="wheel" joint="bupimo_3_left_wheel"/>
-    <velocity name="bupimo_3_right_motor" class="wheel" joint="bupimo_3_right_wheel"/>
+    <velocity name="bupimo_3_left_motor" class="drive" site="bupimo_3_left_wheel_contact" kv="23"
+        forcerange="-2.2563 2.2563"/>
+    <velocity name="bupimo_3_right_motor" class="drive" site="bupimo_3_right_wheel_contact"
+        kv="23" forcerange="-2.2563 2.2563"/>
+    <velocity name="bupimo_3_lateral" class="drive" site="bupimo_3_axle" gear="0 1 0 0 0 0"
+        kv="46" ctrlrange="0 0" forcerange="-4.5126 4.5126"/>
     <position name="bupimo_3_gripper_servo" class="gripper_servo" joint="bupimo_3_gripper"/>
-    <velocity name="beacon_0_left_motor" class="wheel" joint="beacon_0_left_wheel"/>
-    <velocity name="beacon_0_right_motor" class="wheel" joint="beacon_0_right_wheel"/>
-    <velocity name="beacon_1_left_motor" class="wheel" joint="beacon_1_left_wheel"/>
-    <velocity name="beacon_1_right_motor" class="wheel" joint="beacon_1_right_wheel"/>
+    <velocity name="beacon_0_left_motor" class="drive" site="beacon_0_left_wheel_contact" kv="10"
+        forcerange="-0.981 0.981"/>
+    <velocity name="beacon_0_right_motor" class="drive" site="beacon_0_right_wheel_contact"
+        kv="10" forcerange="-0.981 0.981"/>
+    <velocity name="beacon_0_lateral" class="drive" site="beacon_0_axle" gear="0 1 0 0 0 0"
+        kv="20" ctrlrange="0 0" forcerange="-1.962 1.962"/>
+    <velocity name="beacon_1_left_motor" class="drive" site="beacon_1_left_wheel_contact" kv="10"
+        forcerange="-0.981 0.981"/>
+    <velocity name="beacon_1_right_motor" class="drive" site="beacon_1_right_wheel_contact"
+        kv="10" forcerange="-0.981 0.981"/>
+    <velocity name="beacon_1_lateral" class="drive" site="beacon_1_axle" gear="0 1 0 0 0 0"
+        kv="20" ctrlrange="0 0" forcerange="-1.962 1.962"/>
   </actuator>
   <sensor>
     <rangefinder name="bupimo_0_proximity_0" site="bupimo_0_proximity_0" cutoff="0.3"/>

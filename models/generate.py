@@ -25,8 +25,13 @@ MODELS_DIR = os.path.dirname(os.path.abspath(__file__))
 # Dimensions. Thesis facts carry their section; everything else is our choice (README.md).
 # ---------------------------------------------------------------------------------------------
 
-# Physics (our choice: cheap; semi-implicit Euler, stable with the wheel armature below).
-TIMESTEP = 0.004
+# Physics (ours). Robots and pucks never leave the floor, so they move in the plane, as in the
+# 2D simulators of swarm robotics (ARGoS' dynamics2d, Enki, Stage): every robot and puck body
+# has three joints, slide x, slide y and hinge z (world frame), nothing touches the floor, and
+# contacts are those between robots, pucks and walls. 10 ms steps: the largest step at which
+# the scene tests' straight drive (1 %), one-wheel turn (2 degrees) and gripper hold pass; it
+# also sets MuJoCo's softest allowed contact time constant (2 steps).
+TIMESTEP = 0.01
 
 # Thesis arena (5.3.1.1).
 THESIS_ARENA = 5.0          # inner floor side
@@ -58,18 +63,35 @@ SB_GRIP_GAP = 2 * PUCK_R + 0.004   # clear width between the two cuboids (ours)
 SB_PROP_L = 0.02            # prop length along x (ours): shifts a held puck 2 cm forwards
 SB_ORB_R = 0.015            # camera orb radius (ours)
 SB_MASS = 0.25              # chassis mass (ours, about a Zumo 32U4 with batteries)
+SB_GRIP_MASS = 0.005        # each gripper cuboid and the prop (ours)
 WHEEL_R = 0.02              # wheel radius (ours, about the Zumo 32U4's sprocket with track)
 WHEEL_W = 0.01              # wheel width (ours)
 WHEEL_Y = 0.04              # wheel centre from the mid-plane (ours): an 8 cm track, as a Zumo's
-WHEEL_MASS = 0.01
-CASTER_R = 0.005            # frictionless ball casters (ours)
-CASTER_X = 0.035
+TRACK = 2 * WHEEL_Y         # distance between the wheels' contact lines
 MAX_SURFACE_SPEED = 0.30    # m/s at the wheel rim (ours; README explains)
-WHEEL_CTRL = MAX_SURFACE_SPEED / WHEEL_R   # rad/s
-WHEEL_KV = 0.03             # velocity servo gain, N m s/rad (ours; h*kv/armature < 2 for Euler)
-WHEEL_ARMATURE = 1e-4       # kg m^2, about a 75:1 gearmotor rotor inertia seen at the wheel
-WHEEL_TORQUE = 0.1          # N m, about a Zumo 75:1 HP gearmotor's stall torque (ours)
 
+# The drive (ours): two wheels that hold their commanded surface speed. Each wheel is a velocity
+# servo acting at its contact line (a site under the axle, TRACK / 2 to the side): it measures
+# the robot's speed along its heading at that point and pushes along the heading there, so the
+# two together move the robot exactly as a differential drive (v = (l + r) / 2 along the
+# heading, w = (r - l) / TRACK); a third servo at the axle's centre holds the sideways speed at
+# zero (the wheels' grip). Their gains make the servos settle in about one physics step
+# (WHEEL_KV_STEPS = h kv / m); their forces are limited by the wheels' traction on the floor
+# (TRACTION times the robot's weight, shared between the wheels), so a robot pushes a puck at
+# its commanded speed but stalls against a wall or another robot, as a Zumo does.
+WHEEL_KV_STEPS = 1.0
+TRACTION = 1.0
+
+# Floor friction of a puck (ours: the thesis gives no material): viscous drag on its planar
+# joints (the same in every direction, no constraint rows) with time constant PUCK_TAU; its
+# spin is damped with the same time constant (a disc's own drag, b r^2 / 2). Chosen from the
+# thesis' fact that its turns keep a puck in the gripper (5.1.3.1): the scene tests turn a
+# SimBot holding a puck 20 times each way; held through every hard avoidance turn (one wheel
+# forwards, the other two thirds backwards) at the wheels' top speed (MAX_SURFACE_SPEED) with
+# PUCK_TAU = 0.01 s; at 0.0125 s it rolls out along a gripper cuboid after 10 such turns, at
+# 0.02 s after 2 (0.15 m/s), at 0.025 s after 6 turns at the controller's own 0.1 m/s. A puck
+# pushed at 0.15 m/s and let go slides 1.5 mm.
+PUCK_TAU = 0.01
 # BeaconBot (3.2, 5.3.1.1): SimBot body, no gripper or camera, marker 5 x 7 x 1 cm on top.
 BEACON_MARKER = (0.07, 0.05, 0.01)
 
@@ -282,7 +304,7 @@ COLOURS = {
 
 
 def drive_defaults():
-  """Classes common to every wheeled robot: wheel, caster, visual, collision, marker, puck."""
+  """Classes common to every robot: wheel, drive, visual, collision, marker, arena, puck."""
   return [
       E('default', ('class', 'visual'), children=[
           E('geom', ('contype', 0), ('conaffinity', 0), ('group', 2), ('density', 0)),
@@ -290,29 +312,16 @@ def drive_defaults():
       E('default', ('class', 'collision'), children=[
           E('geom', ('group', 3), ('condim', 3), ('friction', (0.6, 0.005, 0.0001))),
       ]),
-      # A wheel hinge and its velocity servo set together (ctrl in rad/s).
+      # The wheels are drawn, never simulated: the drive site's two motors move the robot.
       E('default', ('class', 'wheel'), children=[
-          E('joint', ('type', 'hinge'), ('axis', (0, 1, 0)), ('damping', 0),
-            ('armature', WHEEL_ARMATURE), ('frictionloss', 0)),
-          E('velocity', ('kv', WHEEL_KV), ('ctrlrange', (-WHEEL_CTRL, WHEEL_CTRL)),
-            ('forcerange', (-WHEEL_TORQUE, WHEEL_TORQUE))),
-          # The tyre that touches the floor: an ellipsoid as wide as the wheel rolls on one
-          # smooth contact point, without a cylinder's rim contacts; the cylinder is drawn.
-          E('geom', ('type', 'ellipsoid'), ('size', (WHEEL_R, WHEEL_W / 2, WHEEL_R)),
-            ('mass', WHEEL_MASS),
-            ('condim', 3), ('friction', (1.0, 0.005, 0.0001)), ('group', 3),
-            ('material', 'tyre_black')),
-          E('default', ('class', 'wheel_visual'), children=[
-              E('geom', ('type', 'cylinder'), ('size', (WHEEL_R, WHEEL_W / 2)),
-                ('euler', (math.pi / 2, 0, 0)), ('contype', 0), ('conaffinity', 0),
-                ('group', 2), ('mass', 0)),
-          ]),
+          E('geom', ('type', 'cylinder'), ('size', (WHEEL_R, WHEEL_W / 2)),
+            ('euler', (math.pi / 2, 0, 0)), ('contype', 0), ('conaffinity', 0),
+            ('group', 2), ('density', 0), ('material', 'tyre_black')),
       ]),
-      # Frictionless balls that keep a two-wheeled robot level.
-      E('default', ('class', 'caster'), children=[
-          E('geom', ('type', 'sphere'), ('size', (CASTER_R,)), ('condim', 1),
-            ('friction', (0, 0, 0)), ('priority', 1), ('group', 3), ('mass', 0.002),
-            ('material', 'tyre_black')),
+      # A wheel's speed servo: ctrl is the wheel's surface speed, m/s (robot_frame()).
+      E('default', ('class', 'drive'), children=[
+          E('velocity', ('ctrlrange', (-MAX_SURFACE_SPEED, MAX_SURFACE_SPEED))),
+          E('site', ('type', 'sphere'), ('size', (0.004,)), ('group', 4)),
       ]),
       # Flat markers lying on the floor: seen, never touched.
       E('default', ('class', 'flat_marker'), children=[
@@ -324,7 +333,6 @@ def drive_defaults():
             ('group', 0)),
       ]),
       E('default', ('class', 'puck'), children=[
-          E('joint', ('type', 'free'), ('damping', 0)),
           E('geom', ('type', 'cylinder'), ('size', (PUCK_R, PUCK_H / 2)), ('mass', PUCK_MASS),
             ('condim', 3), ('friction', (0.1, 0.005, 0.0001)), ('group', 0)),
       ]),
@@ -344,7 +352,7 @@ def simbot_classes_file():
           # The gripper and the prop: low friction so that a held puck slides along them.
           E('default', ('class', 'gripper'), children=[
               E('geom', ('friction', (0.1, 0.005, 0.0001)), ('material', 'gripper_grey'),
-                ('mass', 0.005)),
+                ('mass', SB_GRIP_MASS)),
           ]),
       ]),
   ])
@@ -370,7 +378,7 @@ def bupimo_classes_file():
             ('group', 0)),
           E('default', ('class', 'gripper'), children=[
               E('geom', ('friction', (0.1, 0.005, 0.0001)), ('material', 'gripper_grey'),
-                ('mass', 0.005)),
+                ('mass', SB_GRIP_MASS)),
           ]),
           # The servo-driven flap that closes the gripper's mouth: ctrl is the closing angle.
           E('default', ('class', 'gripper_servo'), children=[
@@ -415,8 +423,9 @@ def square_walls(inner, wall_h, wall_t, wall_mat, name='wall', cls='arena', inse
 
 
 def floor_geom(size, mat='floor_grey'):
+  """The floor is seen, never touched: robots and pucks move in the plane above it."""
   return E('geom', ('name', 'floor'), ('type', 'plane'), ('size', (size, size, 0.05)),
-           ('material', mat), ('condim', 3), ('friction', (0.6, 0.005, 0.0001)))
+           ('material', mat), ('contype', 0), ('conaffinity', 0))
 
 
 def thesis_arena(side):
@@ -446,23 +455,58 @@ def yaw_quat(yaw):
   return (math.cos(yaw / 2), 0, 0, math.sin(yaw / 2))
 
 
-def drive(prefix, actuators):
-  """Two wheel bodies and two frictionless casters, for a robot body named prefix."""
-  parts = []
+def planar_joints(prefix, x, y, yaw, damping, damping_yaw):
+  """Slide x, slide y (world axes) and hinge z of a body placed at (x, y) with heading yaw.
+
+  Each joint's ref is its value in the scene's pose, so qpos holds the world x, y and heading
+  themselves. The slides come first, so their axes are fixed in the body's initial frame: they
+  are written as the world's x and y axes seen from a body turned by yaw."""
+  c, s = math.cos(yaw), math.sin(yaw)
+  return [
+      E('joint', ('name', prefix + '_x'), ('type', 'slide'), ('axis', (c, -s, 0)), ('ref', x),
+        ('damping', damping)),
+      E('joint', ('name', prefix + '_y'), ('type', 'slide'), ('axis', (s, c, 0)), ('ref', y),
+        ('damping', damping)),
+      E('joint', ('name', prefix + '_yaw'), ('type', 'hinge'), ('axis', (0, 0, 1)),
+        ('ref', yaw), ('damping', damping_yaw)),
+  ]
+
+
+def box_izz(mass, sx, sy, cx=0.0, cy=0.0):
+  """Moment of inertia about the body's z axis of a box sx x sy centred at (cx, cy)."""
+  return mass * ((sx * sx + sy * sy) / 12 + cx * cx + cy * cy)
+
+
+def robot_frame(prefix, x, y, yaw, mass, izz, com_z, actuators):
+  """A robot body's planar joints, its inertia, its wheel contact sites and its drive servos.
+
+  `<prefix>_left_motor` and `<prefix>_right_motor` take the wheels' surface speeds in m/s;
+  `<prefix>_lateral` (ctrl always 0) is the wheels' sideways grip (DRIVE comment above)."""
+  kv = WHEEL_KV_STEPS * mass / (2 * TIMESTEP)
+  kv_lateral = WHEEL_KV_STEPS * mass / TIMESTEP
+  weight = mass * 9.81
+  parts = planar_joints(prefix, x, y, yaw, 0, 0)
+  # Roll and pitch inertia do not matter in the plane; a flat box's proportions keep them valid.
+  parts.append(E('inertial', ('pos', (0, 0, com_z)), ('mass', mass),
+                 ('diaginertia', (0.6 * izz, 0.6 * izz, izz))))
   for side, sgn in (('left', 1), ('right', -1)):
-    parts.append(E('body', ('name', '%s_%s_wheel_link' % (prefix, side)),
-                   ('pos', (0, sgn * WHEEL_Y, WHEEL_R)), children=[
-        E('joint', ('name', '%s_%s_wheel' % (prefix, side)), ('class', 'wheel')),
-        E('geom', ('name', '%s_%s_tyre' % (prefix, side)), ('class', 'wheel')),
-        E('geom', ('name', '%s_%s_tyre_visual' % (prefix, side)), ('class', 'wheel_visual'),
-          ('material', 'tyre_black')),
-    ]))
-    actuators.append(E('velocity', ('name', '%s_%s_motor' % (prefix, side)), ('class', 'wheel'),
-                       ('joint', '%s_%s_wheel' % (prefix, side))))
-  for end, x in (('front', CASTER_X), ('rear', -CASTER_X)):
-    parts.append(E('geom', ('name', '%s_%s_caster' % (prefix, end)), ('class', 'caster'),
-                   ('pos', (x, 0, CASTER_R))))
+    site = '%s_%s_wheel_contact' % (prefix, side)
+    parts.append(E('site', ('name', site), ('class', 'drive'), ('pos', (0, sgn * TRACK / 2, 0))))
+    actuators.append(E('velocity', ('name', '%s_%s_motor' % (prefix, side)), ('class', 'drive'),
+                       ('site', site), ('kv', kv),
+                       ('forcerange', (-TRACTION * weight / 2, TRACTION * weight / 2))))
+  parts.append(E('site', ('name', prefix + '_axle'), ('class', 'drive'), ('pos', (0, 0, 0))))
+  actuators.append(E('velocity', ('name', prefix + '_lateral'), ('class', 'drive'),
+                     ('site', prefix + '_axle'), ('gear', (0, 1, 0, 0, 0, 0)), ('kv', kv_lateral),
+                     ('ctrlrange', (0, 0)),
+                     ('forcerange', (-TRACTION * weight, TRACTION * weight))))
   return parts
+
+
+def wheels(prefix):
+  """The two wheels, drawn at the Zumo's track."""
+  return [E('geom', ('name', '%s_%s_wheel' % (prefix, side)), ('class', 'wheel'),
+            ('pos', (0, sgn * WHEEL_Y, WHEEL_R))) for side, sgn in (('left', 1), ('right', -1))]
 
 
 def simbot_body(i, x, y, yaw, actuators):
@@ -473,11 +517,16 @@ def simbot_body(i, x, y, yaw, actuators):
   grip_y = SB_GRIP_GAP / 2 + gy / 2
   top = SB_BODY_Z0 + bz
   eye_z = top + SB_ORB_R
+  grip_x = bx / 2 + gx / 2
+  prop_x = bx / 2 + SB_PROP_L / 2
+  mass = SB_MASS + 3 * SB_GRIP_MASS
+  izz = (box_izz(SB_MASS, bx, by) + 2 * box_izz(SB_GRIP_MASS, gx, gy, grip_x, grip_y) +
+         box_izz(SB_GRIP_MASS, SB_PROP_L, SB_GRIP_GAP, prop_x))
   body = E('body', ('name', p), ('childclass', 'simbot'), ('pos', (x, y, 0)),
-           ('quat', yaw_quat(yaw)), children=[
-      E('freejoint', ('name', p + '_root')),
+           ('quat', yaw_quat(yaw)), children=robot_frame(
+               p, x, y, yaw, mass, izz, SB_BODY_Z0 + bz / 2, actuators) + [
       E('geom', ('name', p + '_chassis'), ('pos', (0, 0, SB_BODY_Z0 + bz / 2)),
-        ('size', (bx / 2, by / 2, bz / 2)), ('mass', SB_MASS), ('material', 'simbot_blue')),
+        ('size', (bx / 2, by / 2, bz / 2)), ('material', 'simbot_blue')),
       E('geom', ('name', p + '_left_gripper'), ('class', 'gripper'),
         ('pos', (bx / 2 + gx / 2, grip_y, SB_GRIP_Z0 + gz / 2)),
         ('size', (gx / 2, gy / 2, gz / 2))),
@@ -491,7 +540,7 @@ def simbot_body(i, x, y, yaw, actuators):
         ('size', (SB_ORB_R,)), ('pos', (0, 0, eye_z)), ('material', 'orb_black')),
       E('site', ('name', p + '_eye'), ('pos', (0, 0, eye_z)), ('size', (0.005,)),
         ('group', 4)),
-  ] + drive(p, actuators))
+  ] + wheels(p))
   return body
 
 
@@ -502,14 +551,15 @@ def beaconbot_body(i, colour, x, y, yaw, actuators):
   mx, my, mz = BEACON_MARKER
   top = SB_BODY_Z0 + bz
   return E('body', ('name', p), ('childclass', 'simbot'), ('pos', (x, y, 0)),
-           ('quat', yaw_quat(yaw)), children=[
-      E('freejoint', ('name', p + '_root')),
+           ('quat', yaw_quat(yaw)), children=robot_frame(
+               p, x, y, yaw, SB_MASS, box_izz(SB_MASS, bx, by), SB_BODY_Z0 + bz / 2,
+               actuators) + [
       E('geom', ('name', p + '_chassis'), ('pos', (0, 0, SB_BODY_Z0 + bz / 2)),
-        ('size', (bx / 2, by / 2, bz / 2)), ('mass', SB_MASS), ('material', 'simbot_blue')),
+        ('size', (bx / 2, by / 2, bz / 2)), ('material', 'simbot_blue')),
       E('geom', ('name', p + '_marker'), ('class', 'visual'), ('type', 'box'),
         ('pos', (0, 0, top + mz / 2)), ('size', (mx / 2, my / 2, mz / 2)),
         ('material', 'beacon_' + colour)),
-  ] + drive(p, actuators))
+  ] + wheels(p))
 
 
 def bupimo_body(i, x, y, yaw, actuators, sensors):
@@ -523,11 +573,14 @@ def bupimo_body(i, x, y, yaw, actuators, sensors):
   eye_z = BP_HGT - BP_SCOPE_H / 2
   mast_top = BP_HGT - BP_SCOPE_H
   tip_x = bx / 2 + gx
+  grip_x = bx / 2 + gx / 2
+  mass = BP_MASS + 2 * SB_GRIP_MASS
+  izz = box_izz(BP_MASS, bx, by) + 2 * box_izz(SB_GRIP_MASS, gx, gy, grip_x, grip_y)
   body = E('body', ('name', p), ('childclass', 'bupimo'), ('pos', (x, y, 0)),
-           ('quat', yaw_quat(yaw)), children=[
-      E('freejoint', ('name', p + '_root')),
+           ('quat', yaw_quat(yaw)), children=robot_frame(
+               p, x, y, yaw, mass, izz, BP_BASE_Z0 + bz / 2, actuators) + [
       E('geom', ('name', p + '_chassis'), ('pos', (0, 0, BP_BASE_Z0 + bz / 2)),
-        ('size', (bx / 2, by / 2, bz / 2)), ('mass', BP_MASS), ('material', 'bupimo_black')),
+        ('size', (bx / 2, by / 2, bz / 2)), ('material', 'bupimo_black')),
       E('geom', ('name', p + '_left_gripper'), ('class', 'gripper'),
         ('pos', (bx / 2 + gx / 2, grip_y, BP_GRIP_Z0 + gz / 2)),
         ('size', (gx / 2, gy / 2, gz / 2))),
@@ -570,7 +623,7 @@ def bupimo_body(i, x, y, yaw, actuators, sensors):
           E('geom', ('name', p + '_flap'), ('class', 'gripper'),
             ('pos', (-gz / 2, 0, 0)), ('size', (gz / 2, BP_GRIP_GAP / 2 - 0.001, 0.002))),
       ]),
-  ] + drive(p, actuators))
+  ] + wheels(p))
   actuators.append(E('position', ('name', p + '_gripper_servo'), ('class', 'gripper_servo'),
                      ('joint', p + '_gripper')))
   for k in range(4):
@@ -586,21 +639,23 @@ def hand_beacon(i, colour, x, y, yaw, actuators):
   p = 'beacon_%d' % i
   bx, by, bz = SB_BODY
   top = SB_BODY_Z0 + bz
+  mass = 0.2
   return E('body', ('name', p), ('childclass', 'bupimo'), ('pos', (x, y, 0)),
-           ('quat', yaw_quat(yaw)), children=[
-      E('freejoint', ('name', p + '_root')),
+           ('quat', yaw_quat(yaw)), children=robot_frame(
+               p, x, y, yaw, mass, box_izz(mass, bx, by), SB_BODY_Z0 + bz / 2, actuators) + [
       E('geom', ('name', p + '_block'), ('pos', (0, 0, SB_BODY_Z0 + bz / 2)),
-        ('size', (bx / 2, by / 2, bz / 2)), ('mass', 0.15), ('material', 'wood')),
+        ('size', (bx / 2, by / 2, bz / 2)), ('material', 'wood')),
       E('geom', ('name', p + '_marker'), ('pos', (0, 0, top + HAND_BEACON[2] / 2)),
-        ('size', tuple(v / 2 for v in HAND_BEACON)), ('mass', 0.05),
-        ('material', 'beacon_' + colour)),
-  ] + drive(p, actuators))
+        ('size', tuple(v / 2 for v in HAND_BEACON)), ('material', 'beacon_' + colour)),
+  ] + wheels(p))
 
 
 def puck(j, x, y, mat):
+  """Puck j at (x, y) on the floor, moving in the plane with the floor's drag (PUCK_TAU)."""
   p = 'puck_%02d' % j
-  return E('body', ('name', p), ('pos', (x, y, PUCK_H / 2)), children=[
-      E('freejoint', ('name', p + '_root')),
+  izz = PUCK_MASS * PUCK_R * PUCK_R / 2
+  return E('body', ('name', p), ('pos', (x, y, PUCK_H / 2)), children=planar_joints(
+      p, x, y, 0.0, PUCK_MASS / PUCK_TAU, izz / PUCK_TAU) + [
       E('geom', ('name', p), ('class', 'puck'), ('material', mat)),
   ])
 

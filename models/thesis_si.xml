@@ -3,7 +3,7 @@
 <!-- World frame: x east, y north; nest at (2.25, 0), source at (-2, 0). -->
 <mujoco model="thesis_si">
   <compiler angle="radian" autolimits="true"/>
-  <option timestep="0.004" cone="pyramidal" jacobian="sparse"/>
+  <option timestep="0.01" cone="pyramidal" jacobian="sparse"/>
   <size nconmax="400" njmax="1600"/>
   <statistic extent="3.6" center="0 0 0"/>
   <visual>
@@ -30,8 +30,8 @@
   <worldbody>
     <!-- Arena (thesis 5.3.1.1): 5 m x 5 m floor; walls 10 cm high outside it; a 5 cm high blue
         bar lines them inside. -->
-    <geom name="floor" type="plane" size="3.5 3.5 0.05" material="floor_grey" condim="3"
-        friction="0.6 0.005 0.0001"/>
+    <geom name="floor" type="plane" size="3.5 3.5 0.05" material="floor_grey" contype="0"
+        conaffinity="0"/>
     <geom name="wall_north" class="arena" pos="0 2.525 0.05" size="2.55 0.025 0.05"
         material="wall_white"/>
     <geom name="wall_south" class="arena" pos="0 -2.525 0.05" size="2.55 0.025 0.05"
@@ -57,9 +57,14 @@
     <!-- Six SimBots on a half circle of radius 0.3 m around the nest, facing out. -->
     <body name="simbot_0" childclass="simbot" pos="2.17235 0.289778 0"
         quat="0.608761 0 0 0.793353">
-      <freejoint name="simbot_0_root"/>
-      <geom name="simbot_0_chassis" pos="0 0 0.025" size="0.05 0.05 0.015" mass="0.25"
-          material="simbot_blue"/>
+      <joint name="simbot_0_x" type="slide" axis="-0.258819 -0.965926 0" ref="2.17235" damping="0"/>
+      <joint name="simbot_0_y" type="slide" axis="0.965926 -0.258819 0" ref="0.289778" damping="0"/>
+      <joint name="simbot_0_yaw" type="hinge" axis="0 0 1" ref="1.8326" damping="0"/>
+      <inertial pos="0 0 0.025" mass="0.265" diaginertia="0.000311608 0.000311608 0.000519347"/>
+      <site name="simbot_0_left_wheel_contact" class="drive" pos="0 0.04 0"/>
+      <site name="simbot_0_right_wheel_contact" class="drive" pos="0 -0.04 0"/>
+      <site name="simbot_0_axle" class="drive" pos="0 0 0"/>
+      <geom name="simbot_0_chassis" pos="0 0 0.025" size="0.05 0.05 0.015" material="simbot_blue"/>
       <geom name="simbot_0_left_gripper" class="gripper" pos="0.085 0.027 0.02"
           size="0.035 0.005 0.015"/>
       <geom name="simbot_0_right_gripper" class="gripper" pos="0.085 -0.027 0.02"
@@ -68,23 +73,18 @@
       <geom name="simbot_0_orb" class="visual" type="sphere" size="0.015" pos="0 0 0.055"
           material="orb_black"/>
       <site name="simbot_0_eye" pos="0 0 0.055" size="0.005" group="4"/>
-      <body name="simbot_0_left_wheel_link" pos="0 0.04 0.02">
-        <joint name="simbot_0_left_wheel" class="wheel"/>
-        <geom name="simbot_0_left_tyre" class="wheel"/>
-        <geom name="simbot_0_left_tyre_visual" class="wheel_visual" material="tyre_black"/>
-      </body>
-      <body name="simbot_0_right_wheel_link" pos="0 -0.04 0.02">
-        <joint name="simbot_0_right_wheel" class="wheel"/>
-        <geom name="simbot_0_right_tyre" class="wheel"/>
-        <geom name="simbot_0_right_tyre_visual" class="wheel_visual" material="tyre_black"/>
-      </body>
-      <geom name="simbot_0_front_caster" class="caster" pos="0.035 0 0.005"/>
-      <geom name="simbot_0_rear_caster" class="caster" pos="-0.035 0 0.005"/>
+      <geom name="simbot_0_left_wheel" class="wheel" pos="0 0.04 0.02"/>
+      <geom name="simbot_0_right_wheel" class="wheel" pos="0 -0.04 0.02"/>
     </body>
     <body name="simbot_1" childclass="simbot" pos="2.03787 0.212132 0" quat="0.382683 0 0 0.92388">
-      <freejoint name="simbot_1_root"/>
-      <geom name="simbot_1_chassis" pos="0 0 0.025" size="0.05 0.05 0.015" mass="0.25"
-          material="simbot_blue"/>
+      <joint name="simbot_1_x" type="slide" axis="-0.707107 -0.707107 0" ref="2.03787" damping="0"/>
+      <joint name="simbot_1_y" type="slide" axis="0.707107 -0.707107 0" ref="0.212132" damping="0"/>
+      <joint name="simbot_1_yaw" type="hinge" axis="0 0 1" ref="2.35619" damping="0"/>
+      <inertial pos="0 0 0.025" mass="0.265" diaginertia="0.000311608 0.000311608 0.000519347"/>
+      <site name="simbot_1_left_wheel_contact" class="drive" pos="0 0.04 0"/>
+      <site name="simbot_1_right_wheel_contact" class="drive" pos="0 -0.04 0"/>
+      <site name="simbot_1_axle" class="drive" pos="0 0 0"/>
+      <geom name="simbot_1_chassis" pos="0 0 0.025" size="0.05 0.05 0.015" material="simbot_blue"/>
       <geom name="simbot_1_left_gripper" class="gripper" pos="0.085 0.027 0.02"
           size="0.035 0.005 0.015"/>
       <geom name="simbot_1_right_gripper" class="gripper" pos="0.085 -0.027 0.02"
@@ -93,24 +93,20 @@
       <geom name="simbot_1_orb" class="visual" type="sphere" size="0.015" pos="0 0 0.055"
           material="orb_black"/>
       <site name="simbot_1_eye" pos="0 0 0.055" size="0.005" group="4"/>
-      <body name="simbot_1_left_wheel_link" pos="0 0.04 0.02">
-        <joint name="simbot_1_left_wheel" class="wheel"/>
-        <geom name="simbot_1_left_tyre" class="wheel"/>
-        <geom name="simbot_1_left_tyre_visual" class="wheel_visual" material="tyre_black"/>
-      </body>
-      <body name="simbot_1_right_wheel_link" pos="0 -0.04 0.02">
-        <joint name="simbot_1_right_wheel" class="wheel"/>
-        <geom name="simbot_1_right_tyre" class="wheel"/>
-        <geom name="simbot_1_right_tyre_visual" class="wheel_visual" material="tyre_black"/>
-      </body>
-      <geom name="simbot_1_front_caster" class="caster" pos="0.035 0 0.005"/>
-      <geom name="simbot_1_rear_caster" class="caster" pos="-0.035 0 0.005"/>
+      <geom name="simbot_1_left_wheel" class="wheel" pos="0 0.04 0.02"/>
+      <geom name="simbot_1_right_wheel" class="wheel" pos="0 -0.04 0.02"/>
     </body>
     <body name="simbot_2" childclass="simbot" pos="1.96022 0.0776457 0"
         quat="0.130526 0 0 0.991445">
-      <freejoint name="simbot_2_root"/>
-      <geom name="simbot_2_chassis" pos="0 0 0.025" size="0.05 0.05 0.015" mass="0.25"
-          material="simbot_blue"/>
+      <joint name="simbot_2_x" type="slide" axis="-0.965926 -0.258819 0" ref="1.96022" damping="0"/>
+      <joint name="simbot_2_y" type="slide" axis="0.258819 -0.965926 0" ref="0.0776457"
+          damping="0"/>
+      <joint name="simbot_2_yaw" type="hinge" axis="0 0 1" ref="2.87979" damping="0"/>
+      <inertial pos="0 0 0.025" mass="0.265" diaginertia="0.000311608 0.000311608 0.000519347"/>
+      <site name="simbot_2_left_wheel_contact" class="drive" pos="0 0.04 0"/>
+      <site name="simbot_2_right_wheel_contact" class="drive" pos="0 -0.04 0"/>
+      <site name="simbot_2_axle" class="drive" pos="0 0 0"/>
+      <geom name="simbot_2_chassis" pos="0 0 0.025" size="0.05 0.05 0.015" material="simbot_blue"/>
       <geom name="simbot_2_left_gripper" class="gripper" pos="0.085 0.027 0.02"
           size="0.035 0.005 0.015"/>
       <geom name="simbot_2_right_gripper" class="gripper" pos="0.085 -0.027 0.02"
@@ -119,24 +115,20 @@
       <geom name="simbot_2_orb" class="visual" type="sphere" size="0.015" pos="0 0 0.055"
           material="orb_black"/>
       <site name="simbot_2_eye" pos="0 0 0.055" size="0.005" group="4"/>
-      <body name="simbot_2_left_wheel_link" pos="0 0.04 0.02">
-        <joint name="simbot_2_left_wheel" class="wheel"/>
-        <geom name="simbot_2_left_tyre" class="wheel"/>
-        <geom name="simbot_2_left_tyre_visual" class="wheel_visual" material="tyre_black"/>
-      </body>
-      <body name="simbot_2_right_wheel_link" pos="0 -0.04 0.02">
-        <joint name="simbot_2_right_wheel" class="wheel"/>
-        <geom name="simbot_2_right_tyre" class="wheel"/>
-        <geom name="simbot_2_right_tyre_visual" class="wheel_visual" material="tyre_black"/>
-      </body>
-      <geom name="simbot_2_front_caster" class="caster" pos="0.035 0 0.005"/>
-      <geom name="simbot_2_rear_caster" class="caster" pos="-0.035 0 0.005"/>
+      <geom name="simbot_2_left_wheel" class="wheel" pos="0 0.04 0.02"/>
+      <geom name="simbot_2_right_wheel" class="wheel" pos="0 -0.04 0.02"/>
     </body>
     <body name="simbot_3" childclass="simbot" pos="1.96022 -0.0776457 0"
         quat="-0.130526 0 0 0.991445">
-      <freejoint name="simbot_3_root"/>
-      <geom name="simbot_3_chassis" pos="0 0 0.025" size="0.05 0.05 0.015" mass="0.25"
-          material="simbot_blue"/>
+      <joint name="simbot_3_x" type="slide" axis="-0.965926 0.258819 0" ref="1.96022" damping="0"/>
+      <joint name="simbot_3_y" type="slide" axis="-0.258819 -0.965926 0" ref="-0.0776457"
+          damping="0"/>
+      <joint name="simbot_3_yaw" type="hinge" axis="0 0 1" ref="3.40339" damping="0"/>
+      <inertial pos="0 0 0.025" mass="0.265" diaginertia="0.000311608 0.000311608 0.000519347"/>
+      <site name="simbot_3_left_wheel_contact" class="drive" pos="0 0.04 0"/>
+      <site name="simbot_3_right_wheel_contact" class="drive" pos="0 -0.04 0"/>
+      <site name="simbot_3_axle" class="drive" pos="0 0 0"/>
+      <geom name="simbot_3_chassis" pos="0 0 0.025" size="0.05 0.05 0.015" material="simbot_blue"/>
       <geom name="simbot_3_left_gripper" class="gripper" pos="0.085 0.027 0.02"
           size="0.035 0.005 0.015"/>
       <geom name="simbot_3_right_gripper" class="gripper" pos="0.085 -0.027 0.02"
@@ -145,24 +137,20 @@
       <geom name="simbot_3_orb" class="visual" type="sphere" size="0.015" pos="0 0 0.055"
           material="orb_black"/>
       <site name="simbot_3_eye" pos="0 0 0.055" size="0.005" group="4"/>
-      <body name="simbot_3_left_wheel_link" pos="0 0.04 0.02">
-        <joint name="simbot_3_left_wheel" class="wheel"/>
-        <geom name="simbot_3_left_tyre" class="wheel"/>
-        <geom name="simbot_3_left_tyre_visual" class="wheel_visual" material="tyre_black"/>
-      </body>
-      <body name="simbot_3_right_wheel_link" pos="0 -0.04 0.02">
-        <joint name="simbot_3_right_wheel" class="wheel"/>
-        <geom name="simbot_3_right_tyre" class="wheel"/>
-        <geom name="simbot_3_right_tyre_visual" class="wheel_visual" material="tyre_black"/>
-      </body>
-      <geom name="simbot_3_front_caster" class="caster" pos="0.035 0 0.005"/>
-      <geom name="simbot_3_rear_caster" class="caster" pos="-0.035 0 0.005"/>
+      <geom name="simbot_3_left_wheel" class="wheel" pos="0 0.04 0.02"/>
+      <geom name="simbot_3_right_wheel" class="wheel" pos="0 -0.04 0.02"/>
     </body>
     <body name="simbot_4" childclass="simbot" pos="2.03787 -0.212132 0"
         quat="-0.382683 0 0 0.92388">
-      <freejoint name="simbot_4_root"/>
-      <geom name="simbot_4_chassis" pos="0 0 0.025" size="0.05 0.05 0.015" mass="0.25"
-          material="simbot_blue"/>
+      <joint name="simbot_4_x" type="slide" axis="-0.707107 0.707107 0" ref="2.03787" damping="0"/>
+      <joint name="simbot_4_y" type="slide" axis="-0.707107 -0.707107 0" ref="-0.212132"
+          damping="0"/>
+      <joint name="simbot_4_yaw" type="hinge" axis="0 0 1" ref="3.92699" damping="0"/>
+      <inertial pos="0 0 0.025" mass="0.265" diaginertia="0.000311608 0.000311608 0.000519347"/>
+      <site name="simbot_4_left_wheel_contact" class="drive" pos="0 0.04 0"/>
+      <site name="simbot_4_right_wheel_contact" class="drive" pos="0 -0.04 0"/>
+      <site name="simbot_4_axle" class="drive" pos="0 0 0"/>
+      <geom name="simbot_4_chassis" pos="0 0 0.025" size="0.05 0.05 0.015" material="simbot_blue"/>
       <geom name="simbot_4_left_gripper" class="gripper" pos="0.085 0.027 0.02"
           size="0.035 0.005 0.015"/>
       <geom name="simbot_4_right_gripper" class="gripper" pos="0.085 -0.027 0.02"
@@ -171,24 +159,20 @@
       <geom name="simbot_4_orb" class="visual" type="sphere" size="0.015" pos="0 0 0.055"
           material="orb_black"/>
       <site name="simbot_4_eye" pos="0 0 0.055" size="0.005" group="4"/>
-      <body name="simbot_4_left_wheel_link" pos="0 0.04 0.02">
-        <joint name="simbot_4_left_wheel" class="wheel"/>
-        <geom name="simbot_4_left_tyre" class="wheel"/>
-        <geom name="simbot_4_left_tyre_visual" class="wheel_visual" material="tyre_black"/>
-      </body>
-      <body name="simbot_4_right_wheel_link" pos="0 -0.04 0.02">
-        <joint name="simbot_4_right_wheel" class="wheel"/>
-        <geom name="simbot_4_right_tyre" class="wheel"/>
-        <geom name="simbot_4_right_tyre_visual" class="wheel_visual" material="tyre_black"/>
-      </body>
-      <geom name="simbot_4_front_caster" class="caster" pos="0.035 0 0.005"/>
-      <geom name="simbot_4_rear_caster" class="caster" pos="-0.035 0 0.005"/>
+      <geom name="simbot_4_left_wheel" class="wheel" pos="0 0.04 0.02"/>
+      <geom name="simbot_4_right_wheel" class="wheel" pos="0 -0.04 0.02"/>
     </body>
     <body name="simbot_5" childclass="simbot" pos="2.17235 -0.289778 0"
         quat="-0.608761 0 0 0.793353">
-      <freejoint name="simbot_5_root"/>
-      <geom name="simbot_5_chassis" pos="0 0 0.025" size="0.05 0.05 0.015" mass="0.25"
-          material="simbot_blue"/>
+      <joint name="simbot_5_x" type="slide" axis="-0.258819 0.965926 0" ref="2.17235" damping="0"/>
+      <joint name="simbot_5_y" type="slide" axis="-0.965926 -0.258819 0" ref="-0.289778"
+          damping="0"/>
+      <joint name="simbot_5_yaw" type="hinge" axis="0 0 1" ref="4.45059" damping="0"/>
+      <inertial pos="0 0 0.025" mass="0.265" diaginertia="0.000311608 0.000311608 0.000519347"/>
+      <site name="simbot_5_left_wheel_contact" class="drive" pos="0 0.04 0"/>
+      <site name="simbot_5_right_wheel_contact" class="drive" pos="0 -0.04 0"/>
+      <site name="simbot_5_axle" class="drive" pos="0 0 0"/>
+      <geom name="simbot_5_chassis" pos="0 0 0.025" size="0.05 0.05 0.015" material="simbot_blue"/>
       <geom name="simbot_5_left_gripper" class="gripper" pos="0.085 0.027 0.02"
           size="0.035 0.005 0.015"/>
       <geom name="simbot_5_right_gripper" class="gripper" pos="0.085 -0.027 0.02"
@@ -197,155 +181,229 @@
       <geom name="simbot_5_orb" class="visual" type="sphere" size="0.015" pos="0 0 0.055"
           material="orb_black"/>
       <site name="simbot_5_eye" pos="0 0 0.055" size="0.005" group="4"/>
-      <body name="simbot_5_left_wheel_link" pos="0 0.04 0.02">
-        <joint name="simbot_5_left_wheel" class="wheel"/>
-        <geom name="simbot_5_left_tyre" class="wheel"/>
-        <geom name="simbot_5_left_tyre_visual" class="wheel_visual" material="tyre_black"/>
-      </body>
-      <body name="simbot_5_right_wheel_link" pos="0 -0.04 0.02">
-        <joint name="simbot_5_right_wheel" class="wheel"/>
-        <geom name="simbot_5_right_tyre" class="wheel"/>
-        <geom name="simbot_5_right_tyre_visual" class="wheel_visual" material="tyre_black"/>
-      </body>
-      <geom name="simbot_5_front_caster" class="caster" pos="0.035 0 0.005"/>
-      <geom name="simbot_5_rear_caster" class="caster" pos="-0.035 0 0.005"/>
+      <geom name="simbot_5_left_wheel" class="wheel" pos="0 0.04 0.02"/>
+      <geom name="simbot_5_right_wheel" class="wheel" pos="0 -0.04 0.02"/>
     </body>
     <!-- Pucks: 3 in play within 0.75 m of the source; the other 27 parked in a row on the floor
         3.25 m south of the south wall (y = -5.75): beyond every camera's far distance (3 m), so
         no face ever draws them. -->
     <body name="puck_00" pos="-1.8 0.12 0.015">
-      <freejoint name="puck_00_root"/>
+      <joint name="puck_00_x" type="slide" axis="1 0 0" ref="-1.8" damping="2"/>
+      <joint name="puck_00_y" type="slide" axis="0 1 0" ref="0.12" damping="2"/>
+      <joint name="puck_00_yaw" type="hinge" axis="0 0 1" ref="0" damping="0.0004"/>
       <geom name="puck_00" class="puck" material="puck_red"/>
     </body>
     <body name="puck_01" pos="-1.8 -0.12 0.015">
-      <freejoint name="puck_01_root"/>
+      <joint name="puck_01_x" type="slide" axis="1 0 0" ref="-1.8" damping="2"/>
+      <joint name="puck_01_y" type="slide" axis="0 1 0" ref="-0.12" damping="2"/>
+      <joint name="puck_01_yaw" type="hinge" axis="0 0 1" ref="0" damping="0.0004"/>
       <geom name="puck_01" class="puck" material="puck_red"/>
     </body>
     <body name="puck_02" pos="-1.7 0 0.015">
-      <freejoint name="puck_02_root"/>
+      <joint name="puck_02_x" type="slide" axis="1 0 0" ref="-1.7" damping="2"/>
+      <joint name="puck_02_y" type="slide" axis="0 1 0" ref="0" damping="2"/>
+      <joint name="puck_02_yaw" type="hinge" axis="0 0 1" ref="0" damping="0.0004"/>
       <geom name="puck_02" class="puck" material="puck_red"/>
     </body>
     <body name="puck_03" pos="-1.3 -5.75 0.015">
-      <freejoint name="puck_03_root"/>
+      <joint name="puck_03_x" type="slide" axis="1 0 0" ref="-1.3" damping="2"/>
+      <joint name="puck_03_y" type="slide" axis="0 1 0" ref="-5.75" damping="2"/>
+      <joint name="puck_03_yaw" type="hinge" axis="0 0 1" ref="0" damping="0.0004"/>
       <geom name="puck_03" class="puck" material="puck_red"/>
     </body>
     <body name="puck_04" pos="-1.2 -5.75 0.015">
-      <freejoint name="puck_04_root"/>
+      <joint name="puck_04_x" type="slide" axis="1 0 0" ref="-1.2" damping="2"/>
+      <joint name="puck_04_y" type="slide" axis="0 1 0" ref="-5.75" damping="2"/>
+      <joint name="puck_04_yaw" type="hinge" axis="0 0 1" ref="0" damping="0.0004"/>
       <geom name="puck_04" class="puck" material="puck_red"/>
     </body>
     <body name="puck_05" pos="-1.1 -5.75 0.015">
-      <freejoint name="puck_05_root"/>
+      <joint name="puck_05_x" type="slide" axis="1 0 0" ref="-1.1" damping="2"/>
+      <joint name="puck_05_y" type="slide" axis="0 1 0" ref="-5.75" damping="2"/>
+      <joint name="puck_05_yaw" type="hinge" axis="0 0 1" ref="0" damping="0.0004"/>
       <geom name="puck_05" class="puck" material="puck_red"/>
     </body>
     <body name="puck_06" pos="-1 -5.75 0.015">
-      <freejoint name="puck_06_root"/>
+      <joint name="puck_06_x" type="slide" axis="1 0 0" ref="-1" damping="2"/>
+      <joint name="puck_06_y" type="slide" axis="0 1 0" ref="-5.75" damping="2"/>
+      <joint name="puck_06_yaw" type="hinge" axis="0 0 1" ref="0" damping="0.0004"/>
       <geom name="puck_06" class="puck" material="puck_red"/>
     </body>
     <body name="puck_07" pos="-0.9 -5.75 0.015">
-      <freejoint name="puck_07_root"/>
+      <joint name="puck_07_x" type="slide" axis="1 0 0" ref="-0.9" damping="2"/>
+      <joint name="puck_07_y" type="slide" axis="0 1 0" ref="-5.75" damping="2"/>
+      <joint name="puck_07_yaw" type="hinge" axis="0 0 1" ref="0" damping="0.0004"/>
       <geom name="puck_07" class="puck" material="puck_red"/>
     </body>
     <body name="puck_08" pos="-0.8 -5.75 0.015">
-      <freejoint name="puck_08_root"/>
+      <joint name="puck_08_x" type="slide" axis="1 0 0" ref="-0.8" damping="2"/>
+      <joint name="puck_08_y" type="slide" axis="0 1 0" ref="-5.75" damping="2"/>
+      <joint name="puck_08_yaw" type="hinge" axis="0 0 1" ref="0" damping="0.0004"/>
       <geom name="puck_08" class="puck" material="puck_red"/>
     </body>
     <body name="puck_09" pos="-0.7 -5.75 0.015">
-      <freejoint name="puck_09_root"/>
+      <joint name="puck_09_x" type="slide" axis="1 0 0" ref="-0.7" damping="2"/>
+      <joint name="puck_09_y" type="slide" axis="0 1 0" ref="-5.75" damping="2"/>
+      <joint name="puck_09_yaw" type="hinge" axis="0 0 1" ref="0" damping="0.0004"/>
       <geom name="puck_09" class="puck" material="puck_red"/>
     </body>
     <body name="puck_10" pos="-0.6 -5.75 0.015">
-      <freejoint name="puck_10_root"/>
+      <joint name="puck_10_x" type="slide" axis="1 0 0" ref="-0.6" damping="2"/>
+      <joint name="puck_10_y" type="slide" axis="0 1 0" ref="-5.75" damping="2"/>
+      <joint name="puck_10_yaw" type="hinge" axis="0 0 1" ref="0" damping="0.0004"/>
       <geom name="puck_10" class="puck" material="puck_red"/>
     </body>
     <body name="puck_11" pos="-0.5 -5.75 0.015">
-      <freejoint name="puck_11_root"/>
+      <joint name="puck_11_x" type="slide" axis="1 0 0" ref="-0.5" damping="2"/>
+      <joint name="puck_11_y" type="slide" axis="0 1 0" ref="-5.75" damping="2"/>
+      <joint name="puck_11_yaw" type="hinge" axis="0 0 1" ref="0" damping="0.0004"/>
       <geom name="puck_11" class="puck" material="puck_red"/>
     </body>
     <body name="puck_12" pos="-0.4 -5.75 0.015">
-      <freejoint name="puck_12_root"/>
+      <joint name="puck_12_x" type="slide" axis="1 0 0" ref="-0.4" damping="2"/>
+      <joint name="puck_12_y" type="slide" axis="0 1 0" ref="-5.75" damping="2"/>
+      <joint name="puck_12_yaw" type="hinge" axis="0 0 1" ref="0" damping="0.0004"/>
       <geom name="puck_12" class="puck" material="puck_red"/>
     </body>
     <body name="puck_13" pos="-0.3 -5.75 0.015">
-      <freejoint name="puck_13_root"/>
+      <joint name="puck_13_x" type="slide" axis="1 0 0" ref="-0.3" damping="2"/>
+      <joint name="puck_13_y" type="slide" axis="0 1 0" ref="-5.75" damping="2"/>
+      <joint name="puck_13_yaw" type="hinge" axis="0 0 1" ref="0" damping="0.0004"/>
       <geom name="puck_13" class="puck" material="puck_red"/>
     </body>
     <body name="puck_14" pos="-0.2 -5.75 0.015">
-      <freejoint name="puck_14_root"/>
+      <joint name="puck_14_x" type="slide" axis="1 0 0" ref="-0.2" damping="2"/>
+      <joint name="puck_14_y" type="slide" axis="0 1 0" ref="-5.75" damping="2"/>
+      <joint name="puck_14_yaw" type="hinge" axis="0 0 1" ref="0" damping="0.0004"/>
       <geom name="puck_14" class="puck" material="puck_red"/>
     </body>
     <body name="puck_15" pos="-0.1 -5.75 0.015">
-      <freejoint name="puck_15_root"/>
+      <joint name="puck_15_x" type="slide" axis="1 0 0" ref="-0.1" damping="2"/>
+      <joint name="puck_15_y" type="slide" axis="0 1 0" ref="-5.75" damping="2"/>
+      <joint name="puck_15_yaw" type="hinge" axis="0 0 1" ref="0" damping="0.0004"/>
       <geom name="puck_15" class="puck" material="puck_red"/>
     </body>
     <body name="puck_16" pos="0 -5.75 0.015">
-      <freejoint name="puck_16_root"/>
+      <joint name="puck_16_x" type="slide" axis="1 0 0" ref="0" damping="2"/>
+      <joint name="puck_16_y" type="slide" axis="0 1 0" ref="-5.75" damping="2"/>
+      <joint name="puck_16_yaw" type="hinge" axis="0 0 1" ref="0" damping="0.0004"/>
       <geom name="puck_16" class="puck" material="puck_red"/>
     </body>
     <body name="puck_17" pos="0.1 -5.75 0.015">
-      <freejoint name="puck_17_root"/>
+      <joint name="puck_17_x" type="slide" axis="1 0 0" ref="0.1" damping="2"/>
+      <joint name="puck_17_y" type="slide" axis="0 1 0" ref="-5.75" damping="2"/>
+      <joint name="puck_17_yaw" type="hinge" axis="0 0 1" ref="0" damping="0.0004"/>
       <geom name="puck_17" class="puck" material="puck_red"/>
     </body>
     <body name="puck_18" pos="0.2 -5.75 0.015">
-      <freejoint name="puck_18_root"/>
+      <joint name="puck_18_x" type="slide" axis="1 0 0" ref="0.2" damping="2"/>
+      <joint name="puck_18_y" type="slide" axis="0 1 0" ref="-5.75" damping="2"/>
+      <joint name="puck_18_yaw" type="hinge" axis="0 0 1" ref="0" damping="0.0004"/>
       <geom name="puck_18" class="puck" material="puck_red"/>
     </body>
     <body name="puck_19" pos="0.3 -5.75 0.015">
-      <freejoint name="puck_19_root"/>
+      <joint name="puck_19_x" type="slide" axis="1 0 0" ref="0.3" damping="2"/>
+      <joint name="puck_19_y" type="slide" axis="0 1 0" ref="-5.75" damping="2"/>
+      <joint name="puck_19_yaw" type="hinge" axis="0 0 1" ref="0" damping="0.0004"/>
       <geom name="puck_19" class="puck" material="puck_red"/>
     </body>
     <body name="puck_20" pos="0.4 -5.75 0.015">
-      <freejoint name="puck_20_root"/>
+      <joint name="puck_20_x" type="slide" axis="1 0 0" ref="0.4" damping="2"/>
+      <joint name="puck_20_y" type="slide" axis="0 1 0" ref="-5.75" damping="2"/>
+      <joint name="puck_20_yaw" type="hinge" axis="0 0 1" ref="0" damping="0.0004"/>
       <geom name="puck_20" class="puck" material="puck_red"/>
     </body>
     <body name="puck_21" pos="0.5 -5.75 0.015">
-      <freejoint name="puck_21_root"/>
+      <joint name="puck_21_x" type="slide" axis="1 0 0" ref="0.5" damping="2"/>
+      <joint name="puck_21_y" type="slide" axis="0 1 0" ref="-5.75" damping="2"/>
+      <joint name="puck_21_yaw" type="hinge" axis="0 0 1" ref="0" damping="0.0004"/>
       <geom name="puck_21" class="puck" material="puck_red"/>
     </body>
     <body name="puck_22" pos="0.6 -5.75 0.015">
-      <freejoint name="puck_22_root"/>
+      <joint name="puck_22_x" type="slide" axis="1 0 0" ref="0.6" damping="2"/>
+      <joint name="puck_22_y" type="slide" axis="0 1 0" ref="-5.75" damping="2"/>
+      <joint name="puck_22_yaw" type="hinge" axis="0 0 1" ref="0" damping="0.0004"/>
       <geom name="puck_22" class="puck" material="puck_red"/>
     </body>
     <body name="puck_23" pos="0.7 -5.75 0.015">
-      <freejoint name="puck_23_root"/>
+      <joint name="puck_23_x" type="slide" axis="1 0 0" ref="0.7" damping="2"/>
+      <joint name="puck_23_y" type="slide" axis="0 1 0" ref="-5.75" damping="2"/>
+      <joint name="puck_23_yaw" type="hinge" axis="0 0 1" ref="0" damping="0.0004"/>
       <geom name="puck_23" class="puck" material="puck_red"/>
     </body>
     <body name="puck_24" pos="0.8 -5.75 0.015">
-      <freejoint name="puck_24_root"/>
+      <joint name="puck_24_x" type="slide" axis="1 0 0" ref="0.8" damping="2"/>
+      <joint name="puck_24_y" type="slide" axis="0 1 0" ref="-5.75" damping="2"/>
+      <joint name="puck_24_yaw" type="hinge" axis="0 0 1" ref="0" damping="0.0004"/>
       <geom name="puck_24" class="puck" material="puck_red"/>
     </body>
     <body name="puck_25" pos="0.9 -5.75 0.015">
-      <freejoint name="puck_25_root"/>
+      <joint name="puck_25_x" type="slide" axis="1 0 0" ref="0.9" damping="2"/>
+      <joint name="puck_25_y" type="slide" axis="0 1 0" ref="-5.75" damping="2"/>
+      <joint name="puck_25_yaw" type="hinge" axis="0 0 1" ref="0" damping="0.0004"/>
       <geom name="puck_25" class="puck" material="puck_red"/>
     </body>
     <body name="puck_26" pos="1 -5.75 0.015">
-      <freejoint name="puck_26_root"/>
+      <joint name="puck_26_x" type="slide" axis="1 0 0" ref="1" damping="2"/>
+      <joint name="puck_26_y" type="slide" axis="0 1 0" ref="-5.75" damping="2"/>
+      <joint name="puck_26_yaw" type="hinge" axis="0 0 1" ref="0" damping="0.0004"/>
       <geom name="puck_26" class="puck" material="puck_red"/>
     </body>
     <body name="puck_27" pos="1.1 -5.75 0.015">
-      <freejoint name="puck_27_root"/>
+      <joint name="puck_27_x" type="slide" axis="1 0 0" ref="1.1" damping="2"/>
+      <joint name="puck_27_y" type="slide" axis="0 1 0" ref="-5.75" damping="2"/>
+      <joint name="puck_27_yaw" type="hinge" axis="0 0 1" ref="0" damping="0.0004"/>
       <geom name="puck_27" class="puck" material="puck_red"/>
     </body>
     <body name="puck_28" pos="1.2 -5.75 0.015">
-      <freejoint name="puck_28_root"/>
+      <joint name="puck_28_x" type="slide" axis="1 0 0" ref="1.2" damping="2"/>
+      <joint name="puck_28_y" type="slide" axis="0 1 0" ref="-5.75" damping="2"/>
+      <joint name="puck_28_yaw" type="hinge" axis="0 0 1" ref="0" damping="0.0004"/>
       <geom name="puck_28" class="puck" material="puck_red"/>
     </body>
     <body name="puck_29" pos="1.3 -5.75 0.015">
-      <freejoint name="puck_29_root"/>
+      <joint name="puck_29_x" type="slide" axis="1 0 0" ref="1.3" damping="2"/>
+      <joint name="puck_29_y" type="slide" axis="0 1 0" ref="-5.75" damping="2"/>
+      <joint name="puck_29_yaw" type="hinge" axis="0 0 1" ref="0" damping="0.0004"/>
       <geom name="puck_29" class="puck" material="puck_red"/>
     </body>
   </worldbody>
   <actuator>
-    <velocity name="simbot_0_left_motor" class="wheel" joint="simbot_0_left_wheel"/>
-    <velocity name="simbot_0_right_motor" class="wheel" joint="simbot_0_right_wheel"/>
-    <velocity name="simbot_1_left_motor" class="wheel" joint="simbot_1_left_wheel"/>
-    <velocity name="simbot_1_right_motor" class="wheel" joint="simbot_1_right_wheel"/>
-    <velocity name="simbot_2_left_motor" class="wheel" joint="simbot_2_left_wheel"/>
-    <velocity name="simbot_2_right_motor" class="wheel" joint="simbot_2_right_wheel"/>
-    <velocity name="simbot_3_left_motor" class="wheel" joint="simbot_3_left_wheel"/>
-    <velocity name="simbot_3_right_motor" class="wheel" joint="simbot_3_right_wheel"/>
-    <velocity name="simbot_4_left_motor" class="wheel" joint="simbot_4_left_wheel"/>
-    <velocity name="simbot_4_right_motor" class="wheel" joint="simbot_4_right_wheel"/>
-    <velocity name="simbot_5_left_motor" class="wheel" joint="simbot_5_left_wheel"/>
-    <velocity name="simbot_5_right_motor" class="wheel" joint="simbot_5_right_wheel"/>
+    <velocity name="simbot_0_left_motor" class="drive" site="simbot_0_left_wheel_contact"
+        kv="13.25" forcerange="-1.29983 1.29983"/>
+    <velocity name="simbot_0_right_motor" class="drive" site="simbot_0_right_wheel_contact"
+        kv="13.25" forcerange="-1.29983 1.29983"/>
+    <velocity name="simbot_0_lateral" class="drive" site="simbot_0_axle" gear="0 1 0 0 0 0"
+        kv="26.5" ctrlrange="0 0" forcerange="-2.59965 2.59965"/>
+    <velocity name="simbot_1_left_motor" class="drive" site="simbot_1_left_wheel_contact"
+        kv="13.25" forcerange="-1.29983 1.29983"/>
+    <velocity name="simbot_1_right_motor" class="drive" site="simbot_1_right_wheel_contact"
+        kv="13.25" forcerange="-1.29983 1.29983"/>
+    <velocity name="simbot_1_lateral" class="drive" site="simbot_1_axle" gear="0 1 0 0 0 0"
+        kv="26.5" ctrlrange="0 0" forcerange="-2.59965 2.59965"/>
+    <velocity name="simbot_2_left_motor" class="drive" site="simbot_2_left_wheel_contact"
+        kv="13.25" forcerange="-1.29983 1.29983"/>
+    <velocity name="simbot_2_right_motor" class="drive" site="simbot_2_right_wheel_contact"
+        kv="13.25" forcerange="-1.29983 1.29983"/>
+    <velocity name="simbot_2_lateral" class="drive" site="simbot_2_axle" gear="0 1 0 0 0 0"
+        kv="26.5" ctrlrange="0 0" forcerange="-2.59965 2.59965"/>
+    <velocity name="simbot_3_left_motor" class="drive" site="simbot_3_left_wheel_contact"
+        kv="13.25" forcerange="-1.29983 1.29983"/>
+    <velocity name="simbot_3_right_motor" class="drive" site="simbot_3_right_wheel_contact"
+        kv="13.25" forcerange="-1.29983 1.29983"/>
+    <velocity name="simbot_3_lateral" class="drive" site="simbot_3_axle" gear="0 1 0 0 0 0"
+        kv="26.5" ctrlrange="0 0" forcerange="-2.59965 2.59965"/>
+    <velocity name="simbot_4_left_motor" class="drive" site="simbot_4_left_wheel_contact"
+        kv="13.25" forcerange="-1.29983 1.29983"/>
+    <velocity name="simbot_4_right_motor" class="drive" site="simbot_4_right_wheel_contact"
+        kv="13.25" forcerange="-1.29983 1.29983"/>
+    <velocity name="simbot_4_lateral" class="drive" site="simbot_4_axle" gear="0 1 0 0 0 0"
+        kv="26.5" ctrlrange="0 0" forcerange="-2.59965 2.59965"/>
+    <velocity name="simbot_5_left_motor" class="drive" site="simbot_5_left_wheel_contact"
+        kv="13.25" forcerange="-1.29983 1.29983"/>
+    <velocity name="simbot_5_right_motor" class="drive" site="simbot_5_right_wheel_contact"
+        kv="13.25" forcerange="-1.29983 1.29983"/>
+    <velocity name="simbot_5_lateral" class="drive" site="simbot_5_axle" gear="0 1 0 0 0 0"
+        kv="26.5" ctrlrange="0 0" forcerange="-2.59965 2.59965"/>
   </actuator>
 </mujoco>

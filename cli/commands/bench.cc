@@ -163,17 +163,29 @@ std::string AddRobots(const std::string& xml, const mjModel* m, const mjData* d,
     const std::string name = prefix + std::to_string(first + k);
     std::string copy = std::regex_replace(block, std::regex("\"" + proto + "\""), "\"" + name + "\"");
     copy = std::regex_replace(copy, std::regex("\"" + proto + "_"), "\"" + name + "_");
-    // New pose in the opening tag.
+    // New position in the opening tag, heading as the prototype's (the planar joints' slide axes
+    // are written in the body's frame); the x and y slides' refs follow, so that qpos stays the
+    // world position.
     const size_t tag_end = copy.find('>');
     std::string tag = copy.substr(0, tag_end);
-    const double yaw = 0.9 * k;
-    std::ostringstream pose;
-    pose << "pos=\"" << cells[k][0] << " " << cells[k][1] << " 0\" quat=\"" << std::cos(yaw / 2)
-         << " 0 0 " << std::sin(yaw / 2) << "\"";
-    tag = std::regex_replace(tag, std::regex("\\s+quat=\"[^\"]*\""), "");
-    tag = std::regex_replace(tag, std::regex("\\s+euler=\"[^\"]*\""), "");
-    tag = std::regex_replace(tag, std::regex("pos=\"[^\"]*\""), pose.str());
-    added += tag + copy.substr(tag_end) + "\n";
+    std::ostringstream pos;
+    pos << "pos=\"" << cells[k][0] << " " << cells[k][1] << " 0\"";
+    tag = std::regex_replace(tag, std::regex("pos=\"[^\"]*\""), pos.str());
+    std::string rest = copy.substr(tag_end);
+    for (int axis = 0; axis < 2; ++axis) {
+      const std::string joint = "name=\"" + name + (axis == 0 ? "_x" : "_y") + "\"";
+      const size_t at = rest.find(joint);
+      if (at == std::string::npos) throw BadInput("no joint " + joint + " in the robot's copy");
+      const size_t ref = rest.find("ref=\"", at);
+      const size_t ref_end = rest.find('"', ref + 5);
+      if (ref == std::string::npos || ref_end == std::string::npos) {
+        throw BadInput("joint " + joint + " has no ref in the scene text");
+      }
+      std::ostringstream value;
+      value << cells[k][axis];
+      rest.replace(ref + 5, ref_end - ref - 5, value.str());
+    }
+    added += tag + rest + "\n";
     names->push_back(name);
   }
   std::string out = xml;
@@ -403,8 +415,7 @@ int BenchMarkers(const BenchArgs& a, BenchScene& b) {
   }
   if (lo_y > 1e8) lo_y = -1.0;
   mjtNum* q = d->qpos + c.robots[0].qpos_adr;
-  q[0] = 0, q[1] = lo_y + 0.3;
-  q[3] = std::cos(kPiOver4), q[4] = 0, q[5] = 0, q[6] = std::sin(kPiOver4);  // yaw 90 degrees
+  q[0] = 0, q[1] = lo_y + 0.3, q[2] = 2 * kPiOver4;  // facing north
   mj_forward(m, d.get());
   const int eye = mj_name2id(m, mjOBJ_SITE, (c.robots[0].name + "_eye").c_str());
   const double ex = d->site_xpos[3 * eye], ey = d->site_xpos[3 * eye + 1];

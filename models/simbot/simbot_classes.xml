@@ -26,18 +26,12 @@
       <geom group="3" condim="3" friction="0.6 0.005 0.0001"/>
     </default>
     <default class="wheel">
-      <joint type="hinge" axis="0 1 0" damping="0" armature="0.0001" frictionloss="0"/>
-      <velocity kv="0.03" ctrlrange="-15 15" forcerange="-0.1 0.1"/>
-      <geom type="ellipsoid" size="0.02 0.005 0.02" mass="0.01" condim="3"
-          friction="1 0.005 0.0001" group="3" material="tyre_black"/>
-      <default class="wheel_visual">
-        <geom type="cylinder" size="0.02 0.005" euler="1.5708 0 0" contype="0" conaffinity="0"
-            group="2" mass="0"/>
-      </default>
+      <geom type="cylinder" size="0.02 0.005" euler="1.5708 0 0" contype="0" conaffinity="0"
+          group="2" density="0" material="tyre_black"/>
     </default>
-    <default class="caster">
-      <geom type="sphere" size="0.005" condim="1" friction="0 0 0" priority="1" group="3"
-          mass="0.002" material="tyre_black"/>
+    <default class="drive">
+      <velocity ctrlrange="-0.3 0.3"/>
+      <site type="sphere" size="0.004" group="4"/>
     </default>
     <default class="flat_marker">
       <geom type="box" contype="0" conaffinity="0" group="2" density="0"/>
@@ -46,7 +40,6 @@
       <geom type="box" condim="3" friction="0.6 0.005 0.0001" group="0"/>
     </default>
     <default class="puck">
-      <joint type="free" damping="0"/>
       <geom type="cylinder" size="0.02 0.015" mass="0.02" condim="3" friction="0.1 0.005 0.0001"
           group="0"/>
     </default>

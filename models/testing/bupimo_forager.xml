@@ -5,7 +5,7 @@
     (x = 0.94). -->
 <mujoco model="bupimo_forager">
   <compiler angle="radian" autolimits="true"/>
-  <option timestep="0.004" cone="pyramidal" jacobian="sparse"/>
+  <option timestep="0.01" cone="pyramidal" jacobian="sparse"/>
   <size nconmax="300" njmax="1200"/>
   <statistic extent="1.3" center="0 0 0"/>
   <visual>
@@ -41,8 +41,8 @@
   <worldbody>
     <!-- Arena (thesis 5.3.2.1): 188 cm square; black walls 15.5 cm high inside a 32 cm white
         frame. -->
-    <geom name="floor" type="plane" size="1.54 1.54 0.05" material="floor_grey" condim="3"
-        friction="0.6 0.005 0.0001"/>
+    <geom name="floor" type="plane" size="1.54 1.54 0.05" material="floor_grey" contype="0"
+        conaffinity="0"/>
     <geom name="frame_north" class="arena" pos="0 0.975 0.16" size="1 0.025 0.16"
         material="frame_white"/>
     <geom name="frame_south" class="arena" pos="0 -0.975 0.16" size="1 0.025 0.16"
@@ -67,9 +67,14 @@
         size="0.07 0.07 0.002" material="source_marker"/>
     <!-- One Bupimo 55 cm from the source wall, facing it. -->
     <body name="bupimo_0" childclass="bupimo" pos="-0.39 0 0" quat="6.12323e-17 0 0 1">
-      <freejoint name="bupimo_0_root"/>
-      <geom name="bupimo_0_chassis" pos="0 0 0.025" size="0.05 0.05 0.015" mass="0.45"
-          material="bupimo_black"/>
+      <joint name="bupimo_0_x" type="slide" axis="-1 -1.22465e-16 0" ref="-0.39" damping="0"/>
+      <joint name="bupimo_0_y" type="slide" axis="1.22465e-16 -1 0" ref="0" damping="0"/>
+      <joint name="bupimo_0_yaw" type="hinge" axis="0 0 1" ref="3.14159" damping="0"/>
+      <inertial pos="0 0 0.025" mass="0.46" diaginertia="0.000500224 0.000500224 0.000833707"/>
+      <site name="bupimo_0_left_wheel_contact" class="drive" pos="0 0.04 0"/>
+      <site name="bupimo_0_right_wheel_contact" class="drive" pos="0 -0.04 0"/>
+      <site name="bupimo_0_axle" class="drive" pos="0 0 0"/>
+      <geom name="bupimo_0_chassis" pos="0 0 0.025" size="0.05 0.05 0.015" material="bupimo_black"/>
       <geom name="bupimo_0_left_gripper" class="gripper" pos="0.085 0.027 0.02"
           size="0.035 0.005 0.015"/>
       <geom name="bupimo_0_right_gripper" class="gripper" pos="0.085 -0.027 0.02"
@@ -92,32 +97,30 @@
         <joint name="bupimo_0_gripper" class="gripper_servo"/>
         <geom name="bupimo_0_flap" class="gripper" pos="-0.015 0 0" size="0.015 0.021 0.002"/>
       </body>
-      <body name="bupimo_0_left_wheel_link" pos="0 0.04 0.02">
-        <joint name="bupimo_0_left_wheel" class="wheel"/>
-        <geom name="bupimo_0_left_tyre" class="wheel"/>
-        <geom name="bupimo_0_left_tyre_visual" class="wheel_visual" material="tyre_black"/>
-      </body>
-      <body name="bupimo_0_right_wheel_link" pos="0 -0.04 0.02">
-        <joint name="bupimo_0_right_wheel" class="wheel"/>
-        <geom name="bupimo_0_right_tyre" class="wheel"/>
-        <geom name="bupimo_0_right_tyre_visual" class="wheel_visual" material="tyre_black"/>
-      </body>
-      <geom name="bupimo_0_front_caster" class="caster" pos="0.035 0 0.005"/>
-      <geom name="bupimo_0_rear_caster" class="caster" pos="-0.035 0 0.005"/>
+      <geom name="bupimo_0_left_wheel" class="wheel" pos="0 0.04 0.02"/>
+      <geom name="bupimo_0_right_wheel" class="wheel" pos="0 -0.04 0.02"/>
     </body>
     <!-- Two pucks in front of the source, as in the Bupimo scenes; none parked. -->
     <body name="puck_00" pos="-0.74 0.07 0.015">
-      <freejoint name="puck_00_root"/>
+      <joint name="puck_00_x" type="slide" axis="1 0 0" ref="-0.74" damping="2"/>
+      <joint name="puck_00_y" type="slide" axis="0 1 0" ref="0.07" damping="2"/>
+      <joint name="puck_00_yaw" type="hinge" axis="0 0 1" ref="0" damping="0.0004"/>
       <geom name="puck_00" class="puck" material="puck_green"/>
     </body>
     <body name="puck_01" pos="-0.74 -0.07 0.015">
-      <freejoint name="puck_01_root"/>
+      <joint name="puck_01_x" type="slide" axis="1 0 0" ref="-0.74" damping="2"/>
+      <joint name="puck_01_y" type="slide" axis="0 1 0" ref="-0.07" damping="2"/>
+      <joint name="puck_01_yaw" type="hinge" axis="0 0 1" ref="0" damping="0.0004"/>
       <geom name="puck_01" class="puck" material="puck_green"/>
     </body>
   </worldbody>
   <actuator>
-    <velocity name="bupimo_0_left_motor" class="wheel" joint="bupimo_0_left_wheel"/>
-    <velocity name="bupimo_0_right_motor" class="wheel" joint="bupimo_0_right_wheel"/>
+    <velocity name="bupimo_0_left_motor" class="drive" site="bupimo_0_left_wheel_contact" kv="23"
+        forcerange="-2.2563 2.2563"/>
+    <velocity name="bupimo_0_right_motor" class="drive" site="bupimo_0_right_wheel_contact"
+        kv="23" forcerange="-2.2563 2.2563"/>
+    <velocity name="bupimo_0_lateral" class="drive" site="bupimo_0_axle" gear="0 1 0 0 0 0"
+        kv="46" ctrlrange="0 0" forcerange="-4.5126 4.5126"/>
     <position name="bupimo_0_gripper_servo" class="gripper_servo" joint="bupimo_0_gripper"/>
   </actuator>
   <sensor>

@@ -3,7 +3,7 @@
 <!-- nest at (0.75, 0), source at (-0.5, 0), 3 pucks next to the source. -->
 <mujoco model="single_forager">
   <compiler angle="radian" autolimits="true"/>
-  <option timestep="0.004" cone="pyramidal" jacobian="sparse"/>
+  <option timestep="0.01" cone="pyramidal" jacobian="sparse"/>
   <size nconmax="200" njmax="800"/>
   <statistic extent="1.5" center="0 0 0"/>
   <visual>
@@ -30,8 +30,8 @@
   <worldbody>
     <!-- Arena (thesis 5.3.1.1): 2 m x 2 m floor; walls 10 cm high outside it; a 5 cm high blue
         bar lines them inside. -->
-    <geom name="floor" type="plane" size="2 2 0.05" material="floor_grey" condim="3"
-        friction="0.6 0.005 0.0001"/>
+    <geom name="floor" type="plane" size="2 2 0.05" material="floor_grey" contype="0"
+        conaffinity="0"/>
     <geom name="wall_north" class="arena" pos="0 1.025 0.05" size="1.05 0.025 0.05"
         material="wall_white"/>
     <geom name="wall_south" class="arena" pos="0 -1.025 0.05" size="1.05 0.025 0.05"
@@ -54,9 +54,14 @@
         material="source_purple"/>
     <!-- One SimBot between nest and source, facing the source. -->
     <body name="simbot_0" childclass="simbot" pos="0.2 0 0" quat="6.12323e-17 0 0 1">
-      <freejoint name="simbot_0_root"/>
-      <geom name="simbot_0_chassis" pos="0 0 0.025" size="0.05 0.05 0.015" mass="0.25"
-          material="simbot_blue"/>
+      <joint name="simbot_0_x" type="slide" axis="-1 -1.22465e-16 0" ref="0.2" damping="0"/>
+      <joint name="simbot_0_y" type="slide" axis="1.22465e-16 -1 0" ref="0" damping="0"/>
+      <joint name="simbot_0_yaw" type="hinge" axis="0 0 1" ref="3.14159" damping="0"/>
+      <inertial pos="0 0 0.025" mass="0.265" diaginertia="0.000311608 0.000311608 0.000519347"/>
+      <site name="simbot_0_left_wheel_contact" class="drive" pos="0 0.04 0"/>
+      <site name="simbot_0_right_wheel_contact" class="drive" pos="0 -0.04 0"/>
+      <site name="simbot_0_axle" class="drive" pos="0 0 0"/>
+      <geom name="simbot_0_chassis" pos="0 0 0.025" size="0.05 0.05 0.015" material="simbot_blue"/>
       <geom name="simbot_0_left_gripper" class="gripper" pos="0.085 0.027 0.02"
           size="0.035 0.005 0.015"/>
       <geom name="simbot_0_right_gripper" class="gripper" pos="0.085 -0.027 0.02"
@@ -65,35 +70,35 @@
       <geom name="simbot_0_orb" class="visual" type="sphere" size="0.015" pos="0 0 0.055"
           material="orb_black"/>
       <site name="simbot_0_eye" pos="0 0 0.055" size="0.005" group="4"/>
-      <body name="simbot_0_left_wheel_link" pos="0 0.04 0.02">
-        <joint name="simbot_0_left_wheel" class="wheel"/>
-        <geom name="simbot_0_left_tyre" class="wheel"/>
-        <geom name="simbot_0_left_tyre_visual" class="wheel_visual" material="tyre_black"/>
-      </body>
-      <body name="simbot_0_right_wheel_link" pos="0 -0.04 0.02">
-        <joint name="simbot_0_right_wheel" class="wheel"/>
-        <geom name="simbot_0_right_tyre" class="wheel"/>
-        <geom name="simbot_0_right_tyre_visual" class="wheel_visual" material="tyre_black"/>
-      </body>
-      <geom name="simbot_0_front_caster" class="caster" pos="0.035 0 0.005"/>
-      <geom name="simbot_0_rear_caster" class="caster" pos="-0.035 0 0.005"/>
+      <geom name="simbot_0_left_wheel" class="wheel" pos="0 0.04 0.02"/>
+      <geom name="simbot_0_right_wheel" class="wheel" pos="0 -0.04 0.02"/>
     </body>
     <!-- Three pucks in play next to the source; none parked. -->
     <body name="puck_00" pos="-0.3 0.12 0.015">
-      <freejoint name="puck_00_root"/>
+      <joint name="puck_00_x" type="slide" axis="1 0 0" ref="-0.3" damping="2"/>
+      <joint name="puck_00_y" type="slide" axis="0 1 0" ref="0.12" damping="2"/>
+      <joint name="puck_00_yaw" type="hinge" axis="0 0 1" ref="0" damping="0.0004"/>
       <geom name="puck_00" class="puck" material="puck_red"/>
     </body>
     <body name="puck_01" pos="-0.3 -0.12 0.015">
-      <freejoint name="puck_01_root"/>
+      <joint name="puck_01_x" type="slide" axis="1 0 0" ref="-0.3" damping="2"/>
+      <joint name="puck_01_y" type="slide" axis="0 1 0" ref="-0.12" damping="2"/>
+      <joint name="puck_01_yaw" type="hinge" axis="0 0 1" ref="0" damping="0.0004"/>
       <geom name="puck_01" class="puck" material="puck_red"/>
     </body>
     <body name="puck_02" pos="-0.2 0 0.015">
-      <freejoint name="puck_02_root"/>
+      <joint name="puck_02_x" type="slide" axis="1 0 0" ref="-0.2" damping="2"/>
+      <joint name="puck_02_y" type="slide" axis="0 1 0" ref="0" damping="2"/>
+      <joint name="puck_02_yaw" type="hinge" axis="0 0 1" ref="0" damping="0.0004"/>
       <geom name="puck_02" class="puck" material="puck_red"/>
     </body>
   </worldbody>
   <actuator>
-    <velocity name="simbot_0_left_motor" class="wheel" joint="simbot_0_left_wheel"/>
-    <velocity name="simbot_0_right_motor" class="wheel" joint="simbot_0_right_wheel"/>
+    <velocity name="simbot_0_left_motor" class="drive" site="simbot_0_left_wheel_contact"
+        kv="13.25" forcerange="-1.29983 1.29983"/>
+    <velocity name="simbot_0_right_motor" class="drive" site="simbot_0_right_wheel_contact"
+        kv="13.25" forcerange="-1.29983 1.29983"/>
+    <velocity name="simbot_0_lateral" class="drive" site="simbot_0_axle" gear="0 1 0 0 0 0"
+        kv="26.5" ctrlrange="0 0" forcerange="-2.59965 2.59965"/>
   </actuator>
 </mujoco>

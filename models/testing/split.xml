@@ -5,7 +5,7 @@
 <!-- Nest (2.25, 0) and source (-2, 0) lie farther than 1.5 m from both robots. -->
 <mujoco model="split">
   <compiler angle="radian" autolimits="true"/>
-  <option timestep="0.004" cone="pyramidal" jacobian="sparse"/>
+  <option timestep="0.01" cone="pyramidal" jacobian="sparse"/>
   <size nconmax="200" njmax="800"/>
   <statistic extent="3.6" center="0 0 0"/>
   <visual>
@@ -34,8 +34,8 @@
   <worldbody>
     <!-- Arena (thesis 5.3.1.1): 5 m x 5 m floor; walls 10 cm high outside it; a 5 cm high blue
         bar lines them inside. -->
-    <geom name="floor" type="plane" size="3.5 3.5 0.05" material="floor_grey" condim="3"
-        friction="0.6 0.005 0.0001"/>
+    <geom name="floor" type="plane" size="3.5 3.5 0.05" material="floor_grey" contype="0"
+        conaffinity="0"/>
     <geom name="wall_north" class="arena" pos="0 2.525 0.05" size="2.55 0.025 0.05"
         material="wall_white"/>
     <geom name="wall_south" class="arena" pos="0 -2.525 0.05" size="2.55 0.025 0.05"
@@ -58,9 +58,14 @@
         material="source_purple"/>
     <!-- Two SimBots at the centre, each nearer the beacon it ranks second. -->
     <body name="simbot_0" childclass="simbot" pos="0 -0.15 0" quat="0.707107 0 0 0.707107">
-      <freejoint name="simbot_0_root"/>
-      <geom name="simbot_0_chassis" pos="0 0 0.025" size="0.05 0.05 0.015" mass="0.25"
-          material="simbot_blue"/>
+      <joint name="simbot_0_x" type="slide" axis="6.12323e-17 -1 0" ref="0" damping="0"/>
+      <joint name="simbot_0_y" type="slide" axis="1 6.12323e-17 0" ref="-0.15" damping="0"/>
+      <joint name="simbot_0_yaw" type="hinge" axis="0 0 1" ref="1.5708" damping="0"/>
+      <inertial pos="0 0 0.025" mass="0.265" diaginertia="0.000311608 0.000311608 0.000519347"/>
+      <site name="simbot_0_left_wheel_contact" class="drive" pos="0 0.04 0"/>
+      <site name="simbot_0_right_wheel_contact" class="drive" pos="0 -0.04 0"/>
+      <site name="simbot_0_axle" class="drive" pos="0 0 0"/>
+      <geom name="simbot_0_chassis" pos="0 0 0.025" size="0.05 0.05 0.015" material="simbot_blue"/>
       <geom name="simbot_0_left_gripper" class="gripper" pos="0.085 0.027 0.02"
           size="0.035 0.005 0.015"/>
       <geom name="simbot_0_right_gripper" class="gripper" pos="0.085 -0.027 0.02"
@@ -69,23 +74,18 @@
       <geom name="simbot_0_orb" class="visual" type="sphere" size="0.015" pos="0 0 0.055"
           material="orb_black"/>
       <site name="simbot_0_eye" pos="0 0 0.055" size="0.005" group="4"/>
-      <body name="simbot_0_left_wheel_link" pos="0 0.04 0.02">
-        <joint name="simbot_0_left_wheel" class="wheel"/>
-        <geom name="simbot_0_left_tyre" class="wheel"/>
-        <geom name="simbot_0_left_tyre_visual" class="wheel_visual" material="tyre_black"/>
-      </body>
-      <body name="simbot_0_right_wheel_link" pos="0 -0.04 0.02">
-        <joint name="simbot_0_right_wheel" class="wheel"/>
-        <geom name="simbot_0_right_tyre" class="wheel"/>
-        <geom name="simbot_0_right_tyre_visual" class="wheel_visual" material="tyre_black"/>
-      </body>
-      <geom name="simbot_0_front_caster" class="caster" pos="0.035 0 0.005"/>
-      <geom name="simbot_0_rear_caster" class="caster" pos="-0.035 0 0.005"/>
+      <geom name="simbot_0_left_wheel" class="wheel" pos="0 0.04 0.02"/>
+      <geom name="simbot_0_right_wheel" class="wheel" pos="0 -0.04 0.02"/>
     </body>
     <body name="simbot_1" childclass="simbot" pos="0 0.15 0" quat="0.707107 0 0 -0.707107">
-      <freejoint name="simbot_1_root"/>
-      <geom name="simbot_1_chassis" pos="0 0 0.025" size="0.05 0.05 0.015" mass="0.25"
-          material="simbot_blue"/>
+      <joint name="simbot_1_x" type="slide" axis="6.12323e-17 1 0" ref="0" damping="0"/>
+      <joint name="simbot_1_y" type="slide" axis="-1 6.12323e-17 0" ref="0.15" damping="0"/>
+      <joint name="simbot_1_yaw" type="hinge" axis="0 0 1" ref="-1.5708" damping="0"/>
+      <inertial pos="0 0 0.025" mass="0.265" diaginertia="0.000311608 0.000311608 0.000519347"/>
+      <site name="simbot_1_left_wheel_contact" class="drive" pos="0 0.04 0"/>
+      <site name="simbot_1_right_wheel_contact" class="drive" pos="0 -0.04 0"/>
+      <site name="simbot_1_axle" class="drive" pos="0 0 0"/>
+      <geom name="simbot_1_chassis" pos="0 0 0.025" size="0.05 0.05 0.015" material="simbot_blue"/>
       <geom name="simbot_1_left_gripper" class="gripper" pos="0.085 0.027 0.02"
           size="0.035 0.005 0.015"/>
       <geom name="simbot_1_right_gripper" class="gripper" pos="0.085 -0.027 0.02"
@@ -94,80 +94,82 @@
       <geom name="simbot_1_orb" class="visual" type="sphere" size="0.015" pos="0 0 0.055"
           material="orb_black"/>
       <site name="simbot_1_eye" pos="0 0 0.055" size="0.005" group="4"/>
-      <body name="simbot_1_left_wheel_link" pos="0 0.04 0.02">
-        <joint name="simbot_1_left_wheel" class="wheel"/>
-        <geom name="simbot_1_left_tyre" class="wheel"/>
-        <geom name="simbot_1_left_tyre_visual" class="wheel_visual" material="tyre_black"/>
-      </body>
-      <body name="simbot_1_right_wheel_link" pos="0 -0.04 0.02">
-        <joint name="simbot_1_right_wheel" class="wheel"/>
-        <geom name="simbot_1_right_tyre" class="wheel"/>
-        <geom name="simbot_1_right_tyre_visual" class="wheel_visual" material="tyre_black"/>
-      </body>
-      <geom name="simbot_1_front_caster" class="caster" pos="0.035 0 0.005"/>
-      <geom name="simbot_1_rear_caster" class="caster" pos="-0.035 0 0.005"/>
+      <geom name="simbot_1_left_wheel" class="wheel" pos="0 0.04 0.02"/>
+      <geom name="simbot_1_right_wheel" class="wheel" pos="0 -0.04 0.02"/>
     </body>
     <!-- Two BeaconBots that never move: green north, cyan south, 0.9 m from centre. -->
     <body name="beacon_0" childclass="simbot" pos="0 0.9 0" quat="1 0 0 0">
-      <freejoint name="beacon_0_root"/>
-      <geom name="beacon_0_chassis" pos="0 0 0.025" size="0.05 0.05 0.015" mass="0.25"
-          material="simbot_blue"/>
+      <joint name="beacon_0_x" type="slide" axis="1 0 0" ref="0" damping="0"/>
+      <joint name="beacon_0_y" type="slide" axis="0 1 0" ref="0.9" damping="0"/>
+      <joint name="beacon_0_yaw" type="hinge" axis="0 0 1" ref="0" damping="0"/>
+      <inertial pos="0 0 0.025" mass="0.25" diaginertia="0.00025 0.00025 0.000416667"/>
+      <site name="beacon_0_left_wheel_contact" class="drive" pos="0 0.04 0"/>
+      <site name="beacon_0_right_wheel_contact" class="drive" pos="0 -0.04 0"/>
+      <site name="beacon_0_axle" class="drive" pos="0 0 0"/>
+      <geom name="beacon_0_chassis" pos="0 0 0.025" size="0.05 0.05 0.015" material="simbot_blue"/>
       <geom name="beacon_0_marker" class="visual" type="box" pos="0 0 0.045"
           size="0.035 0.025 0.005" material="beacon_green"/>
-      <body name="beacon_0_left_wheel_link" pos="0 0.04 0.02">
-        <joint name="beacon_0_left_wheel" class="wheel"/>
-        <geom name="beacon_0_left_tyre" class="wheel"/>
-        <geom name="beacon_0_left_tyre_visual" class="wheel_visual" material="tyre_black"/>
-      </body>
-      <body name="beacon_0_right_wheel_link" pos="0 -0.04 0.02">
-        <joint name="beacon_0_right_wheel" class="wheel"/>
-        <geom name="beacon_0_right_tyre" class="wheel"/>
-        <geom name="beacon_0_right_tyre_visual" class="wheel_visual" material="tyre_black"/>
-      </body>
-      <geom name="beacon_0_front_caster" class="caster" pos="0.035 0 0.005"/>
-      <geom name="beacon_0_rear_caster" class="caster" pos="-0.035 0 0.005"/>
+      <geom name="beacon_0_left_wheel" class="wheel" pos="0 0.04 0.02"/>
+      <geom name="beacon_0_right_wheel" class="wheel" pos="0 -0.04 0.02"/>
     </body>
     <body name="beacon_1" childclass="simbot" pos="0 -0.9 0" quat="1 0 0 0">
-      <freejoint name="beacon_1_root"/>
-      <geom name="beacon_1_chassis" pos="0 0 0.025" size="0.05 0.05 0.015" mass="0.25"
-          material="simbot_blue"/>
+      <joint name="beacon_1_x" type="slide" axis="1 0 0" ref="0" damping="0"/>
+      <joint name="beacon_1_y" type="slide" axis="0 1 0" ref="-0.9" damping="0"/>
+      <joint name="beacon_1_yaw" type="hinge" axis="0 0 1" ref="0" damping="0"/>
+      <inertial pos="0 0 0.025" mass="0.25" diaginertia="0.00025 0.00025 0.000416667"/>
+      <site name="beacon_1_left_wheel_contact" class="drive" pos="0 0.04 0"/>
+      <site name="beacon_1_right_wheel_contact" class="drive" pos="0 -0.04 0"/>
+      <site name="beacon_1_axle" class="drive" pos="0 0 0"/>
+      <geom name="beacon_1_chassis" pos="0 0 0.025" size="0.05 0.05 0.015" material="simbot_blue"/>
       <geom name="beacon_1_marker" class="visual" type="box" pos="0 0 0.045"
           size="0.035 0.025 0.005" material="beacon_cyan"/>
-      <body name="beacon_1_left_wheel_link" pos="0 0.04 0.02">
-        <joint name="beacon_1_left_wheel" class="wheel"/>
-        <geom name="beacon_1_left_tyre" class="wheel"/>
-        <geom name="beacon_1_left_tyre_visual" class="wheel_visual" material="tyre_black"/>
-      </body>
-      <body name="beacon_1_right_wheel_link" pos="0 -0.04 0.02">
-        <joint name="beacon_1_right_wheel" class="wheel"/>
-        <geom name="beacon_1_right_tyre" class="wheel"/>
-        <geom name="beacon_1_right_tyre_visual" class="wheel_visual" material="tyre_black"/>
-      </body>
-      <geom name="beacon_1_front_caster" class="caster" pos="0.035 0 0.005"/>
-      <geom name="beacon_1_rear_caster" class="caster" pos="-0.035 0 0.005"/>
+      <geom name="beacon_1_left_wheel" class="wheel" pos="0 0.04 0.02"/>
+      <geom name="beacon_1_right_wheel" class="wheel" pos="0 -0.04 0.02"/>
     </body>
     <!-- Three pucks in play next to the source; none parked. -->
     <body name="puck_00" pos="-1.8 0.12 0.015">
-      <freejoint name="puck_00_root"/>
+      <joint name="puck_00_x" type="slide" axis="1 0 0" ref="-1.8" damping="2"/>
+      <joint name="puck_00_y" type="slide" axis="0 1 0" ref="0.12" damping="2"/>
+      <joint name="puck_00_yaw" type="hinge" axis="0 0 1" ref="0" damping="0.0004"/>
       <geom name="puck_00" class="puck" material="puck_red"/>
     </body>
     <body name="puck_01" pos="-1.8 -0.12 0.015">
-      <freejoint name="puck_01_root"/>
+      <joint name="puck_01_x" type="slide" axis="1 0 0" ref="-1.8" damping="2"/>
+      <joint name="puck_01_y" type="slide" axis="0 1 0" ref="-0.12" damping="2"/>
+      <joint name="puck_01_yaw" type="hinge" axis="0 0 1" ref="0" damping="0.0004"/>
       <geom name="puck_01" class="puck" material="puck_red"/>
     </body>
     <body name="puck_02" pos="-1.7 0 0.015">
-      <freejoint name="puck_02_root"/>
+      <joint name="puck_02_x" type="slide" axis="1 0 0" ref="-1.7" damping="2"/>
+      <joint name="puck_02_y" type="slide" axis="0 1 0" ref="0" damping="2"/>
+      <joint name="puck_02_yaw" type="hinge" axis="0 0 1" ref="0" damping="0.0004"/>
       <geom name="puck_02" class="puck" material="puck_red"/>
     </body>
   </worldbody>
   <actuator>
-    <velocity name="simbot_0_left_motor" class="wheel" joint="simbot_0_left_wheel"/>
-    <velocity name="simbot_0_right_motor" class="wheel" joint="simbot_0_right_wheel"/>
-    <velocity name="simbot_1_left_motor" class="wheel" joint="simbot_1_left_wheel"/>
-    <velocity name="simbot_1_right_motor" class="wheel" joint="simbot_1_right_wheel"/>
-    <velocity name="beacon_0_left_motor" class="wheel" joint="beacon_0_left_wheel"/>
-    <velocity name="beacon_0_right_motor" class="wheel" joint="beacon_0_right_wheel"/>
-    <velocity name="beacon_1_left_motor" class="wheel" joint="beacon_1_left_wheel"/>
-    <velocity name="beacon_1_right_motor" class="wheel" joint="beacon_1_right_wheel"/>
+    <velocity name="simbot_0_left_motor" class="drive" site="simbot_0_left_wheel_contact"
+        kv="13.25" forcerange="-1.29983 1.29983"/>
+    <velocity name="simbot_0_right_motor" class="drive" site="simbot_0_right_wheel_contact"
+        kv="13.25" forcerange="-1.29983 1.29983"/>
+    <velocity name="simbot_0_lateral" class="drive" site="simbot_0_axle" gear="0 1 0 0 0 0"
+        kv="26.5" ctrlrange="0 0" forcerange="-2.59965 2.59965"/>
+    <velocity name="simbot_1_left_motor" class="drive" site="simbot_1_left_wheel_contact"
+        kv="13.25" forcerange="-1.29983 1.29983"/>
+    <velocity name="simbot_1_right_motor" class="drive" site="simbot_1_right_wheel_contact"
+        kv="13.25" forcerange="-1.29983 1.29983"/>
+    <velocity name="simbot_1_lateral" class="drive" site="simbot_1_axle" gear="0 1 0 0 0 0"
+        kv="26.5" ctrlrange="0 0" forcerange="-2.59965 2.59965"/>
+    <velocity name="beacon_0_left_motor" class="drive" site="beacon_0_left_wheel_contact"
+        kv="12.5" forcerange="-1.22625 1.22625"/>
+    <velocity name="beacon_0_right_motor" class="drive" site="beacon_0_right_wheel_contact"
+        kv="12.5" forcerange="-1.22625 1.22625"/>
+    <velocity name="beacon_0_lateral" class="drive" site="beacon_0_axle" gear="0 1 0 0 0 0"
+        kv="25" ctrlrange="0 0" forcerange="-2.4525 2.4525"/>
+    <velocity name="beacon_1_left_motor" class="drive" site="beacon_1_left_wheel_contact"
+        kv="12.5" forcerange="-1.22625 1.22625"/>
+    <velocity name="beacon_1_right_motor" class="drive" site="beacon_1_right_wheel_contact"
+        kv="12.5" forcerange="-1.22625 1.22625"/>
+    <velocity name="beacon_1_lateral" class="drive" site="beacon_1_axle" gear="0 1 0 0 0 0"
+        kv="25" ctrlrange="0 0" forcerange="-2.4525 2.4525"/>
   </actuator>
 </mujoco>

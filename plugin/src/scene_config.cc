@@ -51,6 +51,30 @@ bool ReadPositive(const std::string& key, const mjtNum* v, int size, double* out
   return true;
 }
 
+// The planar joints of body `b` named `name`: slide `<name>_x`, slide `<name>_y`, hinge
+// `<name>_yaw`, in this order and consecutive, so that qpos[adr .. adr + 2] is (x, y, heading).
+bool FindPlanarJoints(const mjModel* m, const std::string& name, int b, int* qpos_adr,
+                      int* qvel_adr, std::string* problem) {
+  static const char* const kSuffix[3] = {"_x", "_y", "_yaw"};
+  int first = -1;
+  for (int k = 0; k < 3; ++k) {
+    const std::string jname = name + kSuffix[k];
+    const int j = mj_name2id(m, mjOBJ_JOINT, jname.c_str());
+    const int type = k < 2 ? mjJNT_SLIDE : mjJNT_HINGE;
+    if (j < 0 || m->jnt_bodyid[j] != b || m->jnt_type[j] != type ||
+        (k > 0 && j != first + k)) {
+      *problem = "needs planar joints '" + name + "_x', '" + name + "_y' (slides) and '" + name +
+                 "_yaw' (hinge), in this order, on its own body (docs/CONVENTIONS.md); '" +
+                 jname + "' is " + (j < 0 ? "missing" : "not as required");
+      return false;
+    }
+    if (k == 0) first = j;
+  }
+  *qpos_adr = m->jnt_qposadr[first];
+  *qvel_adr = m->jnt_dofadr[first];
+  return true;
+}
+
 }  // namespace
 
 const char* RobotKindName(RobotKind kind) {
@@ -234,21 +258,16 @@ bool ReadSceneConfig(const mjModel* m, const std::string& scene_path, SceneConfi
                                       : RobotKind::kBeacon;
       r.index = std::stoi(match[2]);
       r.body = b;
-      int root = mj_name2id(m, mjOBJ_JOINT, (name + "_root").c_str());
-      if (root < 0 || m->jnt_type[root] != mjJNT_FREE || m->jnt_bodyid[root] != b) {
-        return fail("robot '" + name + "' has no free joint '" + name + "_root'");
+      std::string problem;
+      if (!FindPlanarJoints(m, name, b, &r.qpos_adr, &r.qvel_adr, &problem)) {
+        return fail("robot '" + name + "' " + problem);
       }
-      r.qpos_adr = m->jnt_qposadr[root];
-      r.qvel_adr = m->jnt_dofadr[root];
       r.left_motor = mj_name2id(m, mjOBJ_ACTUATOR, (name + "_left_motor").c_str());
       r.right_motor = mj_name2id(m, mjOBJ_ACTUATOR, (name + "_right_motor").c_str());
       if (r.left_motor < 0 || r.right_motor < 0) {
         return fail("robot '" + name + "' lacks actuator '" + name +
                     (r.left_motor < 0 ? "_left_motor'" : "_right_motor'"));
       }
-      int tyre = mj_name2id(m, mjOBJ_GEOM, (name + "_left_tyre").c_str());
-      if (tyre < 0) return fail("robot '" + name + "' lacks geom '" + name + "_left_tyre'");
-      r.wheel_radius = m->geom_size[3 * tyre];
       if (r.kind != RobotKind::kBeacon) {
         r.eye_site = mj_name2id(m, mjOBJ_SITE, (name + "_eye").c_str());
         if (r.eye_site < 0) return fail("robot '" + name + "' lacks camera site '" + name + "_eye'");
@@ -282,13 +301,11 @@ bool ReadSceneConfig(const mjModel* m, const std::string& scene_path, SceneConfi
       p.name = name;
       p.body = b;
       p.geom = mj_name2id(m, mjOBJ_GEOM, name.c_str());
-      int root = mj_name2id(m, mjOBJ_JOINT, (name + "_root").c_str());
-      if (p.geom < 0 || root < 0 || m->jnt_type[root] != mjJNT_FREE) {
-        return fail("puck '" + name + "' needs a geom '" + name + "' and a free joint '" + name +
-                    "_root'");
+      if (p.geom < 0) return fail("puck '" + name + "' needs a geom '" + name + "'");
+      std::string problem;
+      if (!FindPlanarJoints(m, name, b, &p.qpos_adr, &p.qvel_adr, &problem)) {
+        return fail("puck '" + name + "' " + problem);
       }
-      p.qpos_adr = m->jnt_qposadr[root];
-      p.qvel_adr = m->jnt_dofadr[root];
       c.pucks.push_back(p);
     }
   }

@@ -45,9 +45,11 @@ constexpr double kRefillRadius = 0.45;
 constexpr double kRefillMinRadius = 0.12;
 // ... and at least this far from every other body on the floor, m.
 constexpr double kRefillClearance = 0.12;
+// A puck that starts in play is parked this far south of its start when it leaves play, m.
+constexpr double kParkingOffset = 1000.0;
 
 // The simulated robot's I/O: reads the rendered image, the time and the rangefinders from
-// MuJoCo; writes wheel speeds to the velocity actuators.
+// MuJoCo; writes wheel speeds (m/s) to the wheels' speed servos.
 class SimRobotIo : public RobotIo {
  public:
   SimRobotIo(const mjModel* m, mjData* d, const RobotSpec& spec,
@@ -70,8 +72,8 @@ class SimRobotIo : public RobotIo {
   }
 
   IoStatus Write(const forager_command& cmd) override {
-    d_->ctrl[spec_.left_motor] = cmd.left_mps / spec_.wheel_radius;
-    d_->ctrl[spec_.right_motor] = cmd.right_mps / spec_.wheel_radius;
+    d_->ctrl[spec_.left_motor] = cmd.left_mps;
+    d_->ctrl[spec_.right_motor] = cmd.right_mps;
     if (spec_.gripper_servo >= 0 && cmd.gripper != FORAGER_GRIPPER_KEEP) {
       // The servo's ctrlrange runs from open (low end) to closed (high end).
       const mjtNum* range = m_->actuator_ctrlrange + 2 * spec_.gripper_servo;
@@ -249,11 +251,11 @@ std::unique_ptr<World> World::Create(mjModel* m, mjData* d, const WorldOptions& 
   for (size_t p = 0; p < c.pucks.size(); ++p) {
     const PuckSpec& ps = c.pucks[p];
     // A parked puck stays where the scene parks it; one that starts in play is parked, when it
-    // is returned (ReturnIdlePucks), 1 m under the floor, where no camera sees it.
-    std::array<mjtNum, 7> q = {0, 0, -1, 1, 0, 0, 0};
-    if (w->puck_state_[p] == PuckState::kParked) {
-      std::copy(d->qpos + ps.qpos_adr, d->qpos + ps.qpos_adr + 7, q.begin());
-    }
+    // is returned (ReturnIdlePucks) or cleared, kParkingOffset south of where it started, far
+    // beyond every camera's far distance.
+    std::array<mjtNum, 3> q;
+    std::copy(d->qpos + ps.qpos_adr, d->qpos + ps.qpos_adr + 3, q.begin());
+    if (w->puck_state_[p] != PuckState::kParked) q[1] -= kParkingOffset;
     w->parked_qpos_.push_back(q);
     w->puck_contact_bits_.push_back({m->geom_contype[ps.geom], m->geom_conaffinity[ps.geom]});
     if (w->puck_state_[p] == PuckState::kParked) {
@@ -317,8 +319,8 @@ void World::ApplyBeaconMoves() {
         right = -0.5 * kBeaconSpeed;
         break;
     }
-    d_->ctrl[r.left_motor] = left / r.wheel_radius;
-    d_->ctrl[r.right_motor] = right / r.wheel_radius;
+    d_->ctrl[r.left_motor] = left;
+    d_->ctrl[r.right_motor] = right;
   }
 }
 
@@ -395,20 +397,16 @@ void World::RefillSource() {
       for (int b = 1; b < m_->nbody && clear; ++b) {
         if (m_->body_parentid[b] != 0 || b == c.pucks[next].body) continue;
         const mjtNum* q = d_->xpos + 3 * b;
-        if (q[2] < -0.5) continue;  // parked below the floor
         clear = std::hypot(q[0] - x, q[1] - y) > kRefillClearance;
       }
       if (clear) break;
     }
     const PuckSpec& p = c.pucks[next];
     mjtNum* qpos = d_->qpos + p.qpos_adr;
-    double half_height = m_->geom_size[3 * p.geom + 1];
     qpos[0] = x;
     qpos[1] = y;
-    qpos[2] = half_height + 0.001;
-    qpos[3] = 1;
-    qpos[4] = qpos[5] = qpos[6] = 0;
-    for (int k = 0; k < 6; ++k) d_->qvel[p.qvel_adr + k] = 0;
+    qpos[2] = 0;
+    for (int k = 0; k < 3; ++k) d_->qvel[p.qvel_adr + k] = 0;
     m_->geom_contype[p.geom] = puck_contact_bits_[next][0];
     m_->geom_conaffinity[p.geom] = puck_contact_bits_[next][1];
     puck_state_[next] = PuckState::kSupply;
@@ -418,7 +416,7 @@ void World::RefillSource() {
 void World::HoldAtParking(int p) {
   const PuckSpec& ps = config_.pucks[p];
   std::copy(parked_qpos_[p].begin(), parked_qpos_[p].end(), d_->qpos + ps.qpos_adr);
-  std::fill(d_->qvel + ps.qvel_adr, d_->qvel + ps.qvel_adr + 6, 0.0);
+  std::fill(d_->qvel + ps.qvel_adr, d_->qvel + ps.qvel_adr + 3, 0.0);
 }
 
 void World::PinParked() {

@@ -21,7 +21,7 @@ using testing::WriteFile;
 std::string MiniScene(const std::string& extra_custom = "", bool with_right_motor = true) {
   std::string right_motor =
       with_right_motor
-          ? R"(<velocity name="simbot_0_right_motor" joint="simbot_0_right_wheel" kv="0.01"/>)"
+          ? R"(<velocity name="simbot_0_right_motor" site="simbot_0_right_wheel_contact" kv="10"/>)"
           : "";
   return R"(<mujoco model="mini">
   <custom>
@@ -36,25 +36,23 @@ std::string MiniScene(const std::string& extra_custom = "", bool with_right_moto
     <geom name="nest_marker" type="box" size="0.025 0.025 0.001" pos="-0.5 0 0.001"/>
     <geom name="source_marker" type="box" size="0.025 0.025 0.001" pos="0.5 0 0.001"/>
     <body name="simbot_0" pos="0 0 0.02">
-      <freejoint name="simbot_0_root"/>
+      <joint name="simbot_0_x" type="slide" axis="1 0 0"/>
+      <joint name="simbot_0_y" type="slide" axis="0 1 0"/>
+      <joint name="simbot_0_yaw" type="hinge" axis="0 0 1"/>
       <geom name="simbot_0_chassis" type="box" size="0.05 0.05 0.015" mass="0.2"/>
       <site name="simbot_0_eye" pos="0 0 0.03"/>
-      <body name="simbot_0_lw" pos="0 0.055 -0.005">
-        <joint name="simbot_0_left_wheel" type="hinge" axis="0 1 0"/>
-        <geom name="simbot_0_left_tyre" type="cylinder" size="0.015 0.004" zaxis="0 1 0"/>
-      </body>
-      <body name="simbot_0_rw" pos="0 -0.055 -0.005">
-        <joint name="simbot_0_right_wheel" type="hinge" axis="0 1 0"/>
-        <geom name="simbot_0_right_tyre" type="cylinder" size="0.015 0.004" zaxis="0 1 0"/>
-      </body>
+      <site name="simbot_0_left_wheel_contact" pos="0 0.04 0"/>
+      <site name="simbot_0_right_wheel_contact" pos="0 -0.04 0"/>
     </body>
     <body name="puck_00" pos="0.6 0 0.01">
-      <freejoint name="puck_00_root"/>
+      <joint name="puck_00_x" type="slide" axis="1 0 0"/>
+      <joint name="puck_00_y" type="slide" axis="0 1 0"/>
+      <joint name="puck_00_yaw" type="hinge" axis="0 0 1"/>
       <geom name="puck_00" type="cylinder" size="0.02 0.01"/>
     </body>
   </worldbody>
   <actuator>
-    <velocity name="simbot_0_left_motor" joint="simbot_0_left_wheel" kv="0.01"/>
+    <velocity name="simbot_0_left_motor" site="simbot_0_left_wheel_contact" kv="10"/>
     )" + right_motor + R"(
   </actuator>
 </mujoco>
@@ -128,6 +126,24 @@ TEST_F(RunBadInputTest, MissingRobotPartIsNamed) {
   EXPECT_EQ(r.exit_code, 2) << r.err;
   EXPECT_NE(r.err.find("nomotor.xml"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("simbot_0_right_motor"), std::string::npos) << r.err;
+}
+
+TEST_F(RunBadInputTest, ARobotWithoutPlanarJointsIsNamed) {
+  // Robots move in the plane (docs/CONVENTIONS.md): a free-jointed robot is refused by name.
+  std::string scene = MiniScene();
+  const std::string planar =
+      R"(<joint name="simbot_0_x" type="slide" axis="1 0 0"/>
+      <joint name="simbot_0_y" type="slide" axis="0 1 0"/>
+      <joint name="simbot_0_yaw" type="hinge" axis="0 0 1"/>)";
+  ASSERT_NE(scene.find(planar), std::string::npos);
+  scene.replace(scene.find(planar), planar.size(), R"(<freejoint name="simbot_0_root"/>)");
+  std::string path = dir_ + "/free.xml";
+  WriteFile(path, scene);
+  auto r = Run({path});
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("free.xml"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("simbot_0_x"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("planar"), std::string::npos) << r.err;
 }
 
 TEST_F(RunBadInputTest, BadCliValuesExitTwo) {

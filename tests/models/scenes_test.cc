@@ -5,6 +5,9 @@
 #include <gtest/gtest.h>
 #include <mujoco/mujoco.h>
 
+#include <fstream>
+#include <nlohmann/json.hpp>
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -221,11 +224,29 @@ TEST_P(ModelsSceneTest, CompilesAndStepsOneSecondWithoutWarnings) {
   }
 }
 
-TEST_P(ModelsSceneTest, PhysicsIsCheap) {
+// Robots and pucks move in the plane (models/README.md "Physics"): three joints each, no free
+// joint, a floor that nothing touches, and 10 ms steps.
+TEST_P(ModelsSceneTest, PhysicsIsPlanarAndCheap) {
   ModelPtr m = Load(GetParam());
   ASSERT_NE(m, nullptr);
-  EXPECT_GE(m->opt.timestep, 0.002);
-  EXPECT_LE(m->opt.timestep, 0.005);
+  EXPECT_NEAR(m->opt.timestep, 0.01, 1e-12);
+  for (int j = 0; j < m->njnt; ++j) {
+    EXPECT_NE(m->jnt_type[j], mjJNT_FREE) << mj_id2name(m.get(), mjOBJ_JOINT, j);
+    EXPECT_NE(m->jnt_type[j], mjJNT_BALL) << mj_id2name(m.get(), mjOBJ_JOINT, j);
+  }
+  for (int b = 1; b < m->nbody; ++b) {
+    if (m->body_parentid[b] != 0) continue;
+    const std::string name = mj_id2name(m.get(), mjOBJ_BODY, b);
+    ASSERT_EQ(m->body_jntnum[b], 3) << name;
+    const int j = m->body_jntadr[b];
+    EXPECT_EQ(m->jnt_type[j], mjJNT_SLIDE) << name;
+    EXPECT_EQ(m->jnt_type[j + 1], mjJNT_SLIDE) << name;
+    EXPECT_EQ(m->jnt_type[j + 2], mjJNT_HINGE) << name;
+    EXPECT_EQ(mj_id2name(m.get(), mjOBJ_JOINT, j), name + "_x");
+  }
+  const int floor = GeomId(m.get(), "floor");
+  ASSERT_GE(floor, 0);
+  EXPECT_EQ(m->geom_contype[floor] | m->geom_conaffinity[floor], 0) << "nothing touches the floor";
 }
 
 TEST_P(ModelsSceneTest, RenderingIsCheapAndColoursDoNotDependOnPose) {
@@ -529,7 +550,7 @@ TEST_F(ModelsTest, ThesisSiHasNoBeaconsAndHsiHasGreenAndCyanBeaconBots) {
     EXPECT_EQ(mj_name2id(hsi.get(), mjOBJ_SITE, (p + "_eye").c_str()), -1);
     EXPECT_GE(mj_name2id(hsi.get(), mjOBJ_ACTUATOR, (p + "_left_motor").c_str()), 0);
     EXPECT_GE(mj_name2id(hsi.get(), mjOBJ_ACTUATOR, (p + "_right_motor").c_str()), 0);
-    EXPECT_GE(mj_name2id(hsi.get(), mjOBJ_JOINT, (p + "_root").c_str()), 0);
+    EXPECT_GE(mj_name2id(hsi.get(), mjOBJ_JOINT, (p + "_yaw").c_str()), 0) << "planar";
   }
   // Half the swarm ranks green first, half cyan.
   int green_first = 0;
@@ -657,24 +678,21 @@ TEST_F(ModelsTest, BupimoHsiHasTwoMovableGreenAndCyanBeacons) {
     ASSERT_GE(marker, 0);
     EXPECT_NEAR(HueDistance(GeomHue(m.get(), marker), hues[i]), 0, 8);
     EXPECT_GT(BoxSize(m.get(), marker)[2], 0.05) << "an upright panel";
-    // Moved like a BeaconBot: a free body with two wheel motors.
-    const int root = mj_name2id(m.get(), mjOBJ_JOINT, (p + "_root").c_str());
-    ASSERT_GE(root, 0);
-    EXPECT_EQ(m->jnt_type[root], mjJNT_FREE);
+    // Moved like a BeaconBot: a planar body with two wheel speed servos (m/s).
+    const int yaw = mj_name2id(m.get(), mjOBJ_JOINT, (p + "_yaw").c_str());
+    ASSERT_GE(yaw, 0);
+    EXPECT_EQ(m->jnt_type[yaw], mjJNT_HINGE);
     const int left = mj_name2id(m.get(), mjOBJ_ACTUATOR, (p + "_left_motor").c_str());
     const int right = mj_name2id(m.get(), mjOBJ_ACTUATOR, (p + "_right_motor").c_str());
     ASSERT_GE(left, 0);
     ASSERT_GE(right, 0);
-    const int tyre = GeomId(m.get(), p + "_left_tyre");
-    ASSERT_GE(tyre, 0);
-    d->ctrl[left] = d->ctrl[right] = 0.1 / m->geom_size[3 * tyre];
+    d->ctrl[left] = d->ctrl[right] = 0.1;
   }
-  // Both beacons drive 1 s forwards (west) at 0.1 m/s and stay upright.
-  for (int k = 0; k < 250; ++k) mj_step(m.get(), d.get());
+  // Both beacons drive 1 s forwards (west) at 0.1 m/s.
+  for (int k = 0; k < std::lround(1.0 / m->opt.timestep); ++k) mj_step(m.get(), d.get());
   for (int i = 0; i < 2; ++i) {
     const int b = BodyId(m.get(), "beacon_" + std::to_string(i));
-    EXPECT_NEAR(m->body_pos[3 * b] - d->xpos[3 * b], 0.1, 0.02);
-    EXPECT_GT(d->xmat[9 * b + 8], 0.99) << "upright";
+    EXPECT_NEAR(m->body_pos[3 * b] - d->xpos[3 * b], 0.1, 0.005);
   }
   int green_first = 0;
   for (int i = 0; i < 4; ++i) {
@@ -722,7 +740,7 @@ TEST_F(ModelsTest, BupimoFrontProximitySensorsTellAHeldPuck) {
   for (int s : {left, right}) EXPECT_TRUE(reading(s) < 0 || reading(s) > 0.025);
   // A puck against the base's front, between the arms.
   const int body = BodyId(m.get(), "bupimo_0");
-  const int puck = m->jnt_qposadr[mj_name2id(m.get(), mjOBJ_JOINT, "puck_00_root")];
+  const int puck = m->jnt_qposadr[mj_name2id(m.get(), mjOBJ_JOINT, "puck_00_x")];
   const double yaw = std::atan2(d->xmat[9 * body + 3], d->xmat[9 * body]);
   const double ahead = 0.05 + 0.02 + 0.001;
   d->qpos[puck] = d->xpos[3 * body] + ahead * std::cos(yaw);
@@ -736,6 +754,20 @@ TEST_F(ModelsTest, BupimoFrontProximitySensorsTellAHeldPuck) {
 
 // --- The SimBot's drive and its hold on a puck (thesis 5.1.3). --------------------------------
 
+// The controller's own speeds (models/params/simbot.json, the file the scenes load): the turns
+// whose puck-keeping the thesis states (5.1.3.1) are tested at these and at faster speeds.
+struct ControllerSpeeds {
+  double forward = 0, turn = 0, hard_turn = 0, hard_turn_ratio = 0;
+};
+
+ControllerSpeeds ReadControllerSpeeds() {
+  std::ifstream in(std::string(FORAGER_SOURCE_DIR) + "/models/params/simbot.json");
+  const nlohmann::json j = nlohmann::json::parse(in);
+  const auto& b = j.at("behaviour");
+  return {b.at("forward_speed").get<double>(), b.at("turn_speed").get<double>(),
+          b.at("hard_turn_speed").get<double>(), b.at("hard_turn_ratio").get<double>()};
+}
+
 class ModelsSimBotDriveTest : public ModelsTest {
  protected:
   void SetUp() override {
@@ -744,37 +776,28 @@ class ModelsSimBotDriveTest : public ModelsTest {
     ASSERT_NE(m_, nullptr);
     d_.reset(mj_makeData(m_.get()));
     body_ = BodyId(m_.get(), "simbot_0");
-    root_ = m_->jnt_qposadr[mj_name2id(m_.get(), mjOBJ_JOINT, "simbot_0_root")];
+    qpos_ = m_->jnt_qposadr[mj_name2id(m_.get(), mjOBJ_JOINT, "simbot_0_x")];
     left_ = mj_name2id(m_.get(), mjOBJ_ACTUATOR, "simbot_0_left_motor");
     right_ = mj_name2id(m_.get(), mjOBJ_ACTUATOR, "simbot_0_right_motor");
-    const int tyre = GeomId(m_.get(), "simbot_0_left_tyre");
-    ASSERT_TRUE(body_ >= 0 && left_ >= 0 && right_ >= 0 && tyre >= 0);
-    wheel_radius_ = m_->geom_size[3 * tyre];
+    ASSERT_TRUE(body_ >= 0 && left_ >= 0 && right_ >= 0);
     // Clear the floor: every puck far away, in a row.
     for (int j = 0; BodyId(m_.get(), PuckName(j)) >= 0; ++j) PlacePuck(j, 5.0 + 0.2 * j, 5.0);
   }
 
+  // qpos of the planar joints is the world pose itself (their refs are the scene's pose).
   void PlaceRobot(double x, double y, double yaw) {
-    mjtNum* q = d_->qpos + root_;
-    q[0] = x;
-    q[1] = y;
-    q[2] = 0;
-    q[3] = std::cos(yaw / 2);
-    q[4] = q[5] = 0;
-    q[6] = std::sin(yaw / 2);
+    d_->qpos[qpos_] = x;
+    d_->qpos[qpos_ + 1] = y;
+    d_->qpos[qpos_ + 2] = yaw;
     mj_forward(m_.get(), d_.get());
   }
   void PlacePuck(int j, double x, double y) {
-    const int jnt = mj_name2id(m_.get(), mjOBJ_JOINT, (PuckName(j) + "_root").c_str());
-    mjtNum* q = d_->qpos + m_->jnt_qposadr[jnt];
-    const int g = GeomId(m_.get(), PuckName(j));
-    q[0] = x;
-    q[1] = y;
-    q[2] = m_->geom_size[3 * g + 1];
-    q[3] = 1;
-    q[4] = q[5] = q[6] = 0;
+    const int jnt = mj_name2id(m_.get(), mjOBJ_JOINT, (PuckName(j) + "_x").c_str());
+    d_->qpos[m_->jnt_qposadr[jnt]] = x;
+    d_->qpos[m_->jnt_qposadr[jnt] + 1] = y;
     mj_forward(m_.get(), d_.get());
   }
+  const mjtNum* PuckPos(int j) const { return d_->xpos + 3 * BodyId(m_.get(), PuckName(j)); }
   // Puts puck j against the prop, between the gripper cuboids.
   void PlacePuckInGripper(int j) {
     const int prop = GeomId(m_.get(), "simbot_0_prop");
@@ -787,7 +810,7 @@ class ModelsSimBotDriveTest : public ModelsTest {
   }
   // The puck's centre in the robot's frame (x forwards, y left).
   std::array<double, 2> PuckInRobot(int j) const {
-    const mjtNum* p = d_->xpos + 3 * BodyId(m_.get(), PuckName(j));
+    const mjtNum* p = PuckPos(j);
     const mjtNum* r = d_->xpos + 3 * body_;
     const double yaw = Yaw();
     const double dx = p[0] - r[0], dy = p[1] - r[1];
@@ -799,111 +822,185 @@ class ModelsSimBotDriveTest : public ModelsTest {
     const double tip_x = m_->geom_pos[3 * tip] + m_->geom_size[3 * tip];
     return p[0] > 0.05 && p[0] < tip_x && std::fabs(p[1]) < 0.025;
   }
+  std::string Where(int j) const {
+    const auto p = PuckInRobot(j);
+    return "puck at (" + std::to_string(p[0]) + ", " + std::to_string(p[1]) + ") in the robot's frame";
+  }
   double Yaw() const {
     const mjtNum* mat = d_->xmat + 9 * body_;
     return std::atan2(mat[3], mat[0]);
   }
-  // Wheel surface speeds in m/s, converted to the actuators' rad/s.
+  // Wheel surface speeds, m/s: the wheels' servos take them as they are.
   void Drive(double left_mps, double right_mps) {
-    d_->ctrl[left_] = left_mps / wheel_radius_;
-    d_->ctrl[right_] = right_mps / wheel_radius_;
+    d_->ctrl[left_] = left_mps;
+    d_->ctrl[right_] = right_mps;
   }
-  void Run(double seconds) {
+  // Runs `seconds`, adding the heading's change to *turned (unwrapped) when given.
+  void Run(double seconds, double* turned = nullptr) {
     const int n = static_cast<int>(std::lround(seconds / m_->opt.timestep));
-    for (int i = 0; i < n; ++i) mj_step(m_.get(), d_.get());
+    double last = Yaw();
+    for (int i = 0; i < n; ++i) {
+      mj_step(m_.get(), d_.get());
+      if (turned) {
+        double step = Yaw() - last;
+        if (step > kPi) step -= 2 * kPi;
+        if (step < -kPi) step += 2 * kPi;
+        *turned += step;
+        last = Yaw();
+      }
+    }
+  }
+  // Stops the wheels and lets the robot come to rest.
+  void StopAndSettle(double* turned = nullptr) {
+    Drive(0, 0);
+    Run(0.3, turned);
   }
 
   ModelPtr m_;
   DataPtr d_;
-  int body_ = -1, root_ = -1, left_ = -1, right_ = -1;
-  double wheel_radius_ = 0;
+  int body_ = -1, qpos_ = -1, left_ = -1, right_ = -1;
 };
 
-TEST_F(ModelsSimBotDriveTest, WheelSpeedRangeAllowsTwiceTheCruisingSpeed) {
-  EXPECT_NEAR(wheel_radius_, 0.02, 1e-9);
+TEST_F(ModelsSimBotDriveTest, PlanarRobotWithWheelSpeedServosInMetresPerSecond) {
+  // Three joints in the plane, no free joint, nothing touching the floor.
+  for (const char* suffix : {"_x", "_y", "_yaw"}) {
+    const int j = mj_name2id(m_.get(), mjOBJ_JOINT, (std::string("simbot_0") + suffix).c_str());
+    ASSERT_GE(j, 0) << suffix;
+    EXPECT_EQ(m_->jnt_type[j], suffix[1] == 'y' && suffix[2] == 'a' ? mjJNT_HINGE : mjJNT_SLIDE);
+  }
+  const int floor = GeomId(m_.get(), "floor");
+  EXPECT_EQ(m_->geom_contype[floor] | m_->geom_conaffinity[floor], 0);
   for (int a : {left_, right_}) {
+    EXPECT_EQ(m_->actuator_trntype[a], mjTRN_SITE) << "pushes at the wheel's contact line";
     EXPECT_EQ(m_->actuator_biastype[a], mjBIAS_AFFINE) << "a velocity servo";
-    EXPECT_NEAR(m_->actuator_ctrlrange[2 * a + 1] * wheel_radius_, 0.30, 1e-9);
-    EXPECT_NEAR(m_->actuator_ctrlrange[2 * a] * wheel_radius_, -0.30, 1e-9);
+    EXPECT_NEAR(m_->actuator_ctrlrange[2 * a + 1], 0.30, 1e-9) << "twice the cruising speed";
+    EXPECT_NEAR(m_->actuator_ctrlrange[2 * a], -0.30, 1e-9);
+    // Traction-limited: half the robot's weight per wheel.
+    EXPECT_NEAR(m_->actuator_forcerange[2 * a + 1], 0.5 * m_->body_subtreemass[body_] * 9.81,
+                1e-3);
   }
 }
 
-TEST_F(ModelsSimBotDriveTest, DrivesStraightAtTheCommandedSpeed) {
+TEST_F(ModelsSimBotDriveTest, DrivesStraightWithinOnePercent) {
   for (double speed : {0.15, 0.30}) {
     SCOPED_TRACE(speed);
-    d_.reset(mj_makeData(m_.get()));
-    for (int j = 0; BodyId(m_.get(), PuckName(j)) >= 0; ++j) PlacePuck(j, 5.0 + 0.2 * j, 5.0);
     PlaceRobot(-0.85, -0.7, 0);
     Drive(speed, speed);
-    Run(0.5);  // accelerate
-    const double x0 = d_->xpos[3 * body_], y0 = d_->xpos[3 * body_ + 1], t0 = d_->time;
-    Run(3.0);  // 0.45 m or 0.9 m: stays inside the 2 m arena
-    const double dx = d_->xpos[3 * body_] - x0, dy = d_->xpos[3 * body_ + 1] - y0;
-    const double measured = std::hypot(dx, dy) / (d_->time - t0);
-    EXPECT_NEAR(measured, speed, 0.05 * speed);
-    std::printf("commanded %.3f m/s, measured %.4f m/s (%.2f %% error), drift %.4f m\n", speed,
-                measured, 100 * (measured - speed) / speed, dy);
-    EXPECT_LT(std::fabs(dy), 0.01) << "straight";
-    EXPECT_LT(std::fabs(Yaw()), 0.02) << "heading held";
+    const double seconds = 1.5 / speed * 0.6;  // 0.9 m
+    Run(seconds);
+    StopAndSettle();
+    const double dx = d_->xpos[3 * body_] + 0.85, dy = d_->xpos[3 * body_ + 1] + 0.7;
+    const double commanded = speed * seconds;
+    std::printf("%.2f m/s for %.2f s: %.4f m (commanded %.4f, %.2f %% error), drift %.5f m\n",
+                speed, seconds, dx, commanded, 100 * (dx - commanded) / commanded, dy);
+    EXPECT_NEAR(dx, commanded, 0.01 * commanded);
+    EXPECT_LT(std::fabs(dy), 0.001) << "straight";
+    EXPECT_LT(std::fabs(Yaw()), 0.001) << "heading held";
   }
 }
 
-// One-wheel turns (thesis 5.1.3) at the cruising speed and at the fastest speed the scenes
-// promise to hold a puck at (models/README.md), both ways.
-class ModelsSimBotTurnTest : public ModelsSimBotDriveTest,
-                             public ::testing::WithParamInterface<std::tuple<double, int>> {};
+TEST_F(ModelsSimBotDriveTest, OneWheelTurnOf360DegreesWithinTwoDegreesAboutTheStoppedWheel) {
+  const double track = 0.08;  // wheels at y = +-0.04 (models/README.md)
+  for (double speed : {ReadControllerSpeeds().turn, 0.15, 0.30}) {
+    for (int direction : {+1, -1}) {
+      SCOPED_TRACE(std::to_string(speed) + (direction > 0 ? " left" : " right"));
+      PlaceRobot(0.0, 0.0, 0.0);
+      // The stopped wheel's contact point: the pivot of a one-wheel turn.
+      const double pivot_y = direction > 0 ? 0.04 : -0.04;
+      direction > 0 ? Drive(0, speed) : Drive(speed, 0);
+      const double seconds = 2 * kPi * track / speed;
+      double turned = 0;
+      Run(seconds, &turned);
+      StopAndSettle(&turned);
+      std::printf("one-wheel turn at %.2f m/s: %.3f deg (commanded %+.0f)\n", speed,
+                  turned * 180 / kPi, direction * 360.0);
+      EXPECT_NEAR(turned * 180 / kPi, direction * 360.0, 2.0);
+      const double yaw = Yaw();
+      const double px = d_->xpos[3 * body_] - std::sin(yaw) * pivot_y;
+      const double py = d_->xpos[3 * body_ + 1] + std::cos(yaw) * pivot_y;
+      EXPECT_LT(std::hypot(px, py - pivot_y), 0.005) << "the stopped wheel stayed put";
+    }
+  }
+}
 
-TEST_P(ModelsSimBotTurnTest, KeepsAHeldPuckThroughAFullOneWheelTurn) {
-  const double speed = std::get<0>(GetParam());
-  const int direction = std::get<1>(GetParam());
-  PlaceRobot(0.1, 0.0, 0);
+// Thesis 5.1.3.1: a one-wheel turn keeps the puck, and so does the hard avoidance turn (one
+// wheel at a speed, the other two thirds of it backwards). 20 turns of 1 s each, alternating,
+// at the controller's speeds and at faster ones: one-wheel turns up to the wheels' top speed,
+// hard turns up to twice the controller's (models/README.md: at 0.3 m/s a hard turn, which the
+// controller never drives, throws the puck out).
+class ModelsSimBotHoldTest : public ModelsSimBotDriveTest,
+                             public ::testing::WithParamInterface<std::tuple<bool, double>> {};
+
+TEST_P(ModelsSimBotHoldTest, KeepsAHeldPuckThroughTwentyTurns) {
+  const bool hard = std::get<0>(GetParam());
+  const ControllerSpeeds c = ReadControllerSpeeds();
+  const double speed = std::get<1>(GetParam()) * (hard ? c.hard_turn : c.turn);
+  PlaceRobot(0.0, 0.0, 0.0);
   PlacePuckInGripper(0);
   Run(0.2);
-  ASSERT_TRUE(PuckInGripper(0));
-  // Turn the thesis' way: one wheel stopped, the other driving.
-  if (direction > 0) {
-    Drive(0, speed);  // left turn about the stopped left wheel
-  } else {
-    Drive(speed, 0);
+  ASSERT_TRUE(PuckInGripper(0)) << Where(0);
+  double turned = 0;
+  for (int k = 0; k < 20; ++k) {
+    const double a = speed, b = hard ? -c.hard_turn_ratio * speed : 0.0;
+    k % 2 == 0 ? Drive(a, b) : Drive(b, a);
+    Run(1.0, &turned);
+    ASSERT_TRUE(PuckInGripper(0)) << "lost in turn " << k + 1 << " at " << speed << " m/s, "
+                                  << Where(0);
   }
-  double turned = 0, last = Yaw();
-  while (std::fabs(turned) < 2 * kPi && d_->time < 20) {
-    Run(0.02);
-    double step = Yaw() - last;
-    if (step > kPi) step -= 2 * kPi;
-    if (step < -kPi) step += 2 * kPi;
-    turned += step;
-    last = Yaw();
-    ASSERT_TRUE(PuckInGripper(0)) << "lost the puck after " << turned * 180 / kPi << " deg";
-  }
-  EXPECT_GE(std::fabs(turned), 2 * kPi);
-  EXPECT_GT(turned * direction, 0) << "turned the wrong way";
-  // Keep turning for a second full turn: the hold is steady, not a lucky first lap.
-  while (std::fabs(turned) < 4 * kPi && d_->time < 40) {
-    Run(0.02);
-    double step = Yaw() - last;
-    if (step > kPi) step -= 2 * kPi;
-    if (step < -kPi) step += 2 * kPi;
-    turned += step;
-    last = Yaw();
-    ASSERT_TRUE(PuckInGripper(0)) << "lost the puck after " << turned * 180 / kPi << " deg";
-  }
+  StopAndSettle();
+  EXPECT_TRUE(PuckInGripper(0)) << Where(0);
 }
 
 INSTANTIATE_TEST_SUITE_P(
-    SpeedsAndDirections, ModelsSimBotTurnTest,
-    ::testing::Combine(::testing::Values(0.15, 0.25), ::testing::Values(+1, -1)),
-    [](const ::testing::TestParamInfo<std::tuple<double, int>>& info) {
-      return std::string(std::get<1>(info.param) > 0 ? "Left" : "Right") + "At" +
-             std::to_string(static_cast<int>(std::lround(std::get<0>(info.param) * 100))) + "cmps";
+    ControllerSpeedsAndFaster, ModelsSimBotHoldTest,
+    ::testing::Values(std::make_tuple(false, 1.0), std::make_tuple(false, 0.30 / 0.08),
+                      std::make_tuple(true, 1.0), std::make_tuple(true, 2.0)),
+    [](const ::testing::TestParamInfo<std::tuple<bool, double>>& info) {
+      return std::string(std::get<0>(info.param) ? "HardTurns" : "OneWheelTurns") + "At" +
+             std::to_string(static_cast<int>(std::lround(std::get<1>(info.param) * 100))) +
+             "PercentOfTheControllersSpeed";
     });
 
+TEST_F(ModelsSimBotDriveTest, KeepsAHeldPuckWhenItHitsAWallAndTurnsAway) {
+  // Towards the east bar at an angle, holding a puck; against the bar, then AVOID COLLISION's
+  // hard turn away from it.
+  const ControllerSpeeds c = ReadControllerSpeeds();
+  for (double heading : {0.0, 0.5, -0.5}) {
+    SCOPED_TRACE(heading);
+    PlaceRobot(0.5, 0.0, heading);
+    PlacePuckInGripper(0);
+    Drive(c.forward, c.forward);
+    Run(4.0);  // reaches the bar (inner face at x = 0.99) and pushes against it
+    ASSERT_TRUE(PuckInGripper(0)) << Where(0);
+    EXPECT_LT(PuckPos(0)[0] + 0.02, 0.99 + 0.002) << "not pushed into the bar";
+    Drive(c.hard_turn, -c.hard_turn_ratio * c.hard_turn);
+    Run(1.5);
+    EXPECT_TRUE(PuckInGripper(0)) << Where(0);
+    EXPECT_LT(PuckPos(0)[0] + 0.02, 0.99 + 0.002);
+  }
+}
+
+TEST_F(ModelsSimBotDriveTest, AWallStopsTheRobotAtItsTraction) {
+  // Driving into the bar the robot stalls; it does not creep through or bounce.
+  PlaceRobot(0.8, 0.0, 0.0);
+  Drive(0.3, 0.3);
+  Run(3.0);
+  const double front = d_->xpos[3 * body_] + 0.12;  // gripper tips
+  EXPECT_LT(front, 0.99 + 0.002);
+  EXPECT_GT(front, 0.99 - 0.01);
+  EXPECT_LT(std::fabs(d_->qvel[m_->jnt_dofadr[mj_name2id(m_.get(), mjOBJ_JOINT, "simbot_0_x")]]),
+            1e-3);
+}
+
 TEST_F(ModelsSimBotDriveTest, DrivingIntoAPuckPutsItInTheGripper) {
-  PlaceRobot(0.0, 0.0, 0);
-  PlacePuck(0, 0.3, 0.01);  // 1 cm off the centre line
-  Drive(0.15, 0.15);
-  Run(2.0);
-  EXPECT_TRUE(PuckInGripper(0)) << "puck at " << PuckInRobot(0)[0] << ", " << PuckInRobot(0)[1];
+  for (double off : {0.0, 0.01, -0.01}) {
+    SCOPED_TRACE(off);
+    PlaceRobot(0.0, 0.0, 0.0);
+    PlacePuck(0, 0.3, off);  // up to 1 cm off the centre line
+    Drive(0.15, 0.15);
+    Run(2.0);
+    EXPECT_TRUE(PuckInGripper(0)) << Where(0);
+  }
 }
 
 TEST_F(ModelsSimBotDriveTest, BackingAwayLeavesThePuckBehind) {
@@ -911,15 +1008,90 @@ TEST_F(ModelsSimBotDriveTest, BackingAwayLeavesThePuckBehind) {
   PlacePuckInGripper(0);
   Drive(0.15, 0.15);
   Run(1.0);  // push it along for a while first
-  ASSERT_TRUE(PuckInGripper(0));
-  const mjtNum* p = d_->xpos + 3 * BodyId(m_.get(), PuckName(0));
-  const double px = p[0], py = p[1];
+  ASSERT_TRUE(PuckInGripper(0)) << Where(0);
+  const double px = PuckPos(0)[0], py = PuckPos(0)[1];
   // Back up for 1.5 s, as the thesis' depositing behaviour does.
   Drive(-0.15, -0.15);
   Run(1.5);
   EXPECT_FALSE(PuckInGripper(0));
   EXPECT_GT(PuckInRobot(0)[0], 0.2) << "the robot backed away from it";
-  EXPECT_LT(std::hypot(p[0] - px, p[1] - py), 0.03) << "the puck stayed where it was left";
+  EXPECT_LT(std::hypot(PuckPos(0)[0] - px, PuckPos(0)[1] - py), 0.01)
+      << "the puck stayed where it was left";
+}
+
+// Two SimBots: the thesis' robots bump into each other; a held puck stays with its robot.
+class ModelsTwoSimBotsTest : public ModelsTest {
+ protected:
+  void SetUp() override {
+    ModelsTest::SetUp();
+    m_ = Load("models/testing/split.xml");
+    ASSERT_NE(m_, nullptr);
+    d_.reset(mj_makeData(m_.get()));
+    for (int j = 0; BodyId(m_.get(), PuckName(j)) >= 0; ++j) {
+      const int jnt = mj_name2id(m_.get(), mjOBJ_JOINT, (PuckName(j) + "_x").c_str());
+      d_->qpos[m_->jnt_qposadr[jnt]] = -1.0 + 0.2 * j;
+      d_->qpos[m_->jnt_qposadr[jnt] + 1] = 2.0;
+    }
+  }
+  int Q(int robot) const {
+    return m_->jnt_qposadr[mj_name2id(
+        m_.get(), mjOBJ_JOINT, ("simbot_" + std::to_string(robot) + "_x").c_str())];
+  }
+  void Place(int robot, double x, double y, double yaw) {
+    d_->qpos[Q(robot)] = x;
+    d_->qpos[Q(robot) + 1] = y;
+    d_->qpos[Q(robot) + 2] = yaw;
+  }
+  void Drive(int robot, double l, double r) {
+    const std::string p = "simbot_" + std::to_string(robot);
+    d_->ctrl[mj_name2id(m_.get(), mjOBJ_ACTUATOR, (p + "_left_motor").c_str())] = l;
+    d_->ctrl[mj_name2id(m_.get(), mjOBJ_ACTUATOR, (p + "_right_motor").c_str())] = r;
+  }
+  // Puck 0's centre in robot's frame.
+  std::array<double, 2> InRobot(int robot) const {
+    const mjtNum* p = d_->xpos + 3 * BodyId(m_.get(), PuckName(0));
+    const int b = BodyId(m_.get(), "simbot_" + std::to_string(robot));
+    const double yaw = std::atan2(d_->xmat[9 * b + 3], d_->xmat[9 * b]);
+    const double dx = p[0] - d_->xpos[3 * b], dy = p[1] - d_->xpos[3 * b + 1];
+    return {std::cos(yaw) * dx + std::sin(yaw) * dy, -std::sin(yaw) * dx + std::cos(yaw) * dy};
+  }
+  bool Holds(int robot) const {
+    const auto p = InRobot(robot);
+    return p[0] > 0.05 && p[0] < 0.12 && std::fabs(p[1]) < 0.025;
+  }
+  void Run(double seconds) {
+    const int n = static_cast<int>(std::lround(seconds / m_->opt.timestep));
+    for (int i = 0; i < n; ++i) mj_step(m_.get(), d_.get());
+  }
+  ModelPtr m_;
+  DataPtr d_;
+};
+
+TEST_F(ModelsTwoSimBotsTest, AHeldPuckStaysWithItsRobotWhenAnotherRobotBumpsIntoIt) {
+  // simbot_0 holds a puck and drives east at the cruising speed; simbot_1 drives into it from
+  // the north (across its path), from behind, and into its front corner at 45 degrees.
+  struct Bump {
+    const char* what;
+    double x, y, yaw;
+  };
+  for (const Bump& b : {Bump{"from the side", 0.35, 0.4, -kPi / 2}, Bump{"from behind", -0.4, 0.0, 0.0},
+                        Bump{"into the front corner", 0.55, 0.35, -3 * kPi / 4}}) {
+    SCOPED_TRACE(b.what);
+    d_.reset(mj_makeData(m_.get()));
+    SetUp();
+    Place(0, 0.0, 0.0, 0.0);
+    const int jnt = mj_name2id(m_.get(), mjOBJ_JOINT, (PuckName(0) + "_x").c_str());
+    d_->qpos[m_->jnt_qposadr[jnt]] = 0.091;
+    d_->qpos[m_->jnt_qposadr[jnt] + 1] = 0.0;
+    Place(1, b.x, b.y, b.yaw);
+    mj_forward(m_.get(), d_.get());
+    ASSERT_TRUE(Holds(0));
+    Drive(0, 0.15, 0.15);
+    Drive(1, 0.3, 0.3);
+    Run(3.0);
+    EXPECT_TRUE(Holds(0)) << "puck at " << InRobot(0)[0] << ", " << InRobot(0)[1];
+    EXPECT_FALSE(Holds(1));
+  }
 }
 
 }  // namespace

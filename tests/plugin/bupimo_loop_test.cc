@@ -151,9 +151,7 @@ class BupimoTagTest : public ::testing::Test {
     double* q = d_->qpos + r.qpos_adr;
     q[0] = wall_x + (nest ? -range : range);
     q[1] = lateral;
-    q[3] = std::cos(yaw / 2);
-    q[4] = q[5] = 0;
-    q[6] = std::sin(yaw / 2);
+    q[2] = yaw;  // planar joints: x, y, heading
     mj_forward(m_.get(), d_.get());
     std::string error;
     const auto t0 = std::chrono::steady_clock::now();

@@ -57,9 +57,8 @@ class WorldRulesTest : public ::testing::Test {
   void Place(int p, double x, double y) {
     const PuckSpec& ps = world_->config().pucks[p];
     mjtNum* q = d_->qpos + ps.qpos_adr;
-    q[0] = x, q[1] = y, q[2] = m_->geom_size[3 * ps.geom + 1] + 0.0005;
-    q[3] = 1, q[4] = q[5] = q[6] = 0;
-    for (int k = 0; k < 6; ++k) d_->qvel[ps.qvel_adr + k] = 0;
+    q[0] = x, q[1] = y, q[2] = 0;  // planar joints: x, y, heading
+    for (int k = 0; k < 3; ++k) d_->qvel[ps.qvel_adr + k] = 0;
     mj_forward(m_.get(), d_.get());
   }
 
@@ -173,9 +172,8 @@ TEST(WorldRulesClearTest, ADepositedPuckLeavesTheArenaAfterTheClearTime) {
   const PuckSpec& ps = world->config().pucks[p];
   const WorldView v = world->View();
   mjtNum* q = d->qpos + ps.qpos_adr;
-  q[0] = v.nest_x + 0.1, q[1] = v.nest_y - 0.25, q[2] = m->geom_size[3 * ps.geom + 1] + 0.0005;
-  q[3] = 1, q[4] = q[5] = q[6] = 0;
-  for (int k = 0; k < 6; ++k) d->qvel[ps.qvel_adr + k] = 0;
+  q[0] = v.nest_x + 0.1, q[1] = v.nest_y - 0.25, q[2] = 0;
+  for (int k = 0; k < 3; ++k) d->qvel[ps.qvel_adr + k] = 0;
   mj_forward(m.get(), d.get());
   step_to(2.0);
   ASSERT_STREQ(world->View().puck_states[p], "deposited");
@@ -222,9 +220,8 @@ TEST(WorldRulesSourceTest, APuckReturnedAfterTheSourceRanOutPutsTheSourceBack) {
   for (int p = 0; p < 3; ++p) {
     const PuckSpec& ps = world->config().pucks[p];
     mjtNum* q = d->qpos + ps.qpos_adr;
-    q[0] = spots[p][0], q[1] = spots[p][1], q[2] = 0.0155;
-    q[3] = 1, q[4] = q[5] = q[6] = 0;
-    for (int k = 0; k < 6; ++k) d->qvel[ps.qvel_adr + k] = 0;
+    q[0] = spots[p][0], q[1] = spots[p][1], q[2] = 0;
+    for (int k = 0; k < 3; ++k) d->qvel[ps.qvel_adr + k] = 0;
   }
   mj_forward(m.get(), d.get());
   step_to(1.0);

@@ -27,13 +27,12 @@ struct RobotSpec {
   RobotKind kind = RobotKind::kSimBot;
   int index = 0;          // the <i> of the name
   int body = -1;          // body id
-  int qpos_adr = -1;      // address of the free joint's 7 qpos
-  int qvel_adr = -1;      // address of the free joint's 6 qvel
-  int left_motor = -1;    // actuator ids
+  int qpos_adr = -1;      // address of the planar joints' 3 qpos: x, y (m), heading (rad)
+  int qvel_adr = -1;      // address of their 3 dofs
+  int left_motor = -1;    // wheel speed servos (ctrl: surface speed, m/s)
   int right_motor = -1;
   int gripper_servo = -1;  // Bupimo only, else -1
   int eye_site = -1;       // camera robots only, else -1
-  double wheel_radius = 0;  // metres, from the tyre geom
   std::vector<int> proximity_sensors;  // Bupimo rangefinders, sensor ids
   std::vector<std::string> priorities;  // beacon colours, highest first (camera robots)
   std::string marker_colour;            // beacons only: "green", "cyan", ...
@@ -43,7 +42,7 @@ struct PuckSpec {
   std::string name;
   int body = -1;
   int geom = -1;
-  int qpos_adr = -1;
+  int qpos_adr = -1;  // planar joints, as RobotSpec's
   int qvel_adr = -1;
 };
 

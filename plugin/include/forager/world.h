@@ -175,7 +175,7 @@ class World {
   // Parked pucks are out of the physics: no contacts, and pinned where they lie (PinParked)
   // until RefillSource brings them into play with their own contype and conaffinity again.
   // Otherwise every parked puck's floor contacts cost solver time each step for nothing.
-  std::vector<std::array<mjtNum, 7>> parked_qpos_;
+  std::vector<std::array<mjtNum, 3>> parked_qpos_;  // x, y, heading
   std::vector<std::array<int, 2>> puck_contact_bits_;  // contype, conaffinity from the model
   void PinParked();
   void HoldAtParking(int puck);  // puts it on its parking pose, at rest
