@@ -182,6 +182,8 @@ int Run(const RunArgs& a) {
   run["deposited"] = world->deposited();
   run["taken_from_source"] = world->taken_from_source();
   run["returned_to_source"] = world->returned_to_source();
+  run["returned_dropped_in_arena"] = world->returned_dropped();
+  run["returned_stuck_at_wall"] = world->returned_stuck();
   run["mujoco_warnings"] = MujocoWarnings().size();
   {
     // Where the wall time went, per control tick.

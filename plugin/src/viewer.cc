@@ -705,6 +705,8 @@ void Viewer::Finish(const std::string& failure) {
   run["deposited"] = world_->deposited();
   run["taken_from_source"] = world_->taken_from_source();
   run["returned_to_source"] = world_->returned_to_source();
+  run["returned_dropped_in_arena"] = world_->returned_dropped();
+  run["returned_stuck_at_wall"] = world_->returned_stuck();
   run["replay"] = replay;
   std::string tmp = o_.out + "/run.json.tmp";
   {

@@ -519,7 +519,12 @@ void World::ReturnIdlePucks() {
     if (puck_idle_since_[p] < 0) puck_idle_since_[p] = d_->time;
     if (d_->time - puck_idle_since_[p] < kReturnAfter) continue;
     // Back to its parking spot, out of the physics, to be laid out again by RefillSource.
-    if (state == PuckState::kTaken) --taken_;
+    if (state == PuckState::kTaken) {
+      --taken_;
+      ++returned_dropped_;
+    } else {
+      ++returned_stuck_;
+    }
     puck_state_[p] = PuckState::kParked;
     puck_idle_since_[p] = -1;
     puck_rest_since_[p] = -1;
@@ -527,7 +532,6 @@ void World::ReturnIdlePucks() {
     HoldAtParking(static_cast<int>(p));
     m_->geom_contype[ps.geom] = 0;
     m_->geom_conaffinity[ps.geom] = 0;
-    ++returned_;
   }
 }
 

@@ -101,6 +101,8 @@ TEST_F(WorldRulesTest, ASupplyPuckStuckAtTheWallGoesBackToTheSourceAfter30s) {
   EXPECT_EQ(world_->returned_to_source(), 0) << "not before 30 s";
   StepTo(32.0);
   EXPECT_EQ(world_->returned_to_source(), 1);
+  EXPECT_EQ(world_->returned_stuck(), 1) << "and why";
+  EXPECT_EQ(world_->returned_dropped(), 0);
   EXPECT_EQ(world_->taken_from_source(), 0);
   // Three pucks lie at the source again, none of them at the wall.
   const WorldView v = world_->View();
@@ -129,6 +131,8 @@ TEST_F(WorldRulesTest, ADroppedPuckIsReturnedADepositedOneIsNot) {
   EXPECT_EQ(world_->deposited(), 1);
   StepTo(40.0);
   EXPECT_EQ(world_->returned_to_source(), 1);
+  EXPECT_EQ(world_->returned_dropped(), 1) << "and why";
+  EXPECT_EQ(world_->returned_stuck(), 0);
   EXPECT_STREQ(world_->View().puck_states[deposited], "deposited");
   // The dropped puck went back to the stock: one taken fewer, and three at the source.
   EXPECT_EQ(world_->taken_from_source(), 1);  // the deposited one

@@ -125,8 +125,12 @@ class World {
   int deposited() const { return deposited_; }
   int target() const { return target_; }
   int taken_from_source() const { return taken_; }
-  // Pucks put back into the source's stock (see ReturnIdlePucks), so far.
-  int returned_to_source() const { return returned_; }
+  // Pucks put back into the source's stock (see ReturnIdlePucks), so far, and why: dropped in
+  // the arena (taken from the source, lying idle outside the nest) or stuck at a wall (a supply
+  // puck pushed against a wall inside the supply zone).
+  int returned_to_source() const { return returned_dropped_ + returned_stuck_; }
+  int returned_dropped() const { return returned_dropped_; }
+  int returned_stuck() const { return returned_stuck_; }
   double time() const { return d_->time; }
   std::string controller_name() const { return library_->name(); }
   std::string controller_path() const { return library_->path(); }
@@ -184,7 +188,8 @@ class World {
   // lying idle against a wall (pushed where no gripper can reach it), for kReturnAfter.
   void ReturnIdlePucks();
   std::vector<double> puck_idle_since_;  // time the puck came to lie idle so, or -1
-  int returned_ = 0;
+  int returned_dropped_ = 0;
+  int returned_stuck_ = 0;
   int taken_ = 0;
   int deposited_ = 0;
   int target_ = 0;
