@@ -74,6 +74,9 @@ struct BenchArgs {
   std::vector<int> tessellation;  // slices, stacks: overrides the scene's
   bool no_baseline = false;
   std::vector<std::string> without;  // optimisations to turn off, for comparisons
+  // --deposited (loop mode): pucks lying in a pile at the nest before measuring; several, e.g.
+  // 0,10,30: each in turn, then a table of physics per tick against the pile.
+  std::vector<int> deposited;
 };
 
 // A scene ready to bench: the model (possibly with extra robots), its settings, the names of
@@ -461,7 +464,51 @@ int BenchMarkers(const BenchArgs& a, BenchScene& b) {
 
 // The whole closed loop: World (physics, cameras, controllers through the C ABI, world rules,
 // event log) on the scene with its scripted operator, for --seconds of simulated time.
-int BenchLoop(const BenchArgs& a, BenchScene& b) {
+// Puts `count` pucks (parked ones first) at rest in a hexagonal pile round the nest marker,
+// each touching its neighbours (0.5 mm overlap, so every contact is live from the first step),
+// as the deposited pucks of a long run lie pushed together there: the densest case for
+// contacts.
+void PileAtTheNest(World* world, const mjModel* m, int count) {
+  const WorldView v = world->View();
+  std::vector<int> order;
+  for (const char* state : {"parked", "supply"}) {
+    for (size_t p = 0; p < v.puck_states.size(); ++p) {
+      if (std::strcmp(v.puck_states[p], state) == 0) order.push_back(static_cast<int>(p));
+    }
+  }
+  if (static_cast<int>(order.size()) < count) {
+    throw BadInput("--deposited: the scene has only " + std::to_string(order.size()) +
+                   " pucks to put in the nest");
+  }
+  const double radius = count > 0 ? m->geom_size[3 * world->config().pucks[order[0]].geom] : 0;
+  const double pitch = 2 * radius - 0.0005;
+  std::vector<std::array<double, 2>> spots;
+  for (int ring = 0; static_cast<int>(spots.size()) < count; ++ring) {
+    if (ring == 0) {
+      spots.push_back({0, 0});
+      continue;
+    }
+    for (int side = 0; side < 6; ++side) {
+      for (int k = 0; k < ring; ++k) {
+        const double a0 = kPi / 3 * side, a1 = kPi / 3 * (side + 1);
+        const double t = static_cast<double>(k) / ring;
+        spots.push_back({ring * pitch * ((1 - t) * std::cos(a0) + t * std::cos(a1)),
+                         ring * pitch * ((1 - t) * std::sin(a0) + t * std::sin(a1))});
+      }
+    }
+  }
+  for (int k = 0; k < count; ++k) {
+    world->PlacePuck(order[k], v.nest_x + spots[k][0], v.nest_y + spots[k][1]);
+  }
+}
+
+struct LoopResult {
+  TickTiming timing;
+  double wall_ms = 0, cpu_ms = 0, vision_ms = 0;
+  int deposited = 0;
+};
+
+LoopResult MeasureLoop(const BenchArgs& a, BenchScene& b, int deposited) {
   std::string error;
   DataPtr d(mj_makeData(b.m.get()));
   WorldOptions o;
@@ -472,6 +519,7 @@ int BenchLoop(const BenchArgs& a, BenchScene& b) {
   if (!world) throw BadInput(error);
   auto op = MakeOperator(world->config().beacons.empty() ? "none" : "scripted", *world, &error);
   world->SetOperator(std::move(op));
+  PileAtTheNest(world.get(), b.m.get(), deposited);
   // Warm up one simulated second, then measure.
   while (world->time() < 1.0) {
     if (!world->Step(&error)) throw std::runtime_error(error);
@@ -483,15 +531,16 @@ int BenchLoop(const BenchArgs& a, BenchScene& b) {
   while (world->time() < t0 + a.seconds) {
     if (!world->Step(&error)) throw std::runtime_error(error);
   }
-  const double wall_ms = MsSince(wall0), cpu_ms = CpuMs() - cpu0;
-  const TickTiming& t = world->timing();
-  const double n = std::max(1, t.ticks);
+  LoopResult r;
+  r.wall_ms = MsSince(wall0);
+  r.cpu_ms = CpuMs() - cpu0;
+  r.timing = world->timing();
+  r.deposited = world->deposited();
 
   // Vision alone, in-process on the robots' last images, to split the controllers' time.
   ControllerParams params;
   std::string text;
   ReadWholeFile(world->config().params_path, &text);
-  double vision_ms = 0;
   if (ParseControllerParams(text, &params, &error)) {
     Vision vision(params.vision);
     const auto v0 = Clock::now();
@@ -502,25 +551,56 @@ int BenchLoop(const BenchArgs& a, BenchScene& b) {
         vision.Perceive(world->Image(static_cast<int>(i)), &p, &error);
       }
     }
-    vision_ms = MsSince(v0) / reps;
+    r.vision_ms = MsSince(v0) / reps;
   }
-  const double render = (t.scene_update_ms + t.render_ms + t.readback_ms + t.resample_ms) / n;
-  const double controllers = t.controller_ms / n;
-  const double rest = t.physics_ms / n + controllers + (t.rules_ms + t.logging_ms) / n;
-  std::printf("full loop, %zu camera robots, %d beacons, %.0f s simulated at %.0f Hz "
-              "(%d physics steps per tick)\n",
-              world->config().robots.size(), static_cast<int>(world->config().beacons.size()),
-              a.seconds, world->config().control_hz, t.physics_steps / std::max(1, t.ticks));
-  std::printf("  ms per tick: physics %.2f | scene update %.3f | renders %.2f | readback %.2f | "
-              "resample %.2f | vision %.2f | behaviour %.2f | rules %.3f | logging %.3f\n",
-              t.physics_ms / n, t.scene_update_ms / n, t.render_ms / n, t.readback_ms / n,
-              t.resample_ms / n, vision_ms, std::max(0.0, controllers - vision_ms), t.rules_ms / n,
-              t.logging_ms / n);
-  std::printf("  everything but rendering / rendering: %.2f (%.0f %% of the tick is not "
-              "rendering)\n",
-              rest / std::max(render, 1e-9), 100 * rest / std::max(rest + render, 1e-9));
-  std::printf("  real-time factor %.1fx wall, %.1fx CPU (%.1f ms wall, %.1f ms CPU per tick)\n",
-              a.seconds * 1e3 / wall_ms, a.seconds * 1e3 / cpu_ms, wall_ms / n, cpu_ms / n);
+  return r;
+}
+
+int BenchLoop(const BenchArgs& a, BenchScene& b) {
+  const std::vector<int> piles = a.deposited.empty() ? std::vector<int>{0} : a.deposited;
+  std::vector<LoopResult> results;
+  for (int pile : piles) {
+    if (pile < 0) throw BadInput("--deposited: counts must be >= 0");
+    const LoopResult r = MeasureLoop(a, b, pile);
+    results.push_back(r);
+    const TickTiming& t = r.timing;
+    const double n = std::max(1, t.ticks);
+    const double render = (t.scene_update_ms + t.render_ms + t.readback_ms + t.resample_ms) / n;
+    const double controllers = t.controller_ms / n;
+    const double rest = t.physics_ms / n + controllers + (t.rules_ms + t.logging_ms) / n;
+    std::printf("full loop, %zu camera robots, %zu beacons, %d pucks in a pile at the nest "
+                "(%d counted deposited), %.0f s simulated at %.0f Hz (%d physics steps per "
+                "tick)\n",
+                b.config.robots.size(), b.config.beacons.size(), pile, r.deposited, a.seconds,
+                b.config.control_hz, t.physics_steps / std::max(1, t.ticks));
+    std::printf("  ms per tick: physics %.2f | scene update %.3f | renders %.2f | readback %.2f | "
+                "resample %.2f | vision %.2f | behaviour %.2f | rules %.3f | logging %.3f\n",
+                t.physics_ms / n, t.scene_update_ms / n, t.render_ms / n, t.readback_ms / n,
+                t.resample_ms / n, r.vision_ms, std::max(0.0, controllers - r.vision_ms),
+                t.rules_ms / n, t.logging_ms / n);
+    const double total = rest + render;
+    std::printf("  physics: %.1f %% of the tick; everything but rendering / rendering: %.2f (%.0f "
+                "%% of the tick is not rendering)\n",
+                100 * t.physics_ms / n / std::max(total, 1e-9), rest / std::max(render, 1e-9),
+                100 * rest / std::max(total, 1e-9));
+    std::printf("  real-time factor %.1fx wall, %.1fx CPU (%.2f ms wall, %.2f ms CPU per tick)\n",
+                a.seconds * 1e3 / r.wall_ms, a.seconds * 1e3 / r.cpu_ms, r.wall_ms / n,
+                r.cpu_ms / n);
+  }
+  if (results.size() > 1) {
+    std::printf("\nphysics against the pile at the nest (ms per tick, same run):\n");
+    std::printf("  %10s %10s %10s %12s %12s\n", "deposited", "physics", "tick", "physics %",
+                "vs first");
+    const double first = results[0].timing.physics_ms / std::max(1, results[0].timing.ticks);
+    for (size_t k = 0; k < results.size(); ++k) {
+      const TickTiming& t = results[k].timing;
+      const double n = std::max(1, t.ticks);
+      const double tick = results[k].wall_ms / n;
+      std::printf("  %10d %10.3f %10.2f %11.1f%% %11.2fx\n", piles[k], t.physics_ms / n, tick,
+                  100 * t.physics_ms / n / std::max(tick, 1e-9),
+                  t.physics_ms / n / std::max(first, 1e-9));
+    }
+  }
   return kExitOk;
 }
 
@@ -601,6 +681,11 @@ Registrar reg("bench", "Measure the cost of a control tick (spherical cameras, .
                                "SLICES,STACKS of round geoms (overrides the scene's)")
                     ->delimiter(',');
                 sub.add_flag("--no-baseline", a->no_baseline, "skip the baseline");
+                sub.add_option("--deposited", a->deposited,
+                               "loop mode: pucks in a pile at the nest before measuring; "
+                               "several, e.g. 0,10,30: each in turn and a table of physics "
+                               "against the pile")
+                    ->delimiter(',');
                 sub.add_option("--without", a->without,
                                "optimisations to turn off: cull, crop, fast, keep_freed_memory, "
                                "single_thread_raster")

@@ -116,7 +116,58 @@ Pose2 BodyPose(const mjData* d, int body) {
 
 }  // namespace
 
+TickTiming& TickTiming::operator-=(const TickTiming& o) {
+  ticks -= o.ticks;
+  physics_steps -= o.physics_steps;
+  physics_ms -= o.physics_ms;
+  scene_update_ms -= o.scene_update_ms;
+  render_ms -= o.render_ms;
+  readback_ms -= o.readback_ms;
+  resample_ms -= o.resample_ms;
+  controller_ms -= o.controller_ms;
+  rules_ms -= o.rules_ms;
+  logging_ms -= o.logging_ms;
+  return *this;
+}
+
 World::World(mjModel* m, mjData* d) : m_(m), d_(d) {}
+
+TickTiming World::late_timing() const {
+  if (!late_) return TickTiming();
+  TickTiming t = timing_;
+  t -= timing_at_late_;
+  return t;
+}
+
+void World::PlacePuck(int p, double x, double y) {
+  const PuckSpec& ps = config_.pucks[p];
+  if (puck_state_[p] == PuckState::kParked || puck_state_[p] == PuckState::kCleared) {
+    m_->geom_contype[ps.geom] = puck_contact_bits_[p][0];
+    m_->geom_conaffinity[ps.geom] = puck_contact_bits_[p][1];
+  }
+  if (puck_state_[p] != PuckState::kTaken && puck_state_[p] != PuckState::kDeposited) ++taken_;
+  if (puck_state_[p] == PuckState::kDeposited) --deposited_;
+  puck_state_[p] = PuckState::kTaken;
+  puck_rest_since_[p] = -1;
+  puck_deposited_at_[p] = -1;
+  puck_idle_since_[p] = -1;
+  mjtNum* q = d_->qpos + ps.qpos_adr;
+  q[0] = x;
+  q[1] = y;
+  q[2] = 0;
+  std::fill(d_->qvel + ps.qvel_adr, d_->qvel + ps.qvel_adr + 3, 0.0);
+  mj_forward(m_, d_);
+}
+
+void World::PlaceRobot(int i, const Pose2& pose, bool beacon) {
+  const RobotSpec& r = beacon ? config_.beacons[i] : config_.robots[i];
+  mjtNum* q = d_->qpos + r.qpos_adr;
+  q[0] = pose.x;
+  q[1] = pose.y;
+  q[2] = pose.heading;
+  std::fill(d_->qvel + r.qvel_adr, d_->qvel + r.qvel_adr + 3, 0.0);
+  mj_forward(m_, d_);
+}
 
 World::~World() {
   if (events_ != nullptr) std::fclose(events_);
@@ -462,6 +513,10 @@ void World::UpdatePucks() {
           puck_state_[p] = PuckState::kDeposited;
           puck_deposited_at_[p] = d_->time;
           ++deposited_;
+          if (!late_ && deposited_ >= late_from_deposits()) {
+            late_ = true;
+            timing_at_late_ = timing_;
+          }
         }
       } else {
         puck_rest_since_[p] = -1;

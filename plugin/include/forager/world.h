@@ -76,6 +76,7 @@ class BeaconOperator {
 
 // Milliseconds spent in each stage, summed since the last Reset.
 struct TickTiming {
+  TickTiming& operator-=(const TickTiming& o);
   int ticks = 0;
   int physics_steps = 0;
   double physics_ms = 0;
@@ -135,8 +136,19 @@ class World {
   std::string controller_name() const { return library_->name(); }
   std::string controller_path() const { return library_->path(); }
   const TickTiming& timing() const { return timing_; }
+  // The same, summed only over the ticks since the run's deposits first reached two thirds of
+  // its target (late in a run, with the pile of deposited pucks at the nest); empty before.
+  TickTiming late_timing() const;
+  int late_from_deposits() const { return (2 * target_ + 2) / 3; }
   void ResetTiming() { timing_ = TickTiming(); }
   WorldView View() const;
+  // Puts puck `p` in play at (x, y), at rest, whatever its state: it becomes `taken` (one of
+  // the source's stock, as if a robot had brought it there), so the world's rules apply to it
+  // from the next tick (a puck placed at rest in the nest zone is deposited 0.5 s later). For
+  // tests and benchmarks; call between steps.
+  void PlacePuck(int p, double x, double y);
+  // Puts camera robot `i` (or beacon `i` when `beacon`) at `pose`, at rest.
+  void PlaceRobot(int i, const Pose2& pose, bool beacon = false);
   // The latest image of camera robot `i` (RGB8), and what its controller last described.
   forager_image Image(int i) const;
   std::string Describe(int i) const { return controllers_[i]->Describe(); }
@@ -203,6 +215,8 @@ class World {
   FILE* events_ = nullptr;
   int events_written_ = 0;
   TickTiming timing_;
+  TickTiming timing_at_late_;  // timing_ when deposits reached late_from_deposits()
+  bool late_ = false;
 };
 
 }  // namespace forager
