@@ -45,7 +45,7 @@
   <worldbody>
     <!-- Arena (thesis 5.3.2.1): 188 cm square; black walls 15.5 cm high inside a 32 cm white
         frame. -->
-    <geom name="floor" type="plane" size="1.54 1.54 0.05" material="floor_grey" contype="0"
+    <geom name="floor" type="plane" size="4.94 4.94 0.25" material="floor_grey" contype="0"
         conaffinity="0"/>
     <geom name="frame_north" class="arena" pos="0 0.975 0.16" size="1 0.025 0.16"
         material="frame_white"/>

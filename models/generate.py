@@ -422,9 +422,19 @@ def square_walls(inner, wall_h, wall_t, wall_mat, name='wall', cls='arena', inse
   return geoms
 
 
-def floor_geom(size, mat='floor_grey'):
-  """The floor is seen, never touched: robots and pucks move in the plane above it."""
-  return E('geom', ('name', 'floor'), ('type', 'plane'), ('size', (size, size, 0.05)),
+# The cameras' far distance (forager_camera_far): nothing farther is drawn.
+CAMERA_FAR = 3.0
+
+
+def floor_geom(half_arena, mat='floor_grey'):
+  """The floor is seen, never touched: robots and pucks move in the plane above it.
+
+  It reaches a metre beyond every camera's far distance from any point of the arena, so that no
+  robot ever sees its edge (the spherical renderer fills the floor in below the far plane's
+  row, plugin/include/forager/spherical_renderer.h)."""
+  size = half_arena + CAMERA_FAR + 1.0
+  # size[2] is only the spacing of the grid MuJoCo draws the plane as (the viewer's floor).
+  return E('geom', ('name', 'floor'), ('type', 'plane'), ('size', (size, size, 0.25)),
            ('material', mat), ('contype', 0), ('conaffinity', 0))
 
 
@@ -433,7 +443,7 @@ def thesis_arena(side):
   geoms = ['Arena (thesis 5.3.1.1): %g m x %g m floor; walls %g cm high outside it; a %g cm '
            'high blue bar lines them inside.' % (side, side, THESIS_WALL_H * 100,
                                                  THESIS_BAR_H * 100),
-           floor_geom(side / 2 + 1.0)]
+           floor_geom(side / 2)]
   geoms += square_walls(side, THESIS_WALL_H, THESIS_WALL_T, 'wall_white')
   geoms += square_walls(side, THESIS_BAR_H, THESIS_BAR_T, 'wall_blue_bar', name='bar',
                         inset=THESIS_BAR_T)
@@ -732,7 +742,7 @@ def thesis_scene(model, hsi):
       [('forager_pucks_to_forage', 30), ('forager_pucks_total', 30),
        ('forager_pucks_at_source', 3), ('forager_source_radius', 0.75),
        ('forager_nest_radius', 0.35), ('forager_control_hz', 10),
-       ('forager_camera', (512, 256, 360, 60, 128)), ('forager_camera_far', 3.0)], texts)
+       ('forager_camera', (512, 256, 360, 60, 128)), ('forager_camera_far', CAMERA_FAR)], texts)
   header = [
       'Thesis simulation, %s (thesis 5.3.1): 5 m x 5 m arena, 6 SimBots%s, 30 red pucks.'
       % ('with HSI' if hsi else 'without HSI', ', 2 BeaconBots' if hsi else ''),
@@ -747,7 +757,7 @@ def bupimo_arena():
   half = side / 2
   world = ['Arena (thesis 5.3.2.1): %g cm square; black walls %g cm high inside a %g cm '
            'white frame.' % (side * 100, BUPIMO_WALL_H * 100, BUPIMO_FRAME_H * 100),
-           floor_geom(half + 0.6)]
+           floor_geom(half)]
   world += square_walls(side + 2 * BUPIMO_WALL_T, BUPIMO_FRAME_H, BUPIMO_FRAME_T, 'frame_white',
                         name='frame')
   world += square_walls(side, BUPIMO_WALL_H, BUPIMO_WALL_T, 'wall_black', name='wall')
@@ -791,7 +801,7 @@ def bupimo_markers():
 
 def bupimo_camera_numerics():
   return [('forager_camera', BUPIMO_CAMERA), ('forager_camera_doughnut', BUPIMO_DOUGHNUT),
-          ('forager_camera_far', 3.0)]
+          ('forager_camera_far', CAMERA_FAR)]
 
 
 def bupimo_scene(model, hsi):
@@ -877,7 +887,7 @@ def testing_single_forager():
       [('forager_pucks_to_forage', 1), ('forager_pucks_total', 3),
        ('forager_pucks_at_source', 3), ('forager_source_radius', 0.4),
        ('forager_nest_radius', 0.35), ('forager_control_hz', 10),
-       ('forager_camera', (512, 256, 360, 60, 128)), ('forager_camera_far', 3.0)],
+       ('forager_camera', (512, 256, 360, 60, 128)), ('forager_camera_far', CAMERA_FAR)],
       [('forager_profile', 'simbot'), ('forager_params', '../params/simbot.json'),
        ('forager_operator', 'none')])
   header = [
@@ -908,7 +918,7 @@ def testing_split():
       [('forager_pucks_to_forage', 3), ('forager_pucks_total', 3),
        ('forager_pucks_at_source', 3), ('forager_source_radius', 0.75),
        ('forager_nest_radius', 0.35), ('forager_control_hz', 10),
-       ('forager_camera', (512, 256, 360, 60, 128)), ('forager_camera_far', 3.0)],
+       ('forager_camera', (512, 256, 360, 60, 128)), ('forager_camera_far', CAMERA_FAR)],
       [('forager_profile', 'simbot'), ('forager_params', '../params/simbot.json'),
        ('forager_operator', 'none'),
        ('forager_priority_simbot_0', 'green,cyan'), ('forager_priority_simbot_1', 'cyan,green')])

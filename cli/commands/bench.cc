@@ -325,9 +325,12 @@ int BenchCameraInto(const BenchArgs& a, BenchScene& b, CameraSummary* summary) {
       cam.keep_freed_memory = false;
     } else if (w == "single_thread_raster") {
       cam.single_thread_raster = false;
+    } else if (w == "ground_as_background") {
+      cam.ground_as_background = false;
     } else {
       throw BadInput("--without: unknown optimisation '" + w +
-                     "' (known: cull, crop, fast, keep_freed_memory, single_thread_raster)");
+                     "' (known: cull, crop, fast, keep_freed_memory, single_thread_raster, "
+                     "ground_as_background)");
     }
   }
   std::string error;
@@ -366,6 +369,7 @@ int BenchCameraInto(const BenchArgs& a, BenchScene& b, CameraSummary* summary) {
     plain.cull = false;
     plain.crop = false;
     plain.fast = false;
+    plain.ground_as_background = false;
     ModelPtr dm(mj_copyModel(nullptr, b.m.get()));
     mjVisual defaults;
     mj_defaultVisual(&defaults);
@@ -688,7 +692,7 @@ Registrar reg("bench", "Measure the cost of a control tick (spherical cameras, .
                     ->delimiter(',');
                 sub.add_option("--without", a->without,
                                "optimisations to turn off: cull, crop, fast, keep_freed_memory, "
-                               "single_thread_raster")
+                               "single_thread_raster, ground_as_background")
                     ->delimiter(',');
                 return [a]() { return Bench(*a); };
               });

@@ -30,7 +30,7 @@
   <worldbody>
     <!-- Arena (thesis 5.3.1.1): 2 m x 2 m floor; walls 10 cm high outside it; a 5 cm high blue
         bar lines them inside. -->
-    <geom name="floor" type="plane" size="2 2 0.05" material="floor_grey" contype="0"
+    <geom name="floor" type="plane" size="5 5 0.25" material="floor_grey" contype="0"
         conaffinity="0"/>
     <geom name="wall_north" class="arena" pos="0 1.025 0.05" size="1.05 0.025 0.05"
         material="wall_white"/>

@@ -34,7 +34,7 @@
   <worldbody>
     <!-- Arena (thesis 5.3.1.1): 5 m x 5 m floor; walls 10 cm high outside it; a 5 cm high blue
         bar lines them inside. -->
-    <geom name="floor" type="plane" size="3.5 3.5 0.05" material="floor_grey" contype="0"
+    <geom name="floor" type="plane" size="6.5 6.5 0.25" material="floor_grey" contype="0"
         conaffinity="0"/>
     <geom name="wall_north" class="arena" pos="0 2.525 0.05" size="2.55 0.025 0.05"
         material="wall_white"/>

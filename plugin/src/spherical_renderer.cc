@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
+#include <limits>
 #include <sstream>
 
 #include "forager/egl_context.h"
@@ -279,6 +280,7 @@ void SphericalRenderer::ComputeBounds(const mjModel* m) {
     std::memcpy(b.c, g.pos, sizeof(b.c));
     b.box = false;
     b.infinite = false;
+    b.ground = false;
     b.radius = 0;
     // The scene's sizes are the scale of MuJoCo's unit meshes: the half extents of a box,
     // a cylinder, a sphere or an ellipsoid.
@@ -286,6 +288,8 @@ void SphericalRenderer::ComputeBounds(const mjModel* m) {
     switch (g.type) {
       case mjGEOM_PLANE:
         b.infinite = true;
+        // Facing up: its normal, the geom's z axis (column 2 of the row-major matrix), is +z.
+        b.ground = g.mat[2] == 0 && g.mat[5] == 0 && g.mat[8] == 1 && g.rgba[3] >= 0.995f;
         b.radius = (g.size[0] > 0 && g.size[1] > 0) ? std::hypot(g.size[0], g.size[1])
                                                      : static_cast<float>(4 * config_.far);
         break;
@@ -325,7 +329,9 @@ void SphericalRenderer::ComputeBounds(const mjModel* m) {
 }
 
 int SphericalRenderer::SelectGeoms(int robot, const float eye[3], const float rot[9],
-                                   const FaceWindow& w, float* frustum_far) {
+                                   const FaceWindow& w, bool skip_ground, float* frustum_far,
+                                   float* ground_z) {
+  *ground_z = std::numeric_limits<float>::quiet_NaN();
   // The face's axes in the world: rot (row-major, columns = eye axes) times the face frame.
   const FaceFrame ff = CubeFaceFrame(w.face);
   float fw[3], rw[3], uw[3];
@@ -386,10 +392,45 @@ int SphericalRenderer::SelectGeoms(int robot, const float eye[3], const float ro
       if (outside) continue;
     }
     max_extent = std::max(max_extent, dist + g.radius);
+    if (skip_ground && g.ground && eye[2] > g.c[2] && std::isnan(*ground_z)) {
+      *ground_z = g.c[2];
+      ground_index_ = i;
+      continue;
+    }
     face_geoms_[count++] = scn_.geoms[i];
   }
   *frustum_far = std::max(max_extent, 2 * near);
   return count;
+}
+
+bool SphericalRenderer::CalibrateGround(const mjvGeom& ground, const mjvGLCamera& cam,
+                                        const mjrRect& viewport, std::string* error) {
+  // The ground alone, seen by a horizontal face (camera and headlight already set): the
+  // bottom row of the face lies on it.
+  mjvGeom* const geoms = scn_.geoms;
+  const int ngeom = scn_.ngeom;
+  mjvGeom one = ground;
+  scn_.geoms = &one;
+  scn_.ngeom = 1;
+  scn_.camera[0] = cam;
+  scn_.camera[1] = cam;
+  mjr_render(viewport, &scn_, &con_);
+  scn_.geoms = geoms;
+  scn_.ngeom = ngeom;
+  uint8_t px[4] = {0, 0, 0, 0};
+  while (glGetError() != GL_NO_ERROR) continue;
+  bind_framebuffer_(GL_READ_FRAMEBUFFER, con_.offFBO);
+  glReadBuffer(GL_COLOR_ATTACHMENT0);
+  glReadPixels(viewport.left + viewport.width / 2, viewport.bottom, 1, 1, GL_BGRA,
+               GL_UNSIGNED_BYTE, px);
+  if (glGetError() != GL_NO_ERROR || px[3] != 255) {
+    *error = "the ground plane does not cover the bottom row of a horizontal face (ground "
+             "colour calibration)";
+    return false;
+  }
+  std::memcpy(ground_bgra_, px, 4);
+  ground_calibrated_ = true;
+  return true;
 }
 
 bool SphericalRenderer::Render(const mjModel* m, mjData* d, std::string* error) {
@@ -413,6 +454,17 @@ bool SphericalRenderer::Render(const mjModel* m, mjData* d, std::string* error) 
   mjvGeom* const all_geoms = scn_.geoms;
   const int all_ngeom = scn_.ngeom;
   const float near = static_cast<float>(config_.near);
+  ground_fills_.clear();
+  // The ground is left out only where the fill can reproduce it: a BGRA readback (its alpha
+  // tells background from geoms), one ground plane, no transparent geom anywhere (it would be
+  // blended over the missing ground).
+  bool may_skip_ground = config_.ground_as_background && atlas_bpp_ == 4;
+  int grounds = 0;
+  for (int i = 0; i < all_ngeom && may_skip_ground; ++i) {
+    grounds += bounds_[i].ground;
+    may_skip_ground = all_geoms[i].rgba[3] >= 0.995f;
+  }
+  may_skip_ground = may_skip_ground && grounds == 1;
   for (int k = 0; k < num_robots(); ++k) {
     const Robot& robot = robots_[k];
     float eye[3], rot[9];
@@ -422,14 +474,17 @@ bool SphericalRenderer::Render(const mjModel* m, mjData* d, std::string* error) 
       // The geoms this face can see (all of them, less the robot's own body, without culling).
       scn_.geoms = all_geoms;
       scn_.ngeom = all_ngeom;
-      float frustum_far;
-      const int count = SelectGeoms(k, eye, rot, w, &frustum_far);
+      // The face's camera: at the eye, looking along the face's axis, frustum = its window.
+      const FaceFrame ff = CubeFaceFrame(w.face);
+      const float forward_z = rot[6] * ff.forward.x() + rot[7] * ff.forward.y() +
+                              rot[8] * ff.forward.z();
+      const bool horizontal = std::abs(forward_z) < 1e-5f;
+      float frustum_far, ground_z;
+      const int count =
+          SelectGeoms(k, eye, rot, w, may_skip_ground && horizontal, &frustum_far, &ground_z);
       scn_.geoms = face_geoms_.data();
       scn_.ngeom = count;
       timing_.geoms_drawn += count;
-
-      // The face's camera: at the eye, looking along the face's axis, frustum = its window.
-      const FaceFrame ff = CubeFaceFrame(w.face);
       mjvGLCamera cam;
       for (int i = 0; i < 3; ++i) {
         cam.pos[i] = eye[i];
@@ -459,6 +514,21 @@ bool SphericalRenderer::Render(const mjModel* m, mjData* d, std::string* error) 
       viewport.bottom = atlas_height_ - (robot.tile_y + w.tile_y + w.height);
       viewport.width = w.width;
       viewport.height = w.height;
+      if (!std::isnan(ground_z)) {
+        if (!ground_calibrated_ &&
+            !CalibrateGround(all_geoms[ground_index_], cam, viewport, error)) {
+          return false;
+        }
+        // The ground lies at v = -h / x on the face's image plane (h: the eye's height above
+        // it, x: depth along the face's axis) and is drawn up to the far plane, x = far: it
+        // covers the rows whose centres lie below v = -h / far.
+        const double v_edge = -(eye[2] - ground_z) / frustum_far;
+        const double dv = (w.top - w.bottom) / w.height;
+        const int rows =
+            std::clamp(static_cast<int>(std::ceil((v_edge - w.bottom) / dv - 0.5)), 0, w.height);
+        ground_fills_.push_back({viewport.left, viewport.bottom, viewport.width, rows});
+        ++timing_.faces_ground_filled;
+      }
       mjr_render(viewport, &scn_, &con_);
       ++timing_.faces;
     }
@@ -482,6 +552,17 @@ bool SphericalRenderer::Render(const mjModel* m, mjData* d, std::string* error) 
     }
   } else {
     mjr_readPixels(atlas_.data(), nullptr, mjrRect{0, 0, atlas_width_, atlas_height_}, &con_);
+  }
+  // The ground that was left out: background pixels (alpha 0) of its rows take its colour.
+  uint32_t ground;
+  std::memcpy(&ground, ground_bgra_, 4);
+  for (const GroundFill& f : ground_fills_) {
+    for (int row = f.bottom; row < f.bottom + f.rows; ++row) {
+      uint8_t* px = atlas_.data() + 4 * (static_cast<size_t>(row) * atlas_width_ + f.left);
+      for (int x = 0; x < f.width; ++x, px += 4) {
+        if (px[3] == 0) std::memcpy(px, &ground, 4);
+      }
+    }
   }
   const auto t3 = Clock::now();
 

@@ -16,6 +16,7 @@
 
 #include "forager/egl_context.h"
 #include "forager/mujoco_util.h"
+#include "forager/scene_config.h"
 #include "forager/spherical_map.h"
 #include "forager/vision.h"
 
@@ -473,6 +474,112 @@ TEST_F(SphericalRendererTest, FaceAtlasHoldsEveryRobotsTile) {
   const uint8_t* p = atlas.data() + 3 * (static_cast<size_t>(cy) * renderer_->atlas_width() + cx);
   EXPECT_GT(p[0], 128);
   EXPECT_LT(p[1], 64);
+}
+
+
+// The thesis scenes' floor is filled in after the readback instead of drawn in every face
+// (CameraConfig::ground_as_background): the same images, but for pixels within 4 rows (1 deg)
+// of the horizon, and the same percepts, over many poses of the swarm.
+TEST(SphericalRendererGroundTest, FillingTheGroundInGivesTheSameImagesAndPercepts) {
+  mju_user_warning = FailOnWarning;
+  mju_user_error = AbortOnError;
+  const std::string scene = std::string(FORAGER_SOURCE_DIR) + "/models/thesis_hsi.xml";
+  std::string error;
+  ModelPtr m = LoadModel(scene, &error);
+  ASSERT_TRUE(m) << error;
+  SceneConfig sc;
+  ASSERT_TRUE(ReadSceneConfig(m.get(), scene, &sc, &error)) << error;
+  DataPtr d(mj_makeData(m.get()));
+  std::vector<std::string> names;
+  for (const RobotSpec& r : sc.robots) names.push_back(r.name);
+  CameraConfig filled = SceneCameraConfig(sc);
+  ASSERT_TRUE(filled.ground_as_background) << "the default";
+  CameraConfig drawn = filled;
+  drawn.ground_as_background = false;
+  auto a = SphericalRenderer::Create(m.get(), names, filled, &error);
+  ASSERT_TRUE(a) << error;
+  auto b = SphericalRenderer::Create(m.get(), names, drawn, &error);
+  ASSERT_TRUE(b) << error;
+  Vision vision{VisionParams(ProfileKind::kSimbot)};
+  uint64_t lcg = 7;
+  const auto uniform = [&](double lo, double hi) {
+    lcg = lcg * 6364136223846793005ull + 1442695040888963407ull;
+    return lo + (hi - lo) * static_cast<double>(lcg >> 11) / 9007199254740992.0;
+  };
+  int poses = 0, differ = 0, off_horizon = 0, silhouette = 0, blobs = 0;
+  double worst_shift = 0;
+  for (int pose = 0; pose < 12; ++pose) {
+    if (pose > 0) {  // the scene's start, then the swarm scattered over the arena
+      for (const RobotSpec& r : sc.robots) {
+        d->qpos[r.qpos_adr] = uniform(-2.3, 2.3);
+        d->qpos[r.qpos_adr + 1] = uniform(-2.3, 2.3);
+        d->qpos[r.qpos_adr + 2] = uniform(-kPi, kPi);
+      }
+    }
+    mj_forward(m.get(), d.get());
+    ASSERT_TRUE(a->Render(m.get(), d.get(), &error)) << error;
+    ASSERT_TRUE(b->Render(m.get(), d.get(), &error)) << error;
+    EXPECT_EQ(a->last_timing().faces_ground_filled, a->last_timing().faces);
+    EXPECT_EQ(b->last_timing().faces_ground_filled, 0);
+    EXPECT_LT(a->last_timing().geoms_drawn, b->last_timing().geoms_drawn);
+    for (int i = 0; i < a->num_robots(); ++i, ++poses) {
+      const uint8_t* ia = a->Image(i);
+      const uint8_t* ib = b->Image(i);
+      for (int row = 0; row < 256; ++row) {
+        for (int col = 0; col < 512; ++col) {
+          const size_t k = 3 * (static_cast<size_t>(row) * 512 + col);
+          if (std::memcmp(ia + k, ib + k, 3) == 0) continue;
+          ++differ;
+          if (std::abs(row - 127.5) <= 4) continue;
+          // Away from the horizon only a geom's silhouette may differ: where the drawn floor
+          // and an edge-on side face of a box meet at one pixel, either may win the depth test.
+          // The filled-in image then shows the geom, whose colour the drawn image has within 2
+          // pixels of the same place.
+          bool edge = false;
+          for (int dr = -2; dr <= 2 && !edge; ++dr) {
+            for (int dc = -2; dc <= 2 && !edge; ++dc) {
+              const int r = row + dr, c = (col + dc + 512) % 512;
+              if (r < 0 || r >= 256) continue;
+              edge = std::memcmp(ia + k, ib + 3 * (static_cast<size_t>(r) * 512 + c), 3) == 0;
+            }
+          }
+          (edge ? silhouette : off_horizon) += 1;
+
+
+        }
+      }
+      Percept pa, pb;
+      const cv::Mat ma(256, 512, CV_8UC3, const_cast<uint8_t*>(ia));
+      const cv::Mat mb(256, 512, CV_8UC3, const_cast<uint8_t*>(ib));
+      ASSERT_TRUE(vision.Perceive(ma, PixelOrder::kRgb, &pa, &error)) << error;
+      ASSERT_TRUE(vision.Perceive(mb, PixelOrder::kRgb, &pb, &error)) << error;
+      for (const auto& [colour, list] : pb.blobs) {
+        const auto it = pa.blobs.find(colour);
+        ASSERT_EQ(it == pa.blobs.end() ? 0u : it->second.size(), list.size()) << colour;
+        for (size_t k = 0; k < list.size(); ++k, ++blobs) {
+          worst_shift = std::max({worst_shift, std::abs(it->second[k].x - list[k].x),
+                                  std::abs(it->second[k].y - list[k].y)});
+        }
+      }
+      EXPECT_EQ(pa.can_move_forwards, pb.can_move_forwards);
+      EXPECT_EQ(pa.can_turn_left, pb.can_turn_left);
+      EXPECT_EQ(pa.can_turn_right, pb.can_turn_right);
+      EXPECT_EQ(pa.gripper_filled, pb.gripper_filled);
+    }
+  }
+  // Near the horizon they differ where the drawn floor's huge quads, clipped by the far plane,
+  // leave the odd pixel uncovered.
+  std::printf("%d images: %d pixels differ (%.4f %%): %d silhouette pixels of geoms, %d others "
+              "farther than 4 rows from the horizon; %d blobs, largest centre shift %.3f px\n",
+              poses, differ, 100.0 * differ / (poses * 512.0 * 256.0), silhouette, off_horizon,
+              blobs, worst_shift);
+  EXPECT_EQ(off_horizon, 0);
+  EXPECT_LT(silhouette, poses * 2);
+  EXPECT_LT(differ, poses * 512 * 0.5);  // at most half a row's worth per image
+  EXPECT_LE(worst_shift, 1.0);
+  EXPECT_GT(blobs, 20) << "the poses must show something";
+  mju_user_warning = nullptr;
+  mju_user_error = nullptr;
 }
 
 }  // namespace

@@ -60,6 +60,12 @@ struct CameraConfig {
   bool fast = true;  // shadows, reflections, skybox, fog, haze, multisampling off; built-in
                      // meshes at the tessellation below (numquads 1), planes drawn as a few
                      // large quads instead of their grid
+  // The ground plane (a plane geom facing up, below the eye) is not drawn in faces that look
+  // horizontally: seen from a level eye under the headlight, whose light is then parallel to
+  // it, it is one uniform colour, so the pixels it would cover (background below the row
+  // where the frustum's far plane cuts it) are filled with that colour after the readback.
+  // The image is the same; the faces cost less (llvmpipe's cost follows the pixels drawn).
+  bool ground_as_background = true;
   // Fast mode: the built-in spheres, cylinders and capsules of the camera's renders have at
   // most this many slices (around the axis) and stacks (along it). llvmpipe's cost grows with
   // the vertices drawn: round geoms at MuJoCo's 12 x 6 are most of a face's cost.
@@ -87,6 +93,7 @@ struct RenderTiming {
   double readback_ms = 0;      // the one mjr_readPixels
   double resample_ms = 0;      // SphericalMap::Remap for every robot
   int faces = 0;               // faces drawn
+  int faces_ground_filled = 0;  // of which the ground was filled in, not drawn
   int geoms_drawn = 0;         // geoms drawn, summed over faces
   int geoms_in_scene = 0;      // geoms in the mjvScene
   double total_ms() const { return scene_update_ms + render_ms + readback_ms + resample_ms; }
@@ -149,13 +156,30 @@ class SphericalRenderer {
     float radius;      // bounding sphere radius, when not box
     bool box;
     bool infinite;     // planes: never culled
+    bool ground;       // a plane facing up (+z): the floor
     int hidden_for;    // robot index whose own faces leave it out, or -1
   };
 
   SphericalRenderer(const CameraConfig& config, SphericalMap map);
   void ComputeBounds(const mjModel* m);
+  // Fills face_geoms_ with what face `w` of `robot` draws; `skip_ground`: leaves the ground
+  // plane out (its extent still sets the far plane) and sets *ground_z to its height, or to NaN
+  // when the face has no ground in view.
   int SelectGeoms(int robot, const float eye[3], const float rot[9], const FaceWindow& w,
-                  float* frustum_far);
+                  bool skip_ground, float* frustum_far, float* ground_z);
+  // The ground's colour as the renderer draws it in a horizontal face (BGRA), found once by
+  // drawing the ground alone into a face.
+  bool CalibrateGround(const mjvGeom& ground, const mjvGLCamera& cam, const mjrRect& viewport,
+                       std::string* error);
+  int ground_index_ = -1;  // the ground's index in the whole scene's geoms, from SelectGeoms
+  // Per face of the last Render() whose ground was left out: its viewport and the number of
+  // rows, from its bottom, that the ground would have covered.
+  struct GroundFill {
+    int left, bottom, width, rows;
+  };
+  std::vector<GroundFill> ground_fills_;
+  bool ground_calibrated_ = false;
+  uint8_t ground_bgra_[4] = {0, 0, 0, 0};
 
   CameraConfig config_;
   SphericalMap map_;
