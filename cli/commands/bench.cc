@@ -327,10 +327,12 @@ int BenchCameraInto(const BenchArgs& a, BenchScene& b, CameraSummary* summary) {
       cam.single_thread_raster = false;
     } else if (w == "ground_as_background") {
       cam.ground_as_background = false;
+    } else if (w == "layered") {
+      cam.layered = false;
     } else {
       throw BadInput("--without: unknown optimisation '" + w +
                      "' (known: cull, crop, fast, keep_freed_memory, single_thread_raster, "
-                     "ground_as_background)");
+                     "ground_as_background, layered)");
     }
   }
   std::string error;
@@ -343,7 +345,8 @@ int BenchCameraInto(const BenchArgs& a, BenchScene& b, CameraSummary* summary) {
   for (const FaceWindow& w : fast->map().faces()) {
     std::printf(" %s %dx%d", CubeFaceName(w.face), w.width, w.height);
   }
-  std::printf("; atlas %d x %d px; far %.2f m; round geoms %d slices x %d stacks\n",
+  std::printf("; %s %d x %d px; far %.2f m; round geoms %d slices x %d stacks\n",
+              fast->layered() ? "faces in texture-array layers, read back as" : "atlas",
               fast->atlas_width(), fast->atlas_height(), cam.far, cam.mesh_slices,
               cam.mesh_stacks);
   std::printf("%d ticks (%.1f s simulated) after 3 warm-up ticks; ms per tick, whole swarm, wall\n"
@@ -370,6 +373,7 @@ int BenchCameraInto(const BenchArgs& a, BenchScene& b, CameraSummary* summary) {
     plain.crop = false;
     plain.fast = false;
     plain.ground_as_background = false;
+    plain.layered = false;
     ModelPtr dm(mj_copyModel(nullptr, b.m.get()));
     mjVisual defaults;
     mj_defaultVisual(&defaults);
@@ -692,7 +696,7 @@ Registrar reg("bench", "Measure the cost of a control tick (spherical cameras, .
                     ->delimiter(',');
                 sub.add_option("--without", a->without,
                                "optimisations to turn off: cull, crop, fast, keep_freed_memory, "
-                               "single_thread_raster, ground_as_background")
+                               "single_thread_raster, ground_as_background, layered")
                     ->delimiter(',');
                 return [a]() { return Bench(*a); };
               });

@@ -300,11 +300,28 @@ std::optional<SphericalMap> SphericalMap::Create(const SphericalMapConfig& confi
     w.right = -1.0 + 2.0 * (w.x0 + w.width) / n;
     w.top = 1.0 - 2.0 * w.y0 / n;
     w.bottom = 1.0 - 2.0 * (w.y0 + w.height) / n;
-    tile_x[f] = w.tile_x - w.x0;
-    tile_y[f] = w.tile_y - w.y0;
     map.tile_width_ += w.width;
     map.tile_height_ = std::max(map.tile_height_, w.height);
     map.faces_.push_back(w);
+  }
+  if (config.stack_faces) {
+    int slot_w = 0, slot_h = 0;
+    for (const FaceWindow& w : map.faces_) {
+      slot_w = std::max(slot_w, w.width);
+      slot_h = std::max(slot_h, w.height);
+    }
+    for (size_t j = 0; j < map.faces_.size(); ++j) {
+      FaceWindow& w = map.faces_[j];
+      w.tile_x = 0;
+      w.tile_y = static_cast<int>(j) * slot_h + (slot_h - w.height);
+    }
+    map.tile_width_ = slot_w;
+    map.tile_height_ = static_cast<int>(map.faces_.size()) * slot_h;
+  }
+  for (const FaceWindow& w : map.faces_) {
+    const int f = static_cast<int>(w.face);
+    tile_x[f] = w.tile_x - w.x0;
+    tile_y[f] = w.tile_y - w.y0;
   }
 
   if (map.faces_.empty()) {
@@ -338,7 +355,7 @@ void SphericalMap::SetAtlasStride(int stride_px, bool rows_bottom_up, TilePixels
 
 void SphericalMap::BuildOffsets() {
   const bool bilinear = config_.interpolation == Interpolation::kBilinear;
-  const int64_t bpp = format_ == TilePixels::kBGRA8 ? 4 : 3;
+  const int64_t bpp = format_ == TilePixels::kRGB8 ? 3 : 4;
   const int64_t row_step = (bottom_up_ ? -bpp : bpp) * static_cast<int64_t>(stride_px_);
   offsets_.assign(samples_.size() * (bilinear ? 4 : 1), 0);
   for (size_t i = 0; i < samples_.size(); ++i) {
@@ -382,6 +399,10 @@ void SphericalMap::Remap(const uint8_t* tile_origin, uint8_t* out) const {
         dst[1] = src[1];
         dst[2] = src[0];
       }
+    } else if (format_ == TilePixels::kRGBA8) {
+      // R G B A in, R G B (and a byte the next pixel overwrites) out.
+      for (size_t i = 0; i < wide; ++i) std::memcpy(out + 3 * i, tile_origin + off[i], 4);
+      for (size_t i = wide; i < count; ++i) std::memcpy(out + 3 * i, tile_origin + off[i], 3);
     } else {
       const int32_t last = max_offset_;
       for (size_t i = 0; i < wide; ++i) {

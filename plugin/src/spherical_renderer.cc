@@ -40,6 +40,47 @@ std::string NameOf(const mjModel* m, int type, int id) {
 
 }  // namespace
 
+// The OpenGL 3.0 entry points of layered faces, looked up through EGL (as glBindFramebuffer).
+struct SphericalRenderer::LayerGl {
+  PFNGLTEXIMAGE3DPROC tex_image_3d = nullptr;
+  PFNGLFRAMEBUFFERTEXTURELAYERPROC framebuffer_texture_layer = nullptr;
+  PFNGLGENFRAMEBUFFERSPROC gen_framebuffers = nullptr;
+  PFNGLDELETEFRAMEBUFFERSPROC delete_framebuffers = nullptr;
+  PFNGLBINDFRAMEBUFFERPROC bind_framebuffer = nullptr;
+  PFNGLCHECKFRAMEBUFFERSTATUSPROC check_framebuffer_status = nullptr;
+  PFNGLGENRENDERBUFFERSPROC gen_renderbuffers = nullptr;
+  PFNGLDELETERENDERBUFFERSPROC delete_renderbuffers = nullptr;
+  PFNGLBINDRENDERBUFFERPROC bind_renderbuffer = nullptr;
+  PFNGLRENDERBUFFERSTORAGEPROC renderbuffer_storage = nullptr;
+  PFNGLFRAMEBUFFERRENDERBUFFERPROC framebuffer_renderbuffer = nullptr;
+
+  template <typename F>
+  static bool Get(const char* name, F* f) {
+    *f = reinterpret_cast<F>(eglGetProcAddress(name));
+    return *f != nullptr;
+  }
+  bool Load() {
+    const char* version = reinterpret_cast<const char*>(glGetString(GL_VERSION));
+    if (version == nullptr || std::atoi(version) < 3) return false;
+    return Get("glTexImage3D", &tex_image_3d) &&
+           Get("glFramebufferTextureLayer", &framebuffer_texture_layer) &&
+           Get("glGenFramebuffers", &gen_framebuffers) &&
+           Get("glDeleteFramebuffers", &delete_framebuffers) &&
+           Get("glBindFramebuffer", &bind_framebuffer) &&
+           Get("glCheckFramebufferStatus", &check_framebuffer_status) &&
+           Get("glGenRenderbuffers", &gen_renderbuffers) &&
+           Get("glDeleteRenderbuffers", &delete_renderbuffers) &&
+           Get("glBindRenderbuffer", &bind_renderbuffer) &&
+           Get("glRenderbufferStorage", &renderbuffer_storage) &&
+           Get("glFramebufferRenderbuffer", &framebuffer_renderbuffer);
+  }
+  int MaxLayers() const {
+    GLint layers = 0;
+    glGetIntegerv(GL_MAX_ARRAY_TEXTURE_LAYERS, &layers);
+    return layers;
+  }
+};
+
 SphericalRenderer::SphericalRenderer(const CameraConfig& config, SphericalMap map)
     : config_(config), map_(std::move(map)) {
   mjv_defaultScene(&scn_);
@@ -54,6 +95,7 @@ SphericalRenderer::SphericalRenderer(const CameraConfig& config, SphericalMap ma
 SphericalRenderer::~SphericalRenderer() {
   std::string ignored;
   if (egl_ && egl_->MakeCurrent(&ignored)) {
+    FreeLayers();
     if (context_made_) mjr_freeContext(&con_);
   }
   if (scene_made_) mjv_freeScene(&scn_);
@@ -147,26 +189,6 @@ std::unique_ptr<SphericalRenderer> SphericalRenderer::Create(
   r->site_hidden_for_.resize(m->nsite);
   for (int s = 0; s < m->nsite; ++s) r->site_hidden_for_[s] = owner_of(mjOBJ_SITE, s, m->site_bodyid[s]);
 
-  // Atlas: robots' tiles in a grid about as wide as tall, rows a multiple of 4 bytes wide.
-  const int n = static_cast<int>(robots.size());
-  const int tw = r->map_.tile_width(), th = r->map_.tile_height();
-  int per_row = std::clamp(static_cast<int>(std::ceil(std::sqrt(double(n) * th / tw))), 1, n);
-  per_row = std::max(1, std::min(per_row, kMaxAtlasSide / tw));
-  const int rows = (n + per_row - 1) / per_row;
-  r->atlas_width_ = (per_row * tw + 3) / 4 * 4;
-  r->atlas_height_ = rows * th;
-  if (tw > kMaxAtlasSide || r->atlas_height_ > kMaxAtlasSide) {
-    std::ostringstream msg;
-    msg << "the faces of " << n << " robots need a " << per_row * tw << " x " << r->atlas_height_
-        << " px buffer, more than " << kMaxAtlasSide << " px a side: lower camera face_size";
-    *error = msg.str();
-    return nullptr;
-  }
-  for (int k = 0; k < n; ++k) {
-    r->robots_[k].tile_x = (k % per_row) * tw;
-    r->robots_[k].tile_y = (k / per_row) * th;
-  }
-
   // Mesa frees and reallocates a large block at the top of the heap on every mjr_render; with
   // glibc's default trim threshold that block goes back to the kernel each time and comes back
   // as fresh zeroed pages: 0.4 ms of page faults a face on llvmpipe, 5x the cost of an empty
@@ -181,13 +203,55 @@ std::unique_ptr<SphericalRenderer> SphericalRenderer::Create(
     *error = "EGL: " + problem;
     return nullptr;
   }
+  const int n = static_cast<int>(robots.size());
+
+  // Layered faces need texture arrays (OpenGL 3.0) and no multisampling (fast mode).
+  r->gl_ = std::make_unique<LayerGl>();
+  if (config.layered && config.fast && r->gl_->Load() &&
+      r->gl_->MaxLayers() >= n * static_cast<int>(r->map_.faces().size())) {
+    mc.stack_faces = true;
+    auto stacked = SphericalMap::Create(mc, &problem);
+    if (!stacked) {
+      *error = problem;
+      return nullptr;
+    }
+    r->map_ = std::move(*stacked);
+    r->layered_ = true;
+  }
+
+  // Atlas: robots' tiles in a grid about as wide as tall, rows a multiple of 4 bytes wide; with
+  // layered faces one column of tiles (the texture array read back).
+  const int tw = r->map_.tile_width(), th = r->map_.tile_height();
+  int per_row = std::clamp(static_cast<int>(std::ceil(std::sqrt(double(n) * th / tw))), 1, n);
+  per_row = std::max(1, std::min(per_row, kMaxAtlasSide / tw));
+  if (r->layered_) per_row = 1;
+  const int rows = (n + per_row - 1) / per_row;
+  // (A texture array's BGRA rows are whole 4-byte words already.)
+  r->atlas_width_ = r->layered_ ? tw : (per_row * tw + 3) / 4 * 4;
+  r->atlas_height_ = rows * th;
+  if (tw > kMaxAtlasSide || (!r->layered_ && r->atlas_height_ > kMaxAtlasSide)) {
+    std::ostringstream msg;
+    msg << "the faces of " << n << " robots need a " << per_row * tw << " x " << r->atlas_height_
+        << " px buffer, more than " << kMaxAtlasSide << " px a side: lower camera face_size";
+    *error = msg.str();
+    return nullptr;
+  }
+  for (int k = 0; k < n; ++k) {
+    r->robots_[k].tile_x = (k % per_row) * tw;
+    r->robots_[k].tile_y = (k / per_row) * th;
+  }
+
   mjModel* copy = mj_copyModel(nullptr, m);
   if (!copy) {
     *error = "mj_copyModel failed";
     return nullptr;
   }
-  copy->vis.global.offwidth = r->atlas_width_;
-  copy->vis.global.offheight = r->atlas_height_;
+  // Layered: MuJoCo's own offscreen buffer only needs to exist (faces go to the layers).
+  const int faces_per_robot = static_cast<int>(r->map_.faces().size());
+  r->slot_width_ = tw;
+  r->slot_height_ = th / std::max(1, r->layered_ ? faces_per_robot : 1);
+  copy->vis.global.offwidth = r->layered_ ? r->slot_width_ : r->atlas_width_;
+  copy->vis.global.offheight = r->layered_ ? r->slot_height_ : r->atlas_height_;
   if (config.fast) {
     copy->vis.quality.offsamples = 0;
     copy->vis.quality.shadowsize = 0;
@@ -212,7 +276,8 @@ std::unique_ptr<SphericalRenderer> SphericalRenderer::Create(
     *error = "MuJoCo's offscreen framebuffer is not available (mjr_setBuffer(mjFB_OFFSCREEN))";
     return nullptr;
   }
-  if (r->con_.offWidth < r->atlas_width_ || r->con_.offHeight < r->atlas_height_) {
+  if (!r->layered_ &&
+      (r->con_.offWidth < r->atlas_width_ || r->con_.offHeight < r->atlas_height_)) {
     std::ostringstream msg;
     msg << "offscreen buffer is " << r->con_.offWidth << " x " << r->con_.offHeight
         << " px, the faces need " << r->atlas_width_ << " x " << r->atlas_height_;
@@ -244,11 +309,60 @@ std::unique_ptr<SphericalRenderer> SphericalRenderer::Create(
   r->bind_framebuffer_ = reinterpret_cast<void (*)(unsigned, unsigned)>(
       eglGetProcAddress("glBindFramebuffer"));
   r->atlas_bpp_ = (r->con_.offSamples == 0 && r->bind_framebuffer_) ? 4 : 3;
+  if (r->layered_) {
+    r->layers_ = n * faces_per_robot;
+    if (r->atlas_bpp_ != 4 || !r->MakeLayers(&problem)) {
+      *error = "layered faces: " + (problem.empty() ? "no BGRA readback" : problem) +
+               " (CameraConfig::layered = false renders into one framebuffer)";
+      return nullptr;
+    }
+  }
+  // Layered faces are read back as RGBA, an RGBA8 texture's own layout on llvmpipe (as GL_BGRA
+  // the readback converts every pixel: callgrind, 30 % more instructions).
   r->map_.SetAtlasStride(r->atlas_width_, /*rows_bottom_up=*/true,
-                         r->atlas_bpp_ == 4 ? TilePixels::kBGRA8 : TilePixels::kRGB8);
+                         r->atlas_bpp_ == 3  ? TilePixels::kRGB8
+                         : r->layered_      ? TilePixels::kRGBA8
+                                            : TilePixels::kBGRA8);
   r->atlas_.assign(static_cast<size_t>(r->atlas_width_) * r->atlas_height_ * r->atlas_bpp_, 0);
   r->images_.assign(n, std::vector<uint8_t>(static_cast<size_t>(config.width) * config.height * 3));
   return r;
+}
+
+bool SphericalRenderer::MakeLayers(std::string* error) {
+  while (glGetError() != GL_NO_ERROR) continue;
+  glGenTextures(1, &layer_texture_);
+  glBindTexture(GL_TEXTURE_2D_ARRAY, layer_texture_);
+  gl_->tex_image_3d(GL_TEXTURE_2D_ARRAY, 0, GL_RGBA8, slot_width_, slot_height_, layers_, 0,
+                    GL_BGRA, GL_UNSIGNED_BYTE, nullptr);
+  glBindTexture(GL_TEXTURE_2D_ARRAY, 0);
+  gl_->gen_renderbuffers(1, &layer_depth_);
+  gl_->bind_renderbuffer(GL_RENDERBUFFER, layer_depth_);
+  gl_->renderbuffer_storage(GL_RENDERBUFFER, GL_DEPTH24_STENCIL8, slot_width_, slot_height_);
+  gl_->gen_framebuffers(1, &layer_fbo_);
+  gl_->bind_framebuffer(GL_FRAMEBUFFER, layer_fbo_);
+  gl_->framebuffer_renderbuffer(GL_FRAMEBUFFER, GL_DEPTH_STENCIL_ATTACHMENT, GL_RENDERBUFFER,
+                                layer_depth_);
+  gl_->framebuffer_texture_layer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, layer_texture_, 0, 0);
+  const GLenum status = gl_->check_framebuffer_status(GL_FRAMEBUFFER);
+  const GLenum e = glGetError();
+  gl_->bind_framebuffer(GL_FRAMEBUFFER, con_.offFBO);
+  if (status != GL_FRAMEBUFFER_COMPLETE || e != GL_NO_ERROR) {
+    std::ostringstream msg;
+    msg << "a " << slot_width_ << " x " << slot_height_ << " x " << layers_
+        << " texture array framebuffer is not usable (status 0x" << std::hex << status
+        << ", GL error 0x" << e << ")";
+    *error = msg.str();
+    return false;
+  }
+  return true;
+}
+
+void SphericalRenderer::FreeLayers() {
+  if (!gl_ || !layered_) return;
+  if (layer_fbo_) gl_->delete_framebuffers(1, &layer_fbo_);
+  if (layer_depth_) gl_->delete_renderbuffers(1, &layer_depth_);
+  if (layer_texture_) glDeleteTextures(1, &layer_texture_);
+  layer_fbo_ = layer_depth_ = layer_texture_ = 0;
 }
 
 void SphericalRenderer::AtlasTileOrigin(int i, int* x, int* y) const {
@@ -263,7 +377,7 @@ std::vector<uint8_t> SphericalRenderer::FaceAtlas() const {
         atlas_.data() + static_cast<size_t>(atlas_height_ - 1 - y) * atlas_width_ * atlas_bpp_;
     uint8_t* dst = out.data() + static_cast<size_t>(y) * atlas_width_ * 3;
     for (int x = 0; x < atlas_width_; ++x, src += atlas_bpp_, dst += 3) {
-      const bool bgra = atlas_bpp_ == 4;
+      const bool bgra = atlas_bpp_ == 4 && !layered_;
       dst[0] = src[bgra ? 2 : 0];
       dst[1] = src[1];
       dst[2] = src[bgra ? 0 : 2];
@@ -392,9 +506,8 @@ int SphericalRenderer::SelectGeoms(int robot, const float eye[3], const float ro
       if (outside) continue;
     }
     max_extent = std::max(max_extent, dist + g.radius);
-    if (skip_ground && g.ground && eye[2] > g.c[2] && std::isnan(*ground_z)) {
+    if (skip_ground && i == ground_index_ && eye[2] > g.c[2]) {
       *ground_z = g.c[2];
-      ground_index_ = i;
       continue;
     }
     face_geoms_[count++] = scn_.geoms[i];
@@ -403,10 +516,39 @@ int SphericalRenderer::SelectGeoms(int robot, const float eye[3], const float ro
   return count;
 }
 
+mjvGLCamera SphericalRenderer::FaceCamera(const float eye[3], const float rot[9],
+                                          const FaceWindow& w, float frustum_far) const {
+  // At the eye, looking along the face's axis, frustum = its window.
+  const FaceFrame ff = CubeFaceFrame(w.face);
+  const float near = static_cast<float>(config_.near);
+  mjvGLCamera cam;
+  for (int i = 0; i < 3; ++i) {
+    cam.pos[i] = eye[i];
+    cam.forward[i] = static_cast<float>(rot[3 * i] * ff.forward.x() + rot[3 * i + 1] * ff.forward.y() +
+                                        rot[3 * i + 2] * ff.forward.z());
+    cam.up[i] = static_cast<float>(rot[3 * i] * ff.up.x() + rot[3 * i + 1] * ff.up.y() +
+                                   rot[3 * i + 2] * ff.up.z());
+  }
+  cam.frustum_center = static_cast<float>(near * 0.5 * (w.left + w.right));
+  cam.frustum_bottom = static_cast<float>(near * w.bottom);
+  cam.frustum_top = static_cast<float>(near * w.top);
+  cam.frustum_near = near;
+  cam.frustum_far = frustum_far;
+  return cam;
+}
+
+void SphericalRenderer::AimHeadlight(const mjvGLCamera& cam) {
+  for (int i = 0; i < scn_.nlight; ++i) {
+    if (!scn_.lights[i].headlight) continue;
+    std::memcpy(scn_.lights[i].pos, cam.pos, sizeof(cam.pos));
+    std::memcpy(scn_.lights[i].dir, cam.forward, sizeof(cam.forward));
+  }
+}
+
 bool SphericalRenderer::CalibrateGround(const mjvGeom& ground, const mjvGLCamera& cam,
                                         const mjrRect& viewport, std::string* error) {
-  // The ground alone, seen by a horizontal face (camera and headlight already set): the
-  // bottom row of the face lies on it.
+  // The ground alone, seen by a horizontal face (headlight already aimed): the bottom row of
+  // the face lies on it.
   mjvGeom* const geoms = scn_.geoms;
   const int ngeom = scn_.ngeom;
   mjvGeom one = ground;
@@ -451,9 +593,9 @@ bool SphericalRenderer::Render(const mjModel* m, mjData* d, std::string* error) 
     *error = "MuJoCo's offscreen framebuffer is no longer current";
     return false;
   }
+  if (layered_) gl_->bind_framebuffer(GL_FRAMEBUFFER, layer_fbo_);
   mjvGeom* const all_geoms = scn_.geoms;
   const int all_ngeom = scn_.ngeom;
-  const float near = static_cast<float>(config_.near);
   ground_fills_.clear();
   // The ground is left out only where the fill can reproduce it: a BGRA readback (its alpha
   // tells background from geoms), one ground plane, no transparent geom anywhere (it would be
@@ -464,7 +606,49 @@ bool SphericalRenderer::Render(const mjModel* m, mjData* d, std::string* error) 
     grounds += bounds_[i].ground;
     may_skip_ground = all_geoms[i].rgba[3] >= 0.995f;
   }
+  // And it must look uniform: untextured, lit only by directional lights (the headlight),
+  // without specular highlights.
+  for (int i = 0; i < all_ngeom && may_skip_ground; ++i) {
+    if (!bounds_[i].ground) continue;
+    ground_index_ = i;
+    const mjvGeom& g = all_geoms[i];
+    may_skip_ground = g.texid < 0;
+    for (int l = 0; l < scn_.nlight && may_skip_ground; ++l) {
+      const mjvLight& light = scn_.lights[l];
+      const bool shiny = g.specular > 0 && (light.specular[0] > 0 || light.specular[1] > 0 ||
+                                            light.specular[2] > 0);
+      may_skip_ground = light.directional && !shiny;
+    }
+  }
   may_skip_ground = may_skip_ground && grounds == 1;
+  if (may_skip_ground && !ground_calibrated_) {
+    // Once: the ground's colour, drawn alone into MuJoCo's own offscreen buffer by the first
+    // horizontal face of the first robot.
+    const Robot& robot = robots_[0];
+    float eye[3], rot[9];
+    for (int i = 0; i < 3; ++i) eye[i] = static_cast<float>(d->site_xpos[3 * robot.eye_site + i]);
+    for (int i = 0; i < 9; ++i) rot[i] = static_cast<float>(d->site_xmat[9 * robot.eye_site + i]);
+    const FaceWindow* face = nullptr;
+    for (const FaceWindow& w : map_.faces()) {
+      const FaceFrame ff = CubeFaceFrame(w.face);
+      const float forward_z = rot[6] * ff.forward.x() + rot[7] * ff.forward.y() +
+                              rot[8] * ff.forward.z();
+      if (std::abs(forward_z) < 1e-5f && face == nullptr) face = &w;
+    }
+    const Bound& g = bounds_[ground_index_];
+    if (face != nullptr && eye[2] > g.c[2]) {
+      const float v[3] = {g.c[0] - eye[0], g.c[1] - eye[1], g.c[2] - eye[2]};
+      const mjvGLCamera cam = FaceCamera(eye, rot, *face, std::sqrt(Dot3(v, v)) + g.radius);
+      AimHeadlight(cam);
+      if (layered_) gl_->bind_framebuffer(GL_FRAMEBUFFER, con_.offFBO);
+      if (!CalibrateGround(all_geoms[ground_index_], cam,
+                           mjrRect{0, 0, face->width, face->height}, error)) {
+        return false;
+      }
+      if (layered_) gl_->bind_framebuffer(GL_FRAMEBUFFER, layer_fbo_);
+    }
+  }
+  may_skip_ground = may_skip_ground && ground_calibrated_;
   for (int k = 0; k < num_robots(); ++k) {
     const Robot& robot = robots_[k];
     float eye[3], rot[9];
@@ -485,40 +669,32 @@ bool SphericalRenderer::Render(const mjModel* m, mjData* d, std::string* error) 
       scn_.geoms = face_geoms_.data();
       scn_.ngeom = count;
       timing_.geoms_drawn += count;
-      mjvGLCamera cam;
-      for (int i = 0; i < 3; ++i) {
-        cam.pos[i] = eye[i];
-        cam.forward[i] = static_cast<float>(rot[3 * i] * ff.forward.x() +
-                                            rot[3 * i + 1] * ff.forward.y() +
-                                            rot[3 * i + 2] * ff.forward.z());
-        cam.up[i] = static_cast<float>(rot[3 * i] * ff.up.x() + rot[3 * i + 1] * ff.up.y() +
-                                       rot[3 * i + 2] * ff.up.z());
-      }
-      cam.frustum_center = static_cast<float>(near * 0.5 * (w.left + w.right));
-      cam.frustum_bottom = static_cast<float>(near * w.bottom);
-      cam.frustum_top = static_cast<float>(near * w.top);
-      cam.frustum_near = near;
-      cam.frustum_far = frustum_far;
+      const mjvGLCamera cam = FaceCamera(eye, rot, w, frustum_far);
       scn_.camera[0] = cam;
       scn_.camera[1] = cam;
-      // A headlight follows the face's camera.
-      for (int i = 0; i < scn_.nlight; ++i) {
-        if (!scn_.lights[i].headlight) continue;
-        std::memcpy(scn_.lights[i].pos, cam.pos, sizeof(cam.pos));
-        std::memcpy(scn_.lights[i].dir, cam.forward, sizeof(cam.forward));
-      }
+      AimHeadlight(cam);
 
-      // Window (tile-local, top-down) to OpenGL viewport (atlas, bottom-up).
+      // Window (tile-local, top-down) to OpenGL viewport (atlas, bottom-up), or to the face's
+      // own layer, at its bottom left: robot k's face j in layer layers - 1 - (k faces + j), so
+      // that the layers read back are the atlas of tiles stacked from the top.
       mjrRect viewport;
-      viewport.left = robot.tile_x + w.tile_x;
-      viewport.bottom = atlas_height_ - (robot.tile_y + w.tile_y + w.height);
       viewport.width = w.width;
       viewport.height = w.height;
+      int first_row;  // the viewport's bottom row in atlas_
+      if (layered_) {
+        const int layer = layers_ - 1 - (k * static_cast<int>(map_.faces().size()) +
+                                         static_cast<int>(&w - map_.faces().data()));
+        gl_->framebuffer_texture_layer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, layer_texture_, 0,
+                                       layer);
+        viewport.left = 0;
+        viewport.bottom = 0;
+        first_row = layer * slot_height_;
+      } else {
+        viewport.left = robot.tile_x + w.tile_x;
+        viewport.bottom = atlas_height_ - (robot.tile_y + w.tile_y + w.height);
+        first_row = viewport.bottom;
+      }
       if (!std::isnan(ground_z)) {
-        if (!ground_calibrated_ &&
-            !CalibrateGround(all_geoms[ground_index_], cam, viewport, error)) {
-          return false;
-        }
         // The ground lies at v = -h / x on the face's image plane (h: the eye's height above
         // it, x: depth along the face's axis) and is drawn up to the far plane, x = far: it
         // covers the rows whose centres lie below v = -h / far.
@@ -526,7 +702,7 @@ bool SphericalRenderer::Render(const mjModel* m, mjData* d, std::string* error) 
         const double dv = (w.top - w.bottom) / w.height;
         const int rows =
             std::clamp(static_cast<int>(std::ceil((v_edge - w.bottom) / dv - 0.5)), 0, w.height);
-        ground_fills_.push_back({viewport.left, viewport.bottom, viewport.width, rows});
+        ground_fills_.push_back({first_row, viewport.left, viewport.width, rows});
         ++timing_.faces_ground_filled;
       }
       mjr_render(viewport, &scn_, &con_);
@@ -539,7 +715,18 @@ bool SphericalRenderer::Render(const mjModel* m, mjData* d, std::string* error) 
   const auto t2 = Clock::now();
 
   // 3. One readback for all faces.
-  if (atlas_bpp_ == 4) {
+  if (layered_) {
+    while (glGetError() != GL_NO_ERROR) continue;
+    glPixelStorei(GL_PACK_ALIGNMENT, 4);
+    glBindTexture(GL_TEXTURE_2D_ARRAY, layer_texture_);
+    glGetTexImage(GL_TEXTURE_2D_ARRAY, 0, GL_RGBA, GL_UNSIGNED_BYTE, atlas_.data());
+    glBindTexture(GL_TEXTURE_2D_ARRAY, 0);
+    gl_->bind_framebuffer(GL_FRAMEBUFFER, con_.offFBO);
+    if (const GLenum e = glGetError(); e != GL_NO_ERROR) {
+      *error = "glGetTexImage(GL_RGBA) of the face layers failed: GL error " + std::to_string(e);
+      return false;
+    }
+  } else if (atlas_bpp_ == 4) {
     // Errors left by earlier calls are not the readback's.
     while (glGetError() != GL_NO_ERROR) continue;
     bind_framebuffer_(GL_READ_FRAMEBUFFER, con_.offFBO);
@@ -555,9 +742,11 @@ bool SphericalRenderer::Render(const mjModel* m, mjData* d, std::string* error) 
   }
   // The ground that was left out: background pixels (alpha 0) of its rows take its colour.
   uint32_t ground;
-  std::memcpy(&ground, ground_bgra_, 4);
+  const uint8_t ground_px[4] = {ground_bgra_[layered_ ? 2 : 0], ground_bgra_[1],
+                                ground_bgra_[layered_ ? 0 : 2], ground_bgra_[3]};
+  std::memcpy(&ground, ground_px, 4);
   for (const GroundFill& f : ground_fills_) {
-    for (int row = f.bottom; row < f.bottom + f.rows; ++row) {
+    for (int row = f.first_row; row < f.first_row + f.rows; ++row) {
       uint8_t* px = atlas_.data() + 4 * (static_cast<size_t>(row) * atlas_width_ + f.left);
       for (int x = 0; x < f.width; ++x, px += 4) {
         if (px[3] == 0) std::memcpy(px, &ground, 4);

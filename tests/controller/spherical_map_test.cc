@@ -290,12 +290,53 @@ TEST(SphericalMapTest, BottomUpAtlasGivesTheSameImage) {
   }
 }
 
-// The renderer reads its atlas back as BGRA (no conversion in Mesa) or RGB. Either gives the
-// image of the plain RGB tile, also when the tile ends the buffer (its top-right pixel is the
+// Faces stacked in slots (the layout of a renderer drawing each face into its own layer of a
+// texture array) give the image of faces side by side, for both projections.
+TEST(SphericalMapTest, StackedFacesGiveTheSameImageAsFacesSideBySide) {
+  SphericalMapConfig equirect;
+  SphericalMapConfig doughnut;
+  doughnut.projection = Projection::kDoughnut;
+  doughnut.width = 256;
+  doughnut.height = 192;
+  doughnut.doughnut = DoughnutGeometry{127.5, 95.5, 25, 92, -50, 10, true};
+  doughnut.face_size = 128;
+  for (SphericalMapConfig c : {equirect, doughnut}) {
+    auto side = SphericalMap::Create(c, nullptr);
+    c.stack_faces = true;
+    auto stacked = SphericalMap::Create(c, nullptr);
+    ASSERT_TRUE(side && stacked);
+    ASSERT_EQ(side->faces().size(), stacked->faces().size());
+    int slot_h = 0;
+    for (const FaceWindow& w : stacked->faces()) slot_h = std::max(slot_h, w.height);
+    for (size_t j = 0; j < stacked->faces().size(); ++j) {
+      const FaceWindow& w = stacked->faces()[j];
+      EXPECT_EQ(w.tile_x, 0);
+      EXPECT_EQ(w.tile_y + w.height, static_cast<int>(j + 1) * slot_h) << "bottom-aligned";
+      EXPECT_EQ(w.width, side->faces()[j].width);
+      EXPECT_EQ(w.height, side->faces()[j].height);
+    }
+    EXPECT_EQ(stacked->tile_height(), static_cast<int>(stacked->faces().size()) * slot_h);
+    const auto paint = [](const Eigen::Vector3d& d, uint8_t* px) {
+      px[0] = static_cast<uint8_t>(127 + 127 * d.x());
+      px[1] = static_cast<uint8_t>(127 + 127 * d.y());
+      px[2] = static_cast<uint8_t>(127 + 127 * d.z());
+    };
+    const auto a = PaintTile(*side, paint);
+    const auto b = PaintTile(*stacked, paint);
+    std::vector<uint8_t> want(static_cast<size_t>(c.width) * c.height * 3);
+    std::vector<uint8_t> got(want.size());
+    side->Remap(a.data(), want.data());
+    stacked->Remap(b.data(), got.data());
+    EXPECT_EQ(want, got);
+  }
+}
+
+// The renderer reads its atlas back as BGRA or RGBA (no conversion in Mesa for a renderbuffer
+// and a texture) or RGB. Each gives the image of the plain RGB tile, also when the tile ends the buffer (its top-right pixel is the
 // buffer's last: the 4-byte copies must not read past it).
 TEST(SphericalMapTest, AtlasFormatsGiveTheSameImageUpToTheBuffersEnd) {
   for (auto interp : {Interpolation::kNearest, Interpolation::kBilinear}) {
-    for (auto format : {TilePixels::kRGB8, TilePixels::kBGRA8}) {
+    for (auto format : {TilePixels::kRGB8, TilePixels::kBGRA8, TilePixels::kRGBA8}) {
       SphericalMapConfig c;
       c.interpolation = interp;
       auto map = SphericalMap::Create(c, nullptr);
@@ -308,7 +349,7 @@ TEST(SphericalMapTest, AtlasFormatsGiveTheSameImageUpToTheBuffersEnd) {
       std::vector<uint8_t> want(512 * 256 * 3), got(512 * 256 * 3, 7);
       map->Remap(tile.data(), want.data());
 
-      const int bpp = format == TilePixels::kBGRA8 ? 4 : 3;
+      const int bpp = format == TilePixels::kRGB8 ? 3 : 4;
       const int tw = map->tile_width(), th = map->tile_height();
       const int aw = tw + 5, ah = th, ox = 5;  // right edge; top row last in memory
       std::vector<uint8_t> atlas(static_cast<size_t>(aw) * ah * bpp, 0);
@@ -319,6 +360,8 @@ TEST(SphericalMapTest, AtlasFormatsGiveTheSameImageUpToTheBuffersEnd) {
           uint8_t* dst = atlas.data() + bpp * (mem_row * aw + ox + x);
           if (format == TilePixels::kBGRA8) {
             dst[0] = src[2], dst[1] = src[1], dst[2] = src[0], dst[3] = 255;
+          } else if (format == TilePixels::kRGBA8) {
+            dst[0] = src[0], dst[1] = src[1], dst[2] = src[2], dst[3] = 255;
           } else {
             dst[0] = src[0], dst[1] = src[1], dst[2] = src[2];
           }
@@ -326,8 +369,8 @@ TEST(SphericalMapTest, AtlasFormatsGiveTheSameImageUpToTheBuffersEnd) {
       }
       map->SetAtlasStride(aw, true, format);
       map->Remap(atlas.data() + bpp * (static_cast<size_t>(ah - 1) * aw + ox), got.data());
-      EXPECT_EQ(want, got) << "bilinear " << (interp == Interpolation::kBilinear) << ", bgra "
-                           << (format == TilePixels::kBGRA8);
+      EXPECT_EQ(want, got) << "bilinear " << (interp == Interpolation::kBilinear) << ", format "
+                           << static_cast<int>(format);
     }
   }
 }

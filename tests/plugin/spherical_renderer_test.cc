@@ -582,5 +582,50 @@ TEST(SphericalRendererGroundTest, FillingTheGroundInGivesTheSameImagesAndPercept
   mju_user_error = nullptr;
 }
 
+// A ground that is not one uniform colour (here specular under a light from above) is drawn,
+// not filled in: the same image either way, and no face filled.
+TEST_F(SphericalRendererTest, AShinyGroundIsDrawnNotFilledIn) {
+  const std::string extra = R"(
+    <geom name="floor" type="plane" size="3 3 0.1" rgba="0.5 0.5 0.5 1"/>
+    <geom name="post" type="cylinder" size="0.05 0.2" pos="-1 0.5 0.2" rgba="0 1 1 1"/>
+    <light pos="0 0 3" dir="0 0 -1" directional="true"/>)";
+  ASSERT_NO_FATAL_FAILURE(Make(Scene(10, 0.05, extra), CameraConfig{}));
+  ASSERT_NO_FATAL_FAILURE(PlaceAndRender(10, 40, -5));
+  EXPECT_EQ(renderer_->last_timing().faces_ground_filled, 0);
+  const std::vector<uint8_t> image(renderer_->Image(0), renderer_->Image(0) + 512 * 256 * 3);
+  CameraConfig drawn;
+  drawn.ground_as_background = false;
+  std::string error;
+  auto other = SphericalRenderer::Create(m_.get(), {"bot_0"}, drawn, &error);
+  ASSERT_TRUE(other) << error;
+  ASSERT_TRUE(other->Render(m_.get(), d_.get(), &error)) << error;
+  EXPECT_TRUE(std::equal(image.begin(), image.end(), other->Image(0)));
+}
+
+// Faces drawn into layers of a texture array (CameraConfig::layered) give exactly the images of
+// faces drawn into one framebuffer, frame after frame as things move.
+TEST_F(SphericalRendererTest, LayeredFacesGiveTheImagesOfOneFramebuffer) {
+  const std::string extra = R"(
+    <geom name="floor" type="plane" size="3 3 0.1" rgba="0.5 0.5 0.5 1"/>
+    <geom name="post" type="cylinder" size="0.05 0.2" pos="-1 0.5 0.2" rgba="0 1 1 1"/>)";
+  CameraConfig layered;
+  ASSERT_TRUE(layered.layered) << "the default";
+  ASSERT_NO_FATAL_FAILURE(Make(Scene(10, 0.05, extra), layered));
+  ASSERT_TRUE(renderer_->layered()) << "llvmpipe has texture arrays";
+  CameraConfig single;
+  single.layered = false;
+  std::string error;
+  auto other = SphericalRenderer::Create(m_.get(), {"bot_0"}, single, &error);
+  ASSERT_TRUE(other) << error;
+  EXPECT_FALSE(other->layered());
+  for (double az : {40.0, 120.0, -100.0, 175.0}) {
+    ASSERT_NO_FATAL_FAILURE(PlaceAndRender(10, az, -5));
+    ASSERT_TRUE(other->Render(m_.get(), d_.get(), &error)) << error;
+    EXPECT_TRUE(std::equal(renderer_->Image(0), renderer_->Image(0) + 512 * 256 * 3,
+                           other->Image(0)))
+        << "target at " << az << " deg";
+  }
+}
+
 }  // namespace
 }  // namespace forager

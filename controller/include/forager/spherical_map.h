@@ -119,6 +119,11 @@ struct SphericalMapConfig {
   // true: each face's window is cropped to the rows and columns the output samples; false: a
   // required face is rendered whole (face_size x face_size), e.g. for a baseline.
   bool crop = true;
+  // Tile layout: false puts the windows side by side, top-aligned (one row of faces); true
+  // stacks them, in CubeFace order from the top, each bottom-aligned in a slot as large as the
+  // largest window, which is the memory layout of a renderer that draws every face into its
+  // own layer of a texture array and reads the array back at once.
+  bool stack_faces = false;
 };
 
 // Empty when `config` is usable; otherwise a message naming the bad field and its value.
@@ -174,9 +179,10 @@ struct FaceWindow {
 // The renderer draws each window of faces() into one tile of tile_width() x tile_height()
 // pixels, at (tile_x, tile_y), the window's top row at the tile's top; many robots' tiles may
 // sit in one larger atlas (see SetAtlasStride()).
-// How the renderer's tile stores a pixel: RGB8 (3 bytes) or BGRA8 (4 bytes, blue first, as
-// OpenGL reads GL_BGRA back without converting on Mesa's llvmpipe).
-enum class TilePixels { kRGB8, kBGRA8 };
+// How the renderer's tile stores a pixel: RGB8 (3 bytes), BGRA8 (4 bytes, blue first, as
+// OpenGL reads a renderbuffer back without converting on Mesa's llvmpipe) or RGBA8 (4 bytes,
+// llvmpipe's layout of an RGBA8 texture).
+enum class TilePixels { kRGB8, kBGRA8, kRGBA8 };
 
 class SphericalMap {
  public:

@@ -66,6 +66,13 @@ struct CameraConfig {
   // where the frustum's far plane cuts it) are filled with that colour after the readback.
   // The image is the same; the faces cost less (llvmpipe's cost follows the pixels drawn).
   bool ground_as_background = true;
+  // Each face is drawn into its own layer of a texture array (one framebuffer as large as the
+  // face) and the array is read back at once, instead of all faces into viewports of one large
+  // framebuffer: mjr_render clears its viewport with the scissor on, which Mesa does by drawing
+  // a quad unless the scissor covers the whole framebuffer; a whole-framebuffer clear is a
+  // fast tile clear (callgrind: a quarter of the instructions of a 128 x 104 face's clear).
+  // Falls back to the single framebuffer when the context lacks texture arrays.
+  bool layered = true;
   // Fast mode: the built-in spheres, cylinders and capsules of the camera's renders have at
   // most this many slices (around the axis) and stacks (along it). llvmpipe's cost grows with
   // the vertices drawn: round geoms at MuJoCo's 12 x 6 are most of a face's cost.
@@ -140,6 +147,8 @@ class SphericalRenderer {
   const CameraConfig& config() const { return config_; }
   // The EGL platform and OpenGL renderer in use.
   const std::string& context_description() const;
+  // Whether faces are drawn into layers of a texture array (CameraConfig::layered).
+  bool layered() const { return layered_; }
 
  private:
   struct Robot {
@@ -168,14 +177,20 @@ class SphericalRenderer {
   int SelectGeoms(int robot, const float eye[3], const float rot[9], const FaceWindow& w,
                   bool skip_ground, float* frustum_far, float* ground_z);
   // The ground's colour as the renderer draws it in a horizontal face (BGRA), found once by
-  // drawing the ground alone into a face.
+  // drawing the ground alone into MuJoCo's offscreen buffer.
   bool CalibrateGround(const mjvGeom& ground, const mjvGLCamera& cam, const mjrRect& viewport,
                        std::string* error);
-  int ground_index_ = -1;  // the ground's index in the whole scene's geoms, from SelectGeoms
+  // The camera of face `w` at the eye (rot: the eye's frame, row-major), and the headlight
+  // following it.
+  mjvGLCamera FaceCamera(const float eye[3], const float rot[9], const FaceWindow& w,
+                         float frustum_far) const;
+  void AimHeadlight(const mjvGLCamera& cam);
+  int ground_index_ = -1;  // the ground's index in the whole scene's geoms, this Render()
   // Per face of the last Render() whose ground was left out: its viewport and the number of
   // rows, from its bottom, that the ground would have covered.
   struct GroundFill {
-    int left, bottom, width, rows;
+    int first_row;  // the viewport's bottom row in atlas_ (rows bottom-up in memory)
+    int left, width, rows;
   };
   std::vector<GroundFill> ground_fills_;
   bool ground_calibrated_ = false;
@@ -201,6 +216,16 @@ class SphericalRenderer {
   std::vector<uint8_t> atlas_;  // as read back: bottom row first, atlas_bpp_ bytes a pixel
   int atlas_bpp_ = 3;           // 4: BGRA straight from the framebuffer (no multisampling)
   void (*bind_framebuffer_)(unsigned target, unsigned framebuffer) = nullptr;
+  // Layered faces (CameraConfig::layered): a BGRA texture array of slot-sized layers, robot k's
+  // face j in layer layers - 1 - (k * faces + j), so that the array read back is a bottom-up
+  // atlas of robots' tiles stacked from the top; one depth buffer and framebuffer.
+  bool MakeLayers(std::string* error);
+  void FreeLayers();
+  bool layered_ = false;
+  unsigned layer_texture_ = 0, layer_depth_ = 0, layer_fbo_ = 0;
+  int slot_width_ = 0, slot_height_ = 0, layers_ = 0;
+  struct LayerGl;
+  std::unique_ptr<LayerGl> gl_;
   std::vector<std::vector<uint8_t>> images_;
   RenderTiming timing_;
 };
