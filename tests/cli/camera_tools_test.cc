@@ -35,7 +35,9 @@ TEST(RenderToolTest, WritesTheImageAndTheFaceAtlas) {
   EXPECT_GT(cv::countNonZero(cv::imread(dir + "/view.png", cv::IMREAD_GRAYSCALE)), 512 * 100);
   const cv::Mat faces = cv::imread(dir + "/view_faces.png", cv::IMREAD_COLOR);
   ASSERT_FALSE(faces.empty()) << r.out;
-  EXPECT_GE(faces.cols, 4 * 128);
+  // Every face of the robots, in a column of texture-array layers or side by side.
+  EXPECT_GE(faces.cols, 128);
+  EXPECT_GE(faces.cols * faces.rows, 4 * 128 * 100);
   EXPECT_NE(r.out.find("front"), std::string::npos) << r.out;
 }
 
