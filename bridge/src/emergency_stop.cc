@@ -14,14 +14,16 @@ namespace {
 
 std::atomic<int> g_stop_fd{-1};
 std::atomic<bool> g_stop_requested{false};
-uint8_t g_stop_frame[zumo::kMaxFrameSize];
-size_t g_stop_frame_size = 0;
+std::atomic<uint8_t> g_zumo_sequence{0};
+static_assert(std::atomic<uint8_t>::is_always_lock_free, "the signal handler needs it");
 
 void OnStopSignal(int /*signum*/) {
   const int saved_errno = errno;
   const int fd = g_stop_fd.load();
-  if (fd >= 0 && g_stop_frame_size > 0) {
-    ssize_t ignored = write(fd, g_stop_frame, g_stop_frame_size);
+  if (fd >= 0) {
+    uint8_t frame[zumo::kMaxFrameSize];
+    const size_t n = zumo::EncodeWheelSpeeds({0, 0}, NextZumoSequence(), frame);
+    ssize_t ignored = write(fd, frame, n);
     (void)ignored;
   }
   g_stop_requested.store(true);
@@ -39,9 +41,9 @@ void ClearEmergencyStopFd(int fd) {
 
 std::atomic<bool>& StopRequested() { return g_stop_requested; }
 
+uint8_t NextZumoSequence() { return g_zumo_sequence.fetch_add(1); }
+
 void InstallStopSignalHandlers() {
-  // Sequence 0: the decoder only counts a gap, it does not reject out-of-order frames.
-  g_stop_frame_size = zumo::EncodeWheelSpeeds({0, 0}, 0, g_stop_frame);
   struct sigaction sa = {};
   sa.sa_handler = OnStopSignal;
   sigemptyset(&sa.sa_mask);

@@ -55,7 +55,7 @@ IoStatus ZumoLink::Send(const uint8_t* frame, size_t n) {
 
 IoStatus ZumoLink::SendWheels(int16_t left, int16_t right) {
   uint8_t frame[zumo::kMaxFrameSize];
-  size_t n = zumo::EncodeWheelSpeeds({left, right}, tx_sequence_++, frame);
+  size_t n = zumo::EncodeWheelSpeeds({left, right}, NextZumoSequence(), frame);
   IoStatus s = Send(frame, n);
   if (s != IoStatus::kOk) return s;
   ++stats_.wheel_frames_sent;
@@ -64,7 +64,7 @@ IoStatus ZumoLink::SendWheels(int16_t left, int16_t right) {
       now - last_heartbeat_ >= std::chrono::milliseconds(options_.heartbeat_ms)) {
     const uint32_t ms = static_cast<uint32_t>(
         std::chrono::duration_cast<std::chrono::milliseconds>(now.time_since_epoch()).count());
-    n = zumo::EncodeHeartbeat({ms, 0}, tx_sequence_++, frame);
+    n = zumo::EncodeHeartbeat({ms, 0}, NextZumoSequence(), frame);
     s = Send(frame, n);
     if (s != IoStatus::kOk) return s;
     last_heartbeat_ = now;
@@ -76,7 +76,7 @@ IoStatus ZumoLink::SendWheels(int16_t left, int16_t right) {
 void ZumoLink::StopWheels() {
   if (!port_.is_open()) return;
   uint8_t frame[zumo::kMaxFrameSize];
-  size_t n = zumo::EncodeWheelSpeeds({0, 0}, tx_sequence_++, frame);
+  size_t n = zumo::EncodeWheelSpeeds({0, 0}, NextZumoSequence(), frame);
   if (Send(frame, n) == IoStatus::kOk) ++stats_.wheel_frames_sent;
 }
 

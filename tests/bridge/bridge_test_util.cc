@@ -134,6 +134,7 @@ void FakeZumo::Run() {
     }
     core.Tick(now);
     left_.store(core.left_speed());
+    stale_.store(core.stale_frames());
     right_.store(core.right_speed());
     uint8_t frame[zumo::kMaxFrameSize];
     size_t n = core.TakeHeartbeatReply(now, frame);

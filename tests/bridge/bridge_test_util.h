@@ -67,6 +67,8 @@ class FakeZumo {
   int16_t left() const { return left_.load(); }
   int16_t right() const { return right_.load(); }
   uint32_t host_heartbeats() const { return heartbeats_.load(); }
+  // Host frames the firmware core dropped as stale (sequence number not newer).
+  uint32_t stale_frames() const { return stale_.load(); }
 
  private:
   void Run();
@@ -77,6 +79,7 @@ class FakeZumo {
   std::atomic<int16_t> left_{0};
   std::atomic<int16_t> right_{0};
   std::atomic<uint32_t> heartbeats_{0};
+  std::atomic<uint32_t> stale_{0};
   mutable std::mutex mu_;
   std::vector<uint8_t> received_;
   std::vector<zumo::WheelSpeedsMessage> commands_;

@@ -241,12 +241,15 @@ TEST(BupimoReplayTest, SigtermStopsTheWheelsFirst) {
   EXPECT_EQ(tail[2], zumo::kWheelSpeeds);
   EXPECT_EQ(std::vector<uint8_t>(tail.begin() + 5, tail.begin() + 9),
             (std::vector<uint8_t>{0, 0, 0, 0}));
-  // The signal handler's own stop frame (sequence 0) came after the signal, before the rest.
-  uint8_t handler_frame[zumo::kMaxFrameSize];
-  const size_t n = zumo::EncodeWheelSpeeds({0, 0}, 0, handler_frame);
-  const auto it = std::search(bytes.begin() + static_cast<long>(before), bytes.end(), handler_frame,
-                              handler_frame + n);
-  EXPECT_NE(it, bytes.end()) << "no stop frame from the signal handler";
+  // The signal handler's own stop frame came after the signal, before the rest...
+  const auto after = testing::DecodeWheelFrames(
+      std::vector<uint8_t>(bytes.begin() + static_cast<long>(before), bytes.end()));
+  const auto stops = std::count_if(after.begin(), after.end(),
+                                   [](const auto& m) { return m.left == 0 && m.right == 0; });
+  EXPECT_GE(stops, 2) << "the handler's stop frame and the loop's";
+  // ...and, numbered by the same counter as every other frame, the firmware took it: not one
+  // frame of the run was refused as stale.
+  EXPECT_EQ(zumo.stale_frames(), 0u);
   EXPECT_EQ(zumo.left(), 0);
   EXPECT_EQ(zumo.right(), 0);
   const auto events = ReadLines(out + "/events.csv");

@@ -124,6 +124,109 @@ TEST(ZumoFirmwareCoreTest, AnswersHeartbeatWithoutFeedingWatchdog) {
   EXPECT_EQ(h.flags, kFlagWatchdogTripped);
 }
 
+std::vector<uint8_t> Beat(uint8_t seq) {
+  uint8_t out[kMaxFrameSize];
+  return std::vector<uint8_t>(out, out + EncodeHeartbeat({1234, 0}, seq, out));
+}
+
+TEST(ZumoFirmwareCoreTest, SequenceNewerWrapsAround) {
+  EXPECT_TRUE(SequenceNewer(6, 5));
+  EXPECT_FALSE(SequenceNewer(5, 6));
+  EXPECT_FALSE(SequenceNewer(5, 5));
+  EXPECT_TRUE(SequenceNewer(0, 255));
+  EXPECT_TRUE(SequenceNewer(3, 250));
+  EXPECT_FALSE(SequenceNewer(250, 3));
+  EXPECT_TRUE(SequenceNewer(132, 5));   // 127 ahead
+  EXPECT_FALSE(SequenceNewer(133, 5));  // 128 ahead: as far behind as ahead, refused
+}
+
+// Issue 17, item 7: after seq 6 (stop), a replayed seq 5 (drive) must not drive again, and
+// repeating it every 150 ms must not keep the watchdog fed.
+TEST(ZumoFirmwareCoreTest, ReplayedOlderFrameIsRefusedAndFeedsNoWatchdog) {
+  FirmwareCore core;
+  const std::vector<uint8_t> drive5 = Wheels(300, 300, 5);
+  Feed(&core, drive5, 0);
+  core.Tick(0);
+  ASSERT_EQ(core.left_speed(), 300);
+  Feed(&core, Wheels(0, 0, 6), 100);
+  core.Tick(100);
+  ASSERT_EQ(core.left_speed(), 0);
+  for (uint32_t t = 150; t <= 3000; t += 150) {
+    Feed(&core, drive5, t);
+    for (uint32_t u = t; u < t + 150; u += 10) {
+      core.Tick(u);
+      ASSERT_EQ(core.left_speed(), 0) << "the replayed frame drove at " << u << " ms";
+      ASSERT_EQ(core.right_speed(), 0);
+    }
+  }
+  EXPECT_TRUE(core.watchdog_tripped());
+  EXPECT_EQ(core.stale_frames(), 20u);
+}
+
+TEST(ZumoFirmwareCoreTest, DuplicatedFrameDoesNotExtendTheWatchdog) {
+  FirmwareCore core;
+  const std::vector<uint8_t> drive = Wheels(200, 200, 40);
+  Feed(&core, drive, 0);
+  Feed(&core, drive, 100);  // the same frame again (a duplicating adapter, a replay)
+  Feed(&core, drive, 190);
+  core.Tick(199);
+  EXPECT_EQ(core.left_speed(), 200);
+  core.Tick(kWatchdogMs);  // 200 ms after the one accepted frame, not after its copies
+  EXPECT_EQ(core.left_speed(), 0);
+  EXPECT_TRUE(core.watchdog_tripped());
+  EXPECT_EQ(core.stale_frames(), 2u);
+}
+
+TEST(ZumoFirmwareCoreTest, SequenceWrapsFrom255To0) {
+  FirmwareCore core;
+  uint32_t t = 0;
+  for (int seq : {253, 254, 255, 0, 1, 2}) {
+    Feed(&core, Wheels(static_cast<int16_t>(seq % 100 + 1), 0, static_cast<uint8_t>(seq)), t);
+    core.Tick(t);
+    EXPECT_EQ(core.left_speed(), seq % 100 + 1) << "seq " << seq << " refused";
+    t += 100;
+  }
+  Feed(&core, Wheels(400, 400, 255), t);  // older than 2 across the wrap
+  core.Tick(t);
+  EXPECT_EQ(core.left_speed(), 3);
+  EXPECT_EQ(core.stale_frames(), 1u);
+}
+
+TEST(ZumoFirmwareCoreTest, StaleHeartbeatGetsNoReply) {
+  FirmwareCore core;
+  uint8_t out[kMaxFrameSize];
+  Feed(&core, Wheels(0, 0, 10), 0);
+  Feed(&core, Beat(9), 10);
+  EXPECT_EQ(core.TakeHeartbeatReply(11, out), 0u);
+  Feed(&core, Beat(11), 20);
+  EXPECT_GT(core.TakeHeartbeatReply(21, out), 0u);
+}
+
+TEST(ZumoFirmwareCoreTest, HistoryForgottenOnlyAfterSilence) {
+  FirmwareCore core;
+  Feed(&core, Wheels(100, 100, 100), 0);
+  // A host started again within the resync time counts from 0: refused, motors stopped by the
+  // watchdog; its frames keep the link busy, so the old history stays...
+  for (uint32_t t = 100; t <= 2000; t += 100) {
+    Feed(&core, Wheels(250, 250, static_cast<uint8_t>(t / 100)), t);
+    core.Tick(t);
+    ASSERT_NE(core.left_speed(), 250) << "at " << t << " ms";
+  }
+  // ...until its counter passes the old one (101 is newer than 100).
+  Feed(&core, Wheels(250, 250, 101), 2100);
+  core.Tick(2100);
+  EXPECT_EQ(core.left_speed(), 250);
+
+  // After kSequenceResyncMs of silence any number is taken as the new start.
+  FirmwareCore core2;
+  Feed(&core2, Wheels(100, 100, 200), 0);
+  core2.Tick(kSequenceResyncMs - 1);
+  Feed(&core2, Wheels(120, 120, 3), kSequenceResyncMs);
+  core2.Tick(kSequenceResyncMs);
+  EXPECT_EQ(core2.left_speed(), 120);
+  EXPECT_EQ(core2.stale_frames(), 0u);
+}
+
 TEST(ZumoFirmwareCoreTest, ProximityFramesEvery50ms) {
   FirmwareCore core;
   EXPECT_TRUE(core.ProximityDue(0));

@@ -50,6 +50,18 @@ TEST(ZumoSketchTest, DrivesReportsAndStopsOnSilence) {
   });
   EXPECT_EQ(prox_frames, 7);  // at 0, 50, ..., 300 ms
   EXPECT_EQ(d.errors(), 0u);
+
+  // The same frame replayed: the sketch keeps the motors stopped (stale sequence number)...
+  SendWheels(250, -250, 0);
+  fake_arduino::now_ms += 5;
+  loop();
+  EXPECT_EQ(Zumo32U4Motors::left_, 0);
+  EXPECT_TRUE(fake_arduino::red_led);
+  // ...and drives on the next fresh one.
+  SendWheels(100, 100, 1);
+  fake_arduino::now_ms += 5;
+  loop();
+  EXPECT_EQ(Zumo32U4Motors::left_, 100);
 }
 
 }  // namespace

@@ -3,9 +3,19 @@
 //
 // Feed it the received bytes and the time, tick it every loop() pass, and apply
 // left_speed()/right_speed() to Zumo32U4Motors::setSpeeds. The watchdog sets both speeds to 0
-// when no valid kWheelSpeeds frame arrived for kWatchdogMs; the next valid command resumes
+// when no fresh kWheelSpeeds frame arrived for kWatchdogMs; the next fresh command resumes
 // driving. Heartbeats do not feed the motor watchdog (a host that only says "alive" must not
-// keep the wheels turning); the core answers each host heartbeat with its own.
+// keep the wheels turning); the core answers each fresh host heartbeat with its own.
+//
+// Stale frames: the host numbers every frame it sends with one counter (zumo_protocol.h). A
+// frame, of any type, whose sequence number is not newer than the last accepted one
+// (SequenceNewer: 1 to 127 ahead, modulo 256) is a replayed or duplicated old frame: it is
+// dropped and counted (stale_frames()), changes no speed, feeds no watchdog and gets no
+// heartbeat reply. The history is forgotten, and the next frame taken as it comes, only when no
+// valid frame at all (stale ones included) arrived for kSequenceResyncMs: the first frame after
+// power-on, or a host that starts again after a pause. A stream of stale frames therefore never
+// reopens the door; a host restarted within kSequenceResyncMs is ignored (motors stopped by the
+// watchdog) until its counter passes the old one, at most 128 frames.
 //
 // Like zumo_protocol.h this compiles with avr-gcc (C++11, no C++ standard library, no heap).
 // Times are millis() values; differences are taken in uint32_t so the 49.7-day wrap is safe.
@@ -27,6 +37,8 @@ namespace zumo {
 constexpr uint32_t kWatchdogMs = 200;
 // The firmware sends proximity readings at this period.
 constexpr uint32_t kProximityPeriodMs = 50;
+// After this long without any valid frame from the host the sequence history is forgotten.
+constexpr uint32_t kSequenceResyncMs = 1000;
 
 class FirmwareCore {
  public:
@@ -56,6 +68,8 @@ class FirmwareCore {
   // True while the motors are stopped because commands stopped arriving (also before the first).
   bool watchdog_tripped() const { return tripped_; }
   uint32_t watchdog_trips() const { return watchdog_trips_; }
+  // Valid frames dropped because their sequence number was not newer than the last accepted.
+  uint32_t stale_frames() const { return stale_frames_; }
   const Decoder& decoder() const { return decoder_; }
 
   // Encodes a proximity frame (counts saturated to 0 to 6) into out (kMaxFrameSize bytes);
@@ -90,7 +104,23 @@ class FirmwareCore {
   }
 
  private:
+  // True when f is newer than the last accepted frame (or the history is forgotten); records
+  // the arrival of every valid frame, stale ones included, for the resync rule.
+  bool Fresh(const Frame& f, uint32_t now_ms) {
+    const bool forgotten =
+        !has_rx_sequence_ || static_cast<uint32_t>(now_ms - last_rx_ms_) >= kSequenceResyncMs;
+    last_rx_ms_ = now_ms;
+    if (!forgotten && !SequenceNewer(f.sequence, last_rx_sequence_)) {
+      ++stale_frames_;
+      return false;
+    }
+    has_rx_sequence_ = true;
+    last_rx_sequence_ = f.sequence;
+    return true;
+  }
+
   void Handle(const Frame& f, uint32_t now_ms) {
+    if (!Fresh(f, now_ms)) return;
     WheelSpeedsMessage speeds;
     HeartbeatMessage beat;
     if (DecodeWheelSpeeds(f, &speeds)) {
@@ -115,6 +145,10 @@ class FirmwareCore {
   bool has_sent_proximity_ = false;
   uint32_t last_proximity_ms_ = 0;
   uint8_t tx_sequence_ = 0;
+  bool has_rx_sequence_ = false;
+  uint8_t last_rx_sequence_ = 0;
+  uint32_t last_rx_ms_ = 0;
+  uint32_t stale_frames_ = 0;
 };
 
 }  // namespace zumo

@@ -11,7 +11,9 @@
 //   0       1     start byte, kStartByte (0xA5)
 //   1       1     protocol version, kVersion (1)
 //   2       1     message type, a MessageType
-//   3       1     sequence number, 0 to 255, +1 per frame sent by that end, wraps
+//   3       1     sequence number, 0 to 255, +1 per frame sent by that end (one counter for
+//                 all its message types), wraps; the Zumo acts only on frames newer than the
+//                 last it accepted (SequenceNewer, zumo_firmware_core.h)
 //   4       1     payload length N, 0 to kMaxPayload (16)
 //   5       N     payload
 //   5+N     2     CRC-16/CCITT-FALSE (poly 0x1021, init 0xFFFF, no reflection, xorout 0) of
@@ -116,6 +118,13 @@ inline void PutU32(uint8_t* p, uint32_t v) {
 inline uint32_t GetU32(const uint8_t* p) {
   return static_cast<uint32_t>(p[0]) | (static_cast<uint32_t>(p[1]) << 8) |
          (static_cast<uint32_t>(p[2]) << 16) | (static_cast<uint32_t>(p[3]) << 24);
+}
+
+// True when sequence number `seq` is newer than `last`, with wrap-around: `seq` is 1 to 127
+// steps ahead of `last` modulo 256 (so 0 is newer than 255, and 5 is not newer than 6 or 5).
+inline bool SequenceNewer(uint8_t seq, uint8_t last) {
+  const uint8_t ahead = static_cast<uint8_t>(seq - last);
+  return ahead != 0 && ahead < 128;
 }
 
 // Saturates a motor speed to -400 to 400 (inputs beyond the range are clamped, not rejected).

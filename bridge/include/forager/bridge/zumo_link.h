@@ -88,7 +88,6 @@ class ZumoLink {
   SerialPort port_;
   int stop_fd_ = -1;  // the descriptor registered with the signal handler (emergency_stop.h)
   zumo::Decoder decoder_;
-  uint8_t tx_sequence_ = 0;
   std::array<uint8_t, zumo::kNumProximity> proximity_ = {0, 0, 0, 0};
   bool has_proximity_ = false;
   bool zumo_tripped_ = false;
