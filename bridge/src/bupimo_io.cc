@@ -118,7 +118,8 @@ IoStatus HardwareRobotIo::Read(forager_observation* obs) {
   SensorSnapshot& s = snapshot_;
   s.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
   s.image = frame;
-  s.has_proximity = zumo_.has_proximity() && zumo_.seconds_since_rx() < kProximityMaxAgeS;
+  // Aged by its own arrival: heartbeats keep the link alive but say nothing of the sensors.
+  s.has_proximity = zumo_.ProximityFresh(kProximityMaxAgeS);
   s.zumo_proximity = zumo_.proximity();
   s.pixy.clear();
   if (pixy_.is_open()) {

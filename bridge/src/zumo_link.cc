@@ -12,6 +12,7 @@ bool ZumoLink::Open(std::string* error) {
   }
   decoder_.Reset();
   has_proximity_ = false;
+  proximity_time_ = Clock::time_point::min();
   stop_fd_ = port_.fd();
   SetEmergencyStopFd(stop_fd_);
   return true;
@@ -93,21 +94,31 @@ IoStatus ZumoLink::Poll(int timeout_ms) {
     }
     if (s != IoStatus::kOk) return s;
     if (got == 0) return IoStatus::kOk;
-    decoder_.Feed(buf, got, [this](const zumo::Frame& f) {
-      last_rx_ = Clock::now();
-      zumo::ProximityMessage prox;
-      zumo::HeartbeatMessage beat;
-      if (zumo::DecodeProximity(f, &prox)) {
-        for (size_t i = 0; i < zumo::kNumProximity; ++i) proximity_[i] = prox.counts[i];
-        has_proximity_ = true;
-        ++stats_.proximity_received;
-      } else if (zumo::DecodeHeartbeat(f, &beat)) {
-        zumo_tripped_ = (beat.flags & zumo::kFlagWatchdogTripped) != 0;
-        ++stats_.heartbeats_received;
-      }
-    });
+    Receive(buf, got);
     wait = 0;  // drain what is there, then return
   }
+}
+
+void ZumoLink::Receive(const uint8_t* data, size_t n) {
+  decoder_.Feed(data, n, [this](const zumo::Frame& f) {
+    last_rx_ = Clock::now();
+    zumo::ProximityMessage prox;
+    zumo::HeartbeatMessage beat;
+    if (zumo::DecodeProximity(f, &prox)) {
+      for (size_t i = 0; i < zumo::kNumProximity; ++i) proximity_[i] = prox.counts[i];
+      has_proximity_ = true;
+      proximity_time_ = last_rx_;
+      ++stats_.proximity_received;
+    } else if (zumo::DecodeHeartbeat(f, &beat)) {
+      zumo_tripped_ = (beat.flags & zumo::kFlagWatchdogTripped) != 0;
+      ++stats_.heartbeats_received;
+    }
+  });
+}
+
+bool ZumoLink::ProximityFresh(double max_age_s, Clock::time_point now) const {
+  if (!has_proximity_ || proximity_time_ == Clock::time_point::min()) return false;
+  return std::chrono::duration<double>(now - proximity_time_).count() < max_age_s;
 }
 
 double ZumoLink::seconds_since_rx() const {

@@ -6,6 +6,7 @@
 #include <cstring>
 #include <fstream>
 #include <memory>
+#include <thread>
 
 #include "bridge_test_util.h"
 #include "forager/bridge/bupimo_io.h"
@@ -152,6 +153,57 @@ TEST(ZumoLinkTest, GarbageOnTheLineIsReportedAndSurvived) {
         return zumo.left() == -120 && zumo.right() == 120;
       },
       2));
+}
+
+// Issue 17, item 8: a proximity reading is aged by its own arrival. Heartbeats that keep coming
+// (the Zumo alive, its sensor reports lost) must not keep an old reading "fresh".
+TEST(ZumoLinkTest, ProximityIsAgedByItsOwnArrivalNotByHeartbeats) {
+  using Clock = ZumoLink::Clock;
+  PtyPair pty;
+  ZumoLink link(Options(pty.slave_path()));
+  std::string error;
+  ASSERT_TRUE(link.Open(&error)) << error;
+  uint8_t frame[zumo::kMaxFrameSize];
+  const zumo::ProximityMessage prox = {{0, 6, 6, 0}};
+  size_t n = zumo::EncodeProximity(prox, 1, frame);
+  ASSERT_EQ(write(pty.master(), frame, n), static_cast<ssize_t>(n));
+  ASSERT_TRUE(WaitFor(
+      [&] {
+        link.Poll(10);
+        return link.has_proximity();
+      },
+      2));
+  const Clock::time_point arrived = link.proximity_time();
+  ASSERT_NE(arrived, Clock::time_point::min());
+  // Then only heartbeats, every 100 ms for 0.8 s: longer than the 0.5 s a reading stays fresh.
+  for (uint8_t i = 0; i < 8; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    n = zumo::EncodeHeartbeat({1000u + i, 0}, static_cast<uint8_t>(2 + i), frame);
+    ASSERT_EQ(write(pty.master(), frame, n), static_cast<ssize_t>(n));
+    ASSERT_TRUE(WaitFor(
+        [&] {
+          link.Poll(10);
+          return link.stats().heartbeats_received == i + 1u;
+        },
+        2));
+  }
+  EXPECT_EQ(link.proximity_time(), arrived) << "a heartbeat refreshed the proximity reading";
+  const double age = std::chrono::duration<double>(Clock::now() - arrived).count();
+  EXPECT_GE(age, 0.8);
+  EXPECT_LT(link.seconds_since_rx(), age);  // the link itself is alive
+  EXPECT_TRUE(link.ProximityFresh(0.5, arrived + std::chrono::milliseconds(400)));
+  EXPECT_FALSE(link.ProximityFresh(0.5, arrived + std::chrono::milliseconds(500)));
+  EXPECT_FALSE(link.ProximityFresh(0.5)) << "an 0.8 s old reading counted as fresh";
+  // A new reading is fresh again.
+  n = zumo::EncodeProximity(prox, 10, frame);
+  ASSERT_EQ(write(pty.master(), frame, n), static_cast<ssize_t>(n));
+  ASSERT_TRUE(WaitFor(
+      [&] {
+        link.Poll(10);
+        return link.proximity_time() > arrived;
+      },
+      2));
+  EXPECT_TRUE(link.ProximityFresh(0.5, link.proximity_time()));
 }
 
 TEST(ZumoLinkTest, LostPortThenReconnectAtTheSamePath) {

@@ -61,6 +61,9 @@ class ZumoLink {
 
   // Reads and decodes what has arrived, waiting at most timeout_ms for the first byte.
   IoStatus Poll(int timeout_ms);
+  // Decodes bytes from the Zumo as Poll does with what it reads (for Poll, and for the fuzzer
+  // of the host side, tests/fuzz/fuzz_zumo_host.cc).
+  void Receive(const uint8_t* data, size_t n);
 
   // Best effort: writes a zero-speed frame if the port is open; never blocks for long.
   void StopWheels();
@@ -69,7 +72,13 @@ class ZumoLink {
   // arrived since the port was (re)opened.
   const std::array<uint8_t, zumo::kNumProximity>& proximity() const { return proximity_; }
   bool has_proximity() const { return has_proximity_; }
-  // Time since the last valid frame from the Zumo (a large value if none yet).
+  // When the latest proximity reading arrived (its own arrival: heartbeats and other frames do
+  // not refresh it); Clock::time_point::min() when none has since the port was (re)opened.
+  Clock::time_point proximity_time() const { return proximity_time_; }
+  // True when a proximity reading arrived since the port was (re)opened and is younger than
+  // max_age_s at `now`.
+  bool ProximityFresh(double max_age_s, Clock::time_point now = Clock::now()) const;
+  // Time since the last valid frame of any type from the Zumo (a large value if none yet).
   double seconds_since_rx() const;
   // True when the Zumo's last heartbeat said its watchdog holds the motors.
   bool zumo_watchdog_tripped() const { return zumo_tripped_; }
@@ -92,6 +101,7 @@ class ZumoLink {
   bool has_proximity_ = false;
   bool zumo_tripped_ = false;
   Clock::time_point last_rx_ = Clock::time_point::min();
+  Clock::time_point proximity_time_ = Clock::time_point::min();
   Clock::time_point last_heartbeat_ = Clock::time_point::min();
   Clock::time_point last_attempt_ = Clock::time_point::min();
   ZumoLinkStats stats_;
