@@ -19,7 +19,7 @@ add_library(forager_bridge STATIC
   src/serial_port.cc
   src/zumo_link.cc)
 target_link_libraries(forager_bridge
-  PUBLIC forager_zumo_protocol forager_controller_loader opencv_core opencv_imgproc
+  PUBLIC forager_zumo_protocol forager_controller_loader forager_common opencv_core opencv_imgproc
          opencv_imgcodecs opencv_videoio nlohmann_json::nlohmann_json Threads::Threads)
 forager_target_warnings(forager_bridge)
 

@@ -6,6 +6,16 @@ add_library(forager_controller_abi INTERFACE)
 target_include_directories(forager_controller_abi INTERFACE
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 
+# What every part shares, in both the simulation and the robot build: whole-file reads, the one
+# strict JSON settings reader, RFC 4180 CSV cells and records, image sizes read from headers.
+add_library(forager_common STATIC src/text_file.cc src/json_reader.cc src/csv.cc
+  src/image_header.cc)
+target_include_directories(forager_common PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+target_link_libraries(forager_common PUBLIC nlohmann_json::nlohmann_json)
+set_target_properties(forager_common PROPERTIES POSITION_INDEPENDENT_CODE ON)
+forager_target_warnings(forager_common)
+
 # The host side of the ABI: dlopen()s a controller library. Used by the plugin and the bridge.
 add_library(forager_controller_loader STATIC src/controller_loader.cc)
 target_link_libraries(forager_controller_loader PUBLIC forager_controller_abi PRIVATE ${CMAKE_DL_LIBS})
@@ -17,7 +27,8 @@ forager_target_warnings(forager_controller_loader)
 add_library(forager_controller_core STATIC)
 target_include_directories(forager_controller_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
-target_link_libraries(forager_controller_core PUBLIC forager_controller_abi Eigen3::Eigen)
+target_link_libraries(forager_controller_core PUBLIC forager_controller_abi forager_common
+                      Eigen3::Eigen)
 set_target_properties(forager_controller_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 forager_target_warnings(forager_controller_core)
 

@@ -22,3 +22,8 @@ forager_add_test(NAME controller_metrics_test SOURCES metrics_test.cc
 forager_add_test(NAME controller_abi_test SOURCES abi_priority_test.cc
                  LIBS forager_controller_loader LABELS controller)
 add_dependencies(controller_abi_test forager_priority)
+
+# What the parts share (forager_common): CSV, the settings reader, file reads, image headers.
+forager_add_test(NAME controller_common_test
+                 SOURCES csv_test.cc json_reader_test.cc image_header_test.cc
+                 LIBS forager_common LABELS controller)
