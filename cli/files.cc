@@ -9,6 +9,8 @@
 #include <fstream>
 #include <sstream>
 
+#include "forager/text_file.h"
+
 namespace forager::cli {
 
 bool WriteFileAtomic(const std::string& path, const std::string& text, std::string* error) {
@@ -39,12 +41,8 @@ bool WriteFileAtomic(const std::string& path, const std::string& text, std::stri
 }
 
 bool ReadWholeFile(const std::string& path, std::string* text) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return false;
-  std::stringstream ss;
-  ss << in.rdbuf();
-  *text = ss.str();
-  return true;
+  std::string ignored;
+  return ReadTextFile(path, text, &ignored);
 }
 
 bool MakeDirs(const std::string& dir, std::string* error) {

@@ -10,7 +10,8 @@ namespace forager::cli {
 // Writes `text` to `path` atomically. Returns false with a message naming the path on failure.
 bool WriteFileAtomic(const std::string& path, const std::string& text, std::string* error);
 
-// Reads a whole file. Returns false when it cannot be read.
+// Reads a whole file (forager::ReadTextFile, the one reader). Returns false when it cannot be
+// read.
 bool ReadWholeFile(const std::string& path, std::string* text);
 
 // Creates `dir` and its parents. Returns false with a message on failure.

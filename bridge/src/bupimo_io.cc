@@ -4,12 +4,16 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <climits>
+#include <cmath>
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 
+#include "forager/image_header.h"
+#include "forager/json_reader.h"
 #include "forager/zumo_protocol.h"
 
 namespace forager::bridge {
@@ -18,6 +22,7 @@ namespace {
 using nlohmann::json;
 
 constexpr double kProximityMaxAgeS = 0.5;  // older Zumo readings count as none
+constexpr double kInf = INFINITY;
 
 // The controller gets the Zumo's four counts in the link's order (left, front-left,
 // front-right, right: zumo_protocol.h), the same order as the simulated Bupimo's rangefinders
@@ -179,60 +184,44 @@ bool ReplayRobotIo::Start(std::string* error) {
   while (std::getline(in, line)) {
     ++line_no;
     if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
-    const std::string where = index + ":" + std::to_string(line_no) + ": ";
+    const std::string source = index + ":" + std::to_string(line_no);
     json j = json::parse(line, nullptr, false);
     if (j.is_discarded() || !j.is_object()) {
-      *error = where + "not a JSON object";
+      *error = source + ": not a JSON object";
       return false;
     }
+    JsonReader r(j, source, "", error);
     Tick t;
-    for (auto it = j.begin(); it != j.end(); ++it) {
-      const std::string& k = it.key();
-      if (k != "t" && k != "frame" && k != "proximity" && k != "pixy") {
-        *error = where + k + ": unknown key";
-        return false;
-      }
-    }
-    if (!j.contains("t") || !j["t"].is_number()) {
-      *error = where + "t: required, a number (seconds)";
+    if (!r.Has("t") || !j["t"].is_number()) return r.Fail("t", "required, a number (seconds)");
+    if (!r.Number("t", &t.time_s, -kInf, kInf)) return false;
+    if (!ticks_.empty() && t.time_s < ticks_.back().time_s) return r.Fail("t", "goes backwards");
+    if (!r.Has("frame") || !r.String("frame", &t.frame)) {
+      *error = source + ": frame: required, the PNG's path relative to the recording";
       return false;
     }
-    t.time_s = j["t"].get<double>();
-    if (!ticks_.empty() && t.time_s < ticks_.back().time_s) {
-      *error = where + "t: goes backwards";
-      return false;
-    }
-    if (!j.contains("frame") || !j["frame"].is_string() || j["frame"].get<std::string>().empty()) {
-      *error = where + "frame: required, the PNG's path relative to the recording";
-      return false;
-    }
-    t.frame = j["frame"].get<std::string>();
-    if (j.contains("proximity") && !j["proximity"].is_null()) {
-      const json& p = j["proximity"];
-      if (!p.is_array() || p.size() != 4) {
-        *error = where + "proximity: must be 4 counts (left, front-left, front-right, right)";
-        return false;
+    if (const json* p = r.Find("proximity"); p != nullptr && !p->is_null()) {
+      if (!p->is_array() || p->size() != 4) {
+        return r.Fail("proximity", "must be 4 counts (left, front-left, front-right, right)");
       }
       for (size_t i = 0; i < 4; ++i) {
-        if (!p[i].is_number_integer() || p[i].get<int>() < 0 || p[i].get<int>() > 6) {
-          *error = where + "proximity[" + std::to_string(i) + "]: must be an integer 0 to 6";
-          return false;
+        if (!(*p)[i].is_number_integer() || (*p)[i].get<int64_t>() < 0 ||
+            (*p)[i].get<int64_t>() > 6) {
+          return r.Fail("proximity[" + std::to_string(i) + "]", "must be an integer 0 to 6");
         }
-        t.proximity[i] = static_cast<uint8_t>(p[i].get<int>());
+        t.proximity[i] = static_cast<uint8_t>((*p)[i].get<int>());
       }
       t.has_proximity = true;
     }
-    if (j.contains("pixy")) {
-      const json& p = j["pixy"];
-      if (!p.is_array()) {
-        *error = where + "pixy: must be an array of [signature, x, y, width, height]";
-        return false;
+    if (const json* p = r.Find("pixy"); p != nullptr) {
+      if (!p->is_array()) {
+        return r.Fail("pixy", "must be an array of [signature, x, y, width, height]");
       }
-      for (const json& b : p) {
-        if (!b.is_array() || b.size() != 5 ||
-            !std::all_of(b.begin(), b.end(), [](const json& v) { return v.is_number_integer(); })) {
-          *error = where + "pixy: each block must be [signature, x, y, width, height] integers";
-          return false;
+      for (const json& b : *p) {
+        if (!b.is_array() || b.size() != 5 || !std::all_of(b.begin(), b.end(), [](const json& v) {
+              return v.is_number_integer() && v.get<int64_t>() >= INT32_MIN &&
+                     v.get<int64_t>() <= INT32_MAX;
+            })) {
+          return r.Fail("pixy", "each block must be [signature, x, y, width, height] integers");
         }
         forager_pixy_block blk;
         blk.signature = b[0].get<int32_t>();
@@ -243,6 +232,7 @@ bool ReplayRobotIo::Start(std::string* error) {
         t.pixy.push_back(blk);
       }
     }
+    if (!r.Finish()) return false;
     ticks_.push_back(std::move(t));
   }
   if (ticks_.empty()) {

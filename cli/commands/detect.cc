@@ -16,6 +16,9 @@
 #include <opencv2/imgproc.hpp>
 
 #include "command.h"
+#include "forager/image_header.h"
+#include "forager/json_reader.h"
+#include "forager/text_file.h"
 #include "forager/vision.h"
 
 namespace forager::cli {
@@ -36,13 +39,11 @@ nlohmann::json VisionSection(const DetectArgs& a) {
   nlohmann::json section = nlohmann::json::object();
   std::string file_profile;
   if (!a.params.empty()) {
-    std::ifstream in(a.params);
-    if (!in) throw BadInput("cannot open params file " + a.params);
+    std::string text, error;
     nlohmann::json j;
-    try {
-      j = nlohmann::json::parse(in);
-    } catch (const nlohmann::json::parse_error& e) {
-      throw BadInput(a.params + ": not valid JSON: " + e.what());
+    if (!ReadTextFile(a.params, &text, &error, "params file") ||
+        !ParseJsonText(text, a.params, &j, &error)) {
+      throw BadInput(error);
     }
     if (!j.is_object()) throw BadInput(a.params + ": expected a JSON object");
     if (j.contains("vision") || j.contains("behaviour")) {

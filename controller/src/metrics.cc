@@ -10,6 +10,9 @@
 #include <map>
 #include <sstream>
 
+#include "forager/csv.h"
+#include "forager/text_file.h"
+
 namespace forager {
 namespace {
 
@@ -225,19 +228,10 @@ bool ComputeMetrics(const std::vector<EventRow>& rows, const std::string& name, 
 }
 
 bool ParseEventsFile(const std::string& path, RunMetrics* out, std::string* error) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    *error = path + ": cannot open for reading";
-    return false;
-  }
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  if (in.bad()) {
-    *error = path + ": read error";
-    return false;
-  }
+  std::string text;
+  if (!ReadTextFile(path, &text, error, "events file")) return false;
   std::vector<EventRow> rows;
-  return ParseEventsCsv(buffer.str(), path, &rows, error) && ComputeMetrics(rows, path, out, error);
+  return ParseEventsCsv(text, path, &rows, error) && ComputeMetrics(rows, path, out, error);
 }
 
 nlohmann::json MetricsToJson(const RunMetrics& m) {

@@ -4,171 +4,12 @@
 #include <set>
 
 #include "forager/controller_abi.h"
+#include "forager/json_reader.h"
 
 namespace forager {
 namespace {
 
 using nlohmann::json;
-
-// Reads the keys of one JSON object, each at most once, and reports the first problem by its
-// key path. Keys that no reader asked for are "unknown" (Finish()).
-class Section {
- public:
-  Section(const json& j, std::string path, std::string* error)
-      : j_(j), path_(std::move(path)), error_(error) {}
-
-  bool ok() const { return ok_; }
-
-  bool Number(const char* key, double* out, double min, double max, bool min_open = false) {
-    const json* v = Find(key);
-    if (v == nullptr) return ok_;
-    if (!v->is_number()) return Fail(key, "expected a number, got " + v->dump());
-    double d = v->get<double>();
-    if (!std::isfinite(d) || d < min || d > max || (min_open && d == min)) {
-      return Fail(key, "expected a number in " + std::string(min_open ? "(" : "[") + Num(min) +
-                           ", " + Num(max) + "], got " + v->dump());
-    }
-    *out = d;
-    return true;
-  }
-
-  bool Int(const char* key, int* out, int min, int max) {
-    const json* v = Find(key);
-    if (v == nullptr) return ok_;
-    if (!v->is_number_integer()) return Fail(key, "expected an integer, got " + v->dump());
-    int64_t i = v->get<int64_t>();
-    if (i < min || i > max) {
-      return Fail(key, "expected an integer in [" + std::to_string(min) + ", " +
-                           std::to_string(max) + "], got " + v->dump());
-    }
-    *out = static_cast<int>(i);
-    return true;
-  }
-
-  bool Bool(const char* key, bool* out) {
-    const json* v = Find(key);
-    if (v == nullptr) return ok_;
-    if (!v->is_boolean()) return Fail(key, "expected true or false, got " + v->dump());
-    *out = v->get<bool>();
-    return true;
-  }
-
-  bool String(const char* key, std::string* out) {
-    const json* v = Find(key);
-    if (v == nullptr) return ok_;
-    if (!v->is_string() || v->get<std::string>().empty()) {
-      return Fail(key, "expected a non-empty string, got " + v->dump());
-    }
-    *out = v->get<std::string>();
-    return true;
-  }
-
-  // A string that must be one of `choices`; returns its index in *out.
-  bool Choice(const char* key, const std::vector<const char*>& choices, int* out) {
-    const json* v = Find(key);
-    if (v == nullptr) return ok_;
-    std::string all;
-    for (const char* c : choices) all += std::string(all.empty() ? "" : ", ") + "\"" + c + "\"";
-    if (v->is_string()) {
-      for (size_t i = 0; i < choices.size(); ++i) {
-        if (v->get<std::string>() == choices[i]) {
-          *out = static_cast<int>(i);
-          return true;
-        }
-      }
-    }
-    return Fail(key, "expected one of " + all + ", got " + v->dump());
-  }
-
-  // A list of distinct non-empty strings.
-  bool Strings(const char* key, std::vector<std::string>* out) {
-    const json* v = Find(key);
-    if (v == nullptr) return ok_;
-    if (!v->is_array()) return Fail(key, "expected a list of strings, got " + v->dump());
-    std::vector<std::string> result;
-    std::set<std::string> seen;
-    for (size_t i = 0; i < v->size(); ++i) {
-      const json& e = (*v)[i];
-      std::string at = std::string(key) + "[" + std::to_string(i) + "]";
-      if (!e.is_string() || e.get<std::string>().empty()) {
-        return Fail(at.c_str(), "expected a non-empty string, got " + e.dump());
-      }
-      if (!seen.insert(e.get<std::string>()).second) {
-        return Fail(at.c_str(), "duplicate entry " + e.dump());
-      }
-      result.push_back(e.get<std::string>());
-    }
-    *out = std::move(result);
-    return true;
-  }
-
-  // A list of integers in [min, max].
-  bool Ints(const char* key, std::vector<int>* out, int min, int max) {
-    const json* v = Find(key);
-    if (v == nullptr) return ok_;
-    if (!v->is_array()) return Fail(key, "expected a list of integers, got " + v->dump());
-    std::vector<int> result;
-    for (size_t i = 0; i < v->size(); ++i) {
-      const json& e = (*v)[i];
-      if (!e.is_number_integer() || e.get<int64_t>() < min || e.get<int64_t>() > max) {
-        std::string at = std::string(key) + "[" + std::to_string(i) + "]";
-        return Fail(at.c_str(), "expected an integer in [" + std::to_string(min) + ", " +
-                                    std::to_string(max) + "], got " + e.dump());
-      }
-      result.push_back(static_cast<int>(e.get<int64_t>()));
-    }
-    *out = std::move(result);
-    return true;
-  }
-
-  // A nested object; nullptr (and ok()) when absent, nullptr and !ok() when not an object.
-  const json* Object(const char* key) {
-    const json* v = Find(key);
-    if (v == nullptr) return nullptr;
-    if (!v->is_object()) {
-      Fail(key, "expected an object, got " + v->dump());
-      return nullptr;
-    }
-    return v;
-  }
-
-  std::string Path(const char* key) const { return path_.empty() ? key : path_ + "." + key; }
-
-  // Fails on the first key that nothing read.
-  bool Finish() {
-    if (!ok_) return false;
-    for (auto it = j_.begin(); it != j_.end(); ++it) {
-      if (read_.count(it.key()) == 0) return Fail(it.key().c_str(), "unknown key");
-    }
-    return true;
-  }
-
-  bool Fail(const char* key, const std::string& why) {
-    if (ok_) *error_ = Path(key) + ": " + why;
-    ok_ = false;
-    return false;
-  }
-
- private:
-  static std::string Num(double d) {
-    if (std::isinf(d)) return d > 0 ? "inf" : "-inf";
-    json j = d;
-    return j.dump();
-  }
-
-  const json* Find(const char* key) {
-    if (!ok_) return nullptr;
-    read_.insert(key);
-    auto it = j_.find(key);
-    return it == j_.end() ? nullptr : &*it;
-  }
-
-  const json& j_;
-  std::string path_;
-  std::string* error_;
-  std::set<std::string> read_;
-  bool ok_ = true;
-};
 
 constexpr double kInf = INFINITY;
 
@@ -186,7 +27,7 @@ bool ParseBehaviourParams(const nlohmann::json& j, BehaviourParams* out, std::st
     return false;
   }
   BehaviourParams p = *out;
-  Section s(j, "behaviour", error);
+  JsonReader s(j, "", "behaviour", error);
 
   int approach = static_cast<int>(p.approach);
   s.Choice("approach", {"si", "hsi"}, &approach);
@@ -264,24 +105,13 @@ BehaviourParams DefaultBehaviourParams(ProfileKind kind) {
 }
 
 bool ParseControllerParams(std::string_view json_text, ControllerParams* out, std::string* error) {
-  json j = json::parse(json_text.begin(), json_text.end(), nullptr, /*allow_exceptions=*/false);
-  if (j.is_discarded()) {
-    // Parse again with exceptions, only for the position of the error.
-    try {
-      json again = json::parse(json_text.begin(), json_text.end());
-      (void)again;
-    } catch (const json::parse_error& e) {
-      *error = std::string("params: not valid JSON: ") + e.what();
-      return false;
-    }
-    *error = "params: not valid JSON";
-    return false;
-  }
+  json j;
+  if (!ParseJsonText(json_text, "params", &j, error)) return false;
   if (!j.is_object()) {
     *error = "params: expected a JSON object at the top level, got " + j.dump();
     return false;
   }
-  Section s(j, "", error);
+  JsonReader s(j, "", "", error);
   int profile = 0;
   s.Choice("profile", {"simbot", "bupimo"}, &profile);
   const json* vision = s.Object("vision");

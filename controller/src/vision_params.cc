@@ -5,6 +5,8 @@
 #include <set>
 #include <sstream>
 
+#include "forager/json_reader.h"
+
 namespace forager {
 namespace {
 
@@ -32,97 +34,16 @@ std::string Num(double d) {
   return s.str();
 }
 
-// Reports errors as "<path>.<key>: <why>" and refuses keys that no reader asked for.
-class Reader {
+// The vision section's value types on top of the one settings reader (forager/json_reader.h).
+class Reader : public JsonReader {
  public:
   Reader(const json& j, std::string path, std::string* error)
-      : j_(j), path_(std::move(path)), error_(error) {}
-
-  const std::string& path() const { return path_; }
-  std::string Path(const std::string& key) const { return path_ + "." + key; }
-
-  bool IsObject() {
-    if (j_.is_object()) return true;
-    *error_ = path_ + ": expected an object, got " + j_.dump();
-    return false;
-  }
-
-  // The value of key, or nullptr when absent. Marks the key as known.
-  const json* Find(const std::string& key) {
-    known_.insert(key);
-    auto it = j_.find(key);
-    return it == j_.end() ? nullptr : &*it;
-  }
-
-  bool Fail(const std::string& key, const std::string& why) {
-    *error_ = Path(key) + ": " + why;
-    return false;
-  }
-
-  bool Number(const std::string& key, double* out, double min, double max, bool min_open = false) {
-    const json* v = Find(key);
-    if (v == nullptr) return true;
-    if (!v->is_number()) return Fail(key, "expected a number, got " + v->dump());
-    const double d = v->get<double>();
-    if (!std::isfinite(d) || d < min || d > max || (min_open && d == min)) {
-      return Fail(key, std::string("expected a number in ") + (min_open ? "(" : "[") + Num(min) +
-                           ", " + Num(max) + "], got " + v->dump());
-    }
-    *out = d;
-    return true;
-  }
-
-  bool Int(const std::string& key, int* out, int min, int max) {
-    const json* v = Find(key);
-    if (v == nullptr) return true;
-    if (!v->is_number_integer()) return Fail(key, "expected an integer, got " + v->dump());
-    const int64_t i = v->get<int64_t>();
-    if (i < min || i > max) {
-      return Fail(key, "expected an integer in [" + std::to_string(min) + ", " +
-                           std::to_string(max) + "], got " + v->dump());
-    }
-    *out = static_cast<int>(i);
-    return true;
-  }
-
-  bool Bool(const std::string& key, bool* out) {
-    const json* v = Find(key);
-    if (v == nullptr) return true;
-    if (!v->is_boolean()) return Fail(key, "expected true or false, got " + v->dump());
-    *out = v->get<bool>();
-    return true;
-  }
-
-  bool String(const std::string& key, std::string* out) {
-    const json* v = Find(key);
-    if (v == nullptr) return true;
-    if (!v->is_string() || v->get<std::string>().empty()) {
-      return Fail(key, "expected a non-empty string, got " + v->dump());
-    }
-    *out = v->get<std::string>();
-    return true;
-  }
-
-  bool Choice(const std::string& key, std::initializer_list<const char*> choices, int* out) {
-    const json* v = Find(key);
-    if (v == nullptr) return true;
-    std::string all;
-    int i = 0;
-    for (const char* c : choices) {
-      if (v->is_string() && v->get<std::string>() == c) {
-        *out = i;
-        return true;
-      }
-      all += std::string(all.empty() ? "" : ", ") + "\"" + c + "\"";
-      ++i;
-    }
-    return Fail(key, "expected one of " + all + ", got " + v->dump());
-  }
+      : JsonReader(j, "", std::move(path), error) {}
 
   // [h, s, v] with h in 0..179, s and v in 0..255.
   bool HsvValue(const std::string& key, Hsv* out) {
     const json* v = Find(key);
-    if (v == nullptr) return true;
+    if (v == nullptr) return ok();
     if (!v->is_array() || v->size() != 3) return Fail(key, "expected 3 numbers, got " + v->dump());
     int values[3];
     const int max[3] = {179, 255, 255};
@@ -144,15 +65,12 @@ class Reader {
   // [x, y, width, height] in fractions of the image.
   bool Region(const std::string& key, RegionRect* out) {
     const json* v = Find(key);
-    if (v == nullptr) return true;
-    if (!v->is_array() || v->size() != 4) {
-      return Fail(key, "expected 4 numbers [x, y, width, height] (fractions), got " + v->dump());
-    }
+    if (v == nullptr) return ok();
+    const std::string expected = "expected 4 numbers [x, y, width, height] (fractions), got ";
+    if (!v->is_array() || v->size() != 4) return Fail(key, expected + v->dump());
     double d[4];
     for (int i = 0; i < 4; ++i) {
-      if (!(*v)[i].is_number()) {
-        return Fail(key, "expected 4 numbers [x, y, width, height] (fractions), got " + v->dump());
-      }
+      if (!(*v)[i].is_number()) return Fail(key, expected + v->dump());
       d[i] = (*v)[i].get<double>();
     }
     *out = RegionRect{d[0], d[1], d[2], d[3]};
@@ -162,7 +80,7 @@ class Reader {
   // A list of AprilTag 16h5 ids.
   bool TagIds(const std::string& key, std::vector<int>* out) {
     const json* v = Find(key);
-    if (v == nullptr) return true;
+    if (v == nullptr) return ok();
     if (!v->is_array()) return Fail(key, "expected a list of tag ids, got " + v->dump());
     std::vector<int> ids;
     for (const json& e : *v) {
@@ -174,35 +92,6 @@ class Reader {
     *out = std::move(ids);
     return true;
   }
-
-  // A sub-object; nullptr (and ok) when absent, nullptr and failed when not an object.
-  const json* Object(const std::string& key, bool* ok) {
-    const json* v = Find(key);
-    *ok = true;
-    if (v != nullptr && !v->is_object()) {
-      *ok = Fail(key, "expected an object, got " + v->dump());
-      return nullptr;
-    }
-    return v;
-  }
-
-  // Fails on the first key that no reader asked for.
-  bool Finish() {
-    for (auto it = j_.begin(); it != j_.end(); ++it) {
-      if (known_.count(it.key()) == 0) {
-        std::string all;
-        for (const std::string& k : known_) all += (all.empty() ? "" : ", ") + k;
-        return Fail(it.key(), "unknown key (known: " + all + ")");
-      }
-    }
-    return true;
-  }
-
- private:
-  const json& j_;
-  std::string path_;
-  std::string* error_;
-  std::set<std::string> known_;
 };
 
 bool ValidName(const std::string& name) {
@@ -498,26 +387,25 @@ bool ParseVisionParams(const nlohmann::json& j, VisionParams* out, std::string* 
   p.method = method == 1 ? ColourMethod::kPerColour : ColourMethod::kSinglePass;
   if (!r.Number("min_blob_area", &p.min_blob_area, 0, 1e9)) return false;
 
-  bool ok = true;
-  if (const json* g = r.Object("geometry", &ok); g != nullptr) {
+  if (const json* g = r.Object("geometry"); g != nullptr) {
     if (!ParseGeometry(*g, &p.geometry, error)) return false;
   }
-  if (!ok) return false;
+  if (!r.ok()) return false;
   if (const json* c = r.Find("colours"); c != nullptr) {
     if (!ParseColours(*c, &p, error)) return false;
   }
-  if (const json* o = r.Object("obstacle", &ok); o != nullptr) {
+  if (const json* o = r.Object("obstacle"); o != nullptr) {
     if (!ParseObstacle(*o, &p.obstacle, error)) return false;
   }
-  if (!ok) return false;
-  if (const json* g = r.Object("gripper", &ok); g != nullptr) {
+  if (!r.ok()) return false;
+  if (const json* g = r.Object("gripper"); g != nullptr) {
     if (!ParseGripper(*g, &p.gripper, error)) return false;
   }
-  if (!ok) return false;
-  if (const json* t = r.Object("tags", &ok); t != nullptr) {
+  if (!r.ok()) return false;
+  if (const json* t = r.Object("tags"); t != nullptr) {
     if (!ParseTags(*t, &p.tags, error)) return false;
   }
-  if (!ok) return false;
+  if (!r.ok()) return false;
   if (!r.Finish()) return false;
   if (!ValidateVisionParams(p, error)) return false;
   *out = std::move(p);

@@ -3,9 +3,11 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 
-#include <nlohmann/json.hpp>
+#include "forager/json_reader.h"
+#include "forager/text_file.h"
 
 namespace forager {
 namespace {
@@ -274,18 +276,12 @@ bool ParseTimeline(const std::string& text, const std::string& name, std::vector
 bool ParseScriptedOperatorParams(const std::string& text, const std::string& name,
                                  ScriptedOperatorParams* out, std::string* error) {
   nlohmann::json doc;
-  try {
-    doc = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::exception& e) {
-    *error = name + ": not JSON: " + e.what();
-    return false;
-  }
-  if (!doc.is_object()) {
-    *error = name + ": expected a JSON object of operator parameters";
-    return false;
-  }
+  if (!ParseJsonText(text, name, &doc, error)) return false;
+  JsonReader r(doc, name, "", error);
+  if (!r.IsObject()) return false;
   ScriptedOperatorParams p = *out;
   // Every field, its place, and whether it must be > 0 (all must be >= 0).
+  constexpr double kInf = INFINITY;
   struct Field {
     const char* key;
     double* value;
@@ -305,27 +301,8 @@ bool ParseScriptedOperatorParams(const std::string& text, const std::string& nam
       {"source_wait_max", &p.source_wait_max, false},
       {"nest_wait_max", &p.nest_wait_max, false},
   };
-  for (const auto& [key, value] : doc.items()) {
-    const Field* f = nullptr;
-    for (const Field& candidate : fields) {
-      if (key == candidate.key) f = &candidate;
-    }
-    if (f == nullptr) {
-      std::string known;
-      for (const Field& candidate : fields) {
-        known += std::string(known.empty() ? "" : ", ") + candidate.key;
-      }
-      *error = name + ": unknown key '" + key + "' (known: " + known + ")";
-      return false;
-    }
-    if (!value.is_number() || !std::isfinite(value.get<double>()) || value.get<double>() < 0 ||
-        (f->positive && value.get<double>() == 0)) {
-      *error = name + ": '" + key + "' must be a number " + (f->positive ? "> 0" : ">= 0") +
-               ", found " + value.dump();
-      return false;
-    }
-    *f->value = value.get<double>();
-  }
+  for (const Field& f : fields) r.Number(f.key, f.value, 0, kInf, /*min_open=*/f.positive);
+  if (!r.Finish()) return false;
   *out = p;
   return true;
 }
@@ -340,20 +317,6 @@ std::unique_ptr<BeaconOperator> MakeTimelineOperator(std::vector<KeyEvent> event
 
 namespace {
 
-// The whole of the file at `path`, or false with *error naming what it is (`what`) and where.
-bool ReadWholeFile(const std::string& path, const char* what, std::string* text,
-                   std::string* error) {
-  std::ifstream in(path);
-  if (!in) {
-    *error = std::string("cannot read ") + what + " '" + path + "'";
-    return false;
-  }
-  std::stringstream ss;
-  ss << in.rdbuf();
-  *text = ss.str();
-  return true;
-}
-
 }  // namespace
 
 std::unique_ptr<BeaconOperator> MakeOperator(const std::string& spec, const World& world,
@@ -365,7 +328,7 @@ std::unique_ptr<BeaconOperator> MakeOperator(const std::string& spec, const Worl
   if (spec.rfind(scripted, 0) == 0) {
     const std::string path = spec.substr(scripted.size());
     std::string text;
-    if (!ReadWholeFile(path, "operator parameter file", &text, error)) return nullptr;
+    if (!ReadTextFile(path, &text, error, "operator parameter file")) return nullptr;
     ScriptedOperatorParams params;
     if (!ParseScriptedOperatorParams(text, path, &params, error)) return nullptr;
     return MakeScriptedOperator(params);
@@ -374,7 +337,7 @@ std::unique_ptr<BeaconOperator> MakeOperator(const std::string& spec, const Worl
   if (spec.rfind(prefix, 0) == 0) {
     const std::string path = spec.substr(prefix.size());
     std::string text;
-    if (!ReadWholeFile(path, "timeline file", &text, error)) return nullptr;
+    if (!ReadTextFile(path, &text, error, "timeline file")) return nullptr;
     std::vector<KeyEvent> events;
     if (!ParseTimeline(text, path, &events, error)) return nullptr;
     return MakeTimelineOperator(std::move(events));

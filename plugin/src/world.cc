@@ -10,6 +10,7 @@
 
 #include "forager/spherical_renderer.h"
 
+#include "forager/text_file.h"
 namespace forager {
 namespace {
 
@@ -94,15 +95,6 @@ class SimRobotIo : public RobotIo {
   std::function<forager_image()> image_;
 };
 
-bool ReadFile(const std::string& path, std::string* text) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return false;
-  std::stringstream ss;
-  ss << in.rdbuf();
-  *text = ss.str();
-  return true;
-}
-
 Pose2 BodyPose(const mjData* d, int body) {
   Pose2 p;
   p.x = d->xpos[3 * body];
@@ -154,8 +146,8 @@ std::unique_ptr<World> World::Create(mjModel* m, mjData* d, const WorldOptions& 
   w->library_ = ControllerLibrary::Open(lib_path, error);
   if (!w->library_) return nullptr;
   std::string params_text;
-  if (!ReadFile(c.params_path, &params_text)) {
-    *error = options.scene_path + ": forager_params: cannot read '" + c.params_path + "'";
+  if (std::string why; !ReadTextFile(c.params_path, &params_text, &why)) {
+    *error = options.scene_path + ": forager_params: " + why;
     return nullptr;
   }
   nlohmann::ordered_json params;

@@ -76,17 +76,28 @@ TEST(BridgeConfigTest, ErrorsNameFileAndKey) {
     const char* message;
   };
   const Case cases[] = {
-      {R"({"rate": 10})", "bupimo.json: rate: unknown key"},
+      {R"({"rate": 10})",
+       "bupimo.json: rate: unknown key (known: robot, rate_hz, seed, controller, "
+       "params, calibration, max_speed_mps, io, priorities, camera, zumo, "
+       "servo, pixy, replay)"},
       {R"({"zumo": {"device": "/dev/ttyACM0", "baud": 1200}})",
        "bupimo.json: zumo.baud: 1200 refused: it resets the Zumo 32U4 into its bootloader"},
-      {R"({"zumo": {"buad": 57600}})", "bupimo.json: zumo.buad: unknown key"},
-      {R"({"rate_hz": 2})", "bupimo.json: rate_hz: must be in 5 to 60, got 2"},
-      {R"({"servo": {"channel": 16}})", "bupimo.json: servo.channel: must be in 0 to 15, got 16"},
+      {R"({"zumo": {"buad": 57600}})",
+       "bupimo.json: zumo.buad: unknown key (known: device, baud, reconnect_ms, heartbeat_ms, "
+       "write_timeout_ms)"},
+      {R"({"rate_hz": 2})", "bupimo.json: rate_hz: expected a number in [5, 60], got 2"},
+      {R"({"servo": {"channel": 16}})",
+       "bupimo.json: servo.channel: expected an integer in [0, 15], got 16"},
       {R"({"servo": {"open_deg": 200}})", "bupimo.json: servo.open_deg: exceeds range_deg"},
-      {R"({"io": "sim"})", "bupimo.json: io: must be \"hardware\" or \"replay\", got \"sim\""},
-      {R"({"camera": 3})", "bupimo.json: camera: must be a JSON object"},
-      {R"({"priorities": "green"})", "bupimo.json: priorities: must be an array of colour names"},
-      {R"([1, 2])", "bupimo.json: must be a JSON object"},
+      {R"({"io": "sim"})",
+       "bupimo.json: io: expected one of \"hardware\", \"replay\", got \"sim\""},
+      {R"({"camera": 3})", "bupimo.json: camera: expected an object, got 3"},
+      {R"({"priorities": "green"})",
+       "bupimo.json: priorities: expected a list of strings, got \"green\""},
+      {R"([1, 2])", "bupimo.json: expected an object, got [1,2]"},
+      {R"({"robot": "a,b"})",
+       "bupimo.json: robot: must be a non-empty name without commas, quotes or newlines"},
+      {R"({"seed": 1.5})", "bupimo.json: seed: expected a whole number, got 1.5"},
   };
   for (const Case& k : cases) {
     BridgeConfig c;
@@ -99,7 +110,8 @@ TEST(BridgeConfigTest, ErrorsNameFileAndKey) {
   EXPECT_FALSE(Parse("{ nope", &c, &error));
   EXPECT_NE(error.find("bupimo.json: not valid JSON"), std::string::npos) << error;
   EXPECT_FALSE(LoadBridgeConfig("/nonexistent/bupimo.json", &c, &error));
-  EXPECT_EQ(error, "bridge config /nonexistent/bupimo.json: cannot open");
+  EXPECT_EQ(error,
+            "cannot read bridge config '/nonexistent/bupimo.json': No such file or directory");
 }
 
 TEST(BridgeConfigTest, CalibrationAndControllerParams) {
@@ -147,7 +159,9 @@ TEST(BridgeConfigTest, CalibrationAndControllerParams) {
   EXPECT_EQ(error, cal + ": inner_radius: required");
   WriteText(cal, R"({"cx": 1, "cy": 2, "inner_radius": 3, "outer_radius": 200, "radius": 1})");
   EXPECT_FALSE(LoadCalibration(cal, &d, &error));
-  EXPECT_EQ(error, cal + ": radius: unknown key");
+  EXPECT_EQ(error, cal +
+                       ": radius: unknown key (known: width, height, cx, cy, inner_radius, "
+                       "outer_radius, mirrored)");
 }
 
 TEST(BridgeConfigTest, MetresPerSecondToZumoUnits) {

@@ -163,7 +163,7 @@ TEST_F(RunBadInputTest, MissingOrBadOperatorFilesAreNamed) {
   WriteFile(dir_ + "/op.json", "{\"lane_offset\": 0.5, \"speed\": 2}\n");
   r = Run({scene, "--operator", "scripted:" + dir_ + "/op.json"});
   EXPECT_EQ(r.exit_code, 2) << r.err;
-  EXPECT_NE(r.err.find("op.json: unknown key 'speed'"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("op.json: speed: unknown key"), std::string::npos) << r.err;
   r = Run({scene, "--operator", "timeline:" + dir_ + "/none.csv"});
   EXPECT_EQ(r.exit_code, 2) << r.err;
   EXPECT_NE(r.err.find("cannot read timeline file '" + dir_ + "/none.csv'"), std::string::npos)

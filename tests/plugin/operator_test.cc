@@ -188,16 +188,16 @@ TEST(ScriptedOperatorParamsTest, AMissingKeyKeepsItsDefaultABadOneIsNamed) {
   EXPECT_EQ(p.source_stand_off, ScriptedOperatorParams().source_stand_off);
 
   EXPECT_FALSE(ParseScriptedOperatorParams(R"({"stand_off": 0.4})", "op.json", &p, &error));
-  EXPECT_NE(error.find("op.json: unknown key 'stand_off'"), std::string::npos) << error;
+  EXPECT_NE(error.find("op.json: stand_off: unknown key"), std::string::npos) << error;
   EXPECT_NE(error.find("nest_stand_off"), std::string::npos) << error;  // lists the known keys
   EXPECT_FALSE(ParseScriptedOperatorParams(R"({"sight": 0})", "op.json", &p, &error));
-  EXPECT_NE(error.find("'sight' must be a number > 0, found 0"), std::string::npos) << error;
+  EXPECT_NE(error.find("op.json: sight: expected a number > 0, got 0"), std::string::npos) << error;
   EXPECT_FALSE(ParseScriptedOperatorParams(R"({"lane_offset": "far"})", "op.json", &p, &error));
-  EXPECT_NE(error.find("'lane_offset'"), std::string::npos) << error;
+  EXPECT_NE(error.find("op.json: lane_offset: expected a number"), std::string::npos) << error;
   EXPECT_FALSE(ParseScriptedOperatorParams("[1, 2]", "op.json", &p, &error));
-  EXPECT_NE(error.find("op.json: expected a JSON object"), std::string::npos) << error;
+  EXPECT_NE(error.find("op.json: expected an object"), std::string::npos) << error;
   EXPECT_FALSE(ParseScriptedOperatorParams("{\"sight\": ", "op.json", &p, &error));
-  EXPECT_NE(error.find("op.json: not JSON"), std::string::npos) << error;
+  EXPECT_NE(error.find("op.json: not valid JSON"), std::string::npos) << error;
   // A failed parse leaves the parameters as they were.
   EXPECT_EQ(p.nest_stand_off, 0.4);
 }

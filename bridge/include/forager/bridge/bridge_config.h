@@ -52,6 +52,12 @@ struct ReplayConfig {
   bool realtime = true;
 };
 
+// The rule for a robot name (the "robot" column of events.csv, written bare): non-empty, no
+// commas, quotes, carriage returns or newlines. The config's "robot" and --robot both use it.
+inline constexpr char kRobotNameRule[] =
+    "must be a non-empty name without commas, quotes or newlines";
+bool ValidRobotName(const std::string& name);
+
 struct BridgeConfig {
   std::string path;                // the file it was read from ("" for built-in defaults)
   std::string robot = "bupimo_0";  // the "robot" column of events.csv
