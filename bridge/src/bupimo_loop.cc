@@ -7,6 +7,8 @@
 #include <cstring>
 #include <thread>
 
+#include "forager/csv.h"
+
 namespace forager::bridge {
 namespace {
 
@@ -14,15 +16,6 @@ const char* GripperName(int gripper) {
   return gripper == FORAGER_GRIPPER_OPEN    ? "open"
          : gripper == FORAGER_GRIPPER_CLOSE ? "close"
                                             : "keep";
-}
-
-// CSV cells are written bare, as the simulation does; a detail must not break the row.
-std::string CsvSafe(const char* text) {
-  std::string s = text != nullptr ? text : "";
-  for (char& c : s) {
-    if (c == ',' || c == '\n' || c == '\r' || c == '"') c = ';';
-  }
-  return s;
 }
 
 }  // namespace
@@ -60,7 +53,9 @@ bool RunLog::Open(const std::string& dir, std::string* error) {
 
 void RunLog::Event(double time_s, const std::string& robot, const char* event, const char* detail) {
   if (events_ == nullptr) return;
-  std::fprintf(events_, "%.3f,%s,%s,%s\n", time_s, robot.c_str(), event, CsvSafe(detail).c_str());
+  // RFC 4180 cells, as the simulation writes them: the detail is the controller's own text.
+  std::fprintf(events_, "%.3f,%s,%s,%s\n", time_s, CsvCell(robot).c_str(), CsvCell(event).c_str(),
+               CsvCell(detail != nullptr ? detail : "").c_str());
   std::fflush(events_);
 }
 

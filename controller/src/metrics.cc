@@ -21,21 +21,6 @@ constexpr char kHeader[] = "time_s,robot,event,detail";
 std::string At(const std::string& name, int line) { return name + ":" + std::to_string(line); }
 
 
-// Splits on ',' (no quoting: no field of events.csv contains a comma).
-std::vector<std::string_view> Split(std::string_view s) {
-  std::vector<std::string_view> out;
-  size_t start = 0;
-  while (true) {
-    size_t comma = s.find(',', start);
-    if (comma == std::string_view::npos) {
-      out.push_back(s.substr(start));
-      return out;
-    }
-    out.push_back(s.substr(start, comma - start));
-    start = comma + 1;
-  }
-}
-
 double Minutes(double s) { return s / 60.0; }
 
 }  // namespace
@@ -43,16 +28,21 @@ double Minutes(double s) { return s / 60.0; }
 bool ParseEventsCsv(std::string_view text, const std::string& name, std::vector<EventRow>* out,
                     std::string* error) {
   out->clear();
-  int line_no = 0;
-  size_t pos = 0;
   bool saw_header = false;
-  while (pos < text.size()) {
-    size_t nl = text.find('\n', pos);
-    std::string_view line =
-        text.substr(pos, nl == std::string_view::npos ? std::string_view::npos : nl - pos);
-    pos = nl == std::string_view::npos ? text.size() : nl + 1;
-    ++line_no;
-    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+  // Records, not lines: a quoted cell (RFC 4180, as the writers quote a detail holding a comma,
+  // a quote or a line break) may span lines.
+  CsvReader reader(text);
+  std::vector<std::string> f;
+  std::string why;
+  for (;;) {
+    const CsvReader::Status status = reader.Next(&f, &why);
+    if (status == CsvReader::Status::kEnd) break;
+    if (status == CsvReader::Status::kError) {
+      *error = At(name, reader.line()) + ": " + why;
+      return false;
+    }
+    const int line_no = reader.line();
+    const std::string_view line = reader.raw();
     if (!saw_header) {
       if (line != kHeader) {
         *error = At(name, line_no) + ": expected the header \"" + kHeader + "\", got \"" +
@@ -63,11 +53,10 @@ bool ParseEventsCsv(std::string_view text, const std::string& name, std::vector<
       continue;
     }
     if (line.empty()) {
-      if (pos >= text.size()) break;  // a final empty line
+      if (reader.at_end()) break;  // a final empty line
       *error = At(name, line_no) + ": empty line";
       return false;
     }
-    std::vector<std::string_view> f = Split(line);
     if (f.size() != 4) {
       *error = At(name, line_no) + ": expected 4 fields (time_s,robot,event,detail), got " +
                std::to_string(f.size()) + " in \"" + std::string(line) + "\"";

@@ -8,9 +8,10 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "forager/csv.h"
 #include "forager/spherical_renderer.h"
-
 #include "forager/text_file.h"
+
 namespace forager {
 namespace {
 
@@ -530,9 +531,10 @@ void World::WriteEvents(int robot, const forager_command& cmd) {
     const forager_event& e = cmd.events[k];
     if (observer_) observer_(robot, e);
     if (events_ == nullptr) continue;
+    // Every cell RFC 4180-quoted when it must be: the detail is the controller's own text.
     std::string detail(e.detail, strnlen(e.detail, FORAGER_EVENT_DETAIL_SIZE));
-    std::fprintf(events_, "%.3f,%s,%s,%s\n", e.time_s, config_.robots[robot].name.c_str(),
-                 library_->EventName(e.kind), detail.c_str());
+    std::fprintf(events_, "%.3f,%s,%s,%s\n", e.time_s, CsvCell(config_.robots[robot].name).c_str(),
+                 CsvCell(library_->EventName(e.kind)).c_str(), CsvCell(detail).c_str());
     ++events_written_;
   }
 }

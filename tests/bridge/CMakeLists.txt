@@ -29,8 +29,9 @@ forager_add_test(NAME bridge_config_test SOURCES bridge_config_test.cc
 
 # Replay, recording, SIGTERM and the loop, against the real controller library of this build.
 forager_add_test(NAME bridge_replay_test SOURCES bupimo_replay_test.cc
-                 LIBS forager_bridge forager_bridge_test_util LABELS bridge)
-add_dependencies(bridge_replay_test forager-bupimo)
+                 LIBS forager_bridge forager_bridge_test_util forager_controller_core
+                 LABELS bridge)
+add_dependencies(bridge_replay_test forager-bupimo forager_hostile_controllers)
 if(TARGET forager_priority)
   add_dependencies(bridge_replay_test forager_priority)
 endif()

@@ -15,6 +15,7 @@
 #include "forager/bridge/bupimo_io.h"
 #include "forager/bridge/bupimo_loop.h"
 #include "forager/controller_loader.h"
+#include "forager/metrics.h"
 
 namespace forager::bridge {
 namespace {
@@ -255,6 +256,33 @@ TEST(BupimoReplayTest, SigtermStopsTheWheelsFirst) {
   const auto events = ReadLines(out + "/events.csv");
   ASSERT_FALSE(events.empty());
   EXPECT_NE(events.back().find(",experiment_end,"), std::string::npos) << events.back();
+}
+
+std::string Hostile(const std::string& name) {
+  return FORAGER_BINARY_DIR "/tests/hostile/libhostile_" + name + ".so";
+}
+
+// Issue 17, item 11: a detail with commas, quotes and a line break is quoted in events.csv and
+// the metrics parser reads it back.
+TEST(BupimoReplayTest, DetailsAreQuotedAndReadBack) {
+  TempDir dir("detail");
+  const std::string rec = dir.path() + "/rec";
+  const std::string out = dir.path() + "/out";
+  testing::MakeRecording(rec, 5);
+  const pid_t pid = testing::Spawn(
+      {kExe, "--replay", rec, "--fast", "--out", out, "--controller", Hostile("detail")},
+      dir.path() + "/stderr.txt");
+  ASSERT_EQ(testing::WaitExit(pid, 30), 0) << testing::ReadText(dir.path() + "/stderr.txt");
+  std::vector<EventRow> rows;
+  std::string error;
+  ASSERT_TRUE(ParseEventsCsv(testing::ReadText(out + "/events.csv"), "events.csv", &rows, &error))
+      << error;
+  ASSERT_EQ(rows.size(), 4u);
+  EXPECT_EQ(rows[1].event, Event::kFollowBeacon);
+  EXPECT_EQ(rows[1].detail, "green, \"the\" one\nnext,line");
+  EXPECT_EQ(rows[2].detail, std::string(FORAGER_EVENT_DETAIL_SIZE - 1, 'z'));
+  RunMetrics m;
+  EXPECT_TRUE(ComputeMetrics(rows, "events.csv", &m, &error)) << error;
 }
 
 TEST(BupimoLoopTest, LostPortPausesTheLoopAndItResumesWhenThePortReturns) {

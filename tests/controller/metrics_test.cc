@@ -8,6 +8,8 @@
 #include <cstdio>
 #include <fstream>
 
+#include "forager/csv.h"
+
 namespace forager {
 namespace {
 
@@ -214,6 +216,34 @@ TEST(MetricsTest, MalformedInputNamesTheLine) {
         << "input:\n"
         << c.text << "\nerror: " << error << "\nexpected: " << c.expected;
   }
+}
+
+// Issue 17, item 11: a controller's detail text reaches events.csv RFC 4180-quoted (the
+// writers use CsvCell) and the parser reads it back exactly; line numbers stay those of the
+// file, a quoted line break included.
+TEST(MetricsTest, QuotedDetailsReadBackExactly) {
+  const std::string detail = "green, \"the\" one\nnext,line";
+  const std::string text =
+      "time_s,robot,event,detail\n"
+      "0.000,a,experiment_start,\n"
+      "1.000,a,follow_beacon," +
+      CsvCell(detail) +
+      "\n"
+      "2.000,a,wander_without_puck,\n"
+      "3.000,a,experiment_end,\n";
+  std::vector<EventRow> rows;
+  std::string error;
+  ASSERT_TRUE(ParseEventsCsv(text, "events.csv", &rows, &error)) << error;
+  ASSERT_EQ(rows.size(), 4u);
+  EXPECT_EQ(rows[1].detail, detail);
+  EXPECT_EQ(rows[1].event, Event::kFollowBeacon);
+  EXPECT_EQ(rows[2].line, 5);  // the quoted line break took line 4
+  RunMetrics m;
+  ASSERT_TRUE(ComputeMetrics(rows, "events.csv", &m, &error)) << error;
+  // A broken quote is refused with its line.
+  EXPECT_FALSE(ParseEventsCsv("time_s,robot,event,detail\n0,a,experiment_start,\"open\n", "e.csv",
+                              &rows, &error));
+  EXPECT_EQ(error, "e.csv:3: a quoted field opened on line 2 is never closed");
 }
 
 TEST(MetricsTest, FileErrorsNameThePath) {
