@@ -239,6 +239,17 @@ bool ReplayRobotIo::Start(std::string* error) {
     *error = "replay " + index + ": no readings";
     return false;
   }
+  // Every frame that is there is bounded before any is decoded (a missing one is a per-tick
+  // error when its turn comes).
+  for (const Tick& t : ticks_) {
+    const std::string path = dir_ + "/" + t.frame;
+    struct stat st;
+    if (stat(path.c_str(), &st) != 0) continue;
+    if (std::string why; !CheckImageBeforeDecoding(path, &why)) {
+      *error = "replay " + why;
+      return false;
+    }
+  }
   if (zumo_ != nullptr) {
     if (!zumo_->Open(error)) return false;
     zumo_->StopWheels();
@@ -256,6 +267,10 @@ IoStatus ReplayRobotIo::Read(forager_observation* obs) {
   if (Finished()) return IoStatus::kNoData;
   const Tick& t = ticks_[next_++];
   const std::string path = dir_ + "/" + t.frame;
+  if (std::string why; !CheckImageBeforeDecoding(path, &why)) {
+    last_error_ = "replay " + why;
+    return IoStatus::kError;
+  }
   cv::Mat image = cv::imread(path, cv::IMREAD_COLOR);
   if (image.empty()) {
     last_error_ = "replay " + path + ": cannot read the frame (missing or not an image)";

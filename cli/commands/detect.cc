@@ -74,6 +74,8 @@ int Detect(const DetectArgs& a) {
     throw BadInput((a.params.empty() ? std::string() : a.params + ": ") + error);
   }
   if (!std::filesystem::is_regular_file(a.image)) throw BadInput("no image file " + a.image);
+  // Bounded before decoding: the header's size, not the file's, decides the memory.
+  if (!CheckImageBeforeDecoding(a.image, &error)) throw BadInput(error);
   const cv::Mat image = cv::imread(a.image, cv::IMREAD_COLOR);  // BGR
   if (image.empty()) throw BadInput("cannot decode image " + a.image);
 

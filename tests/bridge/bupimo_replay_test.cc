@@ -285,6 +285,27 @@ TEST(BupimoReplayTest, DetailsAreQuotedAndReadBack) {
   EXPECT_TRUE(ComputeMetrics(rows, "events.csv", &m, &error)) << error;
 }
 
+// Issue 17, item 13: a frame whose PNG header declares 20000 x 20000 pixels (1.2 GB as BGR, a
+// Pi 3 has 1 GB) is refused before anything is decoded.
+TEST(BupimoReplayTest, AnOversizedFrameIsRefusedBeforeDecoding) {
+  TempDir dir("bigframe");
+  const std::string rec = dir.path() + "/rec";
+  testing::MakeRecording(rec, 3);
+  const std::string frame = rec + "/frames/000001.png";
+  testing::WriteText(
+      frame,
+      std::string("\x89PNG\r\n\x1a\n\0\0\0\x0dIHDR\0\0\x4e\x20\0\0\x4e\x20\x08\x02\0\0\0\0\0\0\0",
+                  33));
+  const pid_t pid = testing::Spawn(
+      {kExe, "--replay", rec, "--fast", "--out", dir.path() + "/out", "--controller", kController},
+      dir.path() + "/stderr.txt");
+  EXPECT_EQ(testing::WaitExit(pid, 30), 2);
+  const std::string err = testing::ReadText(dir.path() + "/stderr.txt");
+  EXPECT_NE(err.find("replay " + frame + ": 20000 x 20000 pixels, more than the 4096 x 4096"),
+            std::string::npos)
+      << err;
+}
+
 TEST(BupimoLoopTest, LostPortPausesTheLoopAndItResumesWhenThePortReturns) {
   std::string error;
   auto library = ControllerLibrary::Open(kController, &error);

@@ -27,7 +27,8 @@ forager_add_test(NAME cli_camera_tools_test SOURCES camera_tools_test.cc
                  LIBS forager_test_process opencv_imgcodecs LABELS egl TIMEOUT 600)
 add_dependencies(cli_camera_tools_test forager)
 
-# Untrusted input (issue 17): hostile controller libraries through `forager run`.
+# Untrusted input (issue 17): hostile controller libraries through `forager run`, an image whose
+# header is too large through `forager detect`.
 forager_add_test(NAME cli_untrusted_input_test SOURCES untrusted_input_test.cc
                  LIBS forager_test_process nlohmann_json::nlohmann_json LABELS egl TIMEOUT 600)
 add_dependencies(cli_untrusted_input_test forager forager_hostile_controllers)

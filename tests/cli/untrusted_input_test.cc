@@ -1,6 +1,7 @@
-// What reaches forager from outside is untrusted (issue 17, item 11): controller libraries
-// that break the ABI's promises (small C libraries built in the test tree,
-// tests/controller/hostile/, loaded by `forager run` through the real loader).
+// What reaches forager from outside is untrusted (issue 17, items 11 and 13): controller
+// libraries that break the ABI's promises (small C libraries built in the test tree,
+// tests/controller/hostile/, loaded by `forager run` through the real loader) and an image
+// whose header declares more pixels than forager decodes.
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
@@ -74,6 +75,19 @@ TEST(UntrustedControllerTest, DetailsAreQuotedAndMetricsReadThemBack) {
       << events;
   const auto m = RunProcess({ForagerExe(), "metrics", out + "/events.csv"});
   EXPECT_EQ(m.exit_code, 0) << m.err;
+}
+
+TEST(UntrustedImageTest, DetectBoundsTheImageBeforeDecoding) {
+  const std::string dir = MakeTempDir("big_png");
+  // A PNG header declaring 20000 x 20000 pixels (1.2 GB as BGR); no data needs to follow.
+  std::string png("\x89PNG\r\n\x1a\n\0\0\0\x0dIHDR\0\0\x4e\x20\0\0\x4e\x20\x08\x02\0\0\0\0\0\0\0",
+                  33);
+  WriteFile(dir + "/big.png", png);
+  const auto r = RunProcess({ForagerExe(), "detect", dir + "/big.png"});
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find(dir + "/big.png: 20000 x 20000 pixels, more than the 4096 x 4096"),
+            std::string::npos)
+      << r.err;
 }
 
 }  // namespace
