@@ -131,12 +131,17 @@ void BupimoLoop::Tick() {
     }
   }
 
-  // Control.
-  forager_command cmd;
+  // Control. A failing step stops the wheels and ends the run with the controller's error:
+  // nothing it wrote into the command is acted on.
+  forager_command cmd = forager_command();
   std::string error;
   if (!controller_->Step(obs, &cmd, &error)) {
-    std::fprintf(stderr, "forager-bupimo: controller refused the observation at %.3f s: %s\n",
-                 obs.time_s, error.c_str());
+    io_->Stop();
+    log_->Command(obs.time_s, 0, 0, 0, 0, FORAGER_GRIPPER_KEEP);
+    char at[32];
+    std::snprintf(at, sizeof(at), "%.3f", obs.time_s);
+    failure_ = "controller " + library_->path() + ": step failed at " + at + " s: " + error;
+    return;
   }
   LogEvents(cmd);
 
@@ -154,7 +159,7 @@ int BupimoLoop::Run(const std::atomic<bool>& stop) {
   const auto period = std::chrono::duration_cast<Clock::duration>(
       std::chrono::duration<double>(1.0 / options_.rate_hz));
   auto deadline = Clock::now();
-  while (!stop.load() && !io_->Finished()) {
+  while (!stop.load() && !io_->Finished() && failure_.empty()) {
     Tick();
     // Sleep to the tick rate; an overrun starts the next tick at once and re-bases the clock.
     if (options_.realtime || paused_.load()) {
@@ -171,11 +176,11 @@ int BupimoLoop::Run(const std::atomic<bool>& stop) {
     }
   }
   // Finish: experiment_end, then the wheels stop (the stop frame is the last thing sent).
-  forager_command cmd;
+  forager_command cmd = forager_command();
   controller_->Finish(last_time_s_, &cmd);
   LogEvents(cmd);
   io_->Stop();
-  return recording_failed_ ? 1 : 0;
+  return recording_failed_ || !failure_.empty() ? 1 : 0;
 }
 
 }  // namespace forager::bridge

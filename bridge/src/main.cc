@@ -48,7 +48,21 @@ int main(int argc, char** argv) {
       ->check(CLI::NonNegativeNumber);
   app.add_flag("--fast", fast, "Replay as fast as possible instead of at rate_hz");
   app.add_flag("--drive-zumo", drive_zumo, "Replay: also send the commands to the Zumo");
-  CLI11_PARSE(app, argc, argv);
+  // Command-line errors are bad input like a bad config: one message, exit 2 (CLI11's own
+  // codes, 105 to 109, would read as failures). --help prints and exits 0.
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    return Fail(std::string(e.what()) + " (--help lists the options)");
+  }
+  if (app.count("--robot") > 0 && !forager::bridge::ValidRobotName(robot)) {
+    return Fail("--robot: " + std::string(forager::bridge::kRobotNameRule) + ", got \"" + robot +
+                "\"");
+  }
 
   // Configuration: file, then command-line overrides.
   BridgeConfig config;
@@ -60,7 +74,7 @@ int main(int argc, char** argv) {
   if (!params_path.empty()) config.params = params_path;
   if (!calibration_path.empty()) config.calibration = calibration_path;
   if (!zumo_device.empty()) config.zumo.device = zumo_device;
-  if (!robot.empty()) config.robot = robot;
+  if (app.count("--robot") > 0) config.robot = robot;
   if (seed >= 0) config.seed = static_cast<uint64_t>(seed);
   if (!replay_dir.empty()) config.io = "replay";
   if (fast) config.replay.realtime = false;
@@ -123,6 +137,9 @@ int main(int argc, char** argv) {
   forager::bridge::BupimoLoop loop(io.get(), library.get(), controller.get(), options, &log,
                                    recorder.get());
   const int rc = loop.Run(forager::bridge::StopRequested());
+  if (!loop.failure().empty()) {
+    std::fprintf(stderr, "forager-bupimo: %s; wheels stopped, run ended\n", loop.failure().c_str());
+  }
   std::fprintf(
       stderr, "forager-bupimo: %llu ticks, stopped%s\n",
       static_cast<unsigned long long>(loop.ticks()),

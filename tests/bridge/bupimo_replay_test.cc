@@ -262,6 +262,55 @@ std::string Hostile(const std::string& name) {
   return FORAGER_BINARY_DIR "/tests/hostile/libhostile_" + name + ".so";
 }
 
+// Issue 17, item 9: a controller step that fails stops the wheels and ends the run with the
+// controller's error; what the library wrote into the command (0.6 m/s here) never reaches the
+// Zumo. Both a library with a message and one whose last_error() is NULL.
+TEST(BupimoReplayTest, AFailingControllerStepStopsTheWheelsAndEndsTheRun) {
+  for (const char* name : {"step_fails", "null_last_error"}) {
+    SCOPED_TRACE(name);
+    TempDir dir("stepfail");
+    const std::string rec = dir.path() + "/rec";
+    const std::string out = dir.path() + "/out";
+    testing::MakeRecording(rec, 10);
+    PtyPair pty;
+    FakeZumo zumo(pty.master());
+    const pid_t pid =
+        testing::Spawn({kExe, "--replay", rec, "--drive-zumo", "--zumo", pty.slave_path(), "--out",
+                        out, "--controller", Hostile(name)},
+                       dir.path() + "/stderr.txt");
+    ASSERT_GT(pid, 0);
+    EXPECT_EQ(testing::WaitExit(pid, 30), 1);
+    const std::string err = testing::ReadText(dir.path() + "/stderr.txt");
+    const std::string why = std::string(name) == "step_fails"
+                                ? "hostile: the camera is upside down"
+                                : "controller library " + Hostile(name) +
+                                      ": step failed and forager_controller_last_error() "
+                                      "returned NULL";
+    EXPECT_NE(err.find("controller " + Hostile(name) + ": step failed at 0.200 s: " + why),
+              std::string::npos)
+        << err;
+    ASSERT_TRUE(WaitFor([&] { return zumo.num_commands() >= 4; }, 5));
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    zumo.Stop();
+    const auto cmds = zumo.commands();
+    const int16_t cruise = MpsToZumoSpeed(0.05, kDefaultMaxSpeedMps);
+    for (const auto& c : cmds) {
+      EXPECT_LE(c.left, cruise) << "the failed step's command reached the Zumo";
+      EXPECT_LE(c.right, cruise);
+    }
+    EXPECT_EQ(cmds.back().left, 0);
+    EXPECT_EQ(cmds.back().right, 0);
+    EXPECT_EQ(zumo.left(), 0);
+    // Two good ticks, then the failed one logged as a stop; the run ends there.
+    const auto commands = ReadLines(out + "/commands.csv");
+    ASSERT_EQ(commands.size(), 4u);
+    EXPECT_EQ(commands[3], "0.200,0.0000,0.0000,0,0,keep");
+    const auto events = ReadLines(out + "/events.csv");
+    ASSERT_FALSE(events.empty());
+    EXPECT_NE(events.back().find(",experiment_end,"), std::string::npos) << events.back();
+  }
+}
+
 // Issue 17, item 11: a detail with commas, quotes and a line break is quoted in events.csv and
 // the metrics parser reads it back.
 TEST(BupimoReplayTest, DetailsAreQuotedAndReadBack) {
@@ -304,6 +353,42 @@ TEST(BupimoReplayTest, AnOversizedFrameIsRefusedBeforeDecoding) {
   EXPECT_NE(err.find("replay " + frame + ": 20000 x 20000 pixels, more than the 4096 x 4096"),
             std::string::npos)
       << err;
+}
+
+// Issue 17, item 10: --robot follows the config's rule, and every command-line error is bad
+// input (exit 2) with one message, not CLI11's 105 to 109.
+TEST(BupimoReplayTest, CommandLineErrorsExit2WithAMessage) {
+  TempDir dir("cli");
+  const std::string rec = dir.path() + "/rec";
+  testing::MakeRecording(rec, 2);
+  struct Case {
+    std::vector<std::string> args;
+    std::string message;
+  };
+  const std::string rule = "must be a non-empty name without commas, quotes or newlines";
+  const Case cases[] = {
+      {{"--robot", "bupimo,1"}, "--robot: " + rule + ", got \"bupimo,1\""},
+      {{"--robot", "say\"hi"}, "--robot: " + rule},
+      {{"--robot", "two\nlines"}, "--robot: " + rule},
+      {{"--robot", ""}, "--robot: " + rule},
+      {{"--no-such-option"}, "--no-such-option"},
+      {{"--seed", "-3"}, "--seed"},
+      {{"--seed", "many"}, "--seed"},
+      {{"--config", dir.path() + "/none.json"}, dir.path() + "/none.json"},
+  };
+  for (const Case& c : cases) {
+    std::vector<std::string> argv = {
+        kExe, "--replay", rec, "--fast", "--out", dir.path() + "/out", "--controller", kController};
+    argv.insert(argv.end(), c.args.begin(), c.args.end());
+    const pid_t pid = testing::Spawn(argv, dir.path() + "/stderr.txt");
+    EXPECT_EQ(testing::WaitExit(pid, 30), 2) << c.args[0];
+    const std::string err = testing::ReadText(dir.path() + "/stderr.txt");
+    EXPECT_EQ(err.rfind("forager-bupimo: ", 0), 0u) << err;
+    EXPECT_NE(err.find(c.message), std::string::npos) << err;
+  }
+  // --help is not an error.
+  const pid_t pid = testing::Spawn({kExe, "--help"}, dir.path() + "/stderr.txt");
+  EXPECT_EQ(testing::WaitExit(pid, 30), 0);
 }
 
 TEST(BupimoLoopTest, LostPortPausesTheLoopAndItResumesWhenThePortReturns) {

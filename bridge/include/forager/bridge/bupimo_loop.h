@@ -4,7 +4,9 @@
 // A lost Zumo port pauses the loop: the wheels are commanded to 0 where possible (the Zumo's
 // own watchdog stops them within 200 ms otherwise), the controller is not stepped, and every
 // tick tries the port again; the loop resumes when it returns. A stop request (SIGINT, SIGTERM)
-// or the end of a replay finishes the controller (experiment_end) and stops the wheels.
+// or the end of a replay finishes the controller (experiment_end) and stops the wheels. A
+// controller step that fails stops the wheels at once and ends the run the same way, with the
+// controller's error in failure().
 #ifndef FORAGER_BRIDGE_BUPIMO_LOOP_H_
 #define FORAGER_BRIDGE_BUPIMO_LOOP_H_
 
@@ -53,9 +55,12 @@ class BupimoLoop {
   BupimoLoop(BupimoIo* io, const ControllerLibrary* library, ControllerInstance* controller,
              LoopOptions options, RunLog* log, Recorder* recorder);
 
-  // Runs until `stop` becomes true or a replay ends; then finishes the controller and stops
-  // the wheels. Returns 0 on a normal end, 1 when a recording could not be written.
+  // Runs until `stop` becomes true, a replay ends or a controller step fails; then finishes
+  // the controller and stops the wheels. Returns 0 on a normal end, 1 when a recording could
+  // not be written or the controller failed (failure() says why).
   int Run(const std::atomic<bool>& stop);
+  // Why the run ended early: "controller <path>: step failed at <t> s: <its error>"; "" if not.
+  const std::string& failure() const { return failure_; }
 
   // Progress, readable from another thread while Run() runs.
   uint64_t ticks() const { return ticks_.load(); }      // controller steps done
@@ -77,6 +82,7 @@ class BupimoLoop {
   double last_time_s_ = 0;
   bool recording_failed_ = false;
   std::string last_io_error_;
+  std::string failure_;
   std::atomic<uint64_t> ticks_{0};
   std::atomic<uint64_t> pauses_{0};
   std::atomic<uint64_t> resumes_{0};
