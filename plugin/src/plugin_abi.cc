@@ -21,8 +21,13 @@ void CopyError(const std::string& message, char* error, size_t error_size) {
   error[error_size - 1] = '\0';
 }
 
+// Runs inside the host's mj_step (from mj_forward, before actuation and integration): parked
+// and cleared pucks are put back on their parking poses at rest, as World::Step does after its
+// mj_step, so the host's step moves them by one step's fall at most (none in x and y), and
+// the next one puts them back.
 void ControlCallback(const mjModel*, mjData*) {
   if (g_installed == nullptr) return;
+  g_installed->world->HoldParkedPucks();
   std::string error;
   if (!g_installed->world->ControlIfDue(&error)) {
     g_installed->last_error = error;

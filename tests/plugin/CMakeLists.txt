@@ -23,3 +23,15 @@ endif()
 forager_add_test(NAME plugin_bupimo_loop_test SOURCES bupimo_loop_test.cc ../common/process.cc
                  LIBS forager_plugin opencv_imgcodecs LABELS plugin egl TIMEOUT 600)
 add_dependencies(plugin_bupimo_loop_test forager forager_priority)
+
+# The C entry point (plugin.h) through a host program written as an outside user would: C,
+# mujoco.h and plugin.h only, both ways of attaching (issue 17).
+add_executable(plugin_c_host plugin_c_host.c)
+target_link_libraries(plugin_c_host PRIVATE forager_plugin mujoco::mujoco m)
+set_target_properties(plugin_c_host PROPERTIES C_STANDARD 11 C_STANDARD_REQUIRED ON
+                      RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tests)
+target_compile_options(plugin_c_host PRIVATE -Wall -Wextra -Wpedantic)
+add_dependencies(plugin_c_host forager_priority)
+add_test(NAME plugin_c_host COMMAND plugin_c_host WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(plugin_c_host PROPERTIES LABELS "plugin;egl" TIMEOUT 300
+                     ENVIRONMENT "EGL_PLATFORM=surfaceless")

@@ -45,7 +45,10 @@ forager_plugin* forager_plugin_attach(mjModel* m, mjData* d, const char* scene_p
  * non-zero with a message on failure. */
 int32_t forager_plugin_step(forager_plugin* p, char* error, size_t error_size);
 
-/* Installs p as MuJoCo's mjcb_control: a host's own mj_step then runs the control ticks. */
+/* Installs p as MuJoCo's mjcb_control: a host's own mj_step then runs the control ticks and
+ * holds the parked pucks (out of play, no contacts) on their parking poses, as
+ * forager_plugin_step does. Within a step a parked puck may move by that step's fall (at most
+ * g * dt^2 downwards with a free joint, never sideways); each step puts it back. */
 void forager_plugin_install_control(forager_plugin* p);
 
 /* 1 once the scene's number of pucks has been deposited. */

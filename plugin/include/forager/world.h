@@ -104,6 +104,9 @@ class World {
   // Runs a control tick if one is due at d->time (what Step does before mj_step). For hosts
   // that call mj_step themselves, e.g. through mjcb_control.
   bool ControlIfDue(std::string* error);
+  // Puts parked and cleared pucks back on their parking poses, at rest (what Step does after
+  // mj_step). Hosts that call mj_step themselves call it every step, e.g. from mjcb_control.
+  void HoldParkedPucks() { PinParked(); }
 
   // True once the target number of pucks has been deposited.
   bool Done() const { return deposited_ >= target_; }
