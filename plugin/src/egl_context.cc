@@ -260,6 +260,16 @@ std::unique_ptr<EglContext> EglContext::Create(std::string* error) {
   return ctx;
 }
 
+std::shared_ptr<EglContext> EglContext::ForThisThread(std::string* error) {
+  thread_local std::shared_ptr<EglContext> context;
+  if (!context) {
+    std::unique_ptr<EglContext> made = Create(error);
+    if (!made) return nullptr;
+    context = std::move(made);
+  }
+  return context;
+}
+
 EglContext::~EglContext() {
   EGLDisplay dpy = static_cast<EGLDisplay>(display_);
   if (dpy == EGL_NO_DISPLAY) return;

@@ -175,8 +175,10 @@ std::unique_ptr<SphericalRenderer> SphericalRenderer::Create(
 
   // EGL, then MuJoCo's render context on a copy of the model whose offscreen buffer is the
   // atlas (and, in fast mode, without multisampling and with coarse built-in meshes).
-  r->egl_ = EglContext::Create(&problem);
-  if (!r->egl_) {
+  // The thread's one context, not a new one per renderer: llvmpipe does not give back the
+  // code it compiled for a destroyed context (egl_context.h).
+  r->egl_ = EglContext::ForThisThread(&problem);
+  if (!r->egl_ || !r->egl_->MakeCurrent(&problem)) {
     *error = "EGL: " + problem;
     return nullptr;
   }

@@ -5,7 +5,9 @@
 #include "forager/spherical_renderer.h"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -450,6 +452,51 @@ TEST_F(SphericalRendererTest, BadConfigurationIsRefusedWithAClearMessage) {
     EXPECT_FALSE(SphericalRenderer::Create(m_.get(), k.robots, k.config, &error));
     EXPECT_NE(error.find(k.expect), std::string::npos) << error;
   }
+}
+
+// The process's resident size, bytes (/proc/self/statm).
+long ResidentBytes() {
+  long pages = 0, resident = 0;
+  FILE* f = std::fopen("/proc/self/statm", "r");
+  if (f == nullptr || std::fscanf(f, "%ld %ld", &pages, &resident) != 2) resident = -1;
+  if (f != nullptr) std::fclose(f);
+  return resident * sysconf(_SC_PAGESIZE);
+}
+
+// Issue 17: every renderer made, used and destroyed in one process cost 12 kB of resident memory
+// for good (llvmpipe's compiled shader code of a GL context per renderer, never given back).
+// Renderers now share their thread's context. Judged by the growth over two stretches of 25
+// cycles after a warm-up, so that a one-off step of the heap cannot fail it and a leak of
+// more than 4 kB a cycle cannot pass it.
+TEST_F(SphericalRendererTest, MakingRenderersAgainAndAgainDoesNotGrowTheProcess) {
+  const std::string xml =
+      Scene(0, 0.05, R"(<geom name="floor" type="plane" size="2 2 0.1" rgba="0.5 0.5 0.5 1"/>)");
+  std::string error;
+  m_ = LoadModelFromString(xml, "camera_test", &error, ::testing::TempDir());
+  ASSERT_TRUE(m_) << error;
+  d_.reset(mj_makeData(m_.get()));
+  mj_forward(m_.get(), d_.get());
+  CameraConfig config;
+  config.width = 128;
+  config.height = 64;
+  config.face_size = 32;
+  auto cycle = [&] {
+    auto r = SphericalRenderer::Create(m_.get(), {"bot_0"}, config, &error);
+    ASSERT_TRUE(r) << error;
+    ASSERT_TRUE(r->Render(m_.get(), d_.get(), &error)) << error;
+  };
+  constexpr int kWarmUp = 10, kStretch = 25;
+  std::vector<long> resident;
+  for (int i = 0; i < kWarmUp + 2 * kStretch; ++i) {
+    if (i == kWarmUp || i == kWarmUp + kStretch) resident.push_back(ResidentBytes());
+    cycle();
+    if (HasFatalFailure()) return;
+  }
+  resident.push_back(ResidentBytes());
+  const long first = resident[1] - resident[0], second = resident[2] - resident[1];
+  std::printf("resident growth over %d cycles: %ld then %ld bytes\n", kStretch, first, second);
+  EXPECT_LT(std::min(first, second), 4096L * kStretch)
+      << "every renderer cycle keeps about " << std::min(first, second) / kStretch << " bytes";
 }
 
 TEST_F(SphericalRendererTest, FaceAtlasHoldsEveryRobotsTile) {

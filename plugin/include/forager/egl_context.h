@@ -25,6 +25,15 @@ class EglContext {
   // on failure.
   static std::unique_ptr<EglContext> Create(std::string* error);
 
+  // The calling thread's context, shared by everything that renders on this thread and kept
+  // until the thread ends; created (and made current) by the first call. Renderers use this,
+  // not Create: llvmpipe keeps the machine code it compiles for a context's shaders in
+  // executable memory that destroying the context does not give back (12 kB for every
+  // SphericalRenderer made and destroyed, measured in the process's resident size), so a
+  // process that makes renderers again and again (tests, forager bench) must not make contexts
+  // again and again. nullptr with a message in *error, as Create.
+  static std::shared_ptr<EglContext> ForThisThread(std::string* error);
+
   // Releases the context (if current on this thread) and destroys it; the display is
   // terminated when the last EglContext on it goes.
   ~EglContext();

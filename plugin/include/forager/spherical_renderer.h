@@ -160,7 +160,7 @@ class SphericalRenderer {
   CameraConfig config_;
   SphericalMap map_;
   std::vector<Robot> robots_;
-  std::unique_ptr<EglContext> egl_;
+  std::shared_ptr<EglContext> egl_;  // this thread's (EglContext::ForThisThread)
   mjvScene scn_;
   mjrContext con_;
   mjvOption opt_;
