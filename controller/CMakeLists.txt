@@ -7,9 +7,10 @@ target_include_directories(forager_controller_abi INTERFACE
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 
 # What every part shares, in both the simulation and the robot build: whole-file reads, the one
-# strict JSON settings reader, RFC 4180 CSV cells and records, image sizes read from headers.
+# strict JSON settings reader, RFC 4180 CSV cells and records, image sizes read from headers,
+# UTF-8 checks.
 add_library(forager_common STATIC src/text_file.cc src/json_reader.cc src/csv.cc
-  src/image_header.cc)
+  src/image_header.cc src/utf8.cc)
 target_include_directories(forager_common PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(forager_common PUBLIC nlohmann_json::nlohmann_json)
@@ -18,7 +19,8 @@ forager_target_warnings(forager_common)
 
 # The host side of the ABI: dlopen()s a controller library. Used by the plugin and the bridge.
 add_library(forager_controller_loader STATIC src/controller_loader.cc)
-target_link_libraries(forager_controller_loader PUBLIC forager_controller_abi PRIVATE ${CMAKE_DL_LIBS})
+target_link_libraries(forager_controller_loader PUBLIC forager_controller_abi
+                      PRIVATE forager_common ${CMAKE_DL_LIBS})
 forager_target_warnings(forager_controller_loader)
 
 # The controller's pure core (vision, behaviours, cube-to-sphere map): a static PIC library that

@@ -8,28 +8,13 @@
 #include <cstring>
 #include <vector>
 
+#include "forager/utf8.h"
+
 namespace forager {
 namespace {
 
 constexpr size_t kMaxDescribeBytes = size_t{1} << 20;
 constexpr size_t kMaxEventNameBytes = 64;
-
-// Length of a valid UTF-8 sequence starting at s (at most n bytes available), or 0.
-size_t Utf8Sequence(const unsigned char* s, size_t n) {
-  const unsigned char c = s[0];
-  size_t len = c < 0x80 ? 1 : (c >> 5) == 0x6 ? 2 : (c >> 4) == 0xE ? 3 : (c >> 3) == 0x1E ? 4 : 0;
-  if (len == 0 || len > n) return 0;
-  for (size_t i = 1; i < len; ++i) {
-    if ((s[i] & 0xC0) != 0x80) return 0;
-  }
-  // Overlong forms, surrogates and code points past U+10FFFF.
-  if (len == 2 && c < 0xC2) return 0;
-  if (len == 3 && ((c == 0xE0 && s[1] < 0xA0) || (c == 0xED && s[1] >= 0xA0))) return 0;
-  if (len == 4 && ((c == 0xF0 && s[1] < 0x90) || c > 0xF4 || (c == 0xF4 && s[1] >= 0x90))) {
-    return 0;
-  }
-  return len;
-}
 
 // A copy of text from a library: at most max_bytes (a missing NUL terminator is no overrun),
 // control characters (other than newline and tab when keep_lines) as spaces, bytes that are
@@ -41,7 +26,7 @@ std::string ForeignText(const char* text, size_t max_bytes, bool keep_lines = fa
   std::string out;
   out.reserve(n);
   for (size_t i = 0; i < n;) {
-    const size_t len = Utf8Sequence(s + i, n - i);
+    const size_t len = Utf8SequenceLength(std::string_view(text + i, n - i));
     if (len == 0) {
       out += '?';
       ++i;
@@ -82,6 +67,10 @@ std::string CheckEvents(forager_command* c) {
     if (strnlen(e.detail, FORAGER_EVENT_DETAIL_SIZE) == FORAGER_EVENT_DETAIL_SIZE) {
       e.detail[FORAGER_EVENT_DETAIL_SIZE - 1] = '\0';
     }
+    // Bytes that are not UTF-8 become '?': the detail goes into logs that are read back as
+    // text. Commas, quotes and line breaks stay; the CSV writers quote them.
+    const std::string clean = ToUtf8(e.detail);
+    std::memcpy(e.detail, clean.c_str(), clean.size() + 1);  // never longer: one byte each
   }
   return "";
 }

@@ -12,6 +12,7 @@
 
 #include "forager/csv.h"
 #include "forager/text_file.h"
+#include "forager/utf8.h"
 
 namespace forager {
 namespace {
@@ -55,6 +56,12 @@ bool ParseEventsCsv(std::string_view text, const std::string& name, std::vector<
     if (line.empty()) {
       if (reader.at_end()) break;  // a final empty line
       *error = At(name, line_no) + ": empty line";
+      return false;
+    }
+    // Text, as its JSON forms need it (found by fuzzing: a robot name that is not UTF-8 made
+    // the metrics' JSON throw).
+    if (!IsUtf8(line)) {
+      *error = At(name, line_no) + ": not UTF-8 text";
       return false;
     }
     if (f.size() != 4) {

@@ -30,11 +30,19 @@ std::vector<std::string> SplitList(const std::string& text) {
   return out;
 }
 
+constexpr int kMaxCount = 1000000;  // pucks; far more than any scene's bodies
+constexpr int kMaxPixels = 16384;   // a camera image's or cube face's side
+
+// True when v is a whole number in [lo, hi] (so it converts to int).
+bool Whole(mjtNum v, int lo, int hi) { return v == std::floor(v) && v >= lo && v <= hi; }
+
 // Reads one numeric custom field into a positive integer.
 bool ReadCount(const std::string& key, const mjtNum* v, int size, int min, int* out,
                std::string* why) {
-  if (size != 1 || v[0] != std::floor(v[0]) || v[0] < min) {
-    *why = key + ": expected one whole number >= " + std::to_string(min);
+  // Bounded before the conversion: a double past int's range has no int (found by fuzzing).
+  if (size != 1 || v[0] != std::floor(v[0]) || v[0] < min || v[0] > kMaxCount) {
+    *why = key + ": expected one whole number from " + std::to_string(min) + " to " +
+           std::to_string(kMaxCount);
     return false;
   }
   *out = static_cast<int>(v[0]);
@@ -136,6 +144,11 @@ bool ReadSceneConfig(const mjModel* m, const std::string& scene_path, SceneConfi
         ok = false;
         why = key + ": expected 5 numbers (width height hfov_deg vfov_deg face_size), found " +
               std::to_string(n);
+      } else if (!Whole(v[0], 1, kMaxPixels) || !Whole(v[1], 1, kMaxPixels) ||
+                 !Whole(v[4], 1, kMaxPixels)) {
+        ok = false;
+        why = key + ": width, height and face_size must be whole numbers from 1 to " +
+              std::to_string(kMaxPixels);
       } else {
         c.camera_width = static_cast<int>(v[0]);
         c.camera_height = static_cast<int>(v[1]);
@@ -144,10 +157,9 @@ bool ReadSceneConfig(const mjModel* m, const std::string& scene_path, SceneConfi
         c.camera_face_size = static_cast<int>(v[4]);
       }
     } else if (key == "forager_camera_tessellation") {
-      if (n != 2 || !(v[0] >= 3) || !(v[1] >= 2) || v[0] != std::floor(v[0]) ||
-          v[1] != std::floor(v[1])) {
+      if (n != 2 || !Whole(v[0], 3, 1000) || !Whole(v[1], 2, 1000)) {
         ok = false;
-        why = key + ": expected 2 whole numbers (slices >= 3, stacks >= 2)";
+        why = key + ": expected 2 whole numbers (slices 3 to 1000, stacks 2 to 1000)";
       } else {
         c.camera_mesh_slices = static_cast<int>(v[0]);
         c.camera_mesh_stacks = static_cast<int>(v[1]);
@@ -302,7 +314,7 @@ bool ReadSceneConfig(const mjModel* m, const std::string& scene_path, SceneConfi
   // Priority lists name existing robots.
   for (const auto& [robot, text] : priority_texts) {
     auto it = std::find_if(c.robots.begin(), c.robots.end(),
-                           [&](const RobotSpec& r) { return r.name == robot; });
+                           [&name = robot](const RobotSpec& r) { return r.name == name; });
     if (it == c.robots.end()) {
       return fail("custom field 'forager_priority_" + robot + "' names no camera robot");
     }

@@ -326,10 +326,11 @@ TEST(BupimoReplayTest, DetailsAreQuotedAndReadBack) {
   std::string error;
   ASSERT_TRUE(ParseEventsCsv(testing::ReadText(out + "/events.csv"), "events.csv", &rows, &error))
       << error;
-  ASSERT_EQ(rows.size(), 4u);
+  ASSERT_EQ(rows.size(), 5u);
   EXPECT_EQ(rows[1].event, Event::kFollowBeacon);
   EXPECT_EQ(rows[1].detail, "green, \"the\" one\nnext,line");
   EXPECT_EQ(rows[2].detail, std::string(FORAGER_EVENT_DETAIL_SIZE - 1, 'z'));
+  EXPECT_EQ(rows[3].detail, "caf\xc3\xa9 ??.");
   RunMetrics m;
   EXPECT_TRUE(ComputeMetrics(rows, "events.csv", &m, &error)) << error;
 }

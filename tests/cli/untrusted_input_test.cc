@@ -73,6 +73,7 @@ TEST(UntrustedControllerTest, DetailsAreQuotedAndMetricsReadThemBack) {
       << events;
   EXPECT_NE(events.find(",wander_without_puck," + std::string(31, 'z') + "\n"), std::string::npos)
       << events;
+  EXPECT_NE(events.find(",approach_source,caf\xc3\xa9 ??.\n"), std::string::npos) << events;
   const auto m = RunProcess({ForagerExe(), "metrics", out + "/events.csv"});
   EXPECT_EQ(m.exit_code, 0) << m.err;
 }

@@ -113,10 +113,13 @@ TEST(ControllerLoaderTest, DetailsAreTerminatedAndNullDescribeIsEmpty) {
   ASSERT_NE(c, nullptr) << error;
   forager_command cmd;
   ASSERT_TRUE(StepTimes(c.get(), 2, &cmd, &error)) << error;
-  ASSERT_EQ(cmd.num_events, 2);
+  ASSERT_EQ(cmd.num_events, 3);
   EXPECT_STREQ(cmd.events[0].detail, "green, \"the\" one\nnext,line");  // kept as it is
   // 32 bytes without a NUL: cut to 31, terminated.
   EXPECT_EQ(std::string(cmd.events[1].detail), std::string(FORAGER_EVENT_DETAIL_SIZE - 1, 'z'));
+  // Bytes that are not UTF-8 become '?', the rest stays (found by fuzzing the events.csv
+  // reader: such text made the metrics' JSON throw).
+  EXPECT_STREQ(cmd.events[2].detail, "caf\xc3\xa9 ??.");
   EXPECT_EQ(c->Describe(), "{}");
   EXPECT_STREQ(lib->EventName(FORAGER_EVENT_FOLLOW_BEACON), "follow_beacon");
   EXPECT_STREQ(lib->EventName(99), "");

@@ -246,6 +246,23 @@ TEST(MetricsTest, QuotedDetailsReadBackExactly) {
   EXPECT_EQ(error, "e.csv:3: a quoted field opened on line 2 is never closed");
 }
 
+// Found by fuzzing (tests/fuzz/corpus/fuzz_events_csv/regress-robot-not-utf8): a robot name
+// that is not UTF-8 was accepted, and writing the metrics' JSON then threw.
+TEST(MetricsTest, TextThatIsNotUtf8IsRefusedWithItsLine) {
+  std::vector<EventRow> rows;
+  std::string error;
+  EXPECT_FALSE(
+      ParseEventsCsv("time_s,robot,event,detail\n0,a,experiment_start,\n"
+                     "1,simb\xff\xffot_0,experiment_end,\n",
+                     "events.csv", &rows, &error));
+  EXPECT_EQ(error, "events.csv:3: not UTF-8 text");
+  EXPECT_TRUE(
+      ParseEventsCsv("time_s,robot,event,detail\n0,r\xc3\xb6"
+                     "bot,experiment_start,\n",
+                     "events.csv", &rows, &error))
+      << error;
+}
+
 TEST(MetricsTest, FileErrorsNameThePath) {
   RunMetrics m;
   std::string error;

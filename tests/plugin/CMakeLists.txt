@@ -35,3 +35,6 @@ add_dependencies(plugin_c_host forager_priority)
 add_test(NAME plugin_c_host COMMAND plugin_c_host WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(plugin_c_host PROPERTIES LABELS "plugin;egl" TIMEOUT 300
                      ENVIRONMENT "EGL_PLATFORM=surfaceless")
+
+# The scene's <custom> reader on what its fuzzer found (tests/fuzz/fuzz_scene_custom.cc).
+forager_add_test(NAME plugin_scene_config_test SOURCES scene_config_test.cc LIBS forager_plugin)

@@ -72,8 +72,8 @@ using Metrics = RunMetrics;
 // Parses the text of an events.csv. `name` (e.g. the path) prefixes error messages:
 // "<name>:<line>: <why>". Cells are RFC 4180 (forager/csv.h): a quoted cell may hold commas,
 // quotes and line breaks, as the writers quote a controller's detail text. Refuses a wrong
-// header, a row without exactly four fields, a malformed quoted cell, a bad or non-finite time,
-// an empty robot, an unknown event name. A final empty line is allowed; CRLF line ends are
+// header, a row that is not UTF-8, a row without exactly four fields, a malformed quoted cell,
+// a bad or non-finite time, an empty robot, an unknown event name. A final empty line is allowed; CRLF line ends are
 // accepted. EventRow::line is the row's first line.
 bool ParseEventsCsv(std::string_view text, const std::string& name, std::vector<EventRow>* out,
                     std::string* error);

@@ -10,7 +10,7 @@
  *   HOSTILE_STEP_FAILS         step 3 fails with a message, after writing a full-speed command
  *   HOSTILE_NAN_SPEED          step 3 returns a NaN wheel speed
  *   HOSTILE_DETAIL             details with commas, quotes and newlines, one of 32 bytes and no
- *                              NUL; describe() returns NULL
+ *                              NUL, one that is not UTF-8; describe() returns NULL
  *
  * Otherwise it behaves: experiment_start on its first step, 0.05 m/s forwards, one
  * wander_without_puck event, experiment_end on finish.
@@ -91,6 +91,8 @@ EXPORT int32_t forager_controller_step(forager_controller* c, const forager_obse
     Event(out, t, FORAGER_EVENT_WANDER_WITHOUT_PUCK, "");
     /* 32 bytes, no NUL. */
     memset(out->events[1].detail, 'z', sizeof(out->events[1].detail));
+    /* Not UTF-8 after the accented letter. */
+    Event(out, t, FORAGER_EVENT_APPROACH_SOURCE, "caf\xc3\xa9 \xff\xfe.");
 #else
     Event(out, t, FORAGER_EVENT_WANDER_WITHOUT_PUCK, "");
 #endif

@@ -1,0 +1,86 @@
+// ReadSceneConfig (plugin/src/scene_config.cc) on values that the fuzzer of the scene's
+// <custom> reader found (tests/fuzz/fuzz_scene_custom.cc): numbers past int's range were
+// converted to int (undefined behaviour) instead of refused.
+#include "forager/scene_config.h"
+
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "forager/mujoco_util.h"
+
+namespace forager {
+namespace {
+
+// One SimBot, one puck, the markers; `custom` goes into <custom>.
+std::string Scene(const std::string& custom) {
+  return R"(<mujoco model="scene_config_test">
+  <custom>)" +
+         custom + R"(</custom>
+  <worldbody>
+    <geom name="floor" type="plane" size="1 1 0.1"/>
+    <geom name="nest_marker" type="box" size="0.025 0.025 0.001" pos="-0.5 0 0"/>
+    <geom name="source_marker" type="box" size="0.025 0.025 0.001" pos="0.5 0 0"/>
+    <body name="simbot_0" pos="0 0 0.02">
+      <freejoint name="simbot_0_root"/>
+      <geom name="simbot_0_chassis" type="box" size="0.05 0.05 0.015"/>
+      <site name="simbot_0_eye" pos="0 0 0.03"/>
+      <body><joint name="simbot_0_left_wheel" axis="0 1 0"/>
+        <geom name="simbot_0_left_tyre" type="cylinder" size="0.015 0.004"/></body>
+      <body><joint name="simbot_0_right_wheel" axis="0 1 0"/>
+        <geom type="cylinder" size="0.015 0.004"/></body>
+    </body>
+    <body name="puck_00" pos="0.6 0 0.01">
+      <freejoint name="puck_00_root"/>
+      <geom name="puck_00" type="cylinder" size="0.02 0.01"/>
+    </body>
+  </worldbody>
+  <actuator>
+    <velocity name="simbot_0_left_motor" joint="simbot_0_left_wheel" kv="0.01"/>
+    <velocity name="simbot_0_right_motor" joint="simbot_0_right_wheel" kv="0.01"/>
+  </actuator>
+</mujoco>)";
+}
+
+std::string Read(const std::string& custom) {
+  std::string error;
+  ModelPtr m = LoadModelFromString(Scene(custom), "scene_config_test", &error);
+  EXPECT_TRUE(m) << error;
+  if (!m) return error;
+  SceneConfig c;
+  return ReadSceneConfig(m.get(), "scene.xml", &c, &error) ? "" : error;
+}
+
+const char kOneOfEach[] = R"(<numeric name="forager_pucks_total" data="1"/>
+    <numeric name="forager_pucks_at_source" data="1"/>)";
+
+TEST(SceneConfigTest, ASmallSceneReads) { EXPECT_EQ(Read(kOneOfEach), ""); }
+
+// tests/fuzz/corpus/fuzz_scene_custom/regress-count-past-int: 1.8e308 as a count.
+TEST(SceneConfigTest, CountsPastIntAreRefused) {
+  EXPECT_EQ(Read(R"(<numeric name="forager_pucks_to_forage" data="1e300"/>)"),
+            "scene.xml: forager_pucks_to_forage: expected one whole number from 1 to 1000000");
+  EXPECT_EQ(Read(R"(<numeric name="forager_pucks_total" data="2147483648"/>)"),
+            "scene.xml: forager_pucks_total: expected one whole number from 1 to 1000000");
+}
+
+TEST(SceneConfigTest, CameraSizesPastIntAreRefused) {
+  const std::string why =
+      "scene.xml: forager_camera: width, height and face_size must be whole numbers from 1 to "
+      "16384";
+  EXPECT_EQ(Read(R"(<numeric name="forager_camera" data="1e300 256 360 60 128"/>)"), why);
+  EXPECT_EQ(Read(R"(<numeric name="forager_camera" data="512 -256 360 60 128"/>)"), why);
+  EXPECT_EQ(Read(R"(<numeric name="forager_camera" data="512 256 360 60 128.5"/>)"), why);
+  EXPECT_EQ(Read(std::string(kOneOfEach) +
+                 R"(<numeric name="forager_camera" data="512 256 360 60 128"/>)"),
+            "");
+}
+
+TEST(SceneConfigTest, TessellationPastIntIsRefused) {
+  EXPECT_EQ(Read(R"(<numeric name="forager_camera_tessellation" data="1e300 2"/>)"),
+            "scene.xml: forager_camera_tessellation: expected 2 whole numbers (slices 3 to 1000, "
+            "stacks 2 to 1000)");
+}
+
+}  // namespace
+}  // namespace forager
