@@ -7,6 +7,9 @@ option(FORAGER_BUILD_PLUGIN "Build the MuJoCo-side library, the simulator CLI an
 option(FORAGER_BUILD_BRIDGE "Build the Bupimo serial bridge (forager-bupimo)" ON)
 option(FORAGER_BUILD_VIEWER "Build the live GLFW viewer (needs FORAGER_BUILD_PLUGIN)" ON)
 option(FORAGER_BUILD_TESTS "Build the GoogleTest suites" ON)
+# libFuzzer targets (tests/fuzz), in a build folder of their own configured with clang; every
+# first-party source compiled there gets coverage instrumentation, ASan and UBSan.
+option(FORAGER_BUILD_FUZZ "Build the libFuzzer targets (needs clang; see tests/fuzz)" OFF)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -20,6 +23,15 @@ endif()
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/lib)
 set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/lib)
+
+if(FORAGER_BUILD_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "FORAGER_BUILD_FUZZ needs clang: configure with CC=clang CXX=clang++")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all
+                      -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
 include(ForagerHelpers)
@@ -47,6 +59,10 @@ if(FORAGER_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
   add_subdirectory(tests)
+endif()
+if(FORAGER_BUILD_FUZZ)
+  enable_testing()
+  add_subdirectory(tests/fuzz)
 endif()
 
 # --- Robot package (issue 9): `cpack -G DEB` in a robot build (-DFORAGER_BUILD_PLUGIN=OFF) makes

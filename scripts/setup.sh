@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Installs every Debian package the project needs (build, tests, report, viewer).
+# Installs every Debian package the project needs (build, tests, fuzzers, report, viewer).
 # Idempotent: packages already present are left alone. Needs root (or sudo).
 set -euo pipefail
 
@@ -11,6 +11,7 @@ PACKAGES=(
   libgtest-dev libgmock-dev libcli11-dev nlohmann-json3-dev
   gnuplot-nox xvfb xdotool xauth python3
   gcc-avr avr-libc
+  clang libclang-rt-14-dev
 )
 
 missing=()
