@@ -15,7 +15,7 @@ set_source_files_properties(zumo_sketch_test.cc PROPERTIES
 
 # Ptys, a fake Zumo thread, recordings, child processes.
 add_library(forager_bridge_test_util STATIC bridge_test_util.cc)
-target_link_libraries(forager_bridge_test_util PUBLIC forager_zumo_protocol GTest::gtest
+target_link_libraries(forager_bridge_test_util PUBLIC forager_zumo_protocol forager_common GTest::gtest
                       opencv_core opencv_imgproc opencv_imgcodecs Threads::Threads)
 forager_target_warnings(forager_bridge_test_util)
 

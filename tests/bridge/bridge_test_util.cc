@@ -20,6 +20,8 @@
 #include <opencv2/imgproc.hpp>
 #include <sstream>
 
+#include "forager/text_file.h"
+
 extern char** environ;
 
 namespace forager::bridge::testing {
@@ -191,11 +193,10 @@ void WriteText(const std::string& path, const std::string& text) {
   out << text;
 }
 
+// The file's text, "" when it cannot be read (forager::ReadTextFile).
 std::string ReadText(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
+  std::string text, error;
+  return forager::ReadTextFile(path, &text, &error) ? text : "";
 }
 
 std::vector<std::string> ReadLines(const std::string& path) {

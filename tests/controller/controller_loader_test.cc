@@ -21,6 +21,21 @@ std::unique_ptr<ControllerLibrary> OpenOk(const std::string& name) {
   return lib;
 }
 
+// A library that opens, and an instance of it; the test fails when either does not come.
+struct Opened {
+  std::unique_ptr<ControllerLibrary> lib;
+  std::unique_ptr<ControllerInstance> instance;
+};
+Opened OpenAndCreate(const std::string& name) {
+  Opened o;
+  std::string error;
+  o.lib = ControllerLibrary::Open(Hostile(name), &error);
+  EXPECT_NE(o.lib, nullptr) << error;
+  if (o.lib != nullptr) o.instance = o.lib->Create("{}", 1, &error);
+  EXPECT_NE(o.instance, nullptr) << error;
+  return o;
+}
+
 forager_observation Observation(double t) {
   forager_observation obs = forager_observation();
   obs.time_s = t;
@@ -61,13 +76,12 @@ TEST(ControllerLoaderTest, UnterminatedCreateErrorIsReadWithinItsBuffer) {
 }
 
 TEST(ControllerLoaderTest, NullLastErrorIsAnErrorNamingTheLibrary) {
-  auto lib = OpenOk("null_last_error");
-  ASSERT_NE(lib, nullptr);
+  Opened o = OpenAndCreate("null_last_error");
+  ASSERT_NE(o.instance, nullptr);
+  ControllerInstance* c = o.instance.get();
   std::string error;
-  auto c = lib->Create("{}", 1, &error);
-  ASSERT_NE(c, nullptr) << error;
   forager_command cmd;
-  EXPECT_FALSE(StepTimes(c.get(), 3, &cmd, &error));
+  EXPECT_FALSE(StepTimes(c, 3, &cmd, &error));
   EXPECT_EQ(error, "controller library " + Hostile("null_last_error") +
                        ": step failed and forager_controller_last_error() returned NULL");
   // What the library wrote (0.6 m/s, 1000 events) is not what the host gets.
@@ -78,13 +92,12 @@ TEST(ControllerLoaderTest, NullLastErrorIsAnErrorNamingTheLibrary) {
 }
 
 TEST(ControllerLoaderTest, FailedStepGivesItsMessageAndAStoppedCommand) {
-  auto lib = OpenOk("step_fails");
-  ASSERT_NE(lib, nullptr);
+  Opened o = OpenAndCreate("step_fails");
+  ASSERT_NE(o.instance, nullptr);
+  ControllerInstance* c = o.instance.get();
   std::string error;
-  auto c = lib->Create("{}", 1, &error);
-  ASSERT_NE(c, nullptr) << error;
   forager_command cmd;
-  ASSERT_TRUE(StepTimes(c.get(), 2, &cmd, &error)) << error;
+  ASSERT_TRUE(StepTimes(c, 2, &cmd, &error)) << error;
   EXPECT_EQ(cmd.left_mps, 0.05);
   EXPECT_FALSE(c->Step(Observation(0.2), &cmd, &error));
   EXPECT_EQ(error, "hostile: the camera is upside down");
@@ -93,26 +106,24 @@ TEST(ControllerLoaderTest, FailedStepGivesItsMessageAndAStoppedCommand) {
 }
 
 TEST(ControllerLoaderTest, NanWheelSpeedIsAStepError) {
-  auto lib = OpenOk("nan_speed");
-  ASSERT_NE(lib, nullptr);
+  Opened o = OpenAndCreate("nan_speed");
+  ASSERT_NE(o.instance, nullptr);
+  ControllerInstance* c = o.instance.get();
   std::string error;
-  auto c = lib->Create("{}", 1, &error);
-  ASSERT_NE(c, nullptr) << error;
   forager_command cmd;
-  EXPECT_FALSE(StepTimes(c.get(), 3, &cmd, &error));
+  EXPECT_FALSE(StepTimes(c, 3, &cmd, &error));
   EXPECT_EQ(error, "controller library " + Hostile("nan_speed") +
                        ": step returned a wheel speed that is not finite");
   EXPECT_EQ(cmd.left_mps, 0);
 }
 
 TEST(ControllerLoaderTest, DetailsAreTerminatedAndNullDescribeIsEmpty) {
-  auto lib = OpenOk("detail");
-  ASSERT_NE(lib, nullptr);
+  Opened o = OpenAndCreate("detail");
+  ASSERT_NE(o.instance, nullptr);
+  ControllerInstance* c = o.instance.get();
   std::string error;
-  auto c = lib->Create("{}", 1, &error);
-  ASSERT_NE(c, nullptr) << error;
   forager_command cmd;
-  ASSERT_TRUE(StepTimes(c.get(), 2, &cmd, &error)) << error;
+  ASSERT_TRUE(StepTimes(c, 2, &cmd, &error)) << error;
   ASSERT_EQ(cmd.num_events, 3);
   EXPECT_STREQ(cmd.events[0].detail, "green, \"the\" one\nnext,line");  // kept as it is
   // 32 bytes without a NUL: cut to 31, terminated.
@@ -121,9 +132,9 @@ TEST(ControllerLoaderTest, DetailsAreTerminatedAndNullDescribeIsEmpty) {
   // reader: such text made the metrics' JSON throw).
   EXPECT_STREQ(cmd.events[2].detail, "caf\xc3\xa9 ??.");
   EXPECT_EQ(c->Describe(), "{}");
-  EXPECT_STREQ(lib->EventName(FORAGER_EVENT_FOLLOW_BEACON), "follow_beacon");
-  EXPECT_STREQ(lib->EventName(99), "");
-  EXPECT_STREQ(lib->EventName(-1), "");
+  EXPECT_STREQ(o.lib->EventName(FORAGER_EVENT_FOLLOW_BEACON), "follow_beacon");
+  EXPECT_STREQ(o.lib->EventName(99), "");
+  EXPECT_STREQ(o.lib->EventName(-1), "");
 }
 
 TEST(ControllerLoaderTest, TheProjectsOwnControllerPassesEveryCheck) {

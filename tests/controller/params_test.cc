@@ -7,14 +7,15 @@
 #include <fstream>
 #include <sstream>
 
+#include "forager/text_file.h"
+
 namespace forager {
 namespace {
 
+// The file's text, "" when it cannot be read (forager::ReadTextFile).
 std::string ReadFile(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
+  std::string text, error;
+  return ReadTextFile(path, &text, &error) ? text : "";
 }
 
 TEST(ParamsTest, EmptyObjectGivesTheSimbotDefaults) {

@@ -21,6 +21,7 @@
 #include "forager/params.h"
 #include "forager/scene_config.h"
 #include "forager/spherical_renderer.h"
+#include "forager/text_file.h"
 #include "forager/vision.h"
 #include "forager/world.h"
 
@@ -30,11 +31,10 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 const std::string kController = std::string(FORAGER_BINARY_DIR) + "/lib/libforager_priority.so";
 
+// The file's text, "" when it cannot be read (forager::ReadTextFile).
 std::string ReadText(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
+  std::string text, error;
+  return ReadTextFile(path, &text, &error) ? text : "";
 }
 
 struct LoggedEvent {

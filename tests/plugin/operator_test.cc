@@ -9,6 +9,7 @@
 #include <string>
 
 #include "forager/beacon_keys.h"
+#include "forager/text_file.h"
 
 namespace forager {
 namespace {
@@ -150,11 +151,10 @@ TEST(ScriptedOperatorTest, WaitsForALaggingFollowerAndHerdsALostOne) {
   EXPECT_EQ(LastMove(keys, 0, BeaconMove::kStop), BeaconMove::kLeft);
 }
 
+// The file's text, "" when it cannot be read (forager::ReadTextFile).
 std::string ReadFile(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
+  std::string text, error;
+  return ReadTextFile(path, &text, &error) ? text : "";
 }
 
 TEST(ScriptedOperatorParamsTest, TheShippedFileHoldsTheDefaults) {
