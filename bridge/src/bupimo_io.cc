@@ -4,12 +4,16 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <climits>
+#include <cmath>
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 
+#include "forager/image_header.h"
+#include "forager/json_reader.h"
 #include "forager/zumo_protocol.h"
 
 namespace forager::bridge {
@@ -18,6 +22,7 @@ namespace {
 using nlohmann::json;
 
 constexpr double kProximityMaxAgeS = 0.5;  // older Zumo readings count as none
+constexpr double kInf = INFINITY;
 
 // The controller gets the Zumo's four counts in the link's order (left, front-left,
 // front-right, right: zumo_protocol.h), the same order as the simulated Bupimo's rangefinders
@@ -118,7 +123,8 @@ IoStatus HardwareRobotIo::Read(forager_observation* obs) {
   SensorSnapshot& s = snapshot_;
   s.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
   s.image = frame;
-  s.has_proximity = zumo_.has_proximity() && zumo_.seconds_since_rx() < kProximityMaxAgeS;
+  // Aged by its own arrival: heartbeats keep the link alive but say nothing of the sensors.
+  s.has_proximity = zumo_.ProximityFresh(kProximityMaxAgeS);
   s.zumo_proximity = zumo_.proximity();
   s.pixy.clear();
   if (pixy_.is_open()) {
@@ -178,60 +184,44 @@ bool ReplayRobotIo::Start(std::string* error) {
   while (std::getline(in, line)) {
     ++line_no;
     if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
-    const std::string where = index + ":" + std::to_string(line_no) + ": ";
+    const std::string source = index + ":" + std::to_string(line_no);
     json j = json::parse(line, nullptr, false);
     if (j.is_discarded() || !j.is_object()) {
-      *error = where + "not a JSON object";
+      *error = source + ": not a JSON object";
       return false;
     }
+    JsonReader r(j, source, "", error);
     Tick t;
-    for (auto it = j.begin(); it != j.end(); ++it) {
-      const std::string& k = it.key();
-      if (k != "t" && k != "frame" && k != "proximity" && k != "pixy") {
-        *error = where + k + ": unknown key";
-        return false;
-      }
-    }
-    if (!j.contains("t") || !j["t"].is_number()) {
-      *error = where + "t: required, a number (seconds)";
+    if (!r.Has("t") || !j["t"].is_number()) return r.Fail("t", "required, a number (seconds)");
+    if (!r.Number("t", &t.time_s, -kInf, kInf)) return false;
+    if (!ticks_.empty() && t.time_s < ticks_.back().time_s) return r.Fail("t", "goes backwards");
+    if (!r.Has("frame") || !r.String("frame", &t.frame)) {
+      *error = source + ": frame: required, the PNG's path relative to the recording";
       return false;
     }
-    t.time_s = j["t"].get<double>();
-    if (!ticks_.empty() && t.time_s < ticks_.back().time_s) {
-      *error = where + "t: goes backwards";
-      return false;
-    }
-    if (!j.contains("frame") || !j["frame"].is_string() || j["frame"].get<std::string>().empty()) {
-      *error = where + "frame: required, the PNG's path relative to the recording";
-      return false;
-    }
-    t.frame = j["frame"].get<std::string>();
-    if (j.contains("proximity") && !j["proximity"].is_null()) {
-      const json& p = j["proximity"];
-      if (!p.is_array() || p.size() != 4) {
-        *error = where + "proximity: must be 4 counts (left, front-left, front-right, right)";
-        return false;
+    if (const json* p = r.Find("proximity"); p != nullptr && !p->is_null()) {
+      if (!p->is_array() || p->size() != 4) {
+        return r.Fail("proximity", "must be 4 counts (left, front-left, front-right, right)");
       }
       for (size_t i = 0; i < 4; ++i) {
-        if (!p[i].is_number_integer() || p[i].get<int>() < 0 || p[i].get<int>() > 6) {
-          *error = where + "proximity[" + std::to_string(i) + "]: must be an integer 0 to 6";
-          return false;
+        if (!(*p)[i].is_number_integer() || (*p)[i].get<int64_t>() < 0 ||
+            (*p)[i].get<int64_t>() > 6) {
+          return r.Fail("proximity[" + std::to_string(i) + "]", "must be an integer 0 to 6");
         }
-        t.proximity[i] = static_cast<uint8_t>(p[i].get<int>());
+        t.proximity[i] = static_cast<uint8_t>((*p)[i].get<int>());
       }
       t.has_proximity = true;
     }
-    if (j.contains("pixy")) {
-      const json& p = j["pixy"];
-      if (!p.is_array()) {
-        *error = where + "pixy: must be an array of [signature, x, y, width, height]";
-        return false;
+    if (const json* p = r.Find("pixy"); p != nullptr) {
+      if (!p->is_array()) {
+        return r.Fail("pixy", "must be an array of [signature, x, y, width, height]");
       }
-      for (const json& b : p) {
-        if (!b.is_array() || b.size() != 5 ||
-            !std::all_of(b.begin(), b.end(), [](const json& v) { return v.is_number_integer(); })) {
-          *error = where + "pixy: each block must be [signature, x, y, width, height] integers";
-          return false;
+      for (const json& b : *p) {
+        if (!b.is_array() || b.size() != 5 || !std::all_of(b.begin(), b.end(), [](const json& v) {
+              return v.is_number_integer() && v.get<int64_t>() >= INT32_MIN &&
+                     v.get<int64_t>() <= INT32_MAX;
+            })) {
+          return r.Fail("pixy", "each block must be [signature, x, y, width, height] integers");
         }
         forager_pixy_block blk;
         blk.signature = b[0].get<int32_t>();
@@ -242,11 +232,23 @@ bool ReplayRobotIo::Start(std::string* error) {
         t.pixy.push_back(blk);
       }
     }
+    if (!r.Finish()) return false;
     ticks_.push_back(std::move(t));
   }
   if (ticks_.empty()) {
     *error = "replay " + index + ": no readings";
     return false;
+  }
+  // Every frame that is there is bounded before any is decoded (a missing one is a per-tick
+  // error when its turn comes).
+  for (const Tick& t : ticks_) {
+    const std::string path = dir_ + "/" + t.frame;
+    struct stat st;
+    if (stat(path.c_str(), &st) != 0) continue;
+    if (std::string why; !CheckImageBeforeDecoding(path, &why)) {
+      *error = "replay " + why;
+      return false;
+    }
   }
   if (zumo_ != nullptr) {
     if (!zumo_->Open(error)) return false;
@@ -265,6 +267,10 @@ IoStatus ReplayRobotIo::Read(forager_observation* obs) {
   if (Finished()) return IoStatus::kNoData;
   const Tick& t = ticks_[next_++];
   const std::string path = dir_ + "/" + t.frame;
+  if (std::string why; !CheckImageBeforeDecoding(path, &why)) {
+    last_error_ = "replay " + why;
+    return IoStatus::kError;
+  }
   cv::Mat image = cv::imread(path, cv::IMREAD_COLOR);
   if (image.empty()) {
     last_error_ = "replay " + path + ": cannot read the frame (missing or not an image)";

@@ -7,6 +7,8 @@
 #include <cstring>
 #include <thread>
 
+#include "forager/csv.h"
+
 namespace forager::bridge {
 namespace {
 
@@ -14,15 +16,6 @@ const char* GripperName(int gripper) {
   return gripper == FORAGER_GRIPPER_OPEN    ? "open"
          : gripper == FORAGER_GRIPPER_CLOSE ? "close"
                                             : "keep";
-}
-
-// CSV cells are written bare, as the simulation does; a detail must not break the row.
-std::string CsvSafe(const char* text) {
-  std::string s = text != nullptr ? text : "";
-  for (char& c : s) {
-    if (c == ',' || c == '\n' || c == '\r' || c == '"') c = ';';
-  }
-  return s;
 }
 
 }  // namespace
@@ -60,7 +53,9 @@ bool RunLog::Open(const std::string& dir, std::string* error) {
 
 void RunLog::Event(double time_s, const std::string& robot, const char* event, const char* detail) {
   if (events_ == nullptr) return;
-  std::fprintf(events_, "%.3f,%s,%s,%s\n", time_s, robot.c_str(), event, CsvSafe(detail).c_str());
+  // RFC 4180 cells, as the simulation writes them: the detail is the controller's own text.
+  std::fprintf(events_, "%.3f,%s,%s,%s\n", time_s, CsvCell(robot).c_str(), CsvCell(event).c_str(),
+               CsvCell(detail != nullptr ? detail : "").c_str());
   std::fflush(events_);
 }
 
@@ -136,12 +131,17 @@ void BupimoLoop::Tick() {
     }
   }
 
-  // Control.
-  forager_command cmd;
+  // Control. A failing step stops the wheels and ends the run with the controller's error:
+  // nothing it wrote into the command is acted on.
+  forager_command cmd = forager_command();
   std::string error;
   if (!controller_->Step(obs, &cmd, &error)) {
-    std::fprintf(stderr, "forager-bupimo: controller refused the observation at %.3f s: %s\n",
-                 obs.time_s, error.c_str());
+    io_->Stop();
+    log_->Command(obs.time_s, 0, 0, 0, 0, FORAGER_GRIPPER_KEEP);
+    char at[32];
+    std::snprintf(at, sizeof(at), "%.3f", obs.time_s);
+    failure_ = "controller " + library_->path() + ": step failed at " + at + " s: " + error;
+    return;
   }
   LogEvents(cmd);
 
@@ -159,7 +159,7 @@ int BupimoLoop::Run(const std::atomic<bool>& stop) {
   const auto period = std::chrono::duration_cast<Clock::duration>(
       std::chrono::duration<double>(1.0 / options_.rate_hz));
   auto deadline = Clock::now();
-  while (!stop.load() && !io_->Finished()) {
+  while (!stop.load() && !io_->Finished() && failure_.empty()) {
     Tick();
     // Sleep to the tick rate; an overrun starts the next tick at once and re-bases the clock.
     if (options_.realtime || paused_.load()) {
@@ -176,11 +176,11 @@ int BupimoLoop::Run(const std::atomic<bool>& stop) {
     }
   }
   // Finish: experiment_end, then the wheels stop (the stop frame is the last thing sent).
-  forager_command cmd;
+  forager_command cmd = forager_command();
   controller_->Finish(last_time_s_, &cmd);
   LogEvents(cmd);
   io_->Stop();
-  return recording_failed_ ? 1 : 0;
+  return recording_failed_ || !failure_.empty() ? 1 : 0;
 }
 
 }  // namespace forager::bridge

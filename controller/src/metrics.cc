@@ -10,6 +10,10 @@
 #include <map>
 #include <sstream>
 
+#include "forager/csv.h"
+#include "forager/text_file.h"
+#include "forager/utf8.h"
+
 namespace forager {
 namespace {
 
@@ -18,21 +22,6 @@ constexpr char kHeader[] = "time_s,robot,event,detail";
 std::string At(const std::string& name, int line) { return name + ":" + std::to_string(line); }
 
 
-// Splits on ',' (no quoting: no field of events.csv contains a comma).
-std::vector<std::string_view> Split(std::string_view s) {
-  std::vector<std::string_view> out;
-  size_t start = 0;
-  while (true) {
-    size_t comma = s.find(',', start);
-    if (comma == std::string_view::npos) {
-      out.push_back(s.substr(start));
-      return out;
-    }
-    out.push_back(s.substr(start, comma - start));
-    start = comma + 1;
-  }
-}
-
 double Minutes(double s) { return s / 60.0; }
 
 }  // namespace
@@ -40,16 +29,21 @@ double Minutes(double s) { return s / 60.0; }
 bool ParseEventsCsv(std::string_view text, const std::string& name, std::vector<EventRow>* out,
                     std::string* error) {
   out->clear();
-  int line_no = 0;
-  size_t pos = 0;
   bool saw_header = false;
-  while (pos < text.size()) {
-    size_t nl = text.find('\n', pos);
-    std::string_view line =
-        text.substr(pos, nl == std::string_view::npos ? std::string_view::npos : nl - pos);
-    pos = nl == std::string_view::npos ? text.size() : nl + 1;
-    ++line_no;
-    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+  // Records, not lines: a quoted cell (RFC 4180, as the writers quote a detail holding a comma,
+  // a quote or a line break) may span lines.
+  CsvReader reader(text);
+  std::vector<std::string> f;
+  std::string why;
+  for (;;) {
+    const CsvReader::Status status = reader.Next(&f, &why);
+    if (status == CsvReader::Status::kEnd) break;
+    if (status == CsvReader::Status::kError) {
+      *error = At(name, reader.line()) + ": " + why;
+      return false;
+    }
+    const int line_no = reader.line();
+    const std::string_view line = reader.raw();
     if (!saw_header) {
       if (line != kHeader) {
         *error = At(name, line_no) + ": expected the header \"" + kHeader + "\", got \"" +
@@ -60,11 +54,16 @@ bool ParseEventsCsv(std::string_view text, const std::string& name, std::vector<
       continue;
     }
     if (line.empty()) {
-      if (pos >= text.size()) break;  // a final empty line
+      if (reader.at_end()) break;  // a final empty line
       *error = At(name, line_no) + ": empty line";
       return false;
     }
-    std::vector<std::string_view> f = Split(line);
+    // Text, as its JSON forms need it (found by fuzzing: a robot name that is not UTF-8 made
+    // the metrics' JSON throw).
+    if (!IsUtf8(line)) {
+      *error = At(name, line_no) + ": not UTF-8 text";
+      return false;
+    }
     if (f.size() != 4) {
       *error = At(name, line_no) + ": expected 4 fields (time_s,robot,event,detail), got " +
                std::to_string(f.size()) + " in \"" + std::string(line) + "\"";
@@ -225,19 +224,10 @@ bool ComputeMetrics(const std::vector<EventRow>& rows, const std::string& name, 
 }
 
 bool ParseEventsFile(const std::string& path, RunMetrics* out, std::string* error) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    *error = path + ": cannot open for reading";
-    return false;
-  }
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  if (in.bad()) {
-    *error = path + ": read error";
-    return false;
-  }
+  std::string text;
+  if (!ReadTextFile(path, &text, error, "events file")) return false;
   std::vector<EventRow> rows;
-  return ParseEventsCsv(buffer.str(), path, &rows, error) && ComputeMetrics(rows, path, out, error);
+  return ParseEventsCsv(text, path, &rows, error) && ComputeMetrics(rows, path, out, error);
 }
 
 nlohmann::json MetricsToJson(const RunMetrics& m) {

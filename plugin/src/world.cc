@@ -8,7 +8,9 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "forager/csv.h"
 #include "forager/spherical_renderer.h"
+#include "forager/text_file.h"
 
 namespace forager {
 namespace {
@@ -95,15 +97,6 @@ class SimRobotIo : public RobotIo {
   RobotSpec spec_;
   std::function<forager_image()> image_;
 };
-
-bool ReadFile(const std::string& path, std::string* text) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return false;
-  std::stringstream ss;
-  ss << in.rdbuf();
-  *text = ss.str();
-  return true;
-}
 
 Pose2 BodyPose(const mjData* d, int body) {
   Pose2 p;
@@ -207,8 +200,8 @@ std::unique_ptr<World> World::Create(mjModel* m, mjData* d, const WorldOptions& 
   w->library_ = ControllerLibrary::Open(lib_path, error);
   if (!w->library_) return nullptr;
   std::string params_text;
-  if (!ReadFile(c.params_path, &params_text)) {
-    *error = options.scene_path + ": forager_params: cannot read '" + c.params_path + "'";
+  if (std::string why; !ReadTextFile(c.params_path, &params_text, &why)) {
+    *error = options.scene_path + ": forager_params: " + why;
     return nullptr;
   }
   nlohmann::ordered_json params;
@@ -595,9 +588,10 @@ void World::WriteEvents(int robot, const forager_command& cmd) {
     const forager_event& e = cmd.events[k];
     if (observer_) observer_(robot, e);
     if (events_ == nullptr) continue;
+    // Every cell RFC 4180-quoted when it must be: the detail is the controller's own text.
     std::string detail(e.detail, strnlen(e.detail, FORAGER_EVENT_DETAIL_SIZE));
-    std::fprintf(events_, "%.3f,%s,%s,%s\n", e.time_s, config_.robots[robot].name.c_str(),
-                 library_->EventName(e.kind), detail.c_str());
+    std::fprintf(events_, "%.3f,%s,%s,%s\n", e.time_s, CsvCell(config_.robots[robot].name).c_str(),
+                 CsvCell(library_->EventName(e.kind)).c_str(), CsvCell(detail).c_str());
     ++events_written_;
   }
 }

@@ -20,6 +20,8 @@
 #include <opencv2/imgproc.hpp>
 #include <sstream>
 
+#include "forager/text_file.h"
+
 extern char** environ;
 
 namespace forager::bridge::testing {
@@ -134,6 +136,7 @@ void FakeZumo::Run() {
     }
     core.Tick(now);
     left_.store(core.left_speed());
+    stale_.store(core.stale_frames());
     right_.store(core.right_speed());
     uint8_t frame[zumo::kMaxFrameSize];
     size_t n = core.TakeHeartbeatReply(now, frame);
@@ -190,11 +193,10 @@ void WriteText(const std::string& path, const std::string& text) {
   out << text;
 }
 
+// The file's text, "" when it cannot be read (forager::ReadTextFile).
 std::string ReadText(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
+  std::string text, error;
+  return forager::ReadTextFile(path, &text, &error) ? text : "";
 }
 
 std::vector<std::string> ReadLines(const std::string& path) {
