@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <string>
 
+#include "../common/mini_scene.h"
 #include "../common/process.h"
 
 namespace forager {
@@ -16,47 +17,14 @@ using testing::MakeTempDir;
 using testing::RunProcess;
 using testing::WriteFile;
 
-// A minimal scene with every part ReadSceneConfig needs; `extra_custom` goes into <custom>,
-// `robot_extra` into the robot's body.
+// The mini scene with the settings `forager run` needs; `extra_custom` goes into <custom>.
 std::string MiniScene(const std::string& extra_custom = "", bool with_right_motor = true) {
-  std::string right_motor =
-      with_right_motor
-          ? R"(<velocity name="simbot_0_right_motor" site="simbot_0_right_wheel_contact" kv="10"/>)"
-          : "";
-  return R"(<mujoco model="mini">
-  <custom>
-    <numeric name="forager_pucks_to_forage" data="1"/>
+  return testing::MiniScene(R"(<numeric name="forager_pucks_to_forage" data="1"/>
     <numeric name="forager_pucks_total" data="1"/>
     <numeric name="forager_pucks_at_source" data="1"/>
     <text name="forager_params" data=")" FORAGER_SOURCE_DIR R"(/models/params/simbot.json"/>
-    )" + extra_custom + R"(
-  </custom>
-  <worldbody>
-    <geom name="floor" type="plane" size="1 1 0.1"/>
-    <geom name="nest_marker" type="box" size="0.025 0.025 0.001" pos="-0.5 0 0.001"/>
-    <geom name="source_marker" type="box" size="0.025 0.025 0.001" pos="0.5 0 0.001"/>
-    <body name="simbot_0" pos="0 0 0.02">
-      <joint name="simbot_0_x" type="slide" axis="1 0 0"/>
-      <joint name="simbot_0_y" type="slide" axis="0 1 0"/>
-      <joint name="simbot_0_yaw" type="hinge" axis="0 0 1"/>
-      <geom name="simbot_0_chassis" type="box" size="0.05 0.05 0.015" mass="0.2"/>
-      <site name="simbot_0_eye" pos="0 0 0.03"/>
-      <site name="simbot_0_left_wheel_contact" pos="0 0.04 0"/>
-      <site name="simbot_0_right_wheel_contact" pos="0 -0.04 0"/>
-    </body>
-    <body name="puck_00" pos="0.6 0 0.01">
-      <joint name="puck_00_x" type="slide" axis="1 0 0"/>
-      <joint name="puck_00_y" type="slide" axis="0 1 0"/>
-      <joint name="puck_00_yaw" type="hinge" axis="0 0 1"/>
-      <geom name="puck_00" type="cylinder" size="0.02 0.01"/>
-    </body>
-  </worldbody>
-  <actuator>
-    <velocity name="simbot_0_left_motor" site="simbot_0_left_wheel_contact" kv="10"/>
-    )" + right_motor + R"(
-  </actuator>
-</mujoco>
-)";
+    )" + extra_custom,
+                            with_right_motor);
 }
 
 class RunBadInputTest : public ::testing::Test {

@@ -9,38 +9,13 @@
 
 #include "forager/mujoco_util.h"
 
+#include "../common/mini_scene.h"
+
 namespace forager {
 namespace {
 
 // One SimBot, one puck, the markers; `custom` goes into <custom>.
-std::string Scene(const std::string& custom) {
-  return R"(<mujoco model="scene_config_test">
-  <custom>)" +
-         custom + R"(</custom>
-  <worldbody>
-    <geom name="floor" type="plane" size="1 1 0.1"/>
-    <geom name="nest_marker" type="box" size="0.025 0.025 0.001" pos="-0.5 0 0"/>
-    <geom name="source_marker" type="box" size="0.025 0.025 0.001" pos="0.5 0 0"/>
-    <body name="simbot_0" pos="0 0 0.02">
-      <freejoint name="simbot_0_root"/>
-      <geom name="simbot_0_chassis" type="box" size="0.05 0.05 0.015"/>
-      <site name="simbot_0_eye" pos="0 0 0.03"/>
-      <body><joint name="simbot_0_left_wheel" axis="0 1 0"/>
-        <geom name="simbot_0_left_tyre" type="cylinder" size="0.015 0.004"/></body>
-      <body><joint name="simbot_0_right_wheel" axis="0 1 0"/>
-        <geom type="cylinder" size="0.015 0.004"/></body>
-    </body>
-    <body name="puck_00" pos="0.6 0 0.01">
-      <freejoint name="puck_00_root"/>
-      <geom name="puck_00" type="cylinder" size="0.02 0.01"/>
-    </body>
-  </worldbody>
-  <actuator>
-    <velocity name="simbot_0_left_motor" joint="simbot_0_left_wheel" kv="0.01"/>
-    <velocity name="simbot_0_right_motor" joint="simbot_0_right_wheel" kv="0.01"/>
-  </actuator>
-</mujoco>)";
-}
+std::string Scene(const std::string& custom) { return testing::MiniScene(custom); }
 
 std::string Read(const std::string& custom) {
   std::string error;

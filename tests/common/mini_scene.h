@@ -1,0 +1,52 @@
+// The smallest scene ReadSceneConfig accepts: one planar SimBot with its wheel servos and eye,
+// one planar puck, the nest and source markers. Shared by the tests that feed the scene reader
+// bad input through the library and through `forager run`.
+#ifndef FORAGER_TESTS_COMMON_MINI_SCENE_H_
+#define FORAGER_TESTS_COMMON_MINI_SCENE_H_
+
+#include <string>
+
+namespace forager::testing {
+
+// `custom` goes into <custom> as it is; without `with_right_motor` the robot lacks one of its
+// wheel servos.
+inline std::string MiniScene(const std::string& custom, bool with_right_motor = true) {
+  const std::string right_motor =
+      with_right_motor
+          ? R"(<velocity name="simbot_0_right_motor" site="simbot_0_right_wheel_contact" kv="10"/>)"
+          : "";
+  return R"(<mujoco model="mini">
+  <custom>
+    )" + custom + R"(
+  </custom>
+  <worldbody>
+    <geom name="floor" type="plane" size="1 1 0.1"/>
+    <geom name="nest_marker" type="box" size="0.025 0.025 0.001" pos="-0.5 0 0.001"/>
+    <geom name="source_marker" type="box" size="0.025 0.025 0.001" pos="0.5 0 0.001"/>
+    <body name="simbot_0" pos="0 0 0.02">
+      <joint name="simbot_0_x" type="slide" axis="1 0 0"/>
+      <joint name="simbot_0_y" type="slide" axis="0 1 0"/>
+      <joint name="simbot_0_yaw" type="hinge" axis="0 0 1"/>
+      <geom name="simbot_0_chassis" type="box" size="0.05 0.05 0.015" mass="0.2"/>
+      <site name="simbot_0_eye" pos="0 0 0.03"/>
+      <site name="simbot_0_left_wheel_contact" pos="0 0.04 0"/>
+      <site name="simbot_0_right_wheel_contact" pos="0 -0.04 0"/>
+    </body>
+    <body name="puck_00" pos="0.6 0 0.01">
+      <joint name="puck_00_x" type="slide" axis="1 0 0"/>
+      <joint name="puck_00_y" type="slide" axis="0 1 0"/>
+      <joint name="puck_00_yaw" type="hinge" axis="0 0 1"/>
+      <geom name="puck_00" type="cylinder" size="0.02 0.01"/>
+    </body>
+  </worldbody>
+  <actuator>
+    <velocity name="simbot_0_left_motor" site="simbot_0_left_wheel_contact" kv="10"/>
+    )" + right_motor + R"(
+  </actuator>
+</mujoco>
+)";
+}
+
+}  // namespace forager::testing
+
+#endif  // FORAGER_TESTS_COMMON_MINI_SCENE_H_
