@@ -72,7 +72,6 @@
       <inertial pos="0 0 0.025" mass="0.46" diaginertia="0.000500224 0.000500224 0.000833707"/>
       <site name="bupimo_0_left_wheel_contact" class="drive" pos="0 0.04 0"/>
       <site name="bupimo_0_right_wheel_contact" class="drive" pos="0 -0.04 0"/>
-      <site name="bupimo_0_axle" class="drive" pos="0 0 0"/>
       <geom name="bupimo_0_chassis" pos="0 0 0.025" size="0.05 0.05 0.015" material="bupimo_black"/>
       <geom name="bupimo_0_left_gripper" class="gripper" pos="0.085 0.027 0.02"
           size="0.035 0.005 0.015"/>
@@ -106,7 +105,6 @@
       <inertial pos="0 0 0.025" mass="0.46" diaginertia="0.000500224 0.000500224 0.000833707"/>
       <site name="bupimo_1_left_wheel_contact" class="drive" pos="0 0.04 0"/>
       <site name="bupimo_1_right_wheel_contact" class="drive" pos="0 -0.04 0"/>
-      <site name="bupimo_1_axle" class="drive" pos="0 0 0"/>
       <geom name="bupimo_1_chassis" pos="0 0 0.025" size="0.05 0.05 0.015" material="bupimo_black"/>
       <geom name="bupimo_1_left_gripper" class="gripper" pos="0.085 0.027 0.02"
           size="0.035 0.005 0.015"/>
@@ -140,7 +138,6 @@
       <inertial pos="0 0 0.025" mass="0.46" diaginertia="0.000500224 0.000500224 0.000833707"/>
       <site name="bupimo_2_left_wheel_contact" class="drive" pos="0 0.04 0"/>
       <site name="bupimo_2_right_wheel_contact" class="drive" pos="0 -0.04 0"/>
-      <site name="bupimo_2_axle" class="drive" pos="0 0 0"/>
       <geom name="bupimo_2_chassis" pos="0 0 0.025" size="0.05 0.05 0.015" material="bupimo_black"/>
       <geom name="bupimo_2_left_gripper" class="gripper" pos="0.085 0.027 0.02"
           size="0.035 0.005 0.015"/>
@@ -174,7 +171,6 @@
       <inertial pos="0 0 0.025" mass="0.46" diaginertia="0.000500224 0.000500224 0.000833707"/>
       <site name="bupimo_3_left_wheel_contact" class="drive" pos="0 0.04 0"/>
       <site name="bupimo_3_right_wheel_contact" class="drive" pos="0 -0.04 0"/>
-      <site name="bupimo_3_axle" class="drive" pos="0 0 0"/>
       <geom name="bupimo_3_chassis" pos="0 0 0.025" size="0.05 0.05 0.015" material="bupimo_black"/>
       <geom name="bupimo_3_left_gripper" class="gripper" pos="0.085 0.027 0.02"
           size="0.035 0.005 0.015"/>
@@ -325,33 +321,33 @@
     </body>
   </worldbody>
   <actuator>
-    <velocity name="bupimo_0_left_motor" class="drive" site="bupimo_0_left_wheel_contact" kv="23"
-        forcerange="-2.2563 2.2563"/>
-    <velocity name="bupimo_0_right_motor" class="drive" site="bupimo_0_right_wheel_contact"
-        kv="23" forcerange="-2.2563 2.2563"/>
-    <velocity name="bupimo_0_lateral" class="drive" site="bupimo_0_axle" gear="0 1 0 0 0 0"
-        kv="46" ctrlrange="0 0" forcerange="-4.5126 4.5126"/>
+    <velocity name="bupimo_0_drive_x" class="drive" joint="bupimo_0_x" kv="46"
+        ctrlrange="-0.3 0.3" forcerange="-4.5126 4.5126"/>
+    <velocity name="bupimo_0_drive_y" class="drive" joint="bupimo_0_y" kv="46"
+        ctrlrange="-0.3 0.3" forcerange="-4.5126 4.5126"/>
+    <velocity name="bupimo_0_drive_yaw" class="drive" joint="bupimo_0_yaw" kv="0.0833707"
+        ctrlrange="-7.5 7.5" forcerange="-0.180504 0.180504"/>
     <position name="bupimo_0_gripper_servo" class="gripper_servo" joint="bupimo_0_gripper"/>
-    <velocity name="bupimo_1_left_motor" class="drive" site="bupimo_1_left_wheel_contact" kv="23"
-        forcerange="-2.2563 2.2563"/>
-    <velocity name="bupimo_1_right_motor" class="drive" site="bupimo_1_right_wheel_contact"
-        kv="23" forcerange="-2.2563 2.2563"/>
-    <velocity name="bupimo_1_lateral" class="drive" site="bupimo_1_axle" gear="0 1 0 0 0 0"
-        kv="46" ctrlrange="0 0" forcerange="-4.5126 4.5126"/>
+    <velocity name="bupimo_1_drive_x" class="drive" joint="bupimo_1_x" kv="46"
+        ctrlrange="-0.3 0.3" forcerange="-4.5126 4.5126"/>
+    <velocity name="bupimo_1_drive_y" class="drive" joint="bupimo_1_y" kv="46"
+        ctrlrange="-0.3 0.3" forcerange="-4.5126 4.5126"/>
+    <velocity name="bupimo_1_drive_yaw" class="drive" joint="bupimo_1_yaw" kv="0.0833707"
+        ctrlrange="-7.5 7.5" forcerange="-0.180504 0.180504"/>
     <position name="bupimo_1_gripper_servo" class="gripper_servo" joint="bupimo_1_gripper"/>
-    <velocity name="bupimo_2_left_motor" class="drive" site="bupimo_2_left_wheel_contact" kv="23"
-        forcerange="-2.2563 2.2563"/>
-    <velocity name="bupimo_2_right_motor" class="drive" site="bupimo_2_right_wheel_contact"
-        kv="23" forcerange="-2.2563 2.2563"/>
-    <velocity name="bupimo_2_lateral" class="drive" site="bupimo_2_axle" gear="0 1 0 0 0 0"
-        kv="46" ctrlrange="0 0" forcerange="-4.5126 4.5126"/>
+    <velocity name="bupimo_2_drive_x" class="drive" joint="bupimo_2_x" kv="46"
+        ctrlrange="-0.3 0.3" forcerange="-4.5126 4.5126"/>
+    <velocity name="bupimo_2_drive_y" class="drive" joint="bupimo_2_y" kv="46"
+        ctrlrange="-0.3 0.3" forcerange="-4.5126 4.5126"/>
+    <velocity name="bupimo_2_drive_yaw" class="drive" joint="bupimo_2_yaw" kv="0.0833707"
+        ctrlrange="-7.5 7.5" forcerange="-0.180504 0.180504"/>
     <position name="bupimo_2_gripper_servo" class="gripper_servo" joint="bupimo_2_gripper"/>
-    <velocity name="bupimo_3_left_motor" class="drive" site="bupimo_3_left_wheel_contact" kv="23"
-        forcerange="-2.2563 2.2563"/>
-    <velocity name="bupimo_3_right_motor" class="drive" site="bupimo_3_right_wheel_contact"
-        kv="23" forcerange="-2.2563 2.2563"/>
-    <velocity name="bupimo_3_lateral" class="drive" site="bupimo_3_axle" gear="0 1 0 0 0 0"
-        kv="46" ctrlrange="0 0" forcerange="-4.5126 4.5126"/>
+    <velocity name="bupimo_3_drive_x" class="drive" joint="bupimo_3_x" kv="46"
+        ctrlrange="-0.3 0.3" forcerange="-4.5126 4.5126"/>
+    <velocity name="bupimo_3_drive_y" class="drive" joint="bupimo_3_y" kv="46"
+        ctrlrange="-0.3 0.3" forcerange="-4.5126 4.5126"/>
+    <velocity name="bupimo_3_drive_yaw" class="drive" joint="bupimo_3_yaw" kv="0.0833707"
+        ctrlrange="-7.5 7.5" forcerange="-0.180504 0.180504"/>
     <position name="bupimo_3_gripper_servo" class="gripper_servo" joint="bupimo_3_gripper"/>
   </actuator>
   <sensor>

@@ -70,15 +70,17 @@ WHEEL_Y = 0.04              # wheel centre from the mid-plane (ours): an 8 cm tr
 TRACK = 2 * WHEEL_Y         # distance between the wheels' contact lines
 MAX_SURFACE_SPEED = 0.30    # m/s at the wheel rim (ours; README explains)
 
-# The drive (ours): two wheels that hold their commanded surface speed. Each wheel is a velocity
-# servo acting at its contact line (a site under the axle, TRACK / 2 to the side): it measures
-# the robot's speed along its heading at that point and pushes along the heading there, so the
-# two together move the robot exactly as a differential drive (v = (l + r) / 2 along the
-# heading, w = (r - l) / TRACK); a third servo at the axle's centre holds the sideways speed at
-# zero (the wheels' grip). Their gains make the servos settle in about one physics step
-# (WHEEL_KV_STEPS = h kv / m); their forces are limited by the wheels' traction on the floor
-# (TRACTION times the robot's weight, shared between the wheels), so a robot pushes a puck at
-# its commanded speed but stalls against a wall or another robot, as a Zumo does.
+# The drive (ours): an exact differential drive with traction-limited force. Three velocity
+# servos, one on each planar joint (`<robot>_drive_x`, `_drive_y`, `_drive_yaw`), whose targets
+# the simulation sets before every physics step from the two wheel speeds l and r (m/s, what
+# the controller commands) and the robot's heading: v = (l + r) / 2 along the heading, nothing
+# sideways (the wheels' grip), w = (r - l) / TRACK (plugin/include/forager/drive.h). The track
+# is the distance between the sites `<robot>_left_wheel_contact` and `_right_wheel_contact`.
+# Gains settle a servo in one physics step (WHEEL_KV_STEPS = h kv / m; explicit Euler is stable
+# below 2); forces are limited by the wheels' traction (TRACTION times the robot's weight, and
+# that times TRACK / 2 as a torque), so a robot pushes a puck at its commanded speed but stalls
+# against a wall or another robot, as a Zumo does. Servos on the joints, not at sites: a site
+# transmission costs MuJoCo a dense Jacobian per actuator and step (a third of the physics).
 WHEEL_KV_STEPS = 1.0
 TRACTION = 1.0
 
@@ -318,9 +320,8 @@ def drive_defaults():
             ('euler', (math.pi / 2, 0, 0)), ('contype', 0), ('conaffinity', 0),
             ('group', 2), ('density', 0), ('material', 'tyre_black')),
       ]),
-      # A wheel's speed servo: ctrl is the wheel's surface speed, m/s (robot_frame()).
+      # The drive's servos and its wheels' contact sites (robot_frame()).
       E('default', ('class', 'drive'), children=[
-          E('velocity', ('ctrlrange', (-MAX_SURFACE_SPEED, MAX_SURFACE_SPEED))),
           E('site', ('type', 'sphere'), ('size', (0.004,)), ('group', 4)),
       ]),
       # Flat markers lying on the floor: seen, never touched.
@@ -488,28 +489,23 @@ def box_izz(mass, sx, sy, cx=0.0, cy=0.0):
 
 
 def robot_frame(prefix, x, y, yaw, mass, izz, com_z, actuators):
-  """A robot body's planar joints, its inertia, its wheel contact sites and its drive servos.
-
-  `<prefix>_left_motor` and `<prefix>_right_motor` take the wheels' surface speeds in m/s;
-  `<prefix>_lateral` (ctrl always 0) is the wheels' sideways grip (DRIVE comment above)."""
-  kv = WHEEL_KV_STEPS * mass / (2 * TIMESTEP)
-  kv_lateral = WHEEL_KV_STEPS * mass / TIMESTEP
+  """A robot body's planar joints, its inertia, its wheel contact sites and its drive servos."""
   weight = mass * 9.81
   parts = planar_joints(prefix, x, y, yaw, 0, 0)
   # Roll and pitch inertia do not matter in the plane; a flat box's proportions keep them valid.
   parts.append(E('inertial', ('pos', (0, 0, com_z)), ('mass', mass),
                  ('diaginertia', (0.6 * izz, 0.6 * izz, izz))))
   for side, sgn in (('left', 1), ('right', -1)):
-    site = '%s_%s_wheel_contact' % (prefix, side)
-    parts.append(E('site', ('name', site), ('class', 'drive'), ('pos', (0, sgn * TRACK / 2, 0))))
-    actuators.append(E('velocity', ('name', '%s_%s_motor' % (prefix, side)), ('class', 'drive'),
-                       ('site', site), ('kv', kv),
-                       ('forcerange', (-TRACTION * weight / 2, TRACTION * weight / 2))))
-  parts.append(E('site', ('name', prefix + '_axle'), ('class', 'drive'), ('pos', (0, 0, 0))))
-  actuators.append(E('velocity', ('name', prefix + '_lateral'), ('class', 'drive'),
-                     ('site', prefix + '_axle'), ('gear', (0, 1, 0, 0, 0, 0)), ('kv', kv_lateral),
-                     ('ctrlrange', (0, 0)),
-                     ('forcerange', (-TRACTION * weight, TRACTION * weight))))
+    parts.append(E('site', ('name', '%s_%s_wheel_contact' % (prefix, side)), ('class', 'drive'),
+                   ('pos', (0, sgn * TRACK / 2, 0))))
+  for axis, inertia, force, speed in (
+      ('x', mass, TRACTION * weight, MAX_SURFACE_SPEED),
+      ('y', mass, TRACTION * weight, MAX_SURFACE_SPEED),
+      ('yaw', izz, TRACTION * weight * TRACK / 2, 2 * MAX_SURFACE_SPEED / TRACK)):
+    actuators.append(E('velocity', ('name', '%s_drive_%s' % (prefix, axis)), ('class', 'drive'),
+                       ('joint', '%s_%s' % (prefix, axis)),
+                       ('kv', WHEEL_KV_STEPS * inertia / TIMESTEP),
+                       ('ctrlrange', (-speed, speed)), ('forcerange', (-force, force))))
   return parts
 
 

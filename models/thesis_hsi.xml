@@ -70,7 +70,6 @@
       <inertial pos="0 0 0.025" mass="0.265" diaginertia="0.000311608 0.000311608 0.000519347"/>
       <site name="simbot_0_left_wheel_contact" class="drive" pos="0 0.04 0"/>
       <site name="simbot_0_right_wheel_contact" class="drive" pos="0 -0.04 0"/>
-      <site name="simbot_0_axle" class="drive" pos="0 0 0"/>
       <geom name="simbot_0_chassis" pos="0 0 0.025" size="0.05 0.05 0.015" material="simbot_blue"/>
       <geom name="simbot_0_left_gripper" class="gripper" pos="0.085 0.027 0.02"
           size="0.035 0.005 0.015"/>
@@ -90,7 +89,6 @@
       <inertial pos="0 0 0.025" mass="0.265" diaginertia="0.000311608 0.000311608 0.000519347"/>
       <site name="simbot_1_left_wheel_contact" class="drive" pos="0 0.04 0"/>
       <site name="simbot_1_right_wheel_contact" class="drive" pos="0 -0.04 0"/>
-      <site name="simbot_1_axle" class="drive" pos="0 0 0"/>
       <geom name="simbot_1_chassis" pos="0 0 0.025" size="0.05 0.05 0.015" material="simbot_blue"/>
       <geom name="simbot_1_left_gripper" class="gripper" pos="0.085 0.027 0.02"
           size="0.035 0.005 0.015"/>
@@ -112,7 +110,6 @@
       <inertial pos="0 0 0.025" mass="0.265" diaginertia="0.000311608 0.000311608 0.000519347"/>
       <site name="simbot_2_left_wheel_contact" class="drive" pos="0 0.04 0"/>
       <site name="simbot_2_right_wheel_contact" class="drive" pos="0 -0.04 0"/>
-      <site name="simbot_2_axle" class="drive" pos="0 0 0"/>
       <geom name="simbot_2_chassis" pos="0 0 0.025" size="0.05 0.05 0.015" material="simbot_blue"/>
       <geom name="simbot_2_left_gripper" class="gripper" pos="0.085 0.027 0.02"
           size="0.035 0.005 0.015"/>
@@ -134,7 +131,6 @@
       <inertial pos="0 0 0.025" mass="0.265" diaginertia="0.000311608 0.000311608 0.000519347"/>
       <site name="simbot_3_left_wheel_contact" class="drive" pos="0 0.04 0"/>
       <site name="simbot_3_right_wheel_contact" class="drive" pos="0 -0.04 0"/>
-      <site name="simbot_3_axle" class="drive" pos="0 0 0"/>
       <geom name="simbot_3_chassis" pos="0 0 0.025" size="0.05 0.05 0.015" material="simbot_blue"/>
       <geom name="simbot_3_left_gripper" class="gripper" pos="0.085 0.027 0.02"
           size="0.035 0.005 0.015"/>
@@ -156,7 +152,6 @@
       <inertial pos="0 0 0.025" mass="0.265" diaginertia="0.000311608 0.000311608 0.000519347"/>
       <site name="simbot_4_left_wheel_contact" class="drive" pos="0 0.04 0"/>
       <site name="simbot_4_right_wheel_contact" class="drive" pos="0 -0.04 0"/>
-      <site name="simbot_4_axle" class="drive" pos="0 0 0"/>
       <geom name="simbot_4_chassis" pos="0 0 0.025" size="0.05 0.05 0.015" material="simbot_blue"/>
       <geom name="simbot_4_left_gripper" class="gripper" pos="0.085 0.027 0.02"
           size="0.035 0.005 0.015"/>
@@ -178,7 +173,6 @@
       <inertial pos="0 0 0.025" mass="0.265" diaginertia="0.000311608 0.000311608 0.000519347"/>
       <site name="simbot_5_left_wheel_contact" class="drive" pos="0 0.04 0"/>
       <site name="simbot_5_right_wheel_contact" class="drive" pos="0 -0.04 0"/>
-      <site name="simbot_5_axle" class="drive" pos="0 0 0"/>
       <geom name="simbot_5_chassis" pos="0 0 0.025" size="0.05 0.05 0.015" material="simbot_blue"/>
       <geom name="simbot_5_left_gripper" class="gripper" pos="0.085 0.027 0.02"
           size="0.035 0.005 0.015"/>
@@ -199,7 +193,6 @@
       <inertial pos="0 0 0.025" mass="0.25" diaginertia="0.00025 0.00025 0.000416667"/>
       <site name="beacon_0_left_wheel_contact" class="drive" pos="0 0.04 0"/>
       <site name="beacon_0_right_wheel_contact" class="drive" pos="0 -0.04 0"/>
-      <site name="beacon_0_axle" class="drive" pos="0 0 0"/>
       <geom name="beacon_0_chassis" pos="0 0 0.025" size="0.05 0.05 0.015" material="simbot_blue"/>
       <geom name="beacon_0_marker" class="visual" type="box" pos="0 0 0.045"
           size="0.035 0.025 0.005" material="beacon_green"/>
@@ -213,7 +206,6 @@
       <inertial pos="0 0 0.025" mass="0.25" diaginertia="0.00025 0.00025 0.000416667"/>
       <site name="beacon_1_left_wheel_contact" class="drive" pos="0 0.04 0"/>
       <site name="beacon_1_right_wheel_contact" class="drive" pos="0 -0.04 0"/>
-      <site name="beacon_1_axle" class="drive" pos="0 0 0"/>
       <geom name="beacon_1_chassis" pos="0 0 0.025" size="0.05 0.05 0.015" material="simbot_blue"/>
       <geom name="beacon_1_marker" class="visual" type="box" pos="0 0 0.045"
           size="0.035 0.025 0.005" material="beacon_cyan"/>
@@ -405,53 +397,53 @@
     </body>
   </worldbody>
   <actuator>
-    <velocity name="simbot_0_left_motor" class="drive" site="simbot_0_left_wheel_contact"
-        kv="13.25" forcerange="-1.29983 1.29983"/>
-    <velocity name="simbot_0_right_motor" class="drive" site="simbot_0_right_wheel_contact"
-        kv="13.25" forcerange="-1.29983 1.29983"/>
-    <velocity name="simbot_0_lateral" class="drive" site="simbot_0_axle" gear="0 1 0 0 0 0"
-        kv="26.5" ctrlrange="0 0" forcerange="-2.59965 2.59965"/>
-    <velocity name="simbot_1_left_motor" class="drive" site="simbot_1_left_wheel_contact"
-        kv="13.25" forcerange="-1.29983 1.29983"/>
-    <velocity name="simbot_1_right_motor" class="drive" site="simbot_1_right_wheel_contact"
-        kv="13.25" forcerange="-1.29983 1.29983"/>
-    <velocity name="simbot_1_lateral" class="drive" site="simbot_1_axle" gear="0 1 0 0 0 0"
-        kv="26.5" ctrlrange="0 0" forcerange="-2.59965 2.59965"/>
-    <velocity name="simbot_2_left_motor" class="drive" site="simbot_2_left_wheel_contact"
-        kv="13.25" forcerange="-1.29983 1.29983"/>
-    <velocity name="simbot_2_right_motor" class="drive" site="simbot_2_right_wheel_contact"
-        kv="13.25" forcerange="-1.29983 1.29983"/>
-    <velocity name="simbot_2_lateral" class="drive" site="simbot_2_axle" gear="0 1 0 0 0 0"
-        kv="26.5" ctrlrange="0 0" forcerange="-2.59965 2.59965"/>
-    <velocity name="simbot_3_left_motor" class="drive" site="simbot_3_left_wheel_contact"
-        kv="13.25" forcerange="-1.29983 1.29983"/>
-    <velocity name="simbot_3_right_motor" class="drive" site="simbot_3_right_wheel_contact"
-        kv="13.25" forcerange="-1.29983 1.29983"/>
-    <velocity name="simbot_3_lateral" class="drive" site="simbot_3_axle" gear="0 1 0 0 0 0"
-        kv="26.5" ctrlrange="0 0" forcerange="-2.59965 2.59965"/>
-    <velocity name="simbot_4_left_motor" class="drive" site="simbot_4_left_wheel_contact"
-        kv="13.25" forcerange="-1.29983 1.29983"/>
-    <velocity name="simbot_4_right_motor" class="drive" site="simbot_4_right_wheel_contact"
-        kv="13.25" forcerange="-1.29983 1.29983"/>
-    <velocity name="simbot_4_lateral" class="drive" site="simbot_4_axle" gear="0 1 0 0 0 0"
-        kv="26.5" ctrlrange="0 0" forcerange="-2.59965 2.59965"/>
-    <velocity name="simbot_5_left_motor" class="drive" site="simbot_5_left_wheel_contact"
-        kv="13.25" forcerange="-1.29983 1.29983"/>
-    <velocity name="simbot_5_right_motor" class="drive" site="simbot_5_right_wheel_contact"
-        kv="13.25" forcerange="-1.29983 1.29983"/>
-    <velocity name="simbot_5_lateral" class="drive" site="simbot_5_axle" gear="0 1 0 0 0 0"
-        kv="26.5" ctrlrange="0 0" forcerange="-2.59965 2.59965"/>
-    <velocity name="beacon_0_left_motor" class="drive" site="beacon_0_left_wheel_contact"
-        kv="12.5" forcerange="-1.22625 1.22625"/>
-    <velocity name="beacon_0_right_motor" class="drive" site="beacon_0_right_wheel_contact"
-        kv="12.5" forcerange="-1.22625 1.22625"/>
-    <velocity name="beacon_0_lateral" class="drive" site="beacon_0_axle" gear="0 1 0 0 0 0"
-        kv="25" ctrlrange="0 0" forcerange="-2.4525 2.4525"/>
-    <velocity name="beacon_1_left_motor" class="drive" site="beacon_1_left_wheel_contact"
-        kv="12.5" forcerange="-1.22625 1.22625"/>
-    <velocity name="beacon_1_right_motor" class="drive" site="beacon_1_right_wheel_contact"
-        kv="12.5" forcerange="-1.22625 1.22625"/>
-    <velocity name="beacon_1_lateral" class="drive" site="beacon_1_axle" gear="0 1 0 0 0 0"
-        kv="25" ctrlrange="0 0" forcerange="-2.4525 2.4525"/>
+    <velocity name="simbot_0_drive_x" class="drive" joint="simbot_0_x" kv="26.5"
+        ctrlrange="-0.3 0.3" forcerange="-2.59965 2.59965"/>
+    <velocity name="simbot_0_drive_y" class="drive" joint="simbot_0_y" kv="26.5"
+        ctrlrange="-0.3 0.3" forcerange="-2.59965 2.59965"/>
+    <velocity name="simbot_0_drive_yaw" class="drive" joint="simbot_0_yaw" kv="0.0519347"
+        ctrlrange="-7.5 7.5" forcerange="-0.103986 0.103986"/>
+    <velocity name="simbot_1_drive_x" class="drive" joint="simbot_1_x" kv="26.5"
+        ctrlrange="-0.3 0.3" forcerange="-2.59965 2.59965"/>
+    <velocity name="simbot_1_drive_y" class="drive" joint="simbot_1_y" kv="26.5"
+        ctrlrange="-0.3 0.3" forcerange="-2.59965 2.59965"/>
+    <velocity name="simbot_1_drive_yaw" class="drive" joint="simbot_1_yaw" kv="0.0519347"
+        ctrlrange="-7.5 7.5" forcerange="-0.103986 0.103986"/>
+    <velocity name="simbot_2_drive_x" class="drive" joint="simbot_2_x" kv="26.5"
+        ctrlrange="-0.3 0.3" forcerange="-2.59965 2.59965"/>
+    <velocity name="simbot_2_drive_y" class="drive" joint="simbot_2_y" kv="26.5"
+        ctrlrange="-0.3 0.3" forcerange="-2.59965 2.59965"/>
+    <velocity name="simbot_2_drive_yaw" class="drive" joint="simbot_2_yaw" kv="0.0519347"
+        ctrlrange="-7.5 7.5" forcerange="-0.103986 0.103986"/>
+    <velocity name="simbot_3_drive_x" class="drive" joint="simbot_3_x" kv="26.5"
+        ctrlrange="-0.3 0.3" forcerange="-2.59965 2.59965"/>
+    <velocity name="simbot_3_drive_y" class="drive" joint="simbot_3_y" kv="26.5"
+        ctrlrange="-0.3 0.3" forcerange="-2.59965 2.59965"/>
+    <velocity name="simbot_3_drive_yaw" class="drive" joint="simbot_3_yaw" kv="0.0519347"
+        ctrlrange="-7.5 7.5" forcerange="-0.103986 0.103986"/>
+    <velocity name="simbot_4_drive_x" class="drive" joint="simbot_4_x" kv="26.5"
+        ctrlrange="-0.3 0.3" forcerange="-2.59965 2.59965"/>
+    <velocity name="simbot_4_drive_y" class="drive" joint="simbot_4_y" kv="26.5"
+        ctrlrange="-0.3 0.3" forcerange="-2.59965 2.59965"/>
+    <velocity name="simbot_4_drive_yaw" class="drive" joint="simbot_4_yaw" kv="0.0519347"
+        ctrlrange="-7.5 7.5" forcerange="-0.103986 0.103986"/>
+    <velocity name="simbot_5_drive_x" class="drive" joint="simbot_5_x" kv="26.5"
+        ctrlrange="-0.3 0.3" forcerange="-2.59965 2.59965"/>
+    <velocity name="simbot_5_drive_y" class="drive" joint="simbot_5_y" kv="26.5"
+        ctrlrange="-0.3 0.3" forcerange="-2.59965 2.59965"/>
+    <velocity name="simbot_5_drive_yaw" class="drive" joint="simbot_5_yaw" kv="0.0519347"
+        ctrlrange="-7.5 7.5" forcerange="-0.103986 0.103986"/>
+    <velocity name="beacon_0_drive_x" class="drive" joint="beacon_0_x" kv="25"
+        ctrlrange="-0.3 0.3" forcerange="-2.4525 2.4525"/>
+    <velocity name="beacon_0_drive_y" class="drive" joint="beacon_0_y" kv="25"
+        ctrlrange="-0.3 0.3" forcerange="-2.4525 2.4525"/>
+    <velocity name="beacon_0_drive_yaw" class="drive" joint="beacon_0_yaw" kv="0.0416667"
+        ctrlrange="-7.5 7.5" forcerange="-0.0981 0.0981"/>
+    <velocity name="beacon_1_drive_x" class="drive" joint="beacon_1_x" kv="25"
+        ctrlrange="-0.3 0.3" forcerange="-2.4525 2.4525"/>
+    <velocity name="beacon_1_drive_y" class="drive" joint="beacon_1_y" kv="25"
+        ctrlrange="-0.3 0.3" forcerange="-2.4525 2.4525"/>
+    <velocity name="beacon_1_drive_yaw" class="drive" joint="beacon_1_yaw" kv="0.0416667"
+        ctrlrange="-7.5 7.5" forcerange="-0.0981 0.0981"/>
   </actuator>
 </mujoco>

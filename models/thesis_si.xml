@@ -63,7 +63,6 @@
       <inertial pos="0 0 0.025" mass="0.265" diaginertia="0.000311608 0.000311608 0.000519347"/>
       <site name="simbot_0_left_wheel_contact" class="drive" pos="0 0.04 0"/>
       <site name="simbot_0_right_wheel_contact" class="drive" pos="0 -0.04 0"/>
-      <site name="simbot_0_axle" class="drive" pos="0 0 0"/>
       <geom name="simbot_0_chassis" pos="0 0 0.025" size="0.05 0.05 0.015" material="simbot_blue"/>
       <geom name="simbot_0_left_gripper" class="gripper" pos="0.085 0.027 0.02"
           size="0.035 0.005 0.015"/>
@@ -83,7 +82,6 @@
       <inertial pos="0 0 0.025" mass="0.265" diaginertia="0.000311608 0.000311608 0.000519347"/>
       <site name="simbot_1_left_wheel_contact" class="drive" pos="0 0.04 0"/>
       <site name="simbot_1_right_wheel_contact" class="drive" pos="0 -0.04 0"/>
-      <site name="simbot_1_axle" class="drive" pos="0 0 0"/>
       <geom name="simbot_1_chassis" pos="0 0 0.025" size="0.05 0.05 0.015" material="simbot_blue"/>
       <geom name="simbot_1_left_gripper" class="gripper" pos="0.085 0.027 0.02"
           size="0.035 0.005 0.015"/>
@@ -105,7 +103,6 @@
       <inertial pos="0 0 0.025" mass="0.265" diaginertia="0.000311608 0.000311608 0.000519347"/>
       <site name="simbot_2_left_wheel_contact" class="drive" pos="0 0.04 0"/>
       <site name="simbot_2_right_wheel_contact" class="drive" pos="0 -0.04 0"/>
-      <site name="simbot_2_axle" class="drive" pos="0 0 0"/>
       <geom name="simbot_2_chassis" pos="0 0 0.025" size="0.05 0.05 0.015" material="simbot_blue"/>
       <geom name="simbot_2_left_gripper" class="gripper" pos="0.085 0.027 0.02"
           size="0.035 0.005 0.015"/>
@@ -127,7 +124,6 @@
       <inertial pos="0 0 0.025" mass="0.265" diaginertia="0.000311608 0.000311608 0.000519347"/>
       <site name="simbot_3_left_wheel_contact" class="drive" pos="0 0.04 0"/>
       <site name="simbot_3_right_wheel_contact" class="drive" pos="0 -0.04 0"/>
-      <site name="simbot_3_axle" class="drive" pos="0 0 0"/>
       <geom name="simbot_3_chassis" pos="0 0 0.025" size="0.05 0.05 0.015" material="simbot_blue"/>
       <geom name="simbot_3_left_gripper" class="gripper" pos="0.085 0.027 0.02"
           size="0.035 0.005 0.015"/>
@@ -149,7 +145,6 @@
       <inertial pos="0 0 0.025" mass="0.265" diaginertia="0.000311608 0.000311608 0.000519347"/>
       <site name="simbot_4_left_wheel_contact" class="drive" pos="0 0.04 0"/>
       <site name="simbot_4_right_wheel_contact" class="drive" pos="0 -0.04 0"/>
-      <site name="simbot_4_axle" class="drive" pos="0 0 0"/>
       <geom name="simbot_4_chassis" pos="0 0 0.025" size="0.05 0.05 0.015" material="simbot_blue"/>
       <geom name="simbot_4_left_gripper" class="gripper" pos="0.085 0.027 0.02"
           size="0.035 0.005 0.015"/>
@@ -171,7 +166,6 @@
       <inertial pos="0 0 0.025" mass="0.265" diaginertia="0.000311608 0.000311608 0.000519347"/>
       <site name="simbot_5_left_wheel_contact" class="drive" pos="0 0.04 0"/>
       <site name="simbot_5_right_wheel_contact" class="drive" pos="0 -0.04 0"/>
-      <site name="simbot_5_axle" class="drive" pos="0 0 0"/>
       <geom name="simbot_5_chassis" pos="0 0 0.025" size="0.05 0.05 0.015" material="simbot_blue"/>
       <geom name="simbot_5_left_gripper" class="gripper" pos="0.085 0.027 0.02"
           size="0.035 0.005 0.015"/>
@@ -369,41 +363,41 @@
     </body>
   </worldbody>
   <actuator>
-    <velocity name="simbot_0_left_motor" class="drive" site="simbot_0_left_wheel_contact"
-        kv="13.25" forcerange="-1.29983 1.29983"/>
-    <velocity name="simbot_0_right_motor" class="drive" site="simbot_0_right_wheel_contact"
-        kv="13.25" forcerange="-1.29983 1.29983"/>
-    <velocity name="simbot_0_lateral" class="drive" site="simbot_0_axle" gear="0 1 0 0 0 0"
-        kv="26.5" ctrlrange="0 0" forcerange="-2.59965 2.59965"/>
-    <velocity name="simbot_1_left_motor" class="drive" site="simbot_1_left_wheel_contact"
-        kv="13.25" forcerange="-1.29983 1.29983"/>
-    <velocity name="simbot_1_right_motor" class="drive" site="simbot_1_right_wheel_contact"
-        kv="13.25" forcerange="-1.29983 1.29983"/>
-    <velocity name="simbot_1_lateral" class="drive" site="simbot_1_axle" gear="0 1 0 0 0 0"
-        kv="26.5" ctrlrange="0 0" forcerange="-2.59965 2.59965"/>
-    <velocity name="simbot_2_left_motor" class="drive" site="simbot_2_left_wheel_contact"
-        kv="13.25" forcerange="-1.29983 1.29983"/>
-    <velocity name="simbot_2_right_motor" class="drive" site="simbot_2_right_wheel_contact"
-        kv="13.25" forcerange="-1.29983 1.29983"/>
-    <velocity name="simbot_2_lateral" class="drive" site="simbot_2_axle" gear="0 1 0 0 0 0"
-        kv="26.5" ctrlrange="0 0" forcerange="-2.59965 2.59965"/>
-    <velocity name="simbot_3_left_motor" class="drive" site="simbot_3_left_wheel_contact"
-        kv="13.25" forcerange="-1.29983 1.29983"/>
-    <velocity name="simbot_3_right_motor" class="drive" site="simbot_3_right_wheel_contact"
-        kv="13.25" forcerange="-1.29983 1.29983"/>
-    <velocity name="simbot_3_lateral" class="drive" site="simbot_3_axle" gear="0 1 0 0 0 0"
-        kv="26.5" ctrlrange="0 0" forcerange="-2.59965 2.59965"/>
-    <velocity name="simbot_4_left_motor" class="drive" site="simbot_4_left_wheel_contact"
-        kv="13.25" forcerange="-1.29983 1.29983"/>
-    <velocity name="simbot_4_right_motor" class="drive" site="simbot_4_right_wheel_contact"
-        kv="13.25" forcerange="-1.29983 1.29983"/>
-    <velocity name="simbot_4_lateral" class="drive" site="simbot_4_axle" gear="0 1 0 0 0 0"
-        kv="26.5" ctrlrange="0 0" forcerange="-2.59965 2.59965"/>
-    <velocity name="simbot_5_left_motor" class="drive" site="simbot_5_left_wheel_contact"
-        kv="13.25" forcerange="-1.29983 1.29983"/>
-    <velocity name="simbot_5_right_motor" class="drive" site="simbot_5_right_wheel_contact"
-        kv="13.25" forcerange="-1.29983 1.29983"/>
-    <velocity name="simbot_5_lateral" class="drive" site="simbot_5_axle" gear="0 1 0 0 0 0"
-        kv="26.5" ctrlrange="0 0" forcerange="-2.59965 2.59965"/>
+    <velocity name="simbot_0_drive_x" class="drive" joint="simbot_0_x" kv="26.5"
+        ctrlrange="-0.3 0.3" forcerange="-2.59965 2.59965"/>
+    <velocity name="simbot_0_drive_y" class="drive" joint="simbot_0_y" kv="26.5"
+        ctrlrange="-0.3 0.3" forcerange="-2.59965 2.59965"/>
+    <velocity name="simbot_0_drive_yaw" class="drive" joint="simbot_0_yaw" kv="0.0519347"
+        ctrlrange="-7.5 7.5" forcerange="-0.103986 0.103986"/>
+    <velocity name="simbot_1_drive_x" class="drive" joint="simbot_1_x" kv="26.5"
+        ctrlrange="-0.3 0.3" forcerange="-2.59965 2.59965"/>
+    <velocity name="simbot_1_drive_y" class="drive" joint="simbot_1_y" kv="26.5"
+        ctrlrange="-0.3 0.3" forcerange="-2.59965 2.59965"/>
+    <velocity name="simbot_1_drive_yaw" class="drive" joint="simbot_1_yaw" kv="0.0519347"
+        ctrlrange="-7.5 7.5" forcerange="-0.103986 0.103986"/>
+    <velocity name="simbot_2_drive_x" class="drive" joint="simbot_2_x" kv="26.5"
+        ctrlrange="-0.3 0.3" forcerange="-2.59965 2.59965"/>
+    <velocity name="simbot_2_drive_y" class="drive" joint="simbot_2_y" kv="26.5"
+        ctrlrange="-0.3 0.3" forcerange="-2.59965 2.59965"/>
+    <velocity name="simbot_2_drive_yaw" class="drive" joint="simbot_2_yaw" kv="0.0519347"
+        ctrlrange="-7.5 7.5" forcerange="-0.103986 0.103986"/>
+    <velocity name="simbot_3_drive_x" class="drive" joint="simbot_3_x" kv="26.5"
+        ctrlrange="-0.3 0.3" forcerange="-2.59965 2.59965"/>
+    <velocity name="simbot_3_drive_y" class="drive" joint="simbot_3_y" kv="26.5"
+        ctrlrange="-0.3 0.3" forcerange="-2.59965 2.59965"/>
+    <velocity name="simbot_3_drive_yaw" class="drive" joint="simbot_3_yaw" kv="0.0519347"
+        ctrlrange="-7.5 7.5" forcerange="-0.103986 0.103986"/>
+    <velocity name="simbot_4_drive_x" class="drive" joint="simbot_4_x" kv="26.5"
+        ctrlrange="-0.3 0.3" forcerange="-2.59965 2.59965"/>
+    <velocity name="simbot_4_drive_y" class="drive" joint="simbot_4_y" kv="26.5"
+        ctrlrange="-0.3 0.3" forcerange="-2.59965 2.59965"/>
+    <velocity name="simbot_4_drive_yaw" class="drive" joint="simbot_4_yaw" kv="0.0519347"
+        ctrlrange="-7.5 7.5" forcerange="-0.103986 0.103986"/>
+    <velocity name="simbot_5_drive_x" class="drive" joint="simbot_5_x" kv="26.5"
+        ctrlrange="-0.3 0.3" forcerange="-2.59965 2.59965"/>
+    <velocity name="simbot_5_drive_y" class="drive" joint="simbot_5_y" kv="26.5"
+        ctrlrange="-0.3 0.3" forcerange="-2.59965 2.59965"/>
+    <velocity name="simbot_5_drive_yaw" class="drive" joint="simbot_5_yaw" kv="0.0519347"
+        ctrlrange="-7.5 7.5" forcerange="-0.103986 0.103986"/>
   </actuator>
 </mujoco>

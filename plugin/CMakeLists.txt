@@ -3,6 +3,7 @@
 # (include/forager/plugin.h).
 add_library(forager_plugin SHARED
   src/mujoco_util.cc
+  src/drive.cc
   src/scene_config.cc
   src/world.cc
   src/operator.cc

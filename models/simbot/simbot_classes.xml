@@ -30,7 +30,6 @@
           group="2" density="0" material="tyre_black"/>
     </default>
     <default class="drive">
-      <velocity ctrlrange="-0.3 0.3"/>
       <site type="sphere" size="0.004" group="4"/>
     </default>
     <default class="flat_marker">

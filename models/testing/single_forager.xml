@@ -60,7 +60,6 @@
       <inertial pos="0 0 0.025" mass="0.265" diaginertia="0.000311608 0.000311608 0.000519347"/>
       <site name="simbot_0_left_wheel_contact" class="drive" pos="0 0.04 0"/>
       <site name="simbot_0_right_wheel_contact" class="drive" pos="0 -0.04 0"/>
-      <site name="simbot_0_axle" class="drive" pos="0 0 0"/>
       <geom name="simbot_0_chassis" pos="0 0 0.025" size="0.05 0.05 0.015" material="simbot_blue"/>
       <geom name="simbot_0_left_gripper" class="gripper" pos="0.085 0.027 0.02"
           size="0.035 0.005 0.015"/>
@@ -94,11 +93,11 @@
     </body>
   </worldbody>
   <actuator>
-    <velocity name="simbot_0_left_motor" class="drive" site="simbot_0_left_wheel_contact"
-        kv="13.25" forcerange="-1.29983 1.29983"/>
-    <velocity name="simbot_0_right_motor" class="drive" site="simbot_0_right_wheel_contact"
-        kv="13.25" forcerange="-1.29983 1.29983"/>
-    <velocity name="simbot_0_lateral" class="drive" site="simbot_0_axle" gear="0 1 0 0 0 0"
-        kv="26.5" ctrlrange="0 0" forcerange="-2.59965 2.59965"/>
+    <velocity name="simbot_0_drive_x" class="drive" joint="simbot_0_x" kv="26.5"
+        ctrlrange="-0.3 0.3" forcerange="-2.59965 2.59965"/>
+    <velocity name="simbot_0_drive_y" class="drive" joint="simbot_0_y" kv="26.5"
+        ctrlrange="-0.3 0.3" forcerange="-2.59965 2.59965"/>
+    <velocity name="simbot_0_drive_yaw" class="drive" joint="simbot_0_yaw" kv="0.0519347"
+        ctrlrange="-7.5 7.5" forcerange="-0.103986 0.103986"/>
   </actuator>
 </mujoco>

@@ -274,12 +274,7 @@ bool ReadSceneConfig(const mjModel* m, const std::string& scene_path, SceneConfi
       if (!FindPlanarJoints(m, name, b, &r.qpos_adr, &r.qvel_adr, &problem)) {
         return fail("robot '" + name + "' " + problem);
       }
-      r.left_motor = mj_name2id(m, mjOBJ_ACTUATOR, (name + "_left_motor").c_str());
-      r.right_motor = mj_name2id(m, mjOBJ_ACTUATOR, (name + "_right_motor").c_str());
-      if (r.left_motor < 0 || r.right_motor < 0) {
-        return fail("robot '" + name + "' lacks actuator '" + name +
-                    (r.left_motor < 0 ? "_left_motor'" : "_right_motor'"));
-      }
+      if (!FindDrive(m, name, r.qpos_adr, &r.drive, &problem)) return fail(problem);
       if (r.kind != RobotKind::kBeacon) {
         r.eye_site = mj_name2id(m, mjOBJ_SITE, (name + "_eye").c_str());
         if (r.eye_site < 0) return fail("robot '" + name + "' lacks camera site '" + name + "_eye'");

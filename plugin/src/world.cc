@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "forager/csv.h"
+#include "forager/drive.h"
 #include "forager/spherical_renderer.h"
 #include "forager/text_file.h"
 
@@ -54,9 +55,11 @@ constexpr double kParkingOffset = 1000.0;
 // MuJoCo; writes wheel speeds (m/s) to the wheels' speed servos.
 class SimRobotIo : public RobotIo {
  public:
+  // `wheels` (left, right, m/s) is where the World keeps this robot's command for the drive,
+  // which follows it every physics step (World::ApplyDrives).
   SimRobotIo(const mjModel* m, mjData* d, const RobotSpec& spec,
-             std::function<forager_image()> image)
-      : m_(m), d_(d), spec_(spec), image_(std::move(image)) {}
+             std::function<forager_image()> image, std::array<double, 2>* wheels)
+      : m_(m), d_(d), spec_(spec), image_(std::move(image)), wheels_(wheels) {}
 
   IoStatus Read(forager_observation* obs) override {
     *obs = forager_observation{};
@@ -74,8 +77,7 @@ class SimRobotIo : public RobotIo {
   }
 
   IoStatus Write(const forager_command& cmd) override {
-    d_->ctrl[spec_.left_motor] = cmd.left_mps;
-    d_->ctrl[spec_.right_motor] = cmd.right_mps;
+    *wheels_ = {cmd.left_mps, cmd.right_mps};
     if (spec_.gripper_servo >= 0 && cmd.gripper != FORAGER_GRIPPER_KEEP) {
       // The servo's ctrlrange runs from open (low end) to closed (high end).
       const mjtNum* range = m_->actuator_ctrlrange + 2 * spec_.gripper_servo;
@@ -84,10 +86,7 @@ class SimRobotIo : public RobotIo {
     return IoStatus::kOk;
   }
 
-  void Stop() override {
-    d_->ctrl[spec_.left_motor] = 0;
-    d_->ctrl[spec_.right_motor] = 0;
-  }
+  void Stop() override { *wheels_ = {0, 0}; }
 
   const char* last_error() const override { return ""; }
 
@@ -96,6 +95,7 @@ class SimRobotIo : public RobotIo {
   mjData* d_;
   RobotSpec spec_;
   std::function<forager_image()> image_;
+  std::array<double, 2>* wheels_;
 };
 
 Pose2 BodyPose(const mjData* d, int body) {
@@ -250,10 +250,12 @@ std::unique_ptr<World> World::Create(mjModel* m, mjData* d, const WorldOptions& 
   } else {
     w->blank_image_.assign(static_cast<size_t>(c.camera_width) * c.camera_height * 3, 0);
   }
+  w->wheels_.assign(c.robots.size(), {0.0, 0.0});
+  w->beacon_wheels_.assign(c.beacons.size(), {0.0, 0.0});
   for (size_t i = 0; i < c.robots.size(); ++i) {
     World* self = w.get();
-    w->ios_.push_back(std::make_unique<SimRobotIo>(m, d, c.robots[i],
-                                                   [self, i]() { return self->Image(i); }));
+    w->ios_.push_back(std::make_unique<SimRobotIo>(
+        m, d, c.robots[i], [self, i]() { return self->Image(i); }, &w->wheels_[i]));
   }
 
   // Markers and the puck supply.
@@ -363,8 +365,7 @@ void World::ApplyBeaconMoves() {
         right = -0.5 * kBeaconSpeed;
         break;
     }
-    d_->ctrl[r.left_motor] = left;
-    d_->ctrl[r.right_motor] = right;
+    beacon_wheels_[b] = {left, right};
   }
 }
 
@@ -646,7 +647,17 @@ bool World::ControlIfDue(std::string* error) {
     if (!ControlTick(error)) return false;
     next_tick_ += tick_period_;
   }
+  ApplyDrives();
   return true;
+}
+
+void World::ApplyDrives() {
+  for (size_t i = 0; i < config_.robots.size(); ++i) {
+    SetDriveTargets(m_, d_, config_.robots[i].drive, wheels_[i][0], wheels_[i][1]);
+  }
+  for (size_t b = 0; b < config_.beacons.size(); ++b) {
+    SetDriveTargets(m_, d_, config_.beacons[b].drive, beacon_wheels_[b][0], beacon_wheels_[b][1]);
+  }
 }
 
 bool World::Step(std::string* error) {

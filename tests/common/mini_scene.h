@@ -1,4 +1,4 @@
-// The smallest scene ReadSceneConfig accepts: one planar SimBot with its wheel servos and eye,
+// The smallest scene ReadSceneConfig accepts: one planar SimBot with its drive servos and eye,
 // one planar puck, the nest and source markers. Shared by the tests that feed the scene reader
 // bad input through the library and through `forager run`.
 #ifndef FORAGER_TESTS_COMMON_MINI_SCENE_H_
@@ -8,13 +8,12 @@
 
 namespace forager::testing {
 
-// `custom` goes into <custom> as it is; without `with_right_motor` the robot lacks one of its
-// wheel servos.
-inline std::string MiniScene(const std::string& custom, bool with_right_motor = true) {
-  const std::string right_motor =
-      with_right_motor
-          ? R"(<velocity name="simbot_0_right_motor" site="simbot_0_right_wheel_contact" kv="10"/>)"
-          : "";
+// `custom` goes into <custom> as it is; without `with_yaw_servo` the robot lacks one of its
+// drive servos.
+inline std::string MiniScene(const std::string& custom, bool with_yaw_servo = true) {
+  const std::string yaw_servo =
+      with_yaw_servo ? R"(<velocity name="simbot_0_drive_yaw" joint="simbot_0_yaw" kv="0.05"/>)"
+                     : "";
   return R"(<mujoco model="mini">
   <custom>
     )" + custom + R"(
@@ -40,8 +39,9 @@ inline std::string MiniScene(const std::string& custom, bool with_right_motor = 
     </body>
   </worldbody>
   <actuator>
-    <velocity name="simbot_0_left_motor" site="simbot_0_left_wheel_contact" kv="10"/>
-    )" + right_motor + R"(
+    <velocity name="simbot_0_drive_x" joint="simbot_0_x" kv="20"/>
+    <velocity name="simbot_0_drive_y" joint="simbot_0_y" kv="20"/>
+    )" + yaw_servo + R"(
   </actuator>
 </mujoco>
 )";

@@ -1,7 +1,7 @@
 # Tests of models/: the scenes compile, step cleanly and hold the thesis' numbers, and the
 # committed files are what models/generate.py writes.
 
-forager_add_test(NAME models_scenes_test SOURCES scenes_test.cc LIBS mujoco::mujoco nlohmann_json::nlohmann_json
+forager_add_test(NAME models_scenes_test SOURCES scenes_test.cc LIBS forager_plugin nlohmann_json::nlohmann_json
                  LABELS models)
 
 find_package(Python3 COMPONENTS Interpreter)

@@ -8,6 +8,8 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "forager/drive.h"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -548,8 +550,9 @@ TEST_F(ModelsTest, ThesisSiHasNoBeaconsAndHsiHasGreenAndCyanBeaconBots) {
     EXPECT_EQ(GeomId(hsi.get(), p + "_left_gripper"), -1);
     EXPECT_EQ(GeomId(hsi.get(), p + "_orb"), -1);
     EXPECT_EQ(mj_name2id(hsi.get(), mjOBJ_SITE, (p + "_eye").c_str()), -1);
-    EXPECT_GE(mj_name2id(hsi.get(), mjOBJ_ACTUATOR, (p + "_left_motor").c_str()), 0);
-    EXPECT_GE(mj_name2id(hsi.get(), mjOBJ_ACTUATOR, (p + "_right_motor").c_str()), 0);
+    DriveSpec drive;
+    std::string error;
+    EXPECT_TRUE(FindDrive(hsi.get(), p, 0, &drive, &error)) << error;
     EXPECT_GE(mj_name2id(hsi.get(), mjOBJ_JOINT, (p + "_yaw").c_str()), 0) << "planar";
   }
   // Half the swarm ranks green first, half cyan.
@@ -627,7 +630,7 @@ TEST_P(ModelsBupimoTest,
     EXPECT_NEAR(box[4] - box[1], 0.10, 0.005) << p << " width";
     EXPECT_NEAR(box[5] - box[2], 0.19, 0.005) << p << " height";
     EXPECT_NEAR(box[2], 0.0, 1e-3) << p << " stands on the floor";
-    for (const char* suffix : {"_left_motor", "_right_motor", "_gripper_servo"}) {
+    for (const char* suffix : {"_drive_x", "_drive_y", "_drive_yaw", "_gripper_servo"}) {
       EXPECT_GE(mj_name2id(m.get(), mjOBJ_ACTUATOR, (p + suffix).c_str()), 0) << p << suffix;
     }
     for (int k = 0; k < 4; ++k) {
@@ -678,18 +681,23 @@ TEST_F(ModelsTest, BupimoHsiHasTwoMovableGreenAndCyanBeacons) {
     ASSERT_GE(marker, 0);
     EXPECT_NEAR(HueDistance(GeomHue(m.get(), marker), hues[i]), 0, 8);
     EXPECT_GT(BoxSize(m.get(), marker)[2], 0.05) << "an upright panel";
-    // Moved like a BeaconBot: a planar body with two wheel speed servos (m/s).
+    // Moved like a BeaconBot: a planar body with a differential drive.
     const int yaw = mj_name2id(m.get(), mjOBJ_JOINT, (p + "_yaw").c_str());
     ASSERT_GE(yaw, 0);
     EXPECT_EQ(m->jnt_type[yaw], mjJNT_HINGE);
-    const int left = mj_name2id(m.get(), mjOBJ_ACTUATOR, (p + "_left_motor").c_str());
-    const int right = mj_name2id(m.get(), mjOBJ_ACTUATOR, (p + "_right_motor").c_str());
-    ASSERT_GE(left, 0);
-    ASSERT_GE(right, 0);
-    d->ctrl[left] = d->ctrl[right] = 0.1;
   }
   // Both beacons drive 1 s forwards (west) at 0.1 m/s.
-  for (int k = 0; k < std::lround(1.0 / m->opt.timestep); ++k) mj_step(m.get(), d.get());
+  DriveSpec drives[2];
+  for (int i = 0; i < 2; ++i) {
+    const std::string p = "beacon_" + std::to_string(i);
+    std::string error;
+    const int x = mj_name2id(m.get(), mjOBJ_JOINT, (p + "_x").c_str());
+    ASSERT_TRUE(FindDrive(m.get(), p, m->jnt_qposadr[x], &drives[i], &error)) << error;
+  }
+  for (int k = 0; k < std::lround(1.0 / m->opt.timestep); ++k) {
+    for (const DriveSpec& drive : drives) SetDriveTargets(m.get(), d.get(), drive, 0.1, 0.1);
+    mj_step(m.get(), d.get());
+  }
   for (int i = 0; i < 2; ++i) {
     const int b = BodyId(m.get(), "beacon_" + std::to_string(i));
     EXPECT_NEAR(m->body_pos[3 * b] - d->xpos[3 * b], 0.1, 0.005);
@@ -777,9 +785,9 @@ class ModelsSimBotDriveTest : public ModelsTest {
     d_.reset(mj_makeData(m_.get()));
     body_ = BodyId(m_.get(), "simbot_0");
     qpos_ = m_->jnt_qposadr[mj_name2id(m_.get(), mjOBJ_JOINT, "simbot_0_x")];
-    left_ = mj_name2id(m_.get(), mjOBJ_ACTUATOR, "simbot_0_left_motor");
-    right_ = mj_name2id(m_.get(), mjOBJ_ACTUATOR, "simbot_0_right_motor");
-    ASSERT_TRUE(body_ >= 0 && left_ >= 0 && right_ >= 0);
+    std::string error;
+    ASSERT_TRUE(FindDrive(m_.get(), "simbot_0", qpos_, &drive_, &error)) << error;
+    ASSERT_GE(body_, 0);
     // Clear the floor: every puck far away, in a row.
     for (int j = 0; BodyId(m_.get(), PuckName(j)) >= 0; ++j) PlacePuck(j, 5.0 + 0.2 * j, 5.0);
   }
@@ -830,16 +838,14 @@ class ModelsSimBotDriveTest : public ModelsTest {
     const mjtNum* mat = d_->xmat + 9 * body_;
     return std::atan2(mat[3], mat[0]);
   }
-  // Wheel surface speeds, m/s: the wheels' servos take them as they are.
-  void Drive(double left_mps, double right_mps) {
-    d_->ctrl[left_] = left_mps;
-    d_->ctrl[right_] = right_mps;
-  }
+  // Wheel surface speeds, m/s, which the drive follows every step (forager/drive.h).
+  void Drive(double left_mps, double right_mps) { wheels_ = {left_mps, right_mps}; }
   // Runs `seconds`, adding the heading's change to *turned (unwrapped) when given.
   void Run(double seconds, double* turned = nullptr) {
     const int n = static_cast<int>(std::lround(seconds / m_->opt.timestep));
     double last = Yaw();
     for (int i = 0; i < n; ++i) {
+      SetDriveTargets(m_.get(), d_.get(), drive_, wheels_[0], wheels_[1]);
       mj_step(m_.get(), d_.get());
       if (turned) {
         double step = Yaw() - last;
@@ -858,10 +864,12 @@ class ModelsSimBotDriveTest : public ModelsTest {
 
   ModelPtr m_;
   DataPtr d_;
-  int body_ = -1, qpos_ = -1, left_ = -1, right_ = -1;
+  int body_ = -1, qpos_ = -1;
+  DriveSpec drive_;
+  std::array<double, 2> wheels_ = {0, 0};
 };
 
-TEST_F(ModelsSimBotDriveTest, PlanarRobotWithWheelSpeedServosInMetresPerSecond) {
+TEST_F(ModelsSimBotDriveTest, PlanarRobotWithTractionLimitedDriveServos) {
   // Three joints in the plane, no free joint, nothing touching the floor.
   for (const char* suffix : {"_x", "_y", "_yaw"}) {
     const int j = mj_name2id(m_.get(), mjOBJ_JOINT, (std::string("simbot_0") + suffix).c_str());
@@ -870,15 +878,21 @@ TEST_F(ModelsSimBotDriveTest, PlanarRobotWithWheelSpeedServosInMetresPerSecond) 
   }
   const int floor = GeomId(m_.get(), "floor");
   EXPECT_EQ(m_->geom_contype[floor] | m_->geom_conaffinity[floor], 0);
-  for (int a : {left_, right_}) {
-    EXPECT_EQ(m_->actuator_trntype[a], mjTRN_SITE) << "pushes at the wheel's contact line";
+  EXPECT_NEAR(drive_.track, 0.08, 1e-9) << "the Zumo's 8 cm";
+  const double weight = m_->body_subtreemass[body_] * 9.81;
+  for (int a : {drive_.servo_x, drive_.servo_y, drive_.servo_yaw}) {
+    EXPECT_EQ(m_->actuator_trntype[a], mjTRN_JOINT);
     EXPECT_EQ(m_->actuator_biastype[a], mjBIAS_AFFINE) << "a velocity servo";
-    EXPECT_NEAR(m_->actuator_ctrlrange[2 * a + 1], 0.30, 1e-9) << "twice the cruising speed";
-    EXPECT_NEAR(m_->actuator_ctrlrange[2 * a], -0.30, 1e-9);
-    // Traction-limited: half the robot's weight per wheel.
-    EXPECT_NEAR(m_->actuator_forcerange[2 * a + 1], 0.5 * m_->body_subtreemass[body_] * 9.81,
-                1e-3);
+    // Settles in one 10 ms step: h kv / inertia = 1 (explicit Euler is stable below 2).
+    const int dof = m_->jnt_dofadr[m_->actuator_trnid[2 * a]];
+    const double inertia = a == drive_.servo_yaw ? m_->body_inertia[3 * body_ + 2]
+                                                 : m_->body_subtreemass[body_];
+    EXPECT_NEAR(m_->opt.timestep * m_->actuator_gainprm[10 * a] / inertia, 1.0, 1e-3) << dof;
   }
+  // Twice the cruising speed, traction-limited: the robot's weight (times half the track).
+  EXPECT_NEAR(m_->actuator_ctrlrange[2 * drive_.servo_x + 1], 0.30, 1e-9);
+  EXPECT_NEAR(m_->actuator_forcerange[2 * drive_.servo_x + 1], weight, 1e-3);
+  EXPECT_NEAR(m_->actuator_forcerange[2 * drive_.servo_yaw + 1], weight * 0.04, 1e-4);
 }
 
 TEST_F(ModelsSimBotDriveTest, DrivesStraightWithinOnePercent) {
@@ -1042,11 +1056,7 @@ class ModelsTwoSimBotsTest : public ModelsTest {
     d_->qpos[Q(robot) + 1] = y;
     d_->qpos[Q(robot) + 2] = yaw;
   }
-  void Drive(int robot, double l, double r) {
-    const std::string p = "simbot_" + std::to_string(robot);
-    d_->ctrl[mj_name2id(m_.get(), mjOBJ_ACTUATOR, (p + "_left_motor").c_str())] = l;
-    d_->ctrl[mj_name2id(m_.get(), mjOBJ_ACTUATOR, (p + "_right_motor").c_str())] = r;
-  }
+  void Drive(int robot, double l, double r) { wheels_[robot] = {l, r}; }
   // Puck 0's centre in robot's frame.
   std::array<double, 2> InRobot(int robot) const {
     const mjtNum* p = d_->xpos + 3 * BodyId(m_.get(), PuckName(0));
@@ -1060,11 +1070,22 @@ class ModelsTwoSimBotsTest : public ModelsTest {
     return p[0] > 0.05 && p[0] < 0.12 && std::fabs(p[1]) < 0.025;
   }
   void Run(double seconds) {
+    DriveSpec drives[2];
+    for (int k = 0; k < 2; ++k) {
+      std::string error;
+      ASSERT_TRUE(FindDrive(m_.get(), "simbot_" + std::to_string(k), Q(k), &drives[k], &error));
+    }
     const int n = static_cast<int>(std::lround(seconds / m_->opt.timestep));
-    for (int i = 0; i < n; ++i) mj_step(m_.get(), d_.get());
+    for (int i = 0; i < n; ++i) {
+      for (int k = 0; k < 2; ++k) {
+        SetDriveTargets(m_.get(), d_.get(), drives[k], wheels_[k][0], wheels_[k][1]);
+      }
+      mj_step(m_.get(), d_.get());
+    }
   }
   ModelPtr m_;
   DataPtr d_;
+  std::array<double, 2> wheels_[2] = {{0, 0}, {0, 0}};
 };
 
 TEST_F(ModelsTwoSimBotsTest, AHeldPuckStaysWithItsRobotWhenAnotherRobotBumpsIntoIt) {

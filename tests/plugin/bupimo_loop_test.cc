@@ -75,10 +75,10 @@ TEST(BupimoLoopTest, OneBupimoPicksAtTheSourceAndDepositsAtTheNest) {
     if (trace && d->time >= next_trace) {
       next_trace += std::atof(std::getenv("FORAGER_TEST_TRACE"));
       const auto& r = world->config().robots[0];
-      std::printf("t %6.1f pos (%.3f, %.3f) heading %.0f deg, ctrl %.2f %.2f, proximity", d->time,
-                  d->xpos[3 * body], d->xpos[3 * body + 1],
+      std::printf("t %6.1f pos (%.3f, %.3f) heading %.0f deg, drive %.2f %.2f %.2f, proximity",
+                  d->time, d->xpos[3 * body], d->xpos[3 * body + 1],
                   std::atan2(d->xmat[9 * body + 3], d->xmat[9 * body]) * 180 / kPi,
-                  d->ctrl[r.left_motor], d->ctrl[r.right_motor]);
+                  d->ctrl[r.drive.servo_x], d->ctrl[r.drive.servo_y], d->ctrl[r.drive.servo_yaw]);
       for (int s : r.proximity_sensors) std::printf(" %.3f", d->sensordata[m->sensor_adr[s]]);
       std::printf("\n");
     }

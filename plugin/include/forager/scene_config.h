@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "forager/drive.h"
 #include "forager/spherical_renderer.h"
 
 namespace forager {
@@ -29,8 +30,7 @@ struct RobotSpec {
   int body = -1;          // body id
   int qpos_adr = -1;      // address of the planar joints' 3 qpos: x, y (m), heading (rad)
   int qvel_adr = -1;      // address of their 3 dofs
-  int left_motor = -1;    // wheel speed servos (ctrl: surface speed, m/s)
-  int right_motor = -1;
+  DriveSpec drive;        // the drive's servos and track (forager/drive.h)
   int gripper_servo = -1;  // Bupimo only, else -1
   int eye_site = -1;       // camera robots only, else -1
   std::vector<int> proximity_sensors;  // Bupimo rangefinders, sensor ids

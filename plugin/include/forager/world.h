@@ -102,8 +102,9 @@ class World {
   // Returns false on a failure (message in *error); the run must then stop.
   bool Step(std::string* error);
 
-  // Runs a control tick if one is due at d->time (what Step does before mj_step). For hosts
-  // that call mj_step themselves, e.g. through mjcb_control.
+  // Runs a control tick if one is due at d->time, then sets the drives' targets for this
+  // physics step (what Step does before mj_step). For hosts that call mj_step themselves, e.g.
+  // through mjcb_control: call it before every step.
   bool ControlIfDue(std::string* error);
   // Puts parked and cleared pucks back on their parking poses, at rest (what Step does after
   // mj_step). Hosts that call mj_step themselves call it every step, e.g. from mjcb_control.
@@ -167,6 +168,10 @@ class World {
   void RestoreSource();  // after RemoveSource, when a returned puck refills the source
   double source_marker_z_ = 0;
   void ApplyBeaconMoves();
+  // The drives follow the wheel commands every physics step (forager/drive.h).
+  void ApplyDrives();
+  std::vector<std::array<double, 2>> wheels_;         // robots' (left, right), m/s
+  std::vector<std::array<double, 2>> beacon_wheels_;  // beacons' (left, right), m/s
   void WriteEvents(int robot, const forager_command& cmd);
   bool PuckInGripper(int puck, int robot) const;
 
