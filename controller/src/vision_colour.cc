@@ -246,12 +246,19 @@ void ColourClassifier::ClassifyColourImpl(const cv::Mat& image, cv::Mat* labels,
     const uint8_t* p = image.ptr<uint8_t>(y);
     uint16_t* l = labels->ptr<uint16_t>(y);
     uint16_t any = 0;
+    uint32_t run_key = 0;  // no pixel's key (bit 24 is always set)
+    uint16_t run_label = 0;
     for (int x = 0; x < cols; ++x, p += 3) {
       const int r = p[kBgr ? 2 : 0];
       const int g = p[1];
       const int b = p[kBgr ? 0 : 2];
       const uint32_t key = (1u << 24) | (static_cast<uint32_t>(r) << 16) |
                            (static_cast<uint32_t>(g) << 8) | static_cast<uint32_t>(b);
+      // Runs of one colour along a row (sky, floor, walls, bodies) need no lookup at all.
+      if (key == run_key) {
+        l[x] = run_label;
+        continue;
+      }
       const uint32_t slot = (key * 2654435761u) >> (32 - kMemoBits);
       uint16_t label;
       if (memo_key[slot] == key) {
@@ -268,6 +275,8 @@ void ColourClassifier::ClassifyColourImpl(const cv::Mat& image, cv::Mat* labels,
       }
       l[x] = label;
       any |= label;
+      run_key = key;
+      run_label = label;
     }
     while (any != 0) {
       const int k = __builtin_ctz(any);
