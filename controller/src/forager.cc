@@ -303,8 +303,15 @@ Command Forager::Step(double time_s, const Percept& percept, const Sensors& sens
     // Algorithm 5.4 lines 18-26 (only reached under HSI with a known beacon in view).
     motion = FollowBeacon(beacon);
     decision_.beacon = beacon_colour;
-    SetBehaviour(time_s, Behaviour::kFollowBeacon, Event::kFollowBeacon, beacon_colour, false,
-                 &out);
+    if (decision_.at_beacon) {
+      // Close enough, it wanders around its beacon (Algorithm 5.4), and that is wandering
+      // (thesis 6.5: "the wander behaviour is triggered for agents close enough to the
+      // beacon"): logged as such, with the beacon's colour.
+      SetBehaviour(time_s, Behaviour::kWander, wander_event, beacon_colour, false, &out);
+    } else {
+      SetBehaviour(time_s, Behaviour::kFollowBeacon, Event::kFollowBeacon, beacon_colour, false,
+                   &out);
+    }
   } else {
     // Every remaining case of Algorithm 5.3 lines 18-25 is a wander.
     motion = Wander();

@@ -597,6 +597,30 @@ TEST(BeaconTest, FollowsTheVisibleBeaconHighestOnItsList) {
   EXPECT_MOTION(g, c, Motion::kTurnRight);  // cyan is to the right
 }
 
+// Algorithm 5.4 and thesis 6.5: a robot close enough to its beacon wanders around it, and the
+// log says wandering (with the beacon's colour), not following.
+TEST(BeaconTest, WanderingByItsBeaconIsLoggedAsWandering) {
+  BehaviourParams p = TestParams();
+  Forager f(p, 1);  // {green, cyan}
+  const double near = 0.9 * p.at_beacon_distance, far = 1.5 * p.at_beacon_distance;
+  Command c = f.Step(0, Beacons({{"green", At(0.2, far)}}), Sensors());
+  ASSERT_NE(BehaviourEvent(c), nullptr);
+  EXPECT_EQ(BehaviourEvent(c)->kind, Event::kFollowBeacon);
+  c = f.Step(kTick, Beacons({{"green", At(0.2, near)}}), Sensors());
+  ASSERT_NE(BehaviourEvent(c), nullptr);
+  EXPECT_EQ(BehaviourEvent(c)->kind, Event::kWanderWithoutPuck);
+  EXPECT_EQ(BehaviourEvent(c)->detail, "green");
+  EXPECT_EQ(f.last_decision().behaviour, Behaviour::kWander);
+  EXPECT_TRUE(f.last_decision().at_beacon);
+  EXPECT_FALSE(IsActive(BehaviourEvent(c)->kind)) << "wandering is not active time";
+  // Still there next tick: no new event; away again: following.
+  c = f.Step(2 * kTick, Beacons({{"green", At(-0.3, near)}}), Sensors());
+  EXPECT_EQ(BehaviourEvent(c), nullptr);
+  c = f.Step(3 * kTick, Beacons({{"green", At(0.2, far)}}), Sensors());
+  ASSERT_NE(BehaviourEvent(c), nullptr);
+  EXPECT_EQ(BehaviourEvent(c)->kind, Event::kFollowBeacon);
+}
+
 TEST(BeaconTest, ThreeColoursAndSwitchingEmitsANewEvent) {
   BehaviourParams p = TestParams();
   p.priorities = {"green", "cyan", "magenta"};
@@ -623,13 +647,14 @@ TEST(BeaconTest, ThreeColoursAndSwitchingEmitsANewEvent) {
 TEST(BeaconTest, AtTheBeaconWandersAroundIt) {
   Forager f(TestParams(), 9);
   f.Step(0, Beacons({{"green", At(0.0, 0.47)}}), Sensors());
-  // Closer than at_beacon_distance (0.43): Algorithm 5.2 around it, still following it.
+  // Closer than at_beacon_distance (0.43): Algorithm 5.2 around it, logged once as wandering.
   for (int i = 1; i < 10; ++i) {
     Command c = f.Step(i * kTick, Beacons({{"green", At(2.0, 0.40)}}), Sensors());
-    EXPECT_TRUE(c.events.empty());
+    EXPECT_EQ(c.events.size(), i == 1 ? 1u : 0u) << i;
     const Decision& d = f.last_decision();
-    EXPECT_EQ(d.behaviour, Behaviour::kFollowBeacon);
+    EXPECT_EQ(d.behaviour, Behaviour::kWander);
     EXPECT_TRUE(d.at_beacon);
+    EXPECT_EQ(d.beacon, "green");
     const Motion want[] = {Motion::kTurnLeft, Motion::kTurnRight, Motion::kForwards};
     EXPECT_MOTION(f, c, want[d.wander_number]);
   }
