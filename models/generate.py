@@ -42,10 +42,9 @@ THESIS_BAR_T = 0.01         # blue bar thickness (ours), inside the 5 m square
 THESIS_NEST_FROM_WALL = 0.25
 THESIS_SOURCE_FROM_WALL = 0.50
 FLAT_MARKER = 0.05          # nest and source markers are 5 cm x 5 cm
-# Their thickness (ours): 1 cm, as the thesis' beacon markers. Chosen by measurement so that
-# they are seen from the thesis' 100-150 cm at our 128 px cube faces (`forager bench --mode
-# markers`): every azimuth up to 1.0 m, some up to 2 m. At 2 mm they were reliable to 0.5 m
-# only, because a flat marker's image height falls with the square of its distance.
+# Their thickness (ours): 1 cm, as the thesis' beacon markers; at 2 mm they were reliable only
+# to 0.5 m at our 128 px cube faces (a flat marker's image height falls with the square of its
+# distance). Their sighting range is the thesis' (THESIS_SIGHTING below, models/README.md).
 FLAT_MARKER_T = 0.01
 
 # Puck (ours: the thesis gives no size). Fits between the gripper cuboids with 2 mm each side
@@ -425,6 +424,15 @@ def square_walls(inner, wall_h, wall_t, wall_mat, name='wall', cls='arena', inse
 
 # The cameras' far distance (forager_camera_far): nothing farther is drawn.
 CAMERA_FAR = 3.0
+# Sighting ranges (thesis 5.3.1.1; `forager_camera_sighting`): the flat 5 x 5 cm nest and source
+# markers "to reduce their detection range", an "implicit detection range of 100-150 cm"; the
+# beacons' markers are seen from 150 to 175 cm. Measured end to end (`forager bench --mode
+# markers`): without a limit the 1 cm markers are detected from some poses at 1.75 to 3 m,
+# because whether a marker a pixel tall covers a pixel centre depends on the centimetre; with
+# it, in none beyond the thesis' upper ends. Nearer, the camera and vision alone decide.
+def thesis_sighting(beacons):
+  return 'nest_marker 1.5 source_marker 1.5' + (' beacon_*_marker 1.75' if beacons else '')
+
 
 
 def floor_geom(half_arena, mat='floor_grey'):
@@ -729,7 +737,8 @@ def thesis_scene(model, hsi):
     world.append(puck(j, source[0] + dx, source[1] + dy, 'puck_red'))
   world += parked_row(3, 27, -side / 2 - 3.25, -1.3, 'puck_red')
   texts = [('forager_profile', 'simbot'), ('forager_params', 'params/simbot.json'),
-           ('forager_operator', 'scripted' if hsi else 'none')]
+           ('forager_operator', 'scripted' if hsi else 'none'),
+           ('forager_camera_sighting', thesis_sighting(hsi))]
   if hsi:
     for i in range(n_robots):
       texts.append(('forager_priority_simbot_%d' % i,
@@ -885,7 +894,7 @@ def testing_single_forager():
        ('forager_nest_radius', 0.35), ('forager_control_hz', 10),
        ('forager_camera', (512, 256, 360, 60, 128)), ('forager_camera_far', CAMERA_FAR)],
       [('forager_profile', 'simbot'), ('forager_params', '../params/simbot.json'),
-       ('forager_operator', 'none')])
+       ('forager_operator', 'none'), ('forager_camera_sighting', thesis_sighting(False))])
   header = [
       'Test scene: a 2 m thesis-style arena, one SimBot at (0.2, 0) facing the source,',
       'nest at (%g, %g), source at (%g, %g), 3 pucks next to the source.' % (nest + source),
@@ -916,7 +925,7 @@ def testing_split():
        ('forager_nest_radius', 0.35), ('forager_control_hz', 10),
        ('forager_camera', (512, 256, 360, 60, 128)), ('forager_camera_far', CAMERA_FAR)],
       [('forager_profile', 'simbot'), ('forager_params', '../params/simbot.json'),
-       ('forager_operator', 'none'),
+       ('forager_operator', 'none'), ('forager_camera_sighting', thesis_sighting(True)),
        ('forager_priority_simbot_0', 'green,cyan'), ('forager_priority_simbot_1', 'cyan,green')])
   header = [
       'Test scene: the thesis arena with two SimBots at (0, -0.15) facing north and (0, 0.15)',

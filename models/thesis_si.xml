@@ -26,6 +26,7 @@
     <text name="forager_profile" data="simbot"/>
     <text name="forager_params" data="params/simbot.json"/>
     <text name="forager_operator" data="none"/>
+    <text name="forager_camera_sighting" data="nest_marker 1.5 source_marker 1.5"/>
   </custom>
   <worldbody>
     <!-- Arena (thesis 5.3.1.1): 5 m x 5 m floor; walls 10 cm high outside it; a 5 cm high blue

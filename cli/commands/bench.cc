@@ -36,6 +36,7 @@
 
 #include "command.h"
 #include "files.h"
+#include "forager/marker_sweep.h"
 #include "forager/mujoco_util.h"
 #include "forager/scene_config.h"
 #include "forager/operator.h"
@@ -406,67 +407,33 @@ int BenchCameraInto(const BenchArgs& a, BenchScene& b, CameraSummary* summary) {
   return kExitOk;
 }
 
-// How far a flat floor marker stays visible: the scene's nest marker (5 x 5 cm, flat) moved
-// along the floor in front of the first camera robot, parked in open floor, and its pixels
-// counted in the robot's image (yellow: R, G > 150, B < 100).
+// How far the robots see the markers, end to end (forager/marker_sweep.h): each marker at
+// each distance in 16 poses round the first camera robot, through the renderer and the vision;
+// a table of the share of poses in which it is detected.
 int BenchMarkers(const BenchArgs& a, BenchScene& b) {
-  const SceneConfig& c = b.config;
-  if (c.nest_geom < 0) throw BadInput(a.scene + ": no nest_marker geom to move");
-  const CameraConfig cam = CameraFromScene(c, a.face_size);
+  MarkerSweepOptions o;
+  o.face_size = a.face_size;
+  std::vector<MarkerSighting> sightings;
   std::string error;
-  auto r = SphericalRenderer::Create(b.m.get(), {c.robots[0].name}, cam, &error);
-  if (!r) throw BadInput(a.scene + ": camera: " + error);
-  mjModel* m = b.m.get();
-  DataPtr d(mj_makeData(m));
-  // The robot 30 cm inside the south wall's bar, looking north along the arena.
-  double lo_y = 1e9;
-  for (int g = 0; g < m->ngeom; ++g) {
-    const char* n = mj_id2name(m, mjOBJ_GEOM, g);
-    if (n && std::strncmp(n, "bar_", 4) == 0) lo_y = std::min(lo_y, m->geom_pos[3 * g + 1]);
+  if (!SweepMarkers(b.m.get(), b.config, o, &sightings, &error)) {
+    throw BadInput(a.scene + ": " + error);
   }
-  if (lo_y > 1e8) lo_y = -1.0;
-  mjtNum* q = d->qpos + c.robots[0].qpos_adr;
-  q[0] = 0, q[1] = lo_y + 0.3, q[2] = 2 * kPiOver4;  // facing north
-  mj_forward(m, d.get());
-  const int eye = mj_name2id(m, mjOBJ_SITE, (c.robots[0].name + "_eye").c_str());
-  const double ex = d->site_xpos[3 * eye], ey = d->site_xpos[3 * eye + 1];
-  const double eye_h = d->site_xpos[3 * eye + 2] - m->geom_pos[3 * c.nest_geom + 2];
-  const double saved[3] = {m->geom_pos[3 * c.nest_geom], m->geom_pos[3 * c.nest_geom + 1],
-                           m->geom_pos[3 * c.nest_geom + 2]};
-  std::printf("%s: %s's eye %.1f cm above the marker, %d x %d px image, %d px faces\n",
-              a.scene.c_str(), c.robots[0].name.c_str(), 100 * eye_h, cam.width, cam.height,
-              cam.face_size);
-  std::printf("yellow pixels of the 5 x 5 cm flat marker at each distance (min / mean / max over"
-              " azimuths 0, 15, 30, 45 deg and 5 offsets of 1 cm)\n");
-  std::printf("  %8s %6s %7s %6s\n", "dist m", "min", "mean", "max");
-  double reliable = 0, seen = 0;
-  bool all_so_far = true;
-  for (double dist = 0.2; dist <= 2.0 + 1e-9; dist += 0.1) {
-    int lo = 1 << 30, hi = 0, sum = 0, n = 0;
-    for (double az : {0.0, 15.0, 30.0, 45.0}) {
-      for (int k = 0; k < 5; ++k) {
-        const double dd = dist + 0.01 * (k - 2);
-        const double th = (90 + az) * kPi / 180;
-        m->geom_pos[3 * c.nest_geom] = ex + dd * std::cos(th);
-        m->geom_pos[3 * c.nest_geom + 1] = ey + dd * std::sin(th);
-        mj_forward(m, d.get());
-        if (!r->Render(m, d.get(), &error)) throw std::runtime_error(error);
-        const uint8_t* img = r->Image(0);
-        int count = 0;
-        for (size_t i = 0; i < static_cast<size_t>(cam.width) * cam.height * 3; i += 3) {
-          count += img[i] > 150 && img[i + 1] > 150 && img[i + 2] < 100;
-        }
-        lo = std::min(lo, count), hi = std::max(hi, count), sum += count, ++n;
-      }
+  std::printf("%s: markers detected by %s's camera and vision (share of %d poses: %zu "
+              "directions x %zu marker turns x %zu distance offsets) at each distance from its "
+              "eye\n",
+              a.scene.c_str(), b.config.robots[0].name.c_str(),
+              sightings.empty() ? 0 : sightings[0].poses, o.bearings_deg.size(),
+              o.marker_turns_deg.size(), o.distance_offsets.size());
+  std::printf("  %-10s %-8s", "marker", "colour");
+  for (double dist : o.distances) std::printf(" %5.2fm", dist);
+  std::printf("\n");
+  for (const MarkerSighting& s : sightings) {
+    std::printf("  %-10s %-8s", s.marker.c_str(), s.colour.c_str());
+    for (size_t k = 0; k < s.distances.size(); ++k) {
+      std::printf(" %5.0f%%", 100.0 * s.seen[k] / std::max(1, s.poses));
     }
-    std::printf("  %8.2f %6d %7.1f %6d\n", dist, lo, double(sum) / n, hi);
-    all_so_far = all_so_far && lo >= 1;
-    if (all_so_far) reliable = dist;
-    if (hi >= 1) seen = dist;
+    std::printf("\n");
   }
-  for (int k = 0; k < 3; ++k) m->geom_pos[3 * c.nest_geom + k] = saved[k];
-  std::printf("covers >= 1 output pixel at every azimuth and offset up to %.2f m; at some up to "
-              "%.2f m\n", reliable, seen);
   return kExitOk;
 }
 

@@ -28,6 +28,8 @@
     <text name="forager_profile" data="simbot"/>
     <text name="forager_params" data="../params/simbot.json"/>
     <text name="forager_operator" data="none"/>
+    <text name="forager_camera_sighting"
+        data="nest_marker 1.5 source_marker 1.5 beacon_*_marker 1.75"/>
     <text name="forager_priority_simbot_0" data="green,cyan"/>
     <text name="forager_priority_simbot_1" data="cyan,green"/>
   </custom>

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <regex>
 #include <sstream>
 
@@ -107,6 +108,7 @@ CameraConfig SceneCameraConfig(const SceneConfig& c) {
   cam.far = c.camera_far;
   cam.mesh_slices = c.camera_mesh_slices;
   cam.mesh_stacks = c.camera_mesh_stacks;
+  cam.sighting = c.camera_sighting;
   if (c.camera_doughnut) {
     cam.projection = Projection::kDoughnut;
     cam.doughnut = c.doughnut;
@@ -121,7 +123,7 @@ const std::vector<std::string>& KnownSceneKeys() {
       "forager_nest_clear_after",
       "forager_camera",          "forager_camera_far",  "forager_profile",
       "forager_params",          "forager_operator",    "forager_camera_doughnut",
-      "forager_camera_tessellation"};
+      "forager_camera_tessellation", "forager_camera_sighting"};
   return keys;
 }
 
@@ -224,6 +226,28 @@ bool ReadSceneConfig(const mjModel* m, const std::string& scene_path, SceneConfi
       params_rel = value;
     } else if (key == "forager_operator") {
       c.operator_spec = value;
+    } else if (key == "forager_camera_sighting") {
+      // "NAME RANGE NAME RANGE ...": geoms whose name matches NAME (one '*' stands for any
+      // text) are drawn by the robots' cameras only within RANGE m of the eye.
+      std::istringstream in(value);
+      std::string name, range_text;
+      while (in >> name) {
+        if (!(in >> range_text)) {
+          return fail(key + ": '" + name + "' has no range (expected NAME RANGE pairs)");
+        }
+        char* end = nullptr;
+        const double range = std::strtod(range_text.c_str(), &end);
+        if (end == range_text.c_str() || *end != '\0' || !(range > 0) || !std::isfinite(range)) {
+          return fail(key + ": range of '" + name + "' must be a number of metres > 0, found '" +
+                      range_text + "'");
+        }
+        bool matched = false;
+        for (int g = 0; g < m->ngeom && !matched; ++g) {
+          matched = NameMatchesPattern(Name(m, m->name_geomadr[g]), name);
+        }
+        if (!matched) return fail(key + ": no geom is named like '" + name + "'");
+        c.camera_sighting.push_back({name, range});
+      }
     } else if (key.rfind(kPriorityPrefix, 0) == 0) {
       priority_texts[key.substr(std::string(kPriorityPrefix).size())] = value;
     } else {

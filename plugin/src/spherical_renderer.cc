@@ -81,6 +81,14 @@ struct SphericalRenderer::LayerGl {
   }
 };
 
+bool NameMatchesPattern(const std::string& name, const std::string& pattern) {
+  const size_t star = pattern.find('*');
+  if (star == std::string::npos) return name == pattern;
+  const std::string head = pattern.substr(0, star), tail = pattern.substr(star + 1);
+  return name.size() >= head.size() + tail.size() && name.compare(0, head.size(), head) == 0 &&
+         name.compare(name.size() - tail.size(), tail.size(), tail) == 0;
+}
+
 SphericalRenderer::SphericalRenderer(const CameraConfig& config, SphericalMap map)
     : config_(config), map_(std::move(map)) {
   mjv_defaultScene(&scn_);
@@ -186,6 +194,15 @@ std::unique_ptr<SphericalRenderer> SphericalRenderer::Create(
   };
   r->geom_hidden_for_.resize(m->ngeom);
   for (int g = 0; g < m->ngeom; ++g) r->geom_hidden_for_[g] = owner_of(mjOBJ_GEOM, g, m->geom_bodyid[g]);
+  r->geom_far_.assign(m->ngeom, static_cast<float>(config.far));
+  for (int g = 0; g < m->ngeom; ++g) {
+    const std::string name = NameOf(m, mjOBJ_GEOM, g);
+    for (const SightingRange& s : config.sighting) {
+      if (!NameMatchesPattern(name, s.pattern)) continue;
+      r->geom_far_[g] = static_cast<float>(std::min(s.range, config.far));
+      break;
+    }
+  }
   r->site_hidden_for_.resize(m->nsite);
   for (int s = 0; s < m->nsite; ++s) r->site_hidden_for_[s] = owner_of(mjOBJ_SITE, s, m->site_bodyid[s]);
 
@@ -435,8 +452,10 @@ void SphericalRenderer::ComputeBounds(const mjModel* m) {
         break;
     }
     b.hidden_for = -1;
+    b.far = static_cast<float>(config_.far);
     if (g.objtype == mjOBJ_GEOM && g.objid >= 0 && g.objid < static_cast<int>(geom_hidden_for_.size())) {
       b.hidden_for = geom_hidden_for_[g.objid];
+      b.far = geom_far_[g.objid];
     } else if (g.objtype == mjOBJ_SITE && g.objid >= 0 &&
                g.objid < static_cast<int>(site_hidden_for_.size())) {
       b.hidden_for = site_hidden_for_[g.objid];
@@ -460,7 +479,7 @@ int SphericalRenderer::SelectGeoms(int robot, const float eye[3], const float ro
   const float l = static_cast<float>(w.left), r = static_cast<float>(w.right);
   const float b = static_cast<float>(w.bottom), t = static_cast<float>(w.top);
   const float planes[4][3] = {{1, 0, -l}, {-1, 0, r}, {0, 1, -b}, {0, -1, t}};
-  const float near = static_cast<float>(config_.near), far = static_cast<float>(config_.far);
+  const float near = static_cast<float>(config_.near);
 
   int count = 0;
   float max_extent = 0;
@@ -482,7 +501,7 @@ int SphericalRenderer::SelectGeoms(int robot, const float eye[3], const float ro
       } else {
         near_dist = dist - g.radius;
       }
-      if (near_dist > far) continue;
+      if (near_dist > g.far) continue;
 
       // Outside the face's frustum: wholly behind one of its five planes.
       const float p[3] = {Dot3(v, rw), Dot3(v, uw), Dot3(v, fw)};

@@ -345,7 +345,6 @@ void World::CommandBeacon(int beacon, BeaconMove move) {
 
 void World::ApplyBeaconMoves() {
   for (size_t b = 0; b < config_.beacons.size(); ++b) {
-    const RobotSpec& r = config_.beacons[b];
     double left = 0, right = 0;
     switch (beacon_moves_[b]) {
       case BeaconMove::kStop:

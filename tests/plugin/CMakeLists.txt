@@ -38,3 +38,7 @@ set_tests_properties(plugin_c_host PROPERTIES LABELS "plugin;egl" TIMEOUT 300
 
 # The scene's <custom> reader on what its fuzzer found (tests/fuzz/fuzz_scene_custom.cc).
 forager_add_test(NAME plugin_scene_config_test SOURCES scene_config_test.cc LIBS forager_plugin)
+
+# The thesis' sighting ranges through the renderer and the vision (forager bench --mode markers).
+forager_add_test(NAME plugin_marker_sweep_test SOURCES marker_sweep_test.cc LIBS forager_plugin
+                 LABELS plugin egl)

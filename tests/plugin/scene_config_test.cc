@@ -57,5 +57,32 @@ TEST(SceneConfigTest, TessellationPastIntIsRefused) {
             "stacks 2 to 1000)");
 }
 
+// `forager_camera_sighting`: NAME RANGE pairs; a name must match a geom, a range be > 0.
+TEST(SceneConfigTest, SightingRangesAreReadAndBadOnesNamed) {
+  std::string error;
+  ModelPtr m = LoadModelFromString(
+      Scene(std::string(kOneOfEach) +
+            R"(<text name="forager_camera_sighting" data="nest_marker 1.5 *_marker 1.75"/>)"),
+      "scene_config_test", &error);
+  ASSERT_TRUE(m) << error;
+  SceneConfig c;
+  ASSERT_TRUE(ReadSceneConfig(m.get(), "scene.xml", &c, &error)) << error;
+  ASSERT_EQ(c.camera_sighting.size(), 2u);
+  EXPECT_EQ(c.camera_sighting[1].pattern, "*_marker");
+  EXPECT_DOUBLE_EQ(c.camera_sighting[1].range, 1.75);
+  EXPECT_EQ(SceneCameraConfig(c).sighting.size(), 2u);
+  EXPECT_TRUE(NameMatchesPattern("beacon_3_marker", "beacon_*_marker"));
+  EXPECT_FALSE(NameMatchesPattern("beacon_3_chassis", "beacon_*_marker"));
+  const auto with = [&](const std::string& data) {
+    return Read(std::string(kOneOfEach) + R"(<text name="forager_camera_sighting" data=")" +
+                data + R"("/>)");
+  };
+  EXPECT_NE(with("nest_markr 1.5").find("no geom is named like 'nest_markr'"),
+            std::string::npos);
+  EXPECT_NE(with("nest_marker -1").find("range of 'nest_marker'"), std::string::npos);
+  EXPECT_NE(with("nest_marker nan").find("range of 'nest_marker'"), std::string::npos);
+  EXPECT_NE(with("nest_marker").find("'nest_marker' has no range"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace forager

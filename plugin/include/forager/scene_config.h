@@ -63,6 +63,8 @@ struct SceneConfig {
   double camera_vfov_deg = 60;
   int camera_face_size = 128;
   double camera_far = 3.0;  // m
+  // `forager_camera_sighting`: geoms drawn only within a range (CameraConfig::sighting).
+  std::vector<SightingRange> camera_sighting;
   int camera_mesh_slices = 8;  // `forager_camera_tessellation`: see CameraConfig
   int camera_mesh_stacks = 2;
   // `forager_camera_doughnut` (cx cy inner_radius outer_radius elev_inner elev_outer): when

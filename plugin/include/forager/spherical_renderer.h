@@ -31,6 +31,17 @@ namespace forager {
 
 class EglContext;
 
+// True if `name` matches `pattern`, in which one '*' stands for any text (possibly none).
+bool NameMatchesPattern(const std::string& name, const std::string& pattern);
+
+// A sighting range: the cameras draw geoms named like `pattern` (NameMatchesPattern) only
+// within `range` m of the eye (nearest point of the geom), whatever `far` says. The scene's
+// `forager_camera_sighting` (docs/CONVENTIONS.md).
+struct SightingRange {
+  std::string pattern;
+  double range = 0;
+};
+
 // One spherical camera configuration, the same for every robot. The first five fields are
 // the scene's `forager_camera` field, `far` is `forager_camera_far` (docs/CONVENTIONS.md).
 struct CameraConfig {
@@ -40,6 +51,9 @@ struct CameraConfig {
   double vfov_deg = 60;   // vertical field of view, degrees, (0, 180)
   int face_size = 128;    // cube-face width (90 degrees), pixels
   double far = 3.0;       // m: geoms whose nearest point is farther than this are not drawn
+  // Shorter ranges for some geoms (the thesis' flat markers and beacon markers, 5.3.1.1); the
+  // first matching pattern wins.
+  std::vector<SightingRange> sighting;
   double near = 0.01;     // m: near clipping distance from the eye (> 0)
   bool mirror = true;     // true: the robot's right appears on the image's left (V-REP)
   Interpolation interpolation = Interpolation::kNearest;
@@ -167,6 +181,7 @@ class SphericalRenderer {
     bool infinite;     // planes: never culled
     bool ground;       // a plane facing up (+z): the floor
     int hidden_for;    // robot index whose own faces leave it out, or -1
+    float far;         // drawn only within this distance (CameraConfig far or sighting)
   };
 
   SphericalRenderer(const CameraConfig& config, SphericalMap map);
@@ -209,6 +224,7 @@ class SphericalRenderer {
   // Per model geom / site id: robot whose own image leaves it out, or -1.
   std::vector<int> geom_hidden_for_;
   std::vector<int> site_hidden_for_;
+  std::vector<float> geom_far_;  // per model geom: its draw distance (far, or its sighting)
   std::vector<Bound> bounds_;
   std::vector<mjvGeom> face_geoms_;  // the geoms of the face being drawn
   int atlas_width_ = 0;
