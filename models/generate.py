@@ -44,7 +44,7 @@ THESIS_SOURCE_FROM_WALL = 0.50
 FLAT_MARKER = 0.05          # nest and source markers are 5 cm x 5 cm
 # Their thickness (ours): 1 cm, as the thesis' beacon markers; at 2 mm they were reliable only
 # to 0.5 m at our 128 px cube faces (a flat marker's image height falls with the square of its
-# distance). Their sighting range is the thesis' (THESIS_SIGHTING below, models/README.md).
+# distance). Their sighting range is the thesis' (thesis_sighting() below, models/README.md).
 FLAT_MARKER_T = 0.01
 
 # Puck (ours: the thesis gives no size). Fits between the gripper cuboids with 2 mm each side
