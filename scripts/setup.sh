@@ -1,12 +1,15 @@
 #!/usr/bin/env bash
 # Installs every Debian package the project needs (build, tests, report, viewer).
 # Idempotent: packages already present are left alone. Needs root (or sudo).
+# The list is complete for a minimal Debian bookworm (debootstrap --variant=minbase):
+# scripts/fresh_machine_check.sh proves it by running the README's two commands in one.
+# libopengl-dev: GLVND's libOpenGL.so, which CMake's FindOpenGL needs for OpenGL::OpenGL.
 set -euo pipefail
 
 PACKAGES=(
   build-essential cmake pkg-config git ca-certificates
   libmujoco-dev libqhull-dev
-  libegl-dev libgl-dev libgl1-mesa-dri libegl1 libegl-mesa0 libglfw3-dev
+  libegl-dev libgl-dev libopengl-dev libgl1-mesa-dri libegl1 libegl-mesa0 libglfw3-dev
   libopencv-dev libapriltag-dev libeigen3-dev
   libgtest-dev libgmock-dev libcli11-dev nlohmann-json3-dev
   gnuplot-nox xvfb xdotool xauth python3
