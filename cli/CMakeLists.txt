@@ -1,6 +1,6 @@
 # The forager CLI: one executable, build/bin/forager, one file per subcommand in commands/.
 file(GLOB FORAGER_CLI_COMMANDS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/commands/*.cc)
-add_executable(forager main.cc files.cc ${FORAGER_CLI_COMMANDS})
+add_executable(forager main.cc files.cc options.cc ${FORAGER_CLI_COMMANDS})
 target_include_directories(forager PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(forager PRIVATE FORAGER_VERSION="${PROJECT_VERSION}")
 # Subcommand files may use any first-party library; link what exists.

@@ -5,10 +5,9 @@
 
 #include <string>
 
-namespace forager::cli {
+#include "forager/atomic_file.h"  // WriteFileAtomic: the one atomic writer
 
-// Writes `text` to `path` atomically. Returns false with a message naming the path on failure.
-bool WriteFileAtomic(const std::string& path, const std::string& text, std::string* error);
+namespace forager::cli {
 
 // Reads a whole file. Returns false when it cannot be read.
 bool ReadWholeFile(const std::string& path, std::string* text);

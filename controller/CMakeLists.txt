@@ -38,6 +38,9 @@ target_link_libraries(forager_controller_core PUBLIC opencv_core opencv_imgproc
 # (thesis 6.1-6.2).
 target_sources(forager_controller_core PRIVATE
   src/events.cc src/params.cc src/forager.cc src/metrics.cc)
+
+# Shared file pieces: the one atomic writer and SHA-256 (run provenance).
+target_sources(forager_controller_core PRIVATE src/atomic_file.cc src/sha256.cc)
 target_link_libraries(forager_controller_core PUBLIC nlohmann_json::nlohmann_json)
 
 # The priority forager as a loadable controller behind the C ABI (controller_abi.h):
@@ -60,3 +63,24 @@ install(FILES include/forager/controller_abi.h include/forager/robot_io.h
         DESTINATION include/forager COMPONENT robot)
 install(FILES ${PROJECT_SOURCE_DIR}/models/params/bupimo.json
         DESTINATION share/forager-bupimo/params COMPONENT robot)
+
+# Provenance of this build (forager/build_info.h): the git commit and whether the tree was
+# dirty, regenerated on every build by cmake/BuildInfo.cmake (the header is replaced only when
+# a value changed, so an unchanged tree recompiles nothing). Its own small library: a new
+# commit recompiles one file and relinks what records provenance, nothing else.
+set(FORAGER_BUILD_INFO_DIR ${PROJECT_BINARY_DIR}/generated)
+set(FORAGER_BUILD_INFO_HEADER ${FORAGER_BUILD_INFO_DIR}/forager_build_info_values.h)
+set(FORAGER_BUILD_INFO_COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+    -DOUTPUT=${FORAGER_BUILD_INFO_HEADER} -P ${PROJECT_SOURCE_DIR}/cmake/BuildInfo.cmake)
+file(MAKE_DIRECTORY ${FORAGER_BUILD_INFO_DIR})
+execute_process(COMMAND ${FORAGER_BUILD_INFO_COMMAND})  # at configure time too
+add_custom_target(forager_build_info_header
+  COMMAND ${FORAGER_BUILD_INFO_COMMAND}
+  BYPRODUCTS ${FORAGER_BUILD_INFO_HEADER}
+  COMMENT "Recording the git commit of the build (cmake/BuildInfo.cmake)")
+add_library(forager_build_info STATIC src/build_info.cc)
+add_dependencies(forager_build_info forager_build_info_header)
+target_include_directories(forager_build_info
+  PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  PRIVATE ${FORAGER_BUILD_INFO_DIR})
+forager_target_warnings(forager_build_info)

@@ -7,12 +7,16 @@ add_library(forager_plugin SHARED
   src/world.cc
   src/operator.cc
   src/plugin_abi.cc
+  src/run_record.cc
 )
 target_include_directories(forager_plugin PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(forager_plugin
   PUBLIC mujoco::mujoco forager_controller_loader forager_controller_core
-  PRIVATE nlohmann_json::nlohmann_json OpenGL::EGL OpenGL::OpenGL)
+  PRIVATE nlohmann_json::nlohmann_json OpenGL::EGL OpenGL::OpenGL forager_build_info)
+# run_record.cc: the results writer records the version and the build's provenance.
+target_link_libraries(forager_plugin PUBLIC nlohmann_json::nlohmann_json)
+target_compile_definitions(forager_plugin PRIVATE FORAGER_VERSION="${PROJECT_VERSION}")
 forager_target_warnings(forager_plugin)
 
 # Spherical camera: its own EGL context, cube faces offscreen, one equirectangular image per

@@ -9,7 +9,10 @@
 //
 // Resuming: the same command again skips every run whose run.json says "complete" and redoes
 // (after clearing its directory) every other one: incomplete, failed, killed or never started.
-// A complete run made with another seed (another --seed) is refused rather than overwritten.
+// A resume must define the same experiment: DIR's index records the batch's settings (every
+// option passed to the runs, and the SHA-256 of every scene file), and a resume with another
+// value of any of them, or with a scene file whose content changed, is refused naming the
+// difference; so is a complete run made with another seed or other settings (its run.json).
 //
 // Seeds: see batch_plan.h (a run's seed depends on --seed, the scene's stem and the run index).
 //
@@ -49,6 +52,8 @@
 #include "batch_plan.h"
 #include "command.h"
 #include "files.h"
+#include "forager/sha256.h"
+#include "options.h"
 
 extern char** environ;
 
@@ -72,11 +77,17 @@ struct BatchArgs {
   std::vector<std::string> scenes;
   int runs = 0;
   int jobs = 1;
+  std::string seed_text = "1";
   uint64_t seed = 1;
   std::string out;
+  // Passed to every run (`forager run`'s options of the same names): the experiment.
   std::optional<double> max_time;
   std::optional<int> pucks;
   std::optional<double> nest_clear_after;
+  std::optional<std::string> approach;
+  std::optional<std::string> controller;
+  std::optional<std::string> op;
+  std::optional<double> trajectory;
   std::optional<double> timeout;
   std::string shard;
   std::vector<std::string> argv;  // for batch.json
@@ -168,6 +179,8 @@ class Batch {
  private:
   void Validate();
   void LockDir();
+  ordered_json Settings() const;
+  void CheckResume();
   void LoadExisting();
   void Launch(RunState& r);
   void Reap(RunState& r, int wait_status);
@@ -193,9 +206,18 @@ class Batch {
   int finished_ = 0;  // of those, ended (any status)
   double finished_sim_s_ = 0;
   std::string started_utc_;
+  std::vector<std::string> scene_sha256_;  // per --scene
 };
 
+std::string Number(double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof(buf), "%.17g", v);
+  return buf;
+}
+
 void Batch::Validate() {
+  a_.seed = ParseSeed("--seed", a_.seed_text);
+  CheckOutDir("--out", a_.out);
   if (a_.runs < 1) throw BadInput("--runs must be at least 1, got " + std::to_string(a_.runs));
   if (a_.jobs < 1) throw BadInput("--jobs must be at least 1, got " + std::to_string(a_.jobs));
   if (a_.timeout && !(*a_.timeout > 0)) throw BadInput("--timeout must be a positive number");
@@ -210,6 +232,9 @@ void Batch::Validate() {
     if (!S_ISREG(st.st_mode) || access(s.c_str(), R_OK) != 0) {
       throw BadInput("--scene " + s + ": not a readable file");
     }
+    std::string hex, error;
+    if (!Sha256File(s, &hex, &error)) throw BadInput("--scene " + error);
+    scene_sha256_.push_back(hex);
   }
   if (!a_.shard.empty()) {
     std::string error;
@@ -232,6 +257,88 @@ void Batch::LockDir() {
                    " is locked)");
   }
   // fd stays open (and locked) until the process exits.
+}
+
+// What defines this batch's experiment, as batch.json records it ("settings"): every option
+// passed to the runs (null: not given, the scene's or forager run's default) and each scene's
+// content.
+ordered_json Batch::Settings() const {
+  const auto opt = [](const auto& v) { return v ? ordered_json(*v) : ordered_json(nullptr); };
+  ordered_json s;
+  s["max_time_s"] = opt(a_.max_time);
+  s["pucks"] = opt(a_.pucks);
+  s["nest_clear_after_s"] = opt(a_.nest_clear_after);
+  s["approach"] = opt(a_.approach);
+  s["operator"] = opt(a_.op);
+  s["controller"] = opt(a_.controller);
+  s["trajectory_s"] = opt(a_.trajectory);
+  s["scenes"] = ordered_json::array();
+  for (size_t i = 0; i < a_.scenes.size(); ++i) {
+    s["scenes"].push_back({{"path", a_.scenes[i]},
+                           {"stem", SceneStem(a_.scenes[i])},
+                           {"sha256", scene_sha256_[i]}});
+  }
+  return s;
+}
+
+// A resume must define the same experiment as the batch.json it finds: refused otherwise,
+// naming the first setting that differs.
+void Batch::CheckResume() {
+  const std::string index = a_.out + "/" + index_name_;
+  std::string text;
+  if (!ReadWholeFile(index, &text)) return;  // a new batch
+  ordered_json old = ordered_json::parse(text, nullptr, false);
+  if (old.is_discarded() || !old.is_object()) {
+    throw BadInput(index + ": not a JSON object; cannot tell what this batch was (remove it, or "
+                   "use another --out)");
+  }
+  const std::string advice = "; resume with the batch's own options, or use another --out";
+  ordered_json now = Settings();
+  // Older indexes kept a few settings at the top level and no "settings": those are compared.
+  ordered_json recorded = old.contains("settings") && old["settings"].is_object()
+                              ? old["settings"]
+                              : ordered_json::object();
+  if (recorded.empty()) {
+    for (const char* key : {"max_time_s", "pucks", "nest_clear_after_s"}) {
+      if (old.contains(key)) recorded[key] = old[key];
+    }
+  }
+  static const std::pair<const char*, const char*> kFlags[] = {
+      {"max_time_s", "--max-time"},  {"pucks", "--pucks"},
+      {"nest_clear_after_s", "--nest-clear-after"}, {"approach", "--approach"},
+      {"operator", "--operator"},    {"controller", "--controller"},
+      {"trajectory_s", "--trajectory"}};
+  const auto show = [](const ordered_json& v) {
+    return v.is_null() ? std::string("not given") : v.dump();
+  };
+  for (const auto& [key, flag] : kFlags) {
+    if (!recorded.contains(key)) continue;
+    const ordered_json& was = recorded[key];
+    const ordered_json& is = now[key];
+    bool same = was == is || (was.is_number() && is.is_number() &&
+                              was.get<double>() == is.get<double>());
+    if (!same) {
+      throw BadInput(index + ": this batch was made with " + flag + " " + show(was) +
+                     ", this command has " + flag + " " + show(is) + advice);
+    }
+  }
+  if (recorded.contains("scenes") && recorded["scenes"].is_array()) {
+    for (const auto& sc : recorded["scenes"]) {
+      if (!sc.is_object()) continue;
+      const std::string stem = sc.value("stem", "");
+      for (size_t i = 0; i < a_.scenes.size(); ++i) {
+        if (SceneStem(a_.scenes[i]) != stem) continue;
+        const std::string sha = sc.value("sha256", "");
+        if (!sha.empty() && sha != scene_sha256_[i]) {
+          throw BadInput(index + ": the scene " + stem + " of this batch (" +
+                         sc.value("path", "") + ", sha256 " + sha.substr(0, 12) +
+                         "...) is not --scene " + a_.scenes[i] + " (sha256 " +
+                         scene_sha256_[i].substr(0, 12) + "...): another file or changed" +
+                         advice);
+        }
+      }
+    }
+  }
 }
 
 void Batch::LoadExisting() {
@@ -267,6 +374,53 @@ void Batch::LoadExisting() {
                        "; use another --out or remove that directory");
       }
     }
+    const auto refuse = [&](const std::string& what) {
+      throw BadInput(r.path + "/run.json: complete run " + what +
+                     "; use another --out or remove that directory");
+    };
+    const auto text_at = [&](const char* key) {
+      auto it = run->find(key);
+      return it != run->end() && it->is_string() ? it->get<std::string>() : std::string();
+    };
+    if (a_.approach && text_at("approach") != *a_.approach) {
+      refuse("with approach '" + text_at("approach") + "', but --approach is " + *a_.approach);
+    }
+    if (a_.op && text_at("operator") != *a_.op) {
+      refuse("with operator '" + text_at("operator") + "', but --operator is " + *a_.op);
+    }
+    if (a_.trajectory) {
+      auto it = run->find("trajectory_s");
+      double t = it != run->end() && it->is_number() ? it->get<double>() : 0;
+      if (t != *a_.trajectory) {
+        refuse("with trajectory_s " + Number(t) + ", but --trajectory is " +
+               Number(*a_.trajectory));
+      }
+    }
+    if (a_.max_time) {
+      auto it = run->find("max_time_s");
+      double t = it != run->end() && it->is_number() ? it->get<double>() : -1;
+      if (t != *a_.max_time) {
+        refuse("with max_time_s " + Number(t) + ", but --max-time is " + Number(*a_.max_time));
+      }
+    }
+    auto prov = run->find("provenance");
+    if (prov != run->end() && prov->is_object()) {
+      auto sha = prov->find("scene_sha256");
+      const std::string& want = scene_sha256_[static_cast<size_t>(r.plan.scene_index)];
+      if (sha != prov->end() && sha->is_string() && *sha != want) {
+        refuse("of a scene with sha256 " + sha->get<std::string>().substr(0, 12) +
+               "..., but --scene " + r.plan.scene + " has sha256 " + want.substr(0, 12) + "...");
+      }
+      auto lib = prov->find("controller_sha256");
+      if (a_.controller && lib != prov->end() && lib->is_string()) {
+        std::string hex, error;
+        if (Sha256File(*a_.controller, &hex, &error) && hex != *lib) {
+          refuse("made with another controller library (sha256 " +
+                 lib->get<std::string>().substr(0, 12) + "...) than --controller " +
+                 *a_.controller + " (sha256 " + hex.substr(0, 12) + "...)");
+        }
+      }
+    }
     r.status = "complete";
     r.skipped = true;
     r.sim_s = run->value("sim_time_s", 0.0);
@@ -295,11 +449,11 @@ void Batch::Launch(RunState& r) {
     args.insert(args.end(), {"--max-time", buf});
   }
   if (a_.pucks) args.insert(args.end(), {"--pucks", std::to_string(*a_.pucks)});
-  if (a_.nest_clear_after) {
-    char buf[64];
-    std::snprintf(buf, sizeof(buf), "%.17g", *a_.nest_clear_after);
-    args.insert(args.end(), {"--nest-clear-after", buf});
-  }
+  if (a_.nest_clear_after) args.insert(args.end(), {"--nest-clear-after", Number(*a_.nest_clear_after)});
+  if (a_.approach) args.insert(args.end(), {"--approach", *a_.approach});
+  if (a_.controller) args.insert(args.end(), {"--controller", *a_.controller});
+  if (a_.op) args.insert(args.end(), {"--operator", *a_.op});
+  if (a_.trajectory) args.insert(args.end(), {"--trajectory", Number(*a_.trajectory)});
   std::vector<char*> argv;
   for (auto& s : args) argv.push_back(s.data());
   argv.push_back(nullptr);
@@ -366,6 +520,9 @@ void Batch::RecordFailureInRunJson(RunState& r, const std::string& status, const
 void Batch::Reap(RunState& r, int wait_status) {
   r.pid = 0;
   r.wall_s = std::chrono::duration<double>(Clock::now() - r.started).count();
+  // What a killed child was still writing (forager run stages its results there).
+  std::error_code staging_ec;
+  fs::remove_all(r.path + "/.partial", staging_ec);
   if (WIFEXITED(wait_status)) {
     r.exit_code = WEXITSTATUS(wait_status);
   } else if (WIFSIGNALED(wait_status)) {
@@ -433,15 +590,10 @@ void Batch::WriteBatchJson() {
       "seed = SplitMix64(SplitMix64(S ^ FNV1a64(scene stem)) + run index) >> 11 (cli/batch_plan.h)";
   j["runs_per_scene"] = a_.runs;
   j["jobs"] = a_.jobs;
-  j["max_time_s"] = a_.max_time ? ordered_json(*a_.max_time) : ordered_json(nullptr);
-  j["pucks"] = a_.pucks ? ordered_json(*a_.pucks) : ordered_json(nullptr);
-  j["nest_clear_after_s"] =
-      a_.nest_clear_after ? ordered_json(*a_.nest_clear_after) : ordered_json(nullptr);
+  j["settings"] = Settings();
   j["timeout_s"] = a_.timeout ? ordered_json(*a_.timeout) : ordered_json(nullptr);
   j["shard"] = a_.shard.empty() ? ordered_json(nullptr)
                                 : ordered_json({{"index", shard_}, {"count", shards_}});
-  j["scenes"] = ordered_json::array();
-  for (const auto& s : a_.scenes) j["scenes"].push_back({{"path", s}, {"stem", SceneStem(s)}});
   ordered_json counts;
   for (const char* s :
        {"complete", "incomplete", "failed", "timeout", "interrupted", "running", "pending"}) {
@@ -552,6 +704,7 @@ int Batch::Run() {
   std::string error;
   if (!PlanRuns(a_.scenes, a_.runs, a_.seed, &plan, &error)) throw BadInput(error);
   LockDir();
+  CheckResume();
   Range slice = ShardRange(static_cast<int>(plan.size()), shard_, shards_);
   for (int i = slice.begin; i < slice.end; ++i) {
     RunState r;
@@ -684,19 +837,33 @@ Registrar reg(
       sub.add_option("--runs", a->runs, "Runs per scene")->required();
       sub.add_option("--jobs", a->jobs, "Runs at a time (at most the number of cores)")
           ->capture_default_str();
-      sub.add_option("--seed", a->seed,
+      sub.add_option("--seed", a->seed_text,
                      "Base seed S; run k of scene X gets SplitMix64(SplitMix64(S ^ "
                      "FNV1a64(X's stem)) + k) >> 11")
+          ->check(SeedValue())
           ->capture_default_str();
       sub.add_option("--out", a->out, "Batch directory")->required();
       sub.add_option("--max-time", a->max_time,
-                     "Passed to every run: stop it (incomplete) after this many simulated s");
+                     "Passed to every run: stop it (incomplete) after this many simulated s")
+          ->check(FiniteNumber());
       sub.add_option("--pucks", a->pucks, "Passed to every run: pucks to forage");
       sub.add_option("--nest-clear-after", a->nest_clear_after,
                      "Passed to every run: seconds after a deposit that the puck leaves the arena")
+          ->check(FiniteNumber())
           ->check(CLI::NonNegativeNumber);
+      sub.add_option("--approach", a->approach, "Passed to every run: si or hsi")
+          ->check(CLI::IsMember({"si", "hsi"}));
+      sub.add_option("--controller", a->controller,
+                     "Passed to every run: the controller library");
+      sub.add_option("--operator", a->op,
+                     "Passed to every run: scripted, scripted:PARAMS.json, none or timeline:FILE");
+      sub.add_option("--trajectory", a->trajectory,
+                     "Passed to every run: write trajectory.csv every this many simulated s")
+          ->check(FiniteNumber())
+          ->check(CLI::PositiveNumber);
       sub.add_option("--timeout", a->timeout,
-                     "Kill a run (recorded as failed: timeout) after this many wall seconds");
+                     "Kill a run (recorded as failed: timeout) after this many wall seconds")
+          ->check(FiniteNumber());
       sub.add_option("--shard", a->shard,
                      "K/N: do only the K-th (from 0) of N equal slices of the (scene, run) "
                      "list, e.g. K=$SLURM_ARRAY_TASK_ID");

@@ -1,35 +1,45 @@
 // forager run SCENE: one headless experiment, results in --out DIR.
 //
-// DIR/run.json is written first with status "running" and rewritten last with "complete" or
-// "incomplete"; every file is written atomically except events.csv, which grows tick by tick
-// and is only meaningful once run.json says the run ended. So a killed run leaves a directory
-// whose run.json reads "running": incomplete, never a half-written result that reads complete.
+// Nothing in DIR is touched until every input has been checked (options, scene, controller,
+// operator). The run then writes into DIR/.partial/ (its run.json says "running" there), and
+// at the end its files replace DIR's (forager/run_record.h: run.json last), so a refused or
+// killed run leaves DIR's earlier results as they were and a finished one never mixes with
+// them. A write error (a full disk) ends the run as "failed" with the reason, leaving DIR with
+// that run.json alone and no temporary file.
+//
+// forager run --from DIR/run.json --out NEW re-runs a recorded run from its run.json alone.
 #include <csignal>
 #include <chrono>
 #include <cmath>
+#include <cerrno>
 #include <cstdio>
 #include <cstring>
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
-#include <opencv2/core/version.hpp>
 
 #include "command.h"
 #include "files.h"
+#include "options.h"
+#include "forager/build_info.h"
 #include "forager/metrics.h"
 #include "forager/mujoco_util.h"
 #include "forager/operator.h"
+#include "forager/run_record.h"
+#include "forager/sha256.h"
 #include "forager/world.h"
 
 namespace forager::cli {
 namespace {
+
+using ordered_json = nlohmann::ordered_json;
 
 volatile std::sig_atomic_t g_stop = 0;
 void OnSignal(int) { g_stop = 1; }
 
 struct RunArgs {
   std::string scene;
-  uint64_t seed = 1;
+  std::string seed = "1";
   double max_time = 4 * 3600;  // simulated seconds
   std::string out = "out/run";
   int pucks = 0;
@@ -39,13 +49,16 @@ struct RunArgs {
   std::string op;
   bool quiet = false;
   double trajectory_s = 0;  // > 0: write DIR/trajectory.csv every this many simulated seconds
+  std::string from;         // a run.json to re-run
+  bool ignore_provenance = false;
 };
 
 // DIR/trajectory.csv: where every robot, beacon and puck in play is, one row each per sample.
 // `state` is "puck" for a robot holding one, the puck's state for a puck.
 constexpr const char* kTrajectoryHeader = "time_s,kind,name,x,y,heading_rad,state";
 
-void WriteTrajectory(std::FILE* f, const World& w) {
+// Returns false when the rows could not be written (then errno says why).
+bool WriteTrajectory(std::FILE* f, const World& w) {
   const WorldView v = w.View();
   const SceneConfig& c = w.config();
   for (size_t i = 0; i < v.robots.size(); ++i) {
@@ -64,50 +77,103 @@ void WriteTrajectory(std::FILE* f, const World& w) {
     std::fprintf(f, "%.3f,puck,%s,%.4f,%.4f,%.4f,%s\n", v.time, c.pucks[p].name.c_str(),
                  v.pucks[p].x, v.pucks[p].y, v.pucks[p].heading, v.puck_states[p]);
   }
-  std::fflush(f);
+  return std::fflush(f) == 0 && std::ferror(f) == 0;
 }
 
-nlohmann::ordered_json SettingsJson(const World& w) {
-  const SceneConfig& c = w.config();
-  nlohmann::ordered_json s;
-  s["pucks_to_forage"] = w.target();
-  s["pucks_total"] = c.pucks_total;
-  s["pucks_at_source"] = c.pucks_at_source;
-  s["source_radius_m"] = c.source_radius;
-  s["nest_radius_m"] = c.nest_radius;
-  s["nest_clear_after_s"] = c.nest_clear_after;
-  s["control_hz"] = c.control_hz;
-  s["timestep_s"] = 0;  // filled by the caller
-  s["camera"] = {{"width", c.camera_width},         {"height", c.camera_height},
-                 {"hfov_deg", c.camera_hfov_deg},   {"vfov_deg", c.camera_vfov_deg},
-                 {"face_size", c.camera_face_size}, {"far_m", c.camera_far}};
-  s["profile"] = c.profile;
-  s["params"] = c.params_path;
-  s["robots"] = nlohmann::ordered_json::array();
-  for (const auto& r : c.robots) {
-    s["robots"].push_back({{"name", r.name}, {"priorities", r.priorities}});
+// A field of a run.json given to --from, or BadInput naming the file and the field.
+const ordered_json& Field(const ordered_json& j, const std::string& path, const char* key,
+                          const char* kind) {
+  auto it = j.find(key);
+  bool ok = it != j.end() &&
+            (std::strcmp(kind, "string") == 0   ? it->is_string()
+             : std::strcmp(kind, "number") == 0 ? it->is_number()
+             : std::strcmp(kind, "seed") == 0   ? it->is_number_unsigned()
+                                                : it->is_object());
+  if (!ok) throw BadInput("--from " + path + ": field \"" + key + "\" missing or not a " + kind);
+  return *it;
+}
+
+// Fills `a` from the run.json at a.from: scene, seed and every setting the run was made with.
+// Refuses a run.json of another build (commit) or whose files (scene, includes, parameters,
+// operator file, controller) have changed since, unless --ignore-provenance.
+void LoadFrom(RunArgs* a) {
+  const std::string& path = a->from;
+  std::string text;
+  if (!ReadWholeFile(path, &text)) throw BadInput("--from " + path + ": cannot read");
+  ordered_json j = ordered_json::parse(text, nullptr, false);
+  if (j.is_discarded() || !j.is_object()) throw BadInput("--from " + path + ": not a JSON object");
+  const ordered_json& settings = Field(j, path, "settings", "object");
+  const ordered_json& software = Field(j, path, "software", "object");
+  a->scene = Field(j, path, "scene", "string").get<std::string>();
+  a->seed = std::to_string(Field(j, path, "seed", "seed").get<uint64_t>());
+  a->max_time = Field(j, path, "max_time_s", "number").get<double>();
+  a->approach = Field(j, path, "approach", "string").get<std::string>();
+  a->op = Field(j, path, "operator", "string").get<std::string>();
+  a->pucks = Field(settings, path, "pucks_to_forage", "number").get<int>();
+  a->nest_clear_after = Field(settings, path, "nest_clear_after_s", "number").get<double>();
+  a->controller = Field(software, path, "controller_path", "string").get<std::string>();
+  auto traj = j.find("trajectory_s");
+  a->trajectory_s = traj != j.end() && traj->is_number() ? traj->get<double>() : 0;
+
+  // Provenance: the same build and the same files, or an explicit go-ahead.
+  std::vector<std::string> differences;
+  auto prov = j.find("provenance");
+  if (prov == j.end() || !prov->is_object()) {
+    differences.push_back("it has no provenance (written by an older forager)");
+  } else {
+    std::string commit = prov->value("git_commit", "");
+    if (commit != BuildGitCommit()) {
+      differences.push_back("it was made at commit " + commit + ", this forager is built from " +
+                            BuildGitCommit());
+    }
+    auto files = prov->find("files");
+    if (files != prov->end() && files->is_array()) {
+      for (const auto& f : *files) {
+        if (!f.is_object() || !f.contains("path") || !f["path"].is_string()) continue;
+        std::string file = f["path"], recorded = f.value("sha256", ""), now, error;
+        if (!Sha256File(file, &now, &error)) now = "unreadable";
+        if (now != recorded) {
+          differences.push_back("its " + f.value("role", "file") + " " + file +
+                                " has changed (sha256 " + recorded.substr(0, 12) +
+                                "... recorded, " + now.substr(0, 12) + "... now)");
+        }
+      }
+    }
   }
-  s["beacons"] = nlohmann::ordered_json::array();
-  for (const auto& b : c.beacons) s["beacons"].push_back({{"name", b.name}, {"colour", b.marker_colour}});
-  return s;
+  if (differences.empty()) return;
+  std::string all;
+  for (const auto& d : differences) all += (all.empty() ? "" : "; ") + d;
+  if (!a->ignore_provenance) {
+    throw BadInput("--from " + path + ": cannot reproduce this run: " + all +
+                   " (--ignore-provenance re-runs it anyway)");
+  }
+  std::fprintf(stderr, "forager run: --from %s: --ignore-provenance: %s\n", path.c_str(),
+               all.c_str());
 }
 
-int Run(const RunArgs& a) {
+int Run(RunArgs a) {
+  if (!a.from.empty()) LoadFrom(&a);
+  if (a.scene.empty()) throw BadInput("give a SCENE (or --from RUN.json)");
+  const uint64_t seed = ParseSeed("--seed", a.seed);
+  CheckOutDir("--out", a.out);
   InstallMujocoHandlers();
   std::string error;
   ModelPtr m = LoadModel(a.scene, &error);
   if (!m) throw BadInput(error);
   DataPtr d(mj_makeData(m.get()));
 
-  if (!MakeDirs(a.out, &error)) throw BadInput("--out: " + error);
+  // Every check of the inputs is done or done below before a result is replaced: the run
+  // writes into DIR/.partial/, which the ResultsDir removes again if anything is refused.
+  std::unique_ptr<ResultsDir> out = ResultsDir::Open("--out", a.out, &error);
+  if (!out) throw BadInput(error);
   WorldOptions options;
   options.scene_path = a.scene;
-  options.seed = a.seed;
+  options.seed = seed;
   options.pucks_to_forage = a.pucks;
   options.nest_clear_after = a.nest_clear_after;
   options.approach = a.approach;
   options.controller_path = a.controller;
-  options.events_path = a.out + "/events.csv";
+  options.events_path = out->Staged("events.csv");
   auto world = World::Create(m.get(), d.get(), options, &error);
   if (!world) throw BadInput(error);
 
@@ -118,41 +184,50 @@ int Run(const RunArgs& a) {
   world->SetOperator(std::move(op));
 
   // run.json, first version: the run is under way.
-  nlohmann::ordered_json run;
-  run["scene"] = a.scene;
-  run["approach"] = world->options().approach;
-  run["seed"] = a.seed;
-  run["operator"] = op_spec;
-  run["max_time_s"] = a.max_time;
-  nlohmann::ordered_json settings = SettingsJson(*world);
-  settings["timestep_s"] = m->opt.timestep;
-  run["settings"] = settings;
-  run["software"] = {{"forager", FORAGER_VERSION},
-                     {"mujoco", mj_versionString()},
-                     {"opencv", CV_VERSION},
-                     {"controller", world->controller_name()},
-                     {"controller_path", world->controller_path()},
-                     {"controller_abi", FORAGER_CONTROLLER_ABI_VERSION}};
-  run["status"] = "running";
-  if (!WriteFileAtomic(a.out + "/run.json", run.dump(2) + "\n", &error)) throw BadInput(error);
+  RunSpec spec;
+  spec.scene = a.scene;
+  spec.seed = seed;
+  spec.op = op_spec;
+  spec.max_time_s = a.max_time;
+  spec.trajectory_s = a.trajectory_s;
+  ordered_json run = RunJson(*world, m.get(), spec);
+  if (!a.from.empty()) run["from"] = a.from;
+  if (!WriteFileAtomic(out->Staged("run.json"), run.dump(2) + "\n", &error)) {
+    std::cerr << "forager run: " << error << "\n";
+    return kExitFailure;  // nothing replaced: DIR keeps what it had
+  }
 
+  // SIGINT, SIGTERM and SIGHUP (a closed terminal) end the run as incomplete. A file size limit
+  // is a write error like a full disk, not a reason to die without a record.
   std::signal(SIGINT, OnSignal);
   std::signal(SIGTERM, OnSignal);
+  std::signal(SIGHUP, OnSignal);
+  std::signal(SIGXFSZ, SIG_IGN);
   auto wall0 = std::chrono::steady_clock::now();
   double next_report = 60;
   std::unique_ptr<std::FILE, int (*)(std::FILE*)> trajectory(nullptr, std::fclose);
   double next_sample = 0;
-  if (a.trajectory_s > 0) {
-    const std::string path = a.out + "/trajectory.csv";
-    trajectory.reset(std::fopen(path.c_str(), "w"));
-    if (!trajectory) throw BadInput("--trajectory: cannot write " + path);
-    std::fprintf(trajectory.get(), "%s\n", kTrajectoryHeader);
-  }
   std::string failure;
+  bool write_failed = false;
+  const std::string trajectory_path = out->Staged("trajectory.csv");
+  if (a.trajectory_s > 0) {
+    trajectory.reset(std::fopen(trajectory_path.c_str(), "w"));
+    if (!trajectory || std::fprintf(trajectory.get(), "%s\n", kTrajectoryHeader) < 0) {
+      failure = "cannot write " + trajectory_path + ": " + std::strerror(errno);
+      write_failed = true;
+    }
+  }
+  auto sample = [&]() {
+    if (!WriteTrajectory(trajectory.get(), *world)) {
+      failure = "cannot write " + trajectory_path + ": " + std::strerror(errno);
+      write_failed = true;
+    }
+  };
   double last_sample = -1;
-  while (!world->Done() && world->time() < a.max_time && !g_stop) {
+  while (!write_failed && !world->Done() && world->time() < a.max_time && !g_stop) {
     if (trajectory && world->time() + 1e-9 >= next_sample && next_sample < a.max_time - 1e-6) {
-      WriteTrajectory(trajectory.get(), *world);
+      sample();
+      if (write_failed) break;
       last_sample = world->time();
       next_sample += a.trajectory_s;
     }
@@ -166,44 +241,32 @@ int Run(const RunArgs& a) {
     }
   }
   // The trajectory ends with the run's last state.
-  if (trajectory && world->time() > last_sample + 1e-6) WriteTrajectory(trajectory.get(), *world);
+  if (trajectory && !write_failed && world->time() > last_sample + 1e-6) sample();
+  if (trajectory && std::fclose(trajectory.release()) != 0 && !write_failed) {
+    failure = "cannot write " + trajectory_path + ": " + std::strerror(errno);
+    write_failed = true;
+  }
   world->Finish();
+  if (!world->log_error().empty()) {
+    if (!write_failed) failure = world->log_error();
+    write_failed = true;
+  }
   double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
 
   std::string status = !failure.empty() ? "failed"
                        : world->Done()  ? "complete"
                                         : "incomplete";
-  run["status"] = status;
-  if (!failure.empty()) run["error"] = failure;
-  if (g_stop) run["stopped_by"] = "signal";
-  run["sim_time_s"] = world->time();
-  run["wall_time_s"] = wall;
-  run["real_time_factor"] = world->time() / std::max(wall, 1e-9);
-  run["deposited"] = world->deposited();
-  run["taken_from_source"] = world->taken_from_source();
-  run["returned_to_source"] = world->returned_to_source();
-  run["mujoco_warnings"] = MujocoWarnings().size();
-  {
-    // Where the wall time went, per control tick.
-    const TickTiming& t = world->timing();
-    double n = std::max(1, t.ticks);
-    run["ms_per_tick"] = {{"physics", t.physics_ms / n},         {"scene_update", t.scene_update_ms / n},
-                          {"render", t.render_ms / n},           {"readback", t.readback_ms / n},
-                          {"resample", t.resample_ms / n},       {"controllers", t.controller_ms / n},
-                          {"world_rules", t.rules_ms / n},       {"logging", t.logging_ms / n}};
-  }
-
-  // Metrics from the log alone, exactly as `forager metrics` computes them.
-  RunMetrics metrics;
-  if (!ParseEventsFile(a.out + "/events.csv", &metrics, &error)) {
-    run["status"] = "failed";
-    run["error"] = "metrics: " + error;
-    WriteFileAtomic(a.out + "/run.json", run.dump(2) + "\n", &error);
-    std::cerr << "forager run: metrics: " << error << "\n";
+  FinishRunJson(*world, status, failure, g_stop != 0, wall, &run);
+  if (write_failed) {
+    // A cut log is no result: DIR gets the failed run.json alone, no temporary file.
+    WriteFailedRun(out.get(), &run, failure);
+    std::cerr << "forager run: " << failure << " (run recorded as failed in " << a.out
+              << "/run.json)\n";
     return kExitFailure;
   }
-  if (!WriteFileAtomic(a.out + "/metrics.json", MetricsToJson(metrics).dump(2) + "\n", &error) ||
-      !WriteFileAtomic(a.out + "/run.json", run.dump(2) + "\n", &error)) {
+  // Metrics from the log alone, exactly as `forager metrics` computes them.
+  RunMetrics metrics;
+  if (!WriteRunResults(out.get(), &run, &metrics, &error)) {
     std::cerr << "forager run: " << error << "\n";
     return kExitFailure;
   }
@@ -212,7 +275,7 @@ int Run(const RunArgs& a) {
     std::printf("%s: %s (%s, seed %llu), %d/%d pucks deposited in %.2f min sim time, "
                 "%.1f s wall (%.1fx real time)\n",
                 a.scene.c_str(), status.c_str(), world->options().approach.c_str(),
-                static_cast<unsigned long long>(a.seed), world->deposited(), world->target(),
+                static_cast<unsigned long long>(seed), world->deposited(), world->target(),
                 world->time() / 60, wall, world->time() / std::max(wall, 1e-9));
     std::printf("%s", FormatMetricsTable(metrics).c_str());
     std::printf("results in %s/\n", a.out.c_str());
@@ -224,20 +287,28 @@ int Run(const RunArgs& a) {
   return status == "complete" ? kExitOk : 3;
 }
 
+// The options that define an experiment, which --from takes from the run.json instead.
+constexpr const char* kExperimentOptions[] = {"scene",      "--seed",     "--max-time",
+                                              "--pucks",    "--nest-clear-after",
+                                              "--approach", "--controller", "--operator",
+                                              "--trajectory"};
+
 Registrar reg("run", "Run one headless experiment on a scene and write its results",
               [](CLI::App& sub) -> Action {
                 auto a = std::make_shared<RunArgs>();
-                sub.add_option("scene", a->scene, "MJCF scene, e.g. models/thesis_hsi.xml")
-                    ->required();
-                sub.add_option("--seed", a->seed, "Seed of every random choice")
+                sub.add_option("scene", a->scene, "MJCF scene, e.g. models/thesis_hsi.xml");
+                sub.add_option("--seed", a->seed, "Seed of every random choice (0..2^64-1)")
+                    ->check(SeedValue())
                     ->capture_default_str();
                 sub.add_option("--trajectory", a->trajectory_s,
                                "Also write DIR/trajectory.csv (robots, beacons, pucks in play) "
                                "every this many simulated seconds")
+                    ->check(FiniteNumber())
                     ->check(CLI::PositiveNumber);
                 sub.add_option("--max-time", a->max_time,
                                "Stop (status incomplete, exit 3) after this many simulated "
                                "seconds")
+                    ->check(FiniteNumber())
                     ->check(CLI::PositiveNumber)
                     ->capture_default_str();
                 sub.add_option("--out", a->out, "Results directory")->capture_default_str();
@@ -247,6 +318,7 @@ Registrar reg("run", "Run one headless experiment on a scene and write its resul
                 sub.add_option("--nest-clear-after", a->nest_clear_after,
                                "Seconds after a deposit counts that the puck leaves the arena; 0: "
                                "it stays (overrides the scene's forager_nest_clear_after)")
+                    ->check(FiniteNumber())
                     ->check(CLI::NonNegativeNumber);
                 sub.add_option("--approach", a->approach,
                                "si (Algorithm 5.3) or hsi (5.4); default: hsi if the scene has "
@@ -257,8 +329,29 @@ Registrar reg("run", "Run one headless experiment on a scene and write its resul
                 sub.add_option("--operator", a->op,
                                "Beacon operator: scripted, scripted:PARAMS.json, none or "
                                "timeline:FILE (default: the scene's forager_operator)");
+                sub.add_option("--from", a->from,
+                               "Re-run the run recorded in this run.json (scene, seed, every "
+                               "setting); refused when it is from another commit or its files "
+                               "changed");
+                sub.add_flag("--ignore-provenance", a->ignore_provenance,
+                             "With --from: re-run even when the commit or a file's sha256 "
+                             "differs (says which)");
                 sub.add_flag("--quiet", a->quiet, "Print nothing but errors");
-                return [a]() { return Run(*a); };
+                CLI::App* app = &sub;
+                return [a, app]() {
+                  if (!a->from.empty()) {
+                    for (const char* name : kExperimentOptions) {
+                      if (app->count(name) > 0) {
+                        throw BadInput(std::string("--from takes every setting from the "
+                                                   "run.json; do not give ") +
+                                       (name[0] == '-' ? name : "a SCENE") + " with it");
+                      }
+                    }
+                  } else if (a->ignore_provenance) {
+                    throw BadInput("--ignore-provenance goes with --from");
+                  }
+                  return Run(*a);
+                };
               });
 
 }  // namespace

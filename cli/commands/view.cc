@@ -7,6 +7,7 @@
 #include <iostream>
 
 #include "command.h"
+#include "options.h"
 
 #ifdef FORAGER_HAVE_VIEWER
 #include "forager/viewer.h"
@@ -17,7 +18,7 @@ namespace {
 
 struct ViewArgs {
   std::string scene;
-  uint64_t seed = 1;
+  std::string seed = "1";
   std::string out = "out/view";
   std::string record;
   std::string op;
@@ -27,6 +28,7 @@ struct ViewArgs {
   int robot = 0;
   double max_time = 0;
   int pucks = 0;
+  double nest_clear_after = -1;
   std::string approach;
   std::string controller;
   bool paused = false;
@@ -40,7 +42,10 @@ int View(const ViewArgs& a) {
 #ifdef FORAGER_HAVE_VIEWER
   ViewerOptions o;
   o.scene = a.scene;
-  o.seed = a.seed;
+  o.seed = ParseSeed("--seed", a.seed);
+  CheckOutDir("--out", a.out);
+  if (!a.screenshot.empty()) CheckOutFile("--screenshot", a.screenshot);
+  if (!a.record.empty()) CheckOutFile("--record", a.record);
   o.out = a.out;
   o.record = a.record;
   o.op = a.op;
@@ -50,6 +55,7 @@ int View(const ViewArgs& a) {
   o.robot = a.robot;
   o.max_time = a.max_time;
   o.pucks = a.pucks;
+  o.nest_clear_after = a.nest_clear_after;
   o.approach = a.approach;
   o.controller = a.controller;
   o.paused = a.paused;
@@ -83,8 +89,10 @@ Registrar reg(
       auto a = std::make_shared<ViewArgs>();
       sub.add_option("scene", a->scene, "MJCF scene, e.g. models/thesis_hsi.xml")->required();
       sub.add_option("--seed", a->seed, "Seed of every random choice (as forager run's)")
+          ->check(SeedValue())
           ->capture_default_str();
-      sub.add_option("--out", a->out, "Results directory: events.csv, run.json")
+      sub.add_option("--out", a->out,
+                     "Results directory: events.csv, metrics.json, run.json (as forager run's)")
           ->capture_default_str();
       sub.add_option("--record", a->record,
                      "Write every applied key press and release to this timeline file "
@@ -95,20 +103,29 @@ Registrar reg(
       sub.add_option("--speed", a->speed,
                      "Simulated seconds per wall-clock second (keys + and -); 0 = as fast as "
                      "possible")
+          ->check(FiniteNumber())
           ->check(CLI::NonNegativeNumber)
           ->capture_default_str();
       sub.add_flag("--paused", a->paused, "Start paused (Space resumes)");
       sub.add_option("--robot", a->robot, "Camera robot shown in the inset (0-based)")
+          ->check(FiniteNumber())
           ->check(CLI::NonNegativeNumber)
           ->capture_default_str();
       sub.add_option("--screenshot", a->screenshot,
                      "Write a PNG of the window after --screenshot-after sim seconds, then exit");
       sub.add_option("--screenshot-after", a->screenshot_after, "Sim seconds before --screenshot")
+          ->check(FiniteNumber())
           ->check(CLI::NonNegativeNumber)
           ->capture_default_str();
       sub.add_option("--max-time", a->max_time,
                      "End the experiment at this sim time, as forager run --max-time does")
+          ->check(FiniteNumber())
           ->check(CLI::PositiveNumber);
+      sub.add_option("--nest-clear-after", a->nest_clear_after,
+                     "Seconds after a deposit counts that the puck leaves the arena (as forager "
+                     "run's)")
+          ->check(FiniteNumber())
+          ->check(CLI::NonNegativeNumber);
       sub.add_flag("--exit-at-end", a->exit_at_end, "Close the window when the experiment ends");
       sub.add_option("--pucks", a->pucks,
                      "Pucks to forage (overrides the scene's forager_pucks_to_forage)")

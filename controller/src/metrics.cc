@@ -1,5 +1,7 @@
 #include "forager/metrics.h"
 
+#include "forager/atomic_file.h"
+
 #include <algorithm>
 #include <cctype>
 #include <cerrno>
@@ -81,6 +83,16 @@ bool ParseEventsCsv(std::string_view text, const std::string& name, std::vector<
       *error = At(name, line_no) + ": time_s \"" + time + "\" is not a finite number";
       return false;
     }
+    if (row.time_s < 0) {
+      *error = At(name, line_no) + ": time_s " + time + " is negative";
+      return false;
+    }
+    if (row.time_s > kMaxEventTimeS) {
+      *error = At(name, line_no) + ": time_s " + time + " is beyond " +
+               std::to_string(static_cast<long>(kMaxEventTimeS)) +
+               " s (11.6 days): no run is that long";
+      return false;
+    }
     row.robot = std::string(f[1]);
     if (row.robot.empty()) {
       *error = At(name, line_no) + ": empty robot name";
@@ -115,6 +127,13 @@ bool ComputeMetrics(const std::vector<EventRow>& rows, const std::string& name, 
   double start_s = 0, end_s = 0;
   for (const EventRow& r : rows) {
     RobotLog& log = logs[r.robot];
+    if (log.start == nullptr && r.event != Event::kExperimentStart) {
+      // A robot that never started: most likely a misspelt name, which must not count as a
+      // robot of its own.
+      *error = At(name, r.line) + ": row of " + r.robot +
+               ", which has no experiment_start before it (a robot that never started)";
+      return false;
+    }
     if (!log.rows.empty() && r.time_s < log.rows.back()->time_s) {
       *error = At(name, r.line) + ": time " + std::to_string(r.time_s) + " of " + r.robot +
                " is earlier than its previous row (line " + std::to_string(log.rows.back()->line) +
@@ -267,26 +286,7 @@ nlohmann::json MetricsToJson(const RunMetrics& m) {
 }
 
 bool WriteMetricsJson(const RunMetrics& m, const std::string& path, std::string* error) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
-    if (!f) {
-      *error = tmp + ": cannot open for writing";
-      return false;
-    }
-    f << MetricsToJson(m).dump(2) << "\n";
-    f.flush();
-    if (!f) {
-      *error = tmp + ": write error";
-      return false;
-    }
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    *error = path + ": cannot rename " + tmp + " into place";
-    std::remove(tmp.c_str());
-    return false;
-  }
-  return true;
+  return WriteFileAtomic(path, MetricsToJson(m).dump(2) + "\n", error);
 }
 
 std::string FormatMetricsTable(const RunMetrics& m) {

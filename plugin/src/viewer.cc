@@ -20,9 +20,11 @@
 #include <string>
 #include <vector>
 
+#include "forager/atomic_file.h"
 #include "forager/keyboard_operator.h"
 #include "forager/mujoco_util.h"
 #include "forager/operator.h"
+#include "forager/run_record.h"
 #include "forager/world.h"
 
 namespace forager {
@@ -106,6 +108,11 @@ class Viewer {
   ViewerOptions o_;
   ModelPtr m_;
   DataPtr d_;
+  // The results folder (run_record.h), declared before world_ so that it outlives the world's
+  // open event log; run_ is its run.json.
+  std::unique_ptr<ResultsDir> out_;
+  nlohmann::ordered_json run_;
+  Clock::time_point wall0_;
   std::unique_ptr<World> world_;
   KeyboardOperator* keyboard_ = nullptr;  // owned by world_
   std::string inner_spec_ = "none";
@@ -177,20 +184,18 @@ ViewerStatus Viewer::Setup(std::string* error) {
   }
   glfw_ = true;
 
-  // The experiment, started exactly as `forager run` starts it.
-  std::error_code ec;
-  std::filesystem::create_directories(o_.out, ec);
-  if (ec) {
-    *error = "--out: cannot create '" + o_.out + "': " + ec.message();
-    return ViewerStatus::kBadInput;
-  }
+  // The experiment, started exactly as `forager run` starts it, into the same kind of results
+  // folder (staged in DIR/.partial/ until it ends; a refused start leaves DIR as it was).
+  out_ = ResultsDir::Open("--out", o_.out, error);
+  if (!out_) return ViewerStatus::kBadInput;
   WorldOptions options;
   options.scene_path = o_.scene;
   options.seed = o_.seed;
   options.pucks_to_forage = o_.pucks;
+  options.nest_clear_after = o_.nest_clear_after;
   options.approach = o_.approach;
   options.controller_path = o_.controller;
-  options.events_path = o_.out + "/events.csv";
+  options.events_path = out_->Staged("events.csv");
   world_ = World::Create(m_.get(), d_.get(), options, error);
   if (!world_) return ViewerStatus::kBadInput;
   ReleaseEgl();
@@ -296,6 +301,20 @@ ViewerStatus Viewer::Setup(std::string* error) {
   }
   ResetCamera();
   sim_target_ = d_->time;
+  // run.json, first version (staged): the run is under way. The same record as forager run's,
+  // with the viewer's operator and recording.
+  RunSpec spec;
+  spec.scene = o_.scene;
+  spec.seed = o_.seed;
+  spec.op = inner_spec_;
+  spec.max_time_s = o_.max_time;
+  run_ = RunJson(*world_, m_.get(), spec);
+  run_["operator"] = inner_spec_ == "none" ? "keyboard" : inner_spec_ + "+keyboard";
+  run_["record"] = o_.record;
+  if (!WriteFileAtomic(out_->Staged("run.json"), run_.dump(2) + "\n", error)) {
+    return ViewerStatus::kFailed;
+  }
+  wall0_ = Clock::now();
   return ViewerStatus::kOk;
 }
 
@@ -673,6 +692,11 @@ std::string Viewer::ReplayCommand() const {
   std::snprintf(t, sizeof(t), "%.17g", world_->time());
   std::string cmd = "forager run " + o_.scene + " --seed " + std::to_string(o_.seed);
   if (o_.pucks > 0) cmd += " --pucks " + std::to_string(o_.pucks);
+  if (o_.nest_clear_after >= 0) {
+    char c[64];
+    std::snprintf(c, sizeof(c), "%.17g", o_.nest_clear_after);
+    cmd += std::string(" --nest-clear-after ") + c;
+  }
   if (!o_.approach.empty()) cmd += " --approach " + o_.approach;
   if (!o_.controller.empty()) cmd += " --controller " + o_.controller;
   if (!o_.record.empty()) cmd += " --operator timeline:" + o_.record;
@@ -692,27 +716,21 @@ void Viewer::Finish(const std::string& failure) {
     recorder_->Comment("replay: " + replay);
   }
   std::string status = !failure.empty() ? "failed" : world_->Done() ? "complete" : "incomplete";
-  nlohmann::ordered_json run;
-  run["scene"] = o_.scene;
-  run["approach"] = world_->options().approach;
-  run["seed"] = o_.seed;
-  run["operator"] = inner_spec_ == "none" ? "keyboard" : inner_spec_ + "+keyboard";
-  run["record"] = o_.record;
-  run["max_time_s"] = o_.max_time;
-  run["status"] = status;
-  if (!failure.empty()) run["error"] = failure;
-  run["sim_time_s"] = world_->time();
-  run["deposited"] = world_->deposited();
-  run["taken_from_source"] = world_->taken_from_source();
-  run["returned_to_source"] = world_->returned_to_source();
-  run["replay"] = replay;
-  std::string tmp = o_.out + "/run.json.tmp";
-  {
-    std::ofstream f(tmp);
-    f << run.dump(2) << "\n";
+  const double wall = std::chrono::duration<double>(Clock::now() - wall0_).count();
+  std::string why = failure.empty() ? world_->log_error() : failure;
+  if (!world_->log_error().empty()) status = "failed";
+  FinishRunJson(*world_, status, why, g_stop != 0, wall, &run_);
+  run_["replay"] = replay;
+  // The same results as forager run's: metrics.json from the log, run.json last.
+  RunMetrics metrics;
+  std::string error;
+  if (!world_->log_error().empty()) {
+    WriteFailedRun(out_.get(), &run_, why);
+    std::fprintf(stderr, "forager view: %s\n", why.c_str());
+  } else if (!WriteRunResults(out_.get(), &run_, &metrics, &error)) {
+    std::fprintf(stderr, "forager view: %s\n", error.c_str());
   }
-  std::error_code ec;
-  std::filesystem::rename(tmp, o_.out + "/run.json", ec);
+  status = run_["status"].get<std::string>();
   std::printf("%s: %s, %d/%d pucks deposited in %.2f min sim time; results in %s/\n",
               o_.scene.c_str(), status.c_str(), world_->deposited(), world_->target(),
               world_->time() / 60, o_.out.c_str());
@@ -725,6 +743,7 @@ ViewerStatus Viewer::Run(std::string* error) {
   if (s != ViewerStatus::kOk) return s;
   auto old_int = std::signal(SIGINT, OnSignal);
   auto old_term = std::signal(SIGTERM, OnSignal);
+  auto old_hup = std::signal(SIGHUP, OnSignal);  // a closed terminal ends it as SIGINT does
   auto last = Clock::now();
   std::string failure;
   while (!glfwWindowShouldClose(window_) && !g_stop) {
@@ -752,6 +771,7 @@ ViewerStatus Viewer::Run(std::string* error) {
   Finish(failure);
   std::signal(SIGINT, old_int);
   std::signal(SIGTERM, old_term);
+  std::signal(SIGHUP, old_hup);
   if (!failure.empty()) {
     *error = failure;
     return ViewerStatus::kFailed;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cerrno>
 #include <cmath>
 #include <cstring>
 #include <fstream>
@@ -584,10 +585,24 @@ bool World::ControlTick(std::string* error) {
     timing_.logging_ms += MsSince(tl);
   }
   auto tl = Clock::now();
-  if (events_ != nullptr) std::fflush(events_);
+  if (!CheckLog(error)) return false;
   timing_.logging_ms += MsSince(tl);
   ++timing_.ticks;
   return true;
+}
+
+bool World::CheckLog(std::string* error) {
+  if (events_ == nullptr || !log_error_.empty()) return log_error_.empty();
+  if (std::fflush(events_) != 0 || std::ferror(events_) != 0) {
+    log_error_ = "cannot write event log " + options_.events_path + ": " + std::strerror(errno);
+    *error = log_error_;
+    return false;
+  }
+  return true;
+}
+
+std::string World::renderer_description() const {
+  return renderer_ ? renderer_->context_description() : "none";
 }
 
 bool World::ControlIfDue(std::string* error) {
@@ -622,8 +637,11 @@ void World::Finish() {
     WriteEvents(static_cast<int>(i), cmd);
   }
   if (events_ != nullptr) {
-    std::fflush(events_);
-    std::fclose(events_);
+    std::string error;
+    CheckLog(&error);
+    if (std::fclose(events_) != 0 && log_error_.empty()) {
+      log_error_ = "cannot write event log " + options_.events_path + ": " + std::strerror(errno);
+    }
     events_ = nullptr;
   }
 }

@@ -22,3 +22,7 @@ forager_add_test(NAME controller_metrics_test SOURCES metrics_test.cc
 forager_add_test(NAME controller_abi_test SOURCES abi_priority_test.cc
                  LIBS forager_controller_loader LABELS controller)
 add_dependencies(controller_abi_test forager_priority)
+
+# The shared file pieces: SHA-256 (NIST vectors) and the one atomic writer.
+forager_add_test(NAME controller_files_test SOURCES files_test.cc
+                 LIBS forager_controller_core LABELS controller)

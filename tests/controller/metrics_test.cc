@@ -205,6 +205,14 @@ TEST(MetricsTest, MalformedInputNamesTheLine) {
       {"time_s,robot,event,detail\n0,a,wander_with_puck,\n5,a,experiment_end,\n",
        "no experiment_start"},
       {"time_s,robot,event,detail\n0,a,experiment_start,\n", "no experiment_end"},
+      // Out of range and robots that never started (issue 17, item 12).
+      {"time_s,robot,event,detail\n0,a,experiment_start,\n-1,a,deposit,\n",
+       "events.csv:3: time_s -1 is negative"},
+      {"time_s,robot,event,detail\n0,a,experiment_start,\n1e300,a,deposit,\n",
+       "events.csv:3: time_s 1e300 is beyond 1000000 s"},
+      {"time_s,robot,event,detail\n0,a,experiment_start,\n1,a_typo,pick_up,\n"
+       "2,a,experiment_end,\n",
+       "events.csv:3: row of a_typo, which has no experiment_start before it"},
   };
   for (const BadCase& c : cases) {
     RunMetrics m;

@@ -69,16 +69,23 @@ struct RunMetrics {
 };
 using Metrics = RunMetrics;
 
+// The latest time_s an events.csv row may have: 1e6 s (11.6 days), far beyond any run; a
+// larger one is a corrupt file, not an experiment.
+inline constexpr double kMaxEventTimeS = 1e6;
+
 // Parses the text of an events.csv. `name` (e.g. the path) prefixes error messages:
 // "<name>:<line>: <why>". Refuses a wrong header, a row without exactly four fields, a bad or
-// non-finite time, an empty robot, an unknown event name. A final empty line is allowed; CRLF
+// non-finite, negative or absurd (> kMaxEventTimeS) time, an empty robot, an unknown event
+// name. A final empty line is allowed; CRLF
 // line ends are accepted.
 bool ParseEventsCsv(std::string_view text, const std::string& name, std::vector<EventRow>* out,
                     std::string* error);
 
 // Computes the metrics of one run. Refuses (naming the line) a robot's row earlier than its
-// previous row, a row after the robot's experiment_end, a second experiment_start or
-// experiment_end of a robot, and a log without experiment_start or experiment_end rows.
+// previous row, a row after the robot's experiment_end, a row of a robot before its
+// experiment_start (a robot that never started, e.g. a misspelt name), a second
+// experiment_start or experiment_end of a robot, and a log without experiment_start or
+// experiment_end rows.
 bool ComputeMetrics(const std::vector<EventRow>& rows, const std::string& name, RunMetrics* out,
                     std::string* error);
 

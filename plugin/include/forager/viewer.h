@@ -27,9 +27,10 @@ struct ViewerOptions {
   std::string scene;
   uint64_t seed = 1;
   int pucks = 0;                 // > 0 overrides the scene's forager_pucks_to_forage
+  double nest_clear_after = -1;  // >= 0 overrides the scene's forager_nest_clear_after
   std::string approach;          // "", "si" or "hsi"
   std::string controller;        // "" = default controller library
-  std::string out = "out/view";  // events.csv, run.json
+  std::string out = "out/view";  // events.csv, metrics.json, run.json (as forager run's)
   double max_time = 0;           // > 0: the experiment ends at this sim time, as run's --max-time
   // Beacons: "" = the keyboard only; scripted | none | timeline:FILE run under the keyboard.
   std::string op;
@@ -51,7 +52,7 @@ struct ViewerOptions {
 enum class ViewerStatus { kOk = 0, kFailed = 1, kBadInput = 2 };
 
 // Runs the viewer until the window is closed (Esc, or the window manager), the experiment ends
-// with exit_at_end, a screenshot is written, or SIGINT/SIGTERM. On every way out it finishes
+// with exit_at_end, a screenshot is written, or SIGINT/SIGTERM/SIGHUP. On every way out it finishes
 // the experiment (World::Finish) and writes its outputs. On failure returns kBadInput (bad scene,
 // option or file) or kFailed (no display, GL failure, unstable physics) with a message.
 ViewerStatus RunViewer(const ViewerOptions& options, std::string* error);

@@ -138,6 +138,12 @@ class World {
   std::string Describe(int i) const { return controllers_[i]->Describe(); }
   // Rows written to the event log so far.
   int events_written() const { return events_written_; }
+  // Why writing the event log failed (e.g. a full disk), "" while it has not; Step() then
+  // fails with this message.
+  const std::string& log_error() const { return log_error_; }
+  // The robots' cameras' EGL and GL renderer, e.g. "... Mesa 22.3.6, llvmpipe"; "none" when
+  // the world renders nothing.
+  std::string renderer_description() const;
 
  private:
   World(mjModel* m, mjData* d);
@@ -197,6 +203,8 @@ class World {
   bool finished_ = false;
   FILE* events_ = nullptr;
   int events_written_ = 0;
+  std::string log_error_;
+  bool CheckLog(std::string* error);  // after a flush: records and reports a write error
   TickTiming timing_;
 };
 

@@ -1,0 +1,32 @@
+// Command-line value checks shared by every subcommand: finite numbers, seeds, output paths.
+// A failed check is bad input (exit 2) with a message naming the flag.
+#ifndef FORAGER_CLI_OPTIONS_H_
+#define FORAGER_CLI_OPTIONS_H_
+
+#include <CLI/CLI.hpp>
+#include <cstdint>
+#include <string>
+
+namespace forager::cli {
+
+// Refuses nan, inf and anything that is not a number (add before range checks such as
+// CLI::PositiveNumber, which let nan through).
+const CLI::Validator& FiniteNumber();
+
+// A seed: a whole number 0 .. 18446744073709551615 written in decimal digits only (no sign:
+// "-1" is refused rather than wrapped, 18446744073709551616 rather than saturated).
+const CLI::Validator& SeedValue();
+
+// Parses a seed as SeedValue() checks it; throws BadInput naming `flag` otherwise.
+uint64_t ParseSeed(const std::string& flag, const std::string& text);
+
+// Throws BadInput unless `dir` can be a results folder (forager::CheckOutputDir).
+void CheckOutDir(const std::string& flag, const std::string& dir);
+
+// Throws BadInput unless `path` can be written as a file: not empty, not a folder, its folder
+// existing and writable.
+void CheckOutFile(const std::string& flag, const std::string& path);
+
+}  // namespace forager::cli
+
+#endif  // FORAGER_CLI_OPTIONS_H_
