@@ -15,6 +15,7 @@
 #include <sstream>
 
 #include "command.h"
+#include "options.h"
 #include "forager/apriltag_detector.h"
 
 namespace forager::cli {
@@ -31,6 +32,7 @@ struct MarkerArgs {
 };
 
 int WriteMarker(const MarkerArgs& a) {
+  CheckOutFile("--out", a.out);
   int rgb[3];
   char extra;
   if (std::sscanf(a.band.c_str(), "%d,%d,%d%c", &rgb[0], &rgb[1], &rgb[2], &extra) != 3 ||

@@ -12,6 +12,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "command.h"
+#include "options.h"
 #include "forager/mujoco_util.h"
 #include "forager/scene_config.h"
 #include "forager/spherical_renderer.h"
@@ -53,6 +54,7 @@ std::string FacesPath(const std::string& out) {
 }
 
 int Render(const RenderArgs& a) {
+  CheckOutFile("--out", a.out);
   InstallMujocoHandlers();
   std::string error;
   ModelPtr m = LoadModel(a.scene, &error);

@@ -2,14 +2,24 @@
 // plots from any set of run directories.
 //
 // Every DIR is scanned recursively for run.json files (batch directories, shard directories,
-// single run directories alike). Each run is grouped by its run.json "approach" (si or hsi).
+// single run directories alike; hidden folders such as a run's .partial/ staging are skipped).
+// Each run is grouped by its run.json "approach" (si or hsi). A run.json that cannot be read
+// (not JSON, a field of the wrong type) is corrupt: named on stderr with its path, listed, and
+// left out; the other runs are reported.
+//
+// Never mixed silently: the complete runs of one approach must agree in every setting that
+// defines the experiment and in their provenance (run.json "settings" less file paths, the
+// operator, the build's commit and dirty flag, MuJoCo version, GL renderer, the SHA-256 of
+// every file the run read). Otherwise the report is refused (exit 2) naming the first
+// difference and two runs that show it, unless --pool asks to average them together (the
+// report then lists the differences). The header gives each approach's provenance.
 // A run counts in the statistics only when its run.json says "complete" and its metrics.json
 // is readable; its five values are the swarm means of metrics.json (written by `forager run`
 // from events.csv through forager/metrics.h). Incomplete, failed and unfinished ("running":
 // killed, or still going) runs are counted and listed, never averaged. Two run directories with
-// the same scene file name, approach and seed (a run merged twice, e.g. from an overlapping
-// copy) are reported and counted once: a complete one is kept over a non-complete one, then the
-// first path in sorted order.
+// the same scene file name, approach, seed and configuration (a run merged twice, e.g. from an
+// overlapping copy) are reported and counted once: a complete one is kept over a non-complete
+// one, then the first path in sorted order.
 //
 // Outputs in REPORT_DIR (default: DIR/report for the first DIR):
 //   report.md     the tables against the thesis, the box plots, the lists of runs left out;
@@ -43,6 +53,7 @@
 #include "command.h"
 #include "files.h"
 #include "forager/metrics.h"
+#include "options.h"
 #include "report_stats.h"
 #include "thesis_results.h"
 
@@ -59,6 +70,7 @@ struct ReportArgs {
   std::vector<std::string> dirs;
   std::string out;
   std::string reference = "auto";
+  bool pool = false;
 };
 
 struct RunRecord {
@@ -75,7 +87,78 @@ struct RunRecord {
   std::vector<double> robot_deposits;
   std::string note;  // why it was not averaged
   bool used = false;
+  // What defines the run's experiment and where it came from, flattened ("settings.pucks_total"
+  // -> "30"): runs of one approach are averaged only when these agree (or with --pool).
+  std::map<std::string, std::string> config;
+  std::string config_key;  // config, joined: equal keys, equal configurations
 };
+
+// Flattens `j` into `out` as "a.b.c" -> JSON text of the leaf.
+void Flatten(const json& j, const std::string& prefix, std::map<std::string, std::string>* out) {
+  if (j.is_object() && !j.empty()) {
+    for (auto it = j.begin(); it != j.end(); ++it) {
+      Flatten(it.value(), prefix.empty() ? it.key() : prefix + "." + it.key(), out);
+    }
+  } else {
+    (*out)[prefix] = j.dump();
+  }
+}
+
+// The configuration of a run (see RunRecord::config): file paths left out (the same files on
+// another machine or checkout are the same experiment), their contents kept as SHA-256.
+std::map<std::string, std::string> ConfigOf(const json& run) {
+  json c = json::object();
+  auto settings = run.find("settings");
+  if (settings != run.end() && settings->is_object()) {
+    c["settings"] = *settings;
+    c["settings"].erase("params");  // a path; its content is in the provenance
+  }
+  std::string op = run.value("operator", "");
+  c["operator"] = op.substr(0, op.find(':'));
+  auto prov = run.find("provenance");
+  if (prov == run.end() || !prov->is_object()) {
+    c["provenance"] = "none (run.json without provenance)";
+  } else {
+    json p = json::object();
+    for (const char* key : {"git_commit", "git_dirty", "mujoco_version", "gl_renderer"}) {
+      p[key] = prov->contains(key) ? (*prov)[key] : json(nullptr);
+    }
+    auto files = prov->find("files");
+    if (files != prov->end() && files->is_array()) {
+      std::map<std::string, int> seen;
+      for (const auto& f : *files) {
+        if (!f.is_object()) continue;
+        std::string role = f.value("role", "file");
+        std::string name = role + (seen[role]++ ? "_" + std::to_string(seen[role]) : "");
+        p["sha256"][name] = f.contains("sha256") ? f["sha256"] : json(nullptr);
+      }
+    }
+    c["provenance"] = p;
+  }
+  std::map<std::string, std::string> out;
+  Flatten(c, "", &out);
+  return out;
+}
+
+std::string Short(const std::string& v) {
+  // A sha256 in quotes is long; 12 digits name it.
+  if (v.size() == 66 && v.front() == '"' && v.back() == '"') return v.substr(1, 12) + "...";
+  return v;
+}
+
+// The first key where two configurations differ, with both values ("absent" when missing).
+std::optional<std::tuple<std::string, std::string, std::string>> FirstDifference(
+    const std::map<std::string, std::string>& a, const std::map<std::string, std::string>& b) {
+  std::set<std::string> keys;
+  for (const auto& [k, v] : a) keys.insert(k);
+  for (const auto& [k, v] : b) keys.insert(k);
+  for (const auto& k : keys) {
+    auto x = a.find(k), y = b.find(k);
+    std::string vx = x == a.end() ? "absent" : x->second, vy = y == b.end() ? "absent" : y->second;
+    if (vx != vy) return std::make_tuple(k, Short(vx), Short(vy));
+  }
+  return std::nullopt;
+}
 
 std::string Num(double v, const char* fmt = "%.12g") {
   if (!std::isfinite(v)) return "";
@@ -125,16 +208,34 @@ std::optional<double> NumberAt(const json& obj, const char* key) {
   return it->get<double>();
 }
 
+RunRecord ReadRunFields(const fs::path& run_json, RunRecord r);
+
+// Reads one run; a run.json that is not JSON or has a field of the wrong type gives status
+// "corrupt" with the reason, never an exception.
 RunRecord ReadRun(const fs::path& run_json) {
   RunRecord r;
   r.dir = run_json.parent_path().lexically_normal().string();
+  try {
+    return ReadRunFields(run_json, r);
+  } catch (const json::exception& e) {
+    RunRecord bad;
+    bad.dir = r.dir;
+    bad.status = "corrupt";
+    bad.error = run_json.string() + ": corrupt: " + e.what();
+    return bad;
+  }
+}
+
+RunRecord ReadRunFields(const fs::path& run_json, RunRecord r) {
   std::string why;
   auto run = ReadJson(run_json.string(), &why);
   if (!run) {
-    r.status = "failed";
+    r.status = "corrupt";
     r.error = why;
     return r;
   }
+  r.config = ConfigOf(*run);
+  for (const auto& [k, v] : r.config) r.config_key += k + "=" + v + "\n";
   r.scene = run->value("scene", "");
   r.scene_name = fs::path(r.scene).filename().string();
   r.approach = run->value("approach", "");
@@ -296,6 +397,47 @@ std::string GnuplotScript(const MetricInfo& m, const std::map<std::string, Group
   return s.str();
 }
 
+// The provenance of each approach's averaged runs, one Markdown row per distinct provenance
+// (one per approach unless --pool mixed several).
+std::vector<std::string> ProvenanceRows(const std::map<std::string, Group>& groups) {
+  std::vector<std::string> rows;
+  for (const char* ap : kApproaches) {
+    auto it = groups.find(ap);
+    if (it == groups.end()) continue;
+    std::map<std::vector<std::string>, int> distinct;
+    for (const RunRecord* r : it->second.runs) {
+      if (!r->used) continue;
+      auto get = [&](const char* key) {
+        auto v = r->config.find(key);
+        if (v == r->config.end()) return std::string("–");
+        std::string t = v->second;
+        if (t.size() >= 2 && t.front() == '"') t = t.substr(1, t.size() - 2);
+        return t;
+      };
+      std::string commit = get("provenance.git_commit");
+      if (commit.size() > 12) commit = commit.substr(0, 12);
+      std::string dirty = get("provenance.git_dirty");
+      auto sha = [&](const char* role) {
+        std::string v = get((std::string("provenance.sha256.") + role).c_str());
+        return v.size() > 12 ? v.substr(0, 12) : v;
+      };
+      if (r->config.count("provenance")) {  // a run.json without provenance
+        distinct[{"none recorded", "–", "–", "–", "–", "–"}]++;
+        continue;
+      }
+      distinct[{commit + (dirty == "true" ? " (dirty)" : dirty == "false" ? "" : " (?)"),
+                get("provenance.mujoco_version"), get("provenance.gl_renderer"), sha("scene"),
+                sha("controller"), sha("params")}]++;
+    }
+    for (const auto& [cols, n] : distinct) {
+      std::string row = std::string("| ") + ap;
+      for (const auto& c : cols) row += " | " + MdCell(c);
+      rows.push_back(row + " | " + std::to_string(n) + " |");
+    }
+  }
+  return rows;
+}
+
 int Report(const ReportArgs& a) {
   if (a.reference != "auto" && a.reference != "simulation" && a.reference != "bupimo") {
     throw BadInput("--reference must be auto, simulation or bupimo, got '" + a.reference + "'");
@@ -312,6 +454,12 @@ int Report(const ReportArgs& a) {
     for (auto it =
              fs::recursive_directory_iterator(d, fs::directory_options::skip_permission_denied, ec);
          !ec && it != fs::recursive_directory_iterator(); it.increment(ec)) {
+      // Hidden folders (a run's .partial/ staging while it runs or after a kill) hold no result.
+      const std::string name = it->path().filename().string();
+      if (!name.empty() && name[0] == '.' && it->is_directory(ec)) {
+        it.disable_recursion_pending();
+        continue;
+      }
       if (it->path().filename() == "run.json" && it->is_regular_file(ec) && it.depth() > 0) {
         here.push_back(it->path());
       }
@@ -336,10 +484,10 @@ int Report(const ReportArgs& a) {
   // Duplicates: same scene file name, approach and seed.
   std::vector<std::pair<const RunRecord*, const RunRecord*>> duplicates;  // (dropped, kept)
   {
-    std::map<std::tuple<std::string, std::string, uint64_t>, RunRecord*> by_key;
+    std::map<std::tuple<std::string, std::string, uint64_t, std::string>, RunRecord*> by_key;
     for (auto& r : all) {
       if (!r.seed || r.scene_name.empty()) continue;
-      auto key = std::make_tuple(r.scene_name, r.approach, *r.seed);
+      auto key = std::make_tuple(r.scene_name, r.approach, *r.seed, r.config_key);
       auto [it, inserted] = by_key.emplace(key, &r);
       if (inserted) continue;
       RunRecord* kept = it->second;
@@ -352,17 +500,27 @@ int Report(const ReportArgs& a) {
     }
     for (auto& r : all) {
       if (r.note.rfind("duplicate of ", 0) == 0) {
-        const RunRecord* kept = by_key[std::make_tuple(r.scene_name, r.approach, *r.seed)];
+        const RunRecord* kept =
+            by_key[std::make_tuple(r.scene_name, r.approach, *r.seed, r.config_key)];
         duplicates.emplace_back(&r, kept);
       }
     }
+  }
+
+  // Corrupt run.json files: named, listed, left out.
+  std::vector<const RunRecord*> corrupt;
+  for (auto& r : all) {
+    if (r.status != "corrupt") continue;
+    r.note = "corrupt run.json (left out)";
+    corrupt.push_back(&r);
+    std::fprintf(stderr, "forager report: %s (left out)\n", r.error.c_str());
   }
 
   std::map<std::string, Group> groups;
   std::vector<const RunRecord*> unknown_approach;
   std::vector<std::string> profiles;
   for (auto& r : all) {
-    if (!r.note.empty()) continue;  // duplicate
+    if (!r.note.empty()) continue;  // duplicate or corrupt
     if (r.approach != "si" && r.approach != "hsi") {
       r.note = "approach '" + r.approach + "' is neither si nor hsi";
       unknown_approach.push_back(&r);
@@ -379,6 +537,34 @@ int Report(const ReportArgs& a) {
       r.note = r.status + " (not averaged)";
     }
   }
+  // One configuration per approach, or --pool.
+  std::vector<std::string> pooled_differences, pooled_keys;
+  for (auto& [name, g] : groups) {
+    const RunRecord* first = nullptr;
+    for (const RunRecord* r : g.runs) {
+      if (!r->used) continue;
+      if (first == nullptr) {
+        first = r;
+        continue;
+      }
+      auto diff = FirstDifference(first->config, r->config);
+      if (!diff) continue;
+      const auto& [key, a_value, b_value] = *diff;
+      std::string line = "the " + name + " runs differ in " + key + ": " + a_value + " in " +
+                         first->dir + ", " + b_value + " in " + r->dir;
+      if (!a.pool) {
+        throw BadInput(line + "; report them separately, or pass --pool to average them "
+                              "together");
+      }
+      // One line per distinct difference, with its first example.
+      const std::string what = key + a_value + b_value;
+      if (std::find(pooled_keys.begin(), pooled_keys.end(), what) == pooled_keys.end()) {
+        pooled_keys.push_back(what);
+        pooled_differences.push_back(line);
+      }
+    }
+  }
+
   for (auto& [name, g] : groups) {
     for (const MetricInfo& m : kMetrics) {
       std::vector<double> v;
@@ -511,6 +697,20 @@ int Report(const ReportArgs& a) {
         "deposits. Only complete runs are averaged; sd is the sample standard deviation "
         "(n - 1) over runs.\n\n";
 
+  md << "## Provenance\n\n| approach | commit (dirty) | MuJoCo | GL renderer | scene sha256 | "
+        "controller sha256 | params sha256 | runs |\n| --- | --- | --- | --- | --- | --- | --- | "
+        "--- |\n";
+  for (const auto& row : ProvenanceRows(groups)) md << row << "\n";
+  md << "\n";
+  if (!pooled_differences.empty()) {
+    md << "**Pooled (--pool):** runs of different configurations are averaged together:\n\n";
+    for (const auto& d : pooled_differences) md << "- " << MdCell(d) << "\n";
+    md << "\n";
+  }
+  if (!corrupt.empty()) {
+    md << corrupt.size() << " corrupt run.json file" << (corrupt.size() == 1 ? "" : "s")
+       << " left out (listed below).\n\n";
+  }
   md << "## Runs\n\n| approach | scenes | found | complete (averaged) | incomplete | failed | "
         "unfinished (running or killed) |\n| --- | --- | --- | --- | --- | --- | --- |\n";
   for (const char* ap : kApproaches) {
@@ -657,6 +857,11 @@ int Report(const ReportArgs& a) {
   }
   if (!duplicates.empty()) std::printf("; %zu duplicates counted once", duplicates.size());
   if (!unknown_approach.empty()) std::printf("; %zu of unknown approach", unknown_approach.size());
+  if (!corrupt.empty()) std::printf("; %zu corrupt, left out", corrupt.size());
+  std::printf("\nprovenance (approach | commit | MuJoCo | GL renderer | scene | controller | "
+              "params | runs):");
+  for (const auto& row : ProvenanceRows(groups)) std::printf("\n  %s", row.c_str());
+  for (const auto& d : pooled_differences) std::printf("\npooled (--pool): %s", d.c_str());
   std::printf("\n%-26s %22s %22s %8s %8s\n", "metric", "with HSI", "without HSI", "HSI/SI",
               "thesis");
   for (int i = 0; i < kMetricCount; ++i) {
@@ -688,7 +893,14 @@ Registrar reg(
                      "Thesis numbers to compare with: simulation (Tables 6.1-6.5), "
                      "bupimo (6.6-6.10) or auto (bupimo when every run is)")
           ->capture_default_str();
-      return [a]() { return Report(*a); };
+      sub.add_flag("--pool", a->pool,
+                   "Average runs of one approach even when their settings or provenance differ "
+                   "(the report lists the differences); without it such a mix is refused");
+      CLI::App* app = &sub;
+      return [a, app]() {
+        if (app->count("--out") > 0) CheckOutDir("--out", a->out);
+        return Report(*a);
+      };
     });
 
 }  // namespace

@@ -129,6 +129,14 @@ bool ReadSceneConfig(const mjModel* m, const std::string& scene_path, SceneConfi
       ok = ReadPositive(key, v, n, &c.nest_radius, &why);
     } else if (key == "forager_control_hz") {
       ok = ReadPositive(key, v, n, &c.control_hz, &why);
+      // At most one control tick per physics step (World::ControlIfDue): faster would silently
+      // run at the physics rate (docs/CONVENTIONS.md).
+      if (ok && c.control_hz * m->opt.timestep > 1 + 1e-9) {
+        ok = false;
+        why = key + ": " + std::to_string(c.control_hz) + " Hz is more than one tick per physics " +
+              "step (timestep " + std::to_string(m->opt.timestep) + " s: at most " +
+              std::to_string(1 / m->opt.timestep) + " Hz)";
+      }
     } else if (key == "forager_camera_far") {
       ok = ReadPositive(key, v, n, &c.camera_far, &why);
     } else if (key == "forager_camera") {

@@ -26,3 +26,11 @@ add_dependencies(cli_report_test forager)
 forager_add_test(NAME cli_camera_tools_test SOURCES camera_tools_test.cc
                  LIBS forager_test_process opencv_imgcodecs LABELS egl TIMEOUT 600)
 add_dependencies(cli_camera_tools_test forager)
+
+# Results never lost, mixed or trusted blindly (issue 17): --out checks, staged replacement,
+# write errors, batch resumes and options, corrupt and mixed reports, provenance, input ranges,
+# SIGHUP, --from.
+forager_add_test(NAME cli_results_test SOURCES results_test.cc
+                 LIBS forager_test_process forager_controller_core nlohmann_json::nlohmann_json
+                 TIMEOUT 600)
+add_dependencies(cli_results_test forager forager_priority)

@@ -232,7 +232,7 @@ TEST(BatchTest, NestClearAfterReachesEveryRunAndAnotherValueIsRefused) {
     json rj = ReadJsonFile(dir + "/single_forager/run_" + std::to_string(k) + "/run.json");
     EXPECT_EQ(rj["settings"]["nest_clear_after_s"].get<double>(), 4.0) << k;
   }
-  EXPECT_EQ(ReadJsonFile(dir + "/batch.json")["nest_clear_after_s"].get<double>(), 4.0);
+  EXPECT_EQ(ReadJsonFile(dir + "/batch.json")["settings"]["nest_clear_after_s"].get<double>(), 4.0);
   args.back() = "6";
   r = Forager(args);
   EXPECT_EQ(r.exit_code, 2) << Describe(r);
