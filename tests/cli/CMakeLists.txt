@@ -34,3 +34,4 @@ forager_add_test(NAME cli_results_test SOURCES results_test.cc
                  LIBS forager_test_process forager_controller_core nlohmann_json::nlohmann_json
                  TIMEOUT 600)
 add_dependencies(cli_results_test forager forager_priority)
+target_compile_definitions(cli_results_test PRIVATE FORAGER_CMAKE_COMMAND="${CMAKE_COMMAND}")

@@ -448,13 +448,7 @@ TEST(ResultsTest, RunJsonRecordsProvenanceAndReportPrintsIt) {
   EXPECT_EQ(fs::path(by_role["controller"]).filename(), "libforager_priority.so");
   EXPECT_EQ(p["scene_sha256"], Sha(kScene));
   EXPECT_EQ(p["controller_sha256"], Sha(by_role["controller"]));
-  // The build's commit is the source tree's HEAD (captured on every build, not only when
-  // configured), where git can tell.
-  ProcessResult head = RunProcess({"/usr/bin/git", "-C", FORAGER_SOURCE_DIR, "rev-parse", "HEAD"});
-  if (head.exit_code == 0) {
-    EXPECT_EQ(commit + "\n", head.out);
-  }
-
+  // That the commit follows commits made without reconfiguring: BuildInfoTest.
   r = Forager({"report", dir, "--out", dir + "/../report"});
   ASSERT_EQ(r.exit_code, 0) << Describe(r);
   EXPECT_NE(r.out.find(commit.substr(0, 12)), std::string::npos) << r.out;
@@ -591,6 +585,62 @@ TEST(ResultsTest, FromRunJsonReproducesTheEventLogByteForByte) {
   r = Forager({"run", "--from", root + "/changed.json", "--out", root + "/d"});
   EXPECT_EQ(r.exit_code, 2) << Describe(r);
   EXPECT_NE(r.err.find("scene models/thesis_hsi.xml has changed"), std::string::npos) << r.err;
+}
+
+
+// ---- The build's commit, captured on every build (cmake/BuildInfo.cmake) ---------------------
+
+// Runs cmake/BuildInfo.cmake on `repo`, writing `header`; returns the header's text.
+std::string BuildInfo(const std::string& repo, const std::string& header) {
+  ProcessResult r = RunProcess({FORAGER_CMAKE_COMMAND, "-DSOURCE_DIR=" + repo, "-DOUTPUT=" + header,
+                                "-P", std::string(FORAGER_SOURCE_DIR) + "/cmake/BuildInfo.cmake"});
+  EXPECT_EQ(r.exit_code, 0) << Describe(r);
+  return ReadFile(header);
+}
+
+ProcessResult Git(const std::string& repo, std::vector<std::string> args) {
+  args.insert(args.begin(), {"/usr/bin/git", "-C", repo, "-c", "user.name=t", "-c",
+                             "user.email=t@t", "-c", "commit.gpgsign=false"});
+  return RunProcess(args);
+}
+
+TEST(BuildInfoTest, CommitAndDirtyFollowTheTreeWithoutReconfiguringAndUnchangedValuesKeepTheFile) {
+  if (access("/usr/bin/git", X_OK) != 0) GTEST_SKIP() << "no /usr/bin/git";
+  const std::string root = MakeTempDir("build_info");
+  const std::string repo = root + "/repo", header = root + "/build_info.h";
+  fs::create_directories(repo);
+  ASSERT_EQ(Git(repo, {"init", "-q"}).exit_code, 0);
+  WriteFile(repo + "/a.txt", "one\n");
+  ASSERT_EQ(Git(repo, {"add", "a.txt"}).exit_code, 0);
+  ASSERT_EQ(Git(repo, {"commit", "-q", "-m", "one"}).exit_code, 0);
+  std::string first = Git(repo, {"rev-parse", "HEAD"}).out;
+  first.pop_back();
+  std::string h = BuildInfo(repo, header);
+  EXPECT_NE(h.find("FORAGER_GIT_COMMIT \"" + first + "\""), std::string::npos) << h;
+  EXPECT_NE(h.find("FORAGER_GIT_DIRTY \"false\""), std::string::npos) << h;
+  // Same tree again: the file is not rewritten (nothing recompiles).
+  struct stat before {};
+  ASSERT_EQ(stat(header.c_str(), &before), 0);
+  std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  BuildInfo(repo, header);
+  struct stat after {};
+  ASSERT_EQ(stat(header.c_str(), &after), 0);
+  EXPECT_EQ(before.st_mtim.tv_nsec, after.st_mtim.tv_nsec);
+  EXPECT_EQ(before.st_mtim.tv_sec, after.st_mtim.tv_sec);
+  // A change: dirty. A commit: the new commit, clean.
+  WriteFile(repo + "/a.txt", "two\n");
+  EXPECT_NE(BuildInfo(repo, header).find("FORAGER_GIT_DIRTY \"true\""), std::string::npos);
+  ASSERT_EQ(Git(repo, {"commit", "-q", "-am", "two"}).exit_code, 0);
+  std::string second = Git(repo, {"rev-parse", "HEAD"}).out;
+  second.pop_back();
+  ASSERT_NE(first, second);
+  h = BuildInfo(repo, header);
+  EXPECT_NE(h.find("FORAGER_GIT_COMMIT \"" + second + "\""), std::string::npos) << h;
+  EXPECT_NE(h.find("FORAGER_GIT_DIRTY \"false\""), std::string::npos) << h;
+  // Not a git checkout: unknown, not a wrong commit.
+  fs::create_directories(root + "/plain");
+  h = BuildInfo(root + "/plain", header);
+  EXPECT_NE(h.find("FORAGER_GIT_COMMIT \"unknown\""), std::string::npos) << h;
 }
 
 }  // namespace

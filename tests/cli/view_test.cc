@@ -17,6 +17,7 @@
 #include <cmath>
 #include <condition_variable>
 #include <cstdlib>
+#include <filesystem>
 #include <functional>
 #include <mutex>
 #include <nlohmann/json.hpp>
@@ -556,6 +557,34 @@ TEST_F(ViewTest, ScriptedViewEqualsTheHeadlessRun) {
   EXPECT_GT(live.size(), 30u);
   EXPECT_EQ(live, ReadFile(dir_ + "/headless/events.csv"))
       << "forager view's events differ from forager run's (" << dir_ << ")";
+  // One run.json writer: the same settings and provenance, and the same metrics.json.
+  nlohmann::json lj = nlohmann::json::parse(ReadFile(dir_ + "/live/run.json"));
+  nlohmann::json hj = nlohmann::json::parse(ReadFile(dir_ + "/headless/run.json"));
+  EXPECT_EQ(lj["settings"], hj["settings"]);
+  EXPECT_EQ(lj["provenance"], hj["provenance"]);
+  EXPECT_EQ(lj["status"], hj["status"]);
+  EXPECT_EQ(ReadFile(dir_ + "/live/metrics.json"), ReadFile(dir_ + "/headless/metrics.json"));
+}
+
+// A viewer run that forages its pucks is a complete result: run.json with the settings,
+// metrics.json, and `forager report` averages it.
+TEST_F(ViewTest, FinishedViewerRunIsACompleteResultThatReportCounts) {
+  Child v(ViewArgs({"models/testing/single_forager.xml", "--seed", "5", "--speed", "0",
+                    "--max-time", "300", "--exit-at-end", "--out", dir_ + "/live/run_0",
+                    "--title", "forager-view-test-complete", "--width", "320", "--height",
+                    "240"}),
+          env_);
+  ASSERT_EQ(v.Wait(300), 0) << v.Err();
+  nlohmann::json run = nlohmann::json::parse(ReadFile(dir_ + "/live/run_0/run.json"));
+  EXPECT_EQ(run["status"], "complete") << run.dump(2);
+  EXPECT_EQ(run["settings"]["pucks_to_forage"], 1);
+  EXPECT_TRUE(run.contains("provenance"));
+  EXPECT_NE(ReadFile(dir_ + "/live/run_0/metrics.json").find("total_time_min"), std::string::npos);
+  EXPECT_FALSE(std::filesystem::exists(dir_ + "/live/run_0/.partial"));
+  ProcessResult r = RunProcess({ForagerExe(), "report", dir_ + "/live", "--out", dir_ + "/rep"},
+                               120);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("si: 1 complete of 1"), std::string::npos) << r.out;
 }
 
 // --screenshot: a PNG of the window with the arena in it, then exit 0.
