@@ -24,7 +24,7 @@ target_link_libraries(forager_bridge
 forager_target_warnings(forager_bridge)
 
 add_executable(forager-bupimo src/main.cc)
-target_link_libraries(forager-bupimo PRIVATE forager_bridge CLI11::CLI11)
+target_link_libraries(forager-bupimo PRIVATE forager_bridge forager_atomic_file CLI11::CLI11)
 forager_target_warnings(forager-bupimo)
 
 # Installed with the robot package (top-level CPack block): <prefix>/bin/forager-bupimo, and the

@@ -1,4 +1,5 @@
-// File helpers for the CLI's outputs: a write is atomic (temporary file, fsync, rename), so a
+// File helpers for the CLI's outputs. Writes go through the one atomic writer,
+// forager/atomic_file.h (temporary file, fsync, rename), so a
 // killed process leaves either the old file or the complete new one, never half of it.
 #ifndef FORAGER_CLI_FILES_H_
 #define FORAGER_CLI_FILES_H_

@@ -39,8 +39,14 @@ target_link_libraries(forager_controller_core PUBLIC opencv_core opencv_imgproc
 target_sources(forager_controller_core PRIVATE
   src/events.cc src/params.cc src/forager.cc src/metrics.cc)
 
-# Shared file pieces: the one atomic writer and SHA-256 (run provenance).
-target_sources(forager_controller_core PRIVATE src/atomic_file.cc src/sha256.cc)
+# Shared file pieces: SHA-256 (run provenance) and the one atomic writer, the latter its own
+# dependency-free library so that the bridge (robot build) writes its run.json through it too.
+add_library(forager_atomic_file STATIC src/atomic_file.cc)
+target_include_directories(forager_atomic_file PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+forager_target_warnings(forager_atomic_file)
+target_sources(forager_controller_core PRIVATE src/sha256.cc)
+target_link_libraries(forager_controller_core PUBLIC forager_atomic_file)
 target_link_libraries(forager_controller_core PUBLIC nlohmann_json::nlohmann_json)
 
 # The priority forager as a loadable controller behind the C ABI (controller_abi.h):

@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "forager/atomic_file.h"
 #include "forager/bridge/bridge_config.h"
 #include "forager/bridge/bupimo_io.h"
 #include "forager/bridge/bupimo_loop.h"
@@ -94,20 +95,20 @@ int main(int argc, char** argv) {
   forager::bridge::RunLog log;
   if (!log.Open(out_dir, &error)) return Fail(error);
   {
-    std::ofstream run(out_dir + "/run.json");
-    run << nlohmann::json{{"program", "forager-bupimo"},
-                          {"config", config.path},
-                          {"io", config.io},
-                          {"replay", replay_dir},
-                          {"robot", config.robot},
-                          {"seed", config.seed},
-                          {"rate_hz", config.rate_hz},
-                          {"max_speed_mps", config.max_speed_mps},
-                          {"controller", library->path()},
-                          {"controller_name", library->name()},
-                          {"params", nlohmann::json::parse(params_text)}}
-               .dump(2)
-        << "\n";
+    const nlohmann::json run = {{"program", "forager-bupimo"},
+                                {"config", config.path},
+                                {"io", config.io},
+                                {"replay", replay_dir},
+                                {"robot", config.robot},
+                                {"seed", config.seed},
+                                {"rate_hz", config.rate_hz},
+                                {"max_speed_mps", config.max_speed_mps},
+                                {"controller", library->path()},
+                                {"controller_name", library->name()},
+                                {"params", nlohmann::json::parse(params_text)}};
+    if (!forager::WriteFileAtomic(out_dir + "/run.json", run.dump(2) + "\n", &error)) {
+      return Fail(error);
+    }
   }
   std::unique_ptr<forager::bridge::Recorder> recorder;
   if (!record_dir.empty()) {
