@@ -1,5 +1,7 @@
 #include "forager/run_record.h"
 
+#include <fcntl.h>
+#include <sys/file.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -182,19 +184,36 @@ std::unique_ptr<ResultsDir> ResultsDir::Open(const std::string& flag, const std:
     }
   }
   r->staging_ = dir + "/" + kStaging;
+  // A staging folder that another process holds locked is a run under way: refused, or the two
+  // would write into one folder. An unlocked one is a killed run's leftovers.
+  int old_fd = open(r->staging_.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (old_fd >= 0) {
+    const bool busy = flock(old_fd, LOCK_EX | LOCK_NB) != 0;
+    close(old_fd);
+    if (busy) {
+      *error = flag + " " + dir + ": another forager is writing its results there (" +
+               r->staging_ + " is locked)";
+      r->staging_.clear();  // not ours to remove
+      r->Abandon();
+      return nullptr;
+    }
+  }
   std::error_code ec;
-  fs::remove_all(r->staging_, ec);  // a killed run's leftovers
+  fs::remove_all(r->staging_, ec);
   if (ec || mkdir(r->staging_.c_str(), 0755) != 0) {
     *error = flag + " " + dir + ": cannot create " + r->staging_ + ": " +
              (ec ? ec.message() : Errno());
     r->Abandon();
     return nullptr;
   }
+  r->lock_fd_ = open(r->staging_.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (r->lock_fd_ >= 0) flock(r->lock_fd_, LOCK_EX | LOCK_NB);
   return r;
 }
 
 ResultsDir::~ResultsDir() {
   if (!done_) Abandon();
+  if (lock_fd_ >= 0) close(lock_fd_);
 }
 
 std::string ResultsDir::Staged(const std::string& name) const { return staging_ + "/" + name; }

@@ -512,7 +512,7 @@ TEST(ResultsTest, ControlRateAboveThePhysicsRateIsRefused) {
   }
 }
 
-TEST(ResultsTest, SighupEndsTheRunAsIncomplete) {
+TEST(ResultsTest, SighupEndsTheRunAsIncompleteAndASecondRunIntoItsFolderIsRefused) {
   const std::string dir = MakeTempDir("results_hup") + "/out";
   pid_t pid = fork();
   ASSERT_GE(pid, 0);
@@ -531,6 +531,10 @@ TEST(ResultsTest, SighupEndsTheRunAsIncomplete) {
     if (std::count(events.begin(), events.end(), '\n') > 3) break;
     std::this_thread::sleep_for(std::chrono::milliseconds(100));
   }
+  // Meanwhile a second run into the same folder is refused: two runs never share one.
+  ProcessResult second = Forager({"run", kScene, "--max-time", "1", "--out", dir}, 60);
+  EXPECT_EQ(second.exit_code, 2) << Describe(second);
+  EXPECT_NE(second.err.find("another forager is writing"), std::string::npos) << second.err;
   ASSERT_EQ(kill(pid, SIGHUP), 0);
   int status = 0;
   ASSERT_EQ(waitpid(pid, &status, 0), pid);

@@ -38,8 +38,9 @@ bool CheckOutputDir(const std::string& flag, const std::string& dir, std::string
 class ResultsDir {
  public:
   // Creates `dir` (and its parents) if needed and a fresh staging folder DIR/.partial (a stale
-  // one from a killed run is removed first). Returns nullptr with a message naming `flag` and
-  // the folder on failure.
+  // one from a killed run is removed first), held locked (flock) while this object lives.
+  // Returns nullptr with a message naming `flag` and the folder on failure, and when another
+  // process holds DIR/.partial locked (a run under way writing there).
   static std::unique_ptr<ResultsDir> Open(const std::string& flag, const std::string& dir,
                                           std::string* error);
   // Without a Commit(): Abandon().
@@ -66,6 +67,7 @@ class ResultsDir {
   std::string dir_;
   std::string staging_;
   std::vector<std::string> created_;  // folders Open() created, deepest last
+  int lock_fd_ = -1;                  // DIR/.partial, flock()ed
   bool done_ = false;
 };
 
