@@ -109,6 +109,13 @@ void LoadFrom(RunArgs* a) {
   a->max_time = Field(j, path, "max_time_s", "number").get<double>();
   a->approach = Field(j, path, "approach", "string").get<std::string>();
   a->op = Field(j, path, "operator", "string").get<std::string>();
+  const std::string keyboard = "keyboard";
+  if (a->op.size() >= keyboard.size() &&
+      a->op.compare(a->op.size() - keyboard.size(), keyboard.size(), keyboard) == 0) {
+    throw BadInput("--from " + path + ": a viewer session (operator '" + a->op +
+                   "'): its keys are not in run.json; replay it with the command in its "
+                   "\"replay\" field");
+  }
   a->pucks = Field(settings, path, "pucks_to_forage", "number").get<int>();
   a->nest_clear_after = Field(settings, path, "nest_clear_after_s", "number").get<double>();
   a->controller = Field(software, path, "controller_path", "string").get<std::string>();

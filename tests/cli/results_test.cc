@@ -582,6 +582,15 @@ TEST(ResultsTest, FromRunJsonReproducesTheEventLogByteForByte) {
   EXPECT_EQ(r.exit_code, 3) << Describe(r);
   EXPECT_EQ(ReadFile(root + "/c/events.csv"), a);
 
+  // A viewer session's run.json: its keys are not in it, so it is refused with the way to
+  // replay it instead.
+  json viewer = ReadJsonFile(root + "/a/run.json");
+  viewer["operator"] = "scripted+keyboard";
+  WriteFile(root + "/viewer.json", viewer.dump(2));
+  r = Forager({"run", "--from", root + "/viewer.json", "--out", root + "/v"});
+  EXPECT_EQ(r.exit_code, 2) << Describe(r);
+  EXPECT_NE(r.err.find("\"replay\""), std::string::npos) << r.err;
+
   // The scene's content changed: refused naming the scene.
   json changed = ReadJsonFile(root + "/a/run.json");
   changed["provenance"]["files"][0]["sha256"] = std::string(64, '0');
