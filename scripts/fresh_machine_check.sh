@@ -76,9 +76,9 @@ cleanup() {
   for ((i = ${#mounted[@]} - 1; i >= 0; i--)); do
     umount "${mounted[i]}" 2> /dev/null || umount -l "${mounted[i]}" 2> /dev/null || true
   done
-  if grep -q " $root/" /proc/mounts; then
+  if grep -q " $root[/ ]" /proc/mounts; then
     echo "fresh_machine_check: still mounted under $root:" >&2
-    grep " $root/" /proc/mounts >&2
+    grep " $root[/ ]" /proc/mounts >&2
   elif [[ $status -eq 0 && "${FORAGER_FRESH_KEEP:-0}" != 1 ]]; then
     rm -rf "$root"
   fi
@@ -101,6 +101,11 @@ echo "fresh_machine_check: chroot ready in $(( $(date +%s) - t0 )) s"
   if [[ -n $security ]]; then echo "deb $security $suite-security main"; fi
 } > "$root/etc/apt/sources.list"
 cp -L /etc/resolv.conf "$root/etc/resolv.conf" 2> /dev/null || true
+
+# The chroot's / is a mount point of its own, as on a real machine (so that, inside it,
+# `unshare -m` can make its mounts private, as the full-disk test does).
+mount --bind "$root" "$root"
+mounted+=("$root")
 
 mount_into() {  # mount_into TARGET ARGS...
   local target="$root$1"; shift
