@@ -1,14 +1,14 @@
-// File helpers for the CLI's outputs: a write is atomic (temporary file, fsync, rename), so a
+// File helpers for the CLI's outputs. Writes go through the one atomic writer,
+// forager/atomic_file.h (temporary file, fsync, rename), so a
 // killed process leaves either the old file or the complete new one, never half of it.
 #ifndef FORAGER_CLI_FILES_H_
 #define FORAGER_CLI_FILES_H_
 
 #include <string>
 
-namespace forager::cli {
+#include "forager/atomic_file.h"  // WriteFileAtomic: the one atomic writer
 
-// Writes `text` to `path` atomically. Returns false with a message naming the path on failure.
-bool WriteFileAtomic(const std::string& path, const std::string& text, std::string* error);
+namespace forager::cli {
 
 // Reads a whole file (forager::ReadTextFile, the one reader). Returns false when it cannot be
 // read.

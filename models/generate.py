@@ -910,9 +910,10 @@ def testing_split():
   world = thesis_arena(side)
   world.append(flat_marker('nest_marker', 'nest_yellow', *nest))
   world.append(flat_marker('source_marker', 'source_purple', *source))
-  world.append('Two SimBots at the centre, each nearer the beacon it ranks second.')
-  world.append(simbot_body(0, 0.0, -0.15, math.pi / 2, actuators))
-  world.append(simbot_body(1, 0.0, 0.15, -math.pi / 2, actuators))
+  world.append('Two SimBots at the centre, each nearer the beacon it ranks second, side by side so '
+               'that they pass each other on their ways.')
+  world.append(simbot_body(0, -0.15, -0.15, math.pi / 2, actuators))
+  world.append(simbot_body(1, 0.15, 0.15, -math.pi / 2, actuators))
   world.append('Two BeaconBots that never move: green north, cyan south, 0.9 m from centre.')
   world.append(beaconbot_body(0, 'green', 0.0, 0.9, 0.0, actuators))
   world.append(beaconbot_body(1, 'cyan', 0.0, -0.9, 0.0, actuators))
@@ -928,8 +929,8 @@ def testing_split():
        ('forager_operator', 'none'), ('forager_camera_sighting', thesis_sighting(True)),
        ('forager_priority_simbot_0', 'green,cyan'), ('forager_priority_simbot_1', 'cyan,green')])
   header = [
-      'Test scene: the thesis arena with two SimBots at (0, -0.15) facing north and (0, 0.15)',
-      'facing south, and two stationary BeaconBots, green at (0, 0.9), cyan at (0, -0.9).',
+      'Test scene: the thesis arena with two SimBots at (-0.15, -0.15) facing north and at',
+      '(0.15, 0.15) facing south, two stationary BeaconBots, green at (0, 0.9), cyan at (0, -0.9).',
       'simbot_0 ranks green first, simbot_1 cyan; each starts nearer its second choice.',
       'Nest (%g, %g) and source (%g, %g) lie farther than 1.5 m from both robots.'
       % (nest + source),

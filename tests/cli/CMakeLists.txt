@@ -32,3 +32,12 @@ add_dependencies(cli_camera_tools_test forager)
 forager_add_test(NAME cli_untrusted_input_test SOURCES untrusted_input_test.cc
                  LIBS forager_test_process nlohmann_json::nlohmann_json LABELS egl TIMEOUT 600)
 add_dependencies(cli_untrusted_input_test forager forager_hostile_controllers)
+
+# Results never lost, mixed or trusted blindly (issue 17): --out checks, staged replacement,
+# write errors, batch resumes and options, corrupt and mixed reports, provenance, input ranges,
+# SIGHUP, --from.
+forager_add_test(NAME cli_results_test SOURCES results_test.cc
+                 LIBS forager_test_process forager_controller_core nlohmann_json::nlohmann_json
+                 TIMEOUT 600)
+add_dependencies(cli_results_test forager forager_priority)
+target_compile_definitions(cli_results_test PRIVATE FORAGER_CMAKE_COMMAND="${CMAKE_COMMAND}")

@@ -47,3 +47,7 @@ add_dependencies(controller_loader_test forager_hostile_controllers forager_prio
 forager_add_test(NAME controller_common_test
                  SOURCES csv_test.cc json_reader_test.cc image_header_test.cc
                  LIBS forager_common LABELS controller)
+
+# The shared file pieces: SHA-256 (NIST vectors) and the one atomic writer.
+forager_add_test(NAME controller_files_test SOURCES files_test.cc
+                 LIBS forager_controller_core LABELS controller)

@@ -315,7 +315,7 @@ TEST_P(ModelsSceneTest, SettingsUseOnlyKnownKeysAndRequiredOnesArePresent) {
       EXPECT_TRUE(list == "green,cyan" || list == "cyan,green") << name << " = " << list;
     } else {
       EXPECT_TRUE(name == "forager_profile" || name == "forager_params" ||
-                  name == "forager_operator")
+                  name == "forager_operator" || name == "forager_camera_sighting")
           << name;
     }
   }

@@ -181,7 +181,9 @@ TEST_F(ClosedLoopTest, ThesisHsiSceneWithScriptedOperatorForagesThreePucks) {
 TEST(ClosedLoopCliTest, SameSeedSameLogOtherSeedOtherLog) {
   std::string dir = testing::MakeTempDir("seed");
   auto run = [&](int seed, const std::string& out, bool trajectory = false) {
-    std::vector<std::string> argv = {testing::ForagerExe(), "run", "models/thesis_si.xml",
+    // The HSI scene: its robots' ways depend on the seed within seconds (in the SI scene they
+    // may only wander, unseen by anything, for the 40 s, which logs nothing after the start).
+    std::vector<std::string> argv = {testing::ForagerExe(), "run", "models/thesis_hsi.xml",
                                      "--seed", std::to_string(seed), "--max-time", "40",
                                      "--out", out, "--controller", kController, "--quiet"};
     if (trajectory) argv.insert(argv.end(), {"--trajectory", "5"});
