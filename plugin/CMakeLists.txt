@@ -4,6 +4,7 @@
 add_library(forager_plugin SHARED
   src/mujoco_util.cc
   src/drive.cc
+  src/experiment_rules.cc
   src/marker_sweep.cc
   src/scene_config.cc
   src/world.cc

@@ -22,9 +22,13 @@ const char* EventName(Event event) {
       return "follow_beacon";
     case Event::kExperimentEnd:
       return "experiment_end";
+    case Event::kPuckDeposited:
+      return "puck_deposited";
   }
   return "";
 }
+
+bool IsBehaviour(Event event) { return event != Event::kPuckDeposited; }
 
 std::optional<Event> ParseEventName(std::string_view name) {
   for (Event e : kAllEvents) {

@@ -179,27 +179,41 @@ bool ComputeMetrics(const std::vector<EventRow>& rows, const std::string& name, 
   m.start_s = start_s;
   m.end_s = end_s;
   m.total_time_min = Minutes(end_s - start_s);
+  bool world_confirms = false;
+  for (const EventRow& r : rows) world_confirms = world_confirms || r.event == Event::kPuckDeposited;
   for (const auto& [robot, log] : logs) {
     RobotMetrics rm;
     rm.robot = robot;
-    double wander_s = 0, active_s = 0, last_deposit_s = 0;
+    // The robot's behaviour rows (the world's puck_deposited rows are no behaviour change).
+    std::vector<const EventRow*> behaviour;
+    for (const EventRow* r : log.rows) {
+      if (IsBehaviour(r->event)) behaviour.push_back(r);
+    }
+    double wander_s = 0, active_s = 0, last_controller_deposit_s = 0, last_world_deposit_s = 0;
     bool picked = false;  // a pick_up since the last counted deposit
-    for (size_t i = 0; i < log.rows.size(); ++i) {
-      const EventRow& r = *log.rows[i];
-      // The behaviour lasts until the robot's next row, the last one until the run's end.
-      const double until = i + 1 < log.rows.size() ? log.rows[i + 1]->time_s : end_s;
+    for (size_t i = 0; i < behaviour.size(); ++i) {
+      const EventRow& r = *behaviour[i];
+      // The behaviour lasts until the robot's next one, the last one until the run's end.
+      const double until = i + 1 < behaviour.size() ? behaviour[i + 1]->time_s : end_s;
       const double dt = std::max(0.0, until - r.time_s);
       if (IsWandering(r.event)) wander_s += dt;
       if (IsActive(r.event)) active_s += dt;
       if (r.event == Event::kPickUp) picked = true;
       if (r.event == Event::kDeposit && picked) {
-        ++rm.deposits;
-        last_deposit_s = r.time_s;
+        ++rm.controller_deposits;
+        last_controller_deposit_s = r.time_s;
         picked = false;
       } else if (r.event == Event::kDeposit) {
         ++rm.repeat_deposits;
       }
     }
+    for (const EventRow* r : log.rows) {
+      if (r->event != Event::kPuckDeposited) continue;
+      ++rm.world_deposits;
+      last_world_deposit_s = r->time_s;
+    }
+    rm.deposits = world_confirms ? rm.world_deposits : rm.controller_deposits;
+    const double last_deposit_s = world_confirms ? last_world_deposit_s : last_controller_deposit_s;
     const double robot_start_s = log.start != nullptr ? log.start->time_s : start_s;
     if (rm.deposits > 0) {
       rm.avg_time_per_deposit_min = Minutes(last_deposit_s - robot_start_s) / rm.deposits;
@@ -217,8 +231,11 @@ bool ComputeMetrics(const std::vector<EventRow>& rows, const std::string& name, 
   s.robots = static_cast<int>(m.robots.size());
   double per_deposit_sum = 0;
   int with_deposits = 0;
+  s.deposits_confirmed_by_world = world_confirms;
   for (const RobotMetrics& r : m.robots) {
     s.deposits_total += r.deposits;
+    s.world_deposits_total += r.world_deposits;
+    s.controller_deposits_total += r.controller_deposits;
     s.repeat_deposits_total += r.repeat_deposits;
     s.wandering_time_min += r.wandering_time_min;
     s.active_time_min += r.active_time_min;
@@ -256,6 +273,8 @@ nlohmann::json MetricsToJson(const RunMetrics& m) {
   for (const RobotMetrics& r : m.robots) {
     robots.push_back({{"robot", r.robot},
                       {"deposits", r.deposits},
+                      {"world_deposits", r.world_deposits},
+                      {"controller_deposits", r.controller_deposits},
                       {"repeat_deposits", r.repeat_deposits},
                       {"avg_time_per_deposit_min", opt(r.avg_time_per_deposit_min)},
                       {"wandering_time_min", r.wandering_time_min},
@@ -263,7 +282,10 @@ nlohmann::json MetricsToJson(const RunMetrics& m) {
   }
   const SwarmMetrics& s = m.swarm;
   json swarm = {{"robots", s.robots},
+                {"deposits_confirmed_by_world", s.deposits_confirmed_by_world},
                 {"deposits_total", s.deposits_total},
+                {"world_deposits_total", s.world_deposits_total},
+                {"controller_deposits_total", s.controller_deposits_total},
                 {"repeat_deposits_total", s.repeat_deposits_total},
                 {"deposits_mean", s.deposits_mean},
                 {"deposits_sd", s.deposits_sd},
@@ -304,7 +326,12 @@ std::string FormatMetricsTable(const RunMetrics& m) {
   out += pad("swarm mean") + num(s.deposits_mean, 10) + opt(s.avg_time_per_deposit_min, 13) +
          num(s.wandering_time_min, 11) + num(s.active_time_min, 11) + "\n";
   out += "deposits: " + std::to_string(s.deposits_total) + " in all, sd over robots " +
-         num(s.deposits_sd, 0) + "\n";
+         num(s.deposits_sd, 0) +
+         (s.deposits_confirmed_by_world ? " (pucks the world saw reach the nest)" : "") + "\n";
+  if (s.deposits_confirmed_by_world && s.controller_deposits_total != s.world_deposits_total) {
+    out += "the controllers' own counted deposits: " + std::to_string(s.controller_deposits_total) +
+           "\n";
+  }
   if (s.repeat_deposits_total > 0) {
     out += "repeat deposits (no pick-up since the last deposit; not counted): " +
            std::to_string(s.repeat_deposits_total) + "\n";

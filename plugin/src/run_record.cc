@@ -267,11 +267,11 @@ ordered_json SettingsJson(const World& w, const mjModel* m) {
   const SceneConfig& c = w.config();
   ordered_json s;
   s["pucks_to_forage"] = w.target();
-  s["pucks_total"] = c.pucks_total;
-  s["pucks_at_source"] = c.pucks_at_source;
-  s["source_radius_m"] = c.source_radius;
-  s["nest_radius_m"] = c.nest_radius;
-  s["nest_clear_after_s"] = c.nest_clear_after;
+  s["pucks_total"] = c.rules.pucks_total;
+  s["pucks_at_source"] = c.rules.pucks_at_source;
+  s["source_radius_m"] = c.rules.source_radius;
+  s["nest_radius_m"] = c.rules.nest_radius;
+  s["nest_clear_after_s"] = c.rules.nest_clear_after;
   s["control_hz"] = c.control_hz;
   s["timestep_s"] = m->opt.timestep;
   s["camera"] = {{"width", c.camera_width},         {"height", c.camera_height},

@@ -117,13 +117,17 @@ CameraConfig SceneCameraConfig(const SceneConfig& c) {
 }
 
 const std::vector<std::string>& KnownSceneKeys() {
-  static const std::vector<std::string> keys = {
-      "forager_pucks_to_forage", "forager_pucks_total", "forager_pucks_at_source",
-      "forager_source_radius",   "forager_nest_radius", "forager_control_hz",
-      "forager_nest_clear_after",
-      "forager_camera",          "forager_camera_far",  "forager_profile",
-      "forager_params",          "forager_operator",    "forager_camera_doughnut",
-      "forager_camera_tessellation", "forager_camera_sighting"};
+  static const std::vector<std::string> keys = [] {
+    std::vector<std::string> k = {"forager_control_hz",        "forager_camera",
+                                  "forager_camera_far",        "forager_profile",
+                                  "forager_params",            "forager_operator",
+                                  "forager_camera_doughnut",   "forager_camera_tessellation",
+                                  "forager_camera_sighting"};
+    int n = 0;
+    const char* const* rules = RuleKeys(&n);
+    k.insert(k.end(), rules, rules + n);
+    return k;
+  }();
   return keys;
 }
 
@@ -144,23 +148,10 @@ bool ReadSceneConfig(const mjModel* m, const std::string& scene_path, SceneConfi
     const mjtNum* v = m->numeric_data + m->numeric_adr[i];
     int n = m->numeric_size[i];
     bool ok = true;
-    if (key == "forager_pucks_to_forage") {
-      ok = ReadCount(key, v, n, 1, &c.pucks_to_forage, &why);
-    } else if (key == "forager_pucks_total") {
-      ok = ReadCount(key, v, n, 1, &c.pucks_total, &why);
-    } else if (key == "forager_pucks_at_source") {
-      ok = ReadCount(key, v, n, 1, &c.pucks_at_source, &why);
-    } else if (key == "forager_source_radius") {
-      ok = ReadPositive(key, v, n, &c.source_radius, &why);
-    } else if (key == "forager_nest_clear_after") {
-      if (n != 1 || !(v[0] >= 0) || !std::isfinite(v[0])) {
-        ok = false;
-        why = key + ": expected one number of seconds >= 0 (0: deposited pucks stay)";
-      } else {
-        c.nest_clear_after = v[0];
-      }
-    } else if (key == "forager_nest_radius") {
-      ok = ReadPositive(key, v, n, &c.nest_radius, &why);
+    bool rule = false;  // a world rule (forager/experiment_rules.h)
+    const bool rule_ok = ReadRuleKey(key, v, n, &c.rules, &rule, &why);
+    if (rule) {
+      ok = rule_ok;
     } else if (key == "forager_control_hz") {
       ok = ReadPositive(key, v, n, &c.control_hz, &why);
       // At most one control tick per physics step (World::ControlIfDue): faster would silently
@@ -284,9 +275,9 @@ bool ReadSceneConfig(const mjModel* m, const std::string& scene_path, SceneConfi
   c.params_path = params_rel.empty() || params_rel[0] == '/'
                       ? params_rel
                       : Folder(scene_path) + "/" + params_rel;
-  if (c.pucks_at_source > c.pucks_total) {
-    return fail("forager_pucks_at_source (" + std::to_string(c.pucks_at_source) +
-                ") exceeds forager_pucks_total (" + std::to_string(c.pucks_total) + ")");
+  if (c.rules.pucks_at_source > c.rules.pucks_total) {
+    return fail("forager_pucks_at_source (" + std::to_string(c.rules.pucks_at_source) +
+                ") exceeds forager_pucks_total (" + std::to_string(c.rules.pucks_total) + ")");
   }
 
   // Robots and pucks by body name.
@@ -371,8 +362,8 @@ bool ReadSceneConfig(const mjModel* m, const std::string& scene_path, SceneConfi
   c.source_geom = mj_name2id(m, mjOBJ_GEOM, "source_marker");
   if (c.nest_geom < 0) return fail("no geom named 'nest_marker'");
   if (c.source_geom < 0) return fail("no geom named 'source_marker'");
-  if (static_cast<int>(c.pucks.size()) < c.pucks_total) {
-    return fail("forager_pucks_total is " + std::to_string(c.pucks_total) + " but the scene has " +
+  if (static_cast<int>(c.pucks.size()) < c.rules.pucks_total) {
+    return fail("forager_pucks_total is " + std::to_string(c.rules.pucks_total) + " but the scene has " +
                 std::to_string(c.pucks.size()) + " puck bodies");
   }
   *out = std::move(c);

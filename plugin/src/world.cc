@@ -31,24 +31,8 @@ uint64_t SplitMix64(uint64_t x) {
   return x ^ (x >> 31);
 }
 
-// Beacon wheel surface speed for the latched key commands, m/s: the SimBot's forward speed,
-// since a BeaconBot is the same body and motors.
-constexpr double kBeaconSpeed = 0.15;
-// A puck counts as at rest below this speed, m/s, ...
-constexpr double kRestSpeed = 0.01;
-// ... and as deposited after resting this long in the nest zone outside any gripper, s.
-constexpr double kRestTime = 0.5;
-// A lost or stuck puck goes back to the source's stock after lying idle this long, s.
-constexpr double kReturnAfter = 30.0;
-// A supply puck whose centre lies this close to a wall's inner face is stuck there, m (a
-// robot's obstacle rule stops it a few cm short of the wall, so its gripper cannot reach it).
-constexpr double kStuckAtWall = 0.06;
-// Refilled pucks are placed this far from the source marker at most, m.
-constexpr double kRefillRadius = 0.45;
-// ... at least this far from it (so they do not hide the marker), m.
-constexpr double kRefillMinRadius = 0.12;
-// ... and at least this far from every other body on the floor, m.
-constexpr double kRefillClearance = 0.12;
+// The world's rules are the scene's (forager/experiment_rules.h); only how the world keeps its
+// books is fixed here.
 // A puck that starts in play is parked this far south of its start when it leaves play, m.
 constexpr double kParkingOffset = 1000.0;
 
@@ -58,9 +42,14 @@ class SimRobotIo : public RobotIo {
  public:
   // `wheels` (left, right, m/s) is where the World keeps this robot's command for the drive,
   // which follows it every physics step (World::ApplyDrives).
-  SimRobotIo(const mjModel* m, mjData* d, const RobotSpec& spec,
+  SimRobotIo(const mjModel* m, mjData* d, const RobotSpec& spec, double proximity_reach,
              std::function<forager_image()> image, std::array<double, 2>* wheels)
-      : m_(m), d_(d), spec_(spec), image_(std::move(image)), wheels_(wheels) {}
+      : m_(m),
+        d_(d),
+        spec_(spec),
+        reach_(proximity_reach),
+        image_(std::move(image)),
+        wheels_(wheels) {}
 
   IoStatus Read(forager_observation* obs) override {
     *obs = forager_observation{};
@@ -70,9 +59,9 @@ class SimRobotIo : public RobotIo {
         std::min<size_t>(spec_.proximity_sensors.size(), FORAGER_MAX_PROXIMITY));
     for (int k = 0; k < obs->num_proximity; ++k) {
       // Rangefinder distance (m, -1 when nothing in range) -> a Zumo-like count, 0 (nothing)
-      // to 6 (touching), over the sensor's 30 cm reach.
+      // to 6 (touching), over the sensors' reach (forager_proximity_reach).
       double dist = d_->sensordata[m_->sensor_adr[spec_.proximity_sensors[k]]];
-      obs->proximity[k] = dist < 0 ? 0.0 : std::clamp(6.0 * (1.0 - dist / 0.3), 0.0, 6.0);
+      obs->proximity[k] = dist < 0 ? 0.0 : std::clamp(6.0 * (1.0 - dist / reach_), 0.0, 6.0);
     }
     return IoStatus::kOk;
   }
@@ -95,6 +84,7 @@ class SimRobotIo : public RobotIo {
   const mjModel* m_;
   mjData* d_;
   RobotSpec spec_;
+  double reach_;
   std::function<forager_image()> image_;
   std::array<double, 2>* wheels_;
 };
@@ -174,11 +164,11 @@ std::unique_ptr<World> World::Create(mjModel* m, mjData* d, const WorldOptions& 
   if (!ReadSceneConfig(m, options.scene_path, &w->config_, error)) return nullptr;
   SceneConfig& c = w->config_;
   w->rng_.seed(SplitMix64(options.seed));
-  w->target_ = options.pucks_to_forage > 0 ? options.pucks_to_forage : c.pucks_to_forage;
-  if (options.nest_clear_after >= 0) c.nest_clear_after = options.nest_clear_after;
-  if (w->target_ > c.pucks_total) {
+  w->target_ = options.pucks_to_forage > 0 ? options.pucks_to_forage : c.rules.pucks_to_forage;
+  if (options.nest_clear_after >= 0) c.rules.nest_clear_after = options.nest_clear_after;
+  if (w->target_ > c.rules.pucks_total) {
     *error = options.scene_path + ": " + std::to_string(w->target_) +
-             " pucks to forage, but the source holds only " + std::to_string(c.pucks_total);
+             " pucks to forage, but the source holds only " + std::to_string(c.rules.pucks_total);
     return nullptr;
   }
 
@@ -256,7 +246,8 @@ std::unique_ptr<World> World::Create(mjModel* m, mjData* d, const WorldOptions& 
   for (size_t i = 0; i < c.robots.size(); ++i) {
     World* self = w.get();
     w->ios_.push_back(std::make_unique<SimRobotIo>(
-        m, d, c.robots[i], [self, i]() { return self->Image(i); }, &w->wheels_[i]));
+        m, d, c.robots[i], c.rules.proximity_reach, [self, i]() { return self->Image(i); },
+        &w->wheels_[i]));
   }
 
   // Markers and the puck supply.
@@ -265,7 +256,8 @@ std::unique_ptr<World> World::Create(mjModel* m, mjData* d, const WorldOptions& 
   w->nest_y_ = d->geom_xpos[3 * c.nest_geom + 1];
   w->source_x_ = d->geom_xpos[3 * c.source_geom];
   w->source_y_ = d->geom_xpos[3 * c.source_geom + 1];
-  // The arena's inner extent, from its walls and bars (refilled pucks stay inside it).
+  // The arena's inner extent, from its walls and bars (the stuck-at-a-wall rule), its centre at
+  // the world's origin.
   for (int g = 0; g < m->ngeom; ++g) {
     std::string name = m->names + m->name_geomadr[g];
     if (name.rfind("bar_", 0) != 0 && name.rfind("wall_", 0) != 0) continue;
@@ -281,7 +273,14 @@ std::unique_ptr<World> World::Create(mjModel* m, mjData* d, const WorldOptions& 
       w->arena_half_y_ = std::min(w->arena_half_y_, std::fabs(pos[1]) - size[1]);
     }
   }
+  if (w->arena_half_x_ > 1e8 || w->arena_half_y_ > 1e8) {
+    *error = options.scene_path +
+             ": the world's rules need the arena's walls: geoms named wall_east, wall_west, "
+             "wall_north and wall_south (or bar_*) round the origin (docs/CONVENTIONS.md)";
+    return nullptr;
+  }
   w->puck_state_.assign(c.pucks.size(), PuckState::kParked);
+  w->puck_holder_.assign(c.pucks.size(), -1);
   w->puck_rest_since_.assign(c.pucks.size(), -1);
   w->puck_deposited_at_.assign(c.pucks.size(), -1);
   w->puck_idle_since_.assign(c.pucks.size(), -1);
@@ -289,11 +288,19 @@ std::unique_ptr<World> World::Create(mjModel* m, mjData* d, const WorldOptions& 
   for (size_t p = 0; p < c.pucks.size(); ++p) {
     const mjtNum* pos = d->xpos + 3 * c.pucks[p].body;
     double dist = std::hypot(pos[0] - w->source_x_, pos[1] - w->source_y_);
-    if (dist <= c.source_radius && in_zone < c.pucks_at_source &&
-        static_cast<int>(p) < c.pucks_total) {
+    if (dist <= c.rules.source_radius && in_zone < c.rules.pucks_at_source &&
+        static_cast<int>(p) < c.rules.pucks_total) {
       w->puck_state_[p] = PuckState::kSupply;
+      w->supply_slots_.push_back({pos[0], pos[1]});
       ++in_zone;
     }
+  }
+  if (in_zone < std::min(c.rules.pucks_at_source, c.rules.pucks_total)) {
+    *error = options.scene_path + ": forager_pucks_at_source is " +
+             std::to_string(c.rules.pucks_at_source) + " but the scene lays out " +
+             std::to_string(in_zone) + " pucks within forager_source_radius of the source; their " +
+             "places are where refills go (docs/CONVENTIONS.md)";
+    return nullptr;
   }
   for (size_t p = 0; p < c.pucks.size(); ++p) {
     const PuckSpec& ps = c.pucks[p];
@@ -351,18 +358,18 @@ void World::ApplyBeaconMoves() {
       case BeaconMove::kStop:
         break;
       case BeaconMove::kForwards:
-        left = right = kBeaconSpeed;
+        left = right = config_.rules.beacon_speed;
         break;
       case BeaconMove::kBackwards:
-        left = right = -kBeaconSpeed;
+        left = right = -config_.rules.beacon_speed;
         break;
       case BeaconMove::kLeft:  // turn on the spot
-        left = -0.5 * kBeaconSpeed;
-        right = 0.5 * kBeaconSpeed;
+        left = -0.5 * config_.rules.beacon_speed;
+        right = 0.5 * config_.rules.beacon_speed;
         break;
       case BeaconMove::kRight:
-        left = 0.5 * kBeaconSpeed;
-        right = -0.5 * kBeaconSpeed;
+        left = 0.5 * config_.rules.beacon_speed;
+        right = -0.5 * config_.rules.beacon_speed;
         break;
     }
     beacon_wheels_[b] = {left, right};
@@ -410,7 +417,8 @@ bool World::PuckInGripper(int puck, int robot) const {
   double dx = pp[0] - rp[0], dy = pp[1] - rp[1];
   double fwd = dx * rm[0] + dy * rm[3];
   double side = dx * rm[1] + dy * rm[4];
-  return fwd > 0.04 && fwd < 0.14 && std::fabs(side) < 0.045;
+  const ExperimentRules& z = config_.rules;
+  return fwd > z.gripper_from && fwd < z.gripper_to && std::fabs(side) < z.gripper_half_width;
 }
 
 void World::RefillSource() {
@@ -418,9 +426,11 @@ void World::RefillSource() {
   auto count = [&](PuckState s) {
     return static_cast<int>(std::count(puck_state_.begin(), puck_state_.end(), s));
   };
-  std::uniform_real_distribution<double> unit(0.0, 1.0);
-  while (count(PuckState::kSupply) < c.pucks_at_source &&
-         taken_ + count(PuckState::kSupply) < c.pucks_total) {
+  // "Another puck simply takes its place" (thesis 5.3.1.1): a parked puck goes to a place of
+  // the scene's first supply pucks once nothing lies near it (a robot standing there, the puck
+  // just taken still in its gripper); until then the refill waits.
+  while (count(PuckState::kSupply) < c.rules.pucks_at_source &&
+         taken_ + count(PuckState::kSupply) < c.rules.pucks_total) {
     // The next parked puck, in name order.
     int next = -1;
     for (size_t p = 0; p < puck_state_.size(); ++p) {
@@ -430,31 +440,30 @@ void World::RefillSource() {
       }
     }
     if (next < 0) return;
-    // A free spot near the source: rejection sampling, deterministic from the run's seed.
-    double x = source_x_, y = source_y_;
-    for (int attempt = 0; attempt < 200; ++attempt) {
-      double r = kRefillMinRadius + (kRefillRadius - kRefillMinRadius) * std::sqrt(unit(rng_));
-      double a = 2 * M_PI * unit(rng_);
-      x = source_x_ + r * std::cos(a);
-      y = source_y_ + r * std::sin(a);
-      bool clear = std::fabs(x) < arena_half_x_ - kRefillClearance &&
-                   std::fabs(y) < arena_half_y_ - kRefillClearance;
+    int slot = -1;
+    for (size_t k = 0; k < supply_slots_.size() && slot < 0; ++k) {
+      const double x = supply_slots_[k][0], y = supply_slots_[k][1];
+      bool clear = true;
       for (int b = 1; b < m_->nbody && clear; ++b) {
         if (m_->body_parentid[b] != 0 || b == c.pucks[next].body) continue;
         const mjtNum* q = d_->xpos + 3 * b;
-        clear = std::hypot(q[0] - x, q[1] - y) > kRefillClearance;
+        clear = std::hypot(q[0] - x, q[1] - y) > c.rules.refill_clearance;
       }
-      if (clear) break;
+      if (clear) slot = static_cast<int>(k);
     }
+    if (slot < 0) return;
     const PuckSpec& p = c.pucks[next];
     mjtNum* qpos = d_->qpos + p.qpos_adr;
-    qpos[0] = x;
-    qpos[1] = y;
+    qpos[0] = supply_slots_[slot][0];
+    qpos[1] = supply_slots_[slot][1];
     qpos[2] = 0;
     for (int k = 0; k < 3; ++k) d_->qvel[p.qvel_adr + k] = 0;
     m_->geom_contype[p.geom] = puck_contact_bits_[next][0];
     m_->geom_conaffinity[p.geom] = puck_contact_bits_[next][1];
     puck_state_[next] = PuckState::kSupply;
+    puck_holder_[next] = -1;
+    ++refills_;
+    mj_kinematics(m_, d_);  // the next slot's check sees this puck where it now lies
   }
 }
 
@@ -488,25 +497,41 @@ void World::UpdatePucks() {
   const SceneConfig& c = config_;
   for (size_t p = 0; p < c.pucks.size(); ++p) {
     const mjtNum* pos = d_->xpos + 3 * c.pucks[p].body;
+    // Who holds it: a deposit is credited to the robot that brought the puck.
+    if (puck_state_[p] == PuckState::kSupply || puck_state_[p] == PuckState::kTaken) {
+      for (size_t r = 0; r < c.robots.size(); ++r) {
+        if (PuckInGripper(p, r)) puck_holder_[p] = static_cast<int>(r);
+      }
+    }
     if (puck_state_[p] == PuckState::kSupply) {
       // Taken once it has left the supply zone.
-      if (std::hypot(pos[0] - source_x_, pos[1] - source_y_) > c.source_radius) {
+      if (std::hypot(pos[0] - source_x_, pos[1] - source_y_) > c.rules.source_radius) {
         puck_state_[p] = PuckState::kTaken;
         ++taken_;
       }
     } else if (puck_state_[p] == PuckState::kTaken) {
       // Deposited once it rests in the nest zone, in no gripper.
       const mjtNum* v = d_->qvel + c.pucks[p].qvel_adr;
-      bool resting = std::hypot(v[0], v[1]) < kRestSpeed;
-      bool in_nest = std::hypot(pos[0] - nest_x_, pos[1] - nest_y_) < c.nest_radius;
+      bool resting = std::hypot(v[0], v[1]) < c.rules.rest_speed;
+      bool in_nest = std::hypot(pos[0] - nest_x_, pos[1] - nest_y_) < c.rules.nest_radius;
       bool held = false;
       for (size_t r = 0; r < c.robots.size() && !held; ++r) held = PuckInGripper(p, r);
       if (resting && in_nest && !held) {
         if (puck_rest_since_[p] < 0) puck_rest_since_[p] = d_->time;
-        if (d_->time - puck_rest_since_[p] >= kRestTime) {
+        if (d_->time - puck_rest_since_[p] >= c.rules.deposit_rest) {
           puck_state_[p] = PuckState::kDeposited;
           puck_deposited_at_[p] = d_->time;
           ++deposited_;
+          // Credited to the robot that last held it; one pushed in without ever being held, to
+          // the robot nearest to it.
+          int credit = puck_holder_[p];
+          double nearest = 1e30;
+          for (size_t r = 0; r < c.robots.size() && puck_holder_[p] < 0; ++r) {
+            const mjtNum* q = d_->xpos + 3 * c.robots[r].body;
+            const double dist = std::hypot(q[0] - pos[0], q[1] - pos[1]);
+            if (dist < nearest) nearest = dist, credit = static_cast<int>(r);
+          }
+          WriteWorldEvent(credit, Event::kPuckDeposited, c.pucks[p].name);
           if (!late_ && deposited_ >= late_from_deposits()) {
             late_ = true;
             timing_at_late_ = timing_;
@@ -520,17 +545,17 @@ void World::UpdatePucks() {
   ReturnIdlePucks();
   ClearDepositedPucks();
   // A puck returned after the source ran out puts the source back, with its marker.
-  if (!source_present_ && taken_ < c.pucks_total) RestoreSource();
+  if (!source_present_ && taken_ < c.rules.pucks_total) RestoreSource();
   RefillSource();
-  if (source_present_ && taken_ >= c.pucks_total) RemoveSource();
+  if (source_present_ && taken_ >= c.rules.pucks_total) RemoveSource();
 }
 
 void World::ClearDepositedPucks() {
   const SceneConfig& c = config_;
-  if (!(c.nest_clear_after > 0)) return;
+  if (!(c.rules.nest_clear_after > 0)) return;
   for (size_t p = 0; p < c.pucks.size(); ++p) {
     if (puck_state_[p] != PuckState::kDeposited) continue;
-    if (d_->time - puck_deposited_at_[p] < c.nest_clear_after) continue;
+    if (d_->time - puck_deposited_at_[p] < c.rules.nest_clear_after) continue;
     bool held = false;
     for (size_t r = 0; r < c.robots.size() && !held; ++r) held = PuckInGripper(p, r);
     if (held) continue;  // pushed into a gripper again: cleared once it lies free
@@ -553,20 +578,20 @@ void World::ReturnIdlePucks() {
     }
     const mjtNum* pos = d_->xpos + 3 * c.pucks[p].body;
     const mjtNum* v = d_->qvel + c.pucks[p].qvel_adr;
-    bool idle = std::hypot(v[0], v[1]) < kRestSpeed;
+    bool idle = std::hypot(v[0], v[1]) < c.rules.rest_speed;
     for (size_t r = 0; r < c.robots.size() && idle; ++r) idle = !PuckInGripper(p, r);
     if (idle && state == PuckState::kTaken) {
-      idle = std::hypot(pos[0] - nest_x_, pos[1] - nest_y_) >= c.nest_radius;
+      idle = std::hypot(pos[0] - nest_x_, pos[1] - nest_y_) >= c.rules.nest_radius;
     } else if (idle) {
-      idle = std::fabs(pos[0]) > arena_half_x_ - kStuckAtWall ||
-             std::fabs(pos[1]) > arena_half_y_ - kStuckAtWall;
+      idle = std::fabs(pos[0]) > arena_half_x_ - c.rules.stuck_at_wall ||
+             std::fabs(pos[1]) > arena_half_y_ - c.rules.stuck_at_wall;
     }
     if (!idle) {
       puck_idle_since_[p] = -1;
       continue;
     }
     if (puck_idle_since_[p] < 0) puck_idle_since_[p] = d_->time;
-    if (d_->time - puck_idle_since_[p] < kReturnAfter) continue;
+    if (d_->time - puck_idle_since_[p] < c.rules.return_after) continue;
     // Back to its parking spot, out of the physics, to be laid out again by RefillSource.
     if (state == PuckState::kTaken) {
       --taken_;
@@ -595,6 +620,18 @@ void World::WriteEvents(int robot, const forager_command& cmd) {
                  CsvCell(library_->EventName(e.kind)).c_str(), CsvCell(detail).c_str());
     ++events_written_;
   }
+}
+
+void World::WriteWorldEvent(int robot, Event event, const std::string& detail) {
+  forager_event e{};
+  e.time_s = d_->time;
+  e.kind = static_cast<int32_t>(event);
+  std::snprintf(e.detail, sizeof(e.detail), "%s", detail.c_str());
+  if (observer_) observer_(robot, e);
+  if (events_ == nullptr) return;
+  std::fprintf(events_, "%.3f,%s,%s,%s\n", e.time_s, CsvCell(config_.robots[robot].name).c_str(),
+               EventName(e.kind), CsvCell(detail).c_str());
+  ++events_written_;
 }
 
 bool World::ControlTick(std::string* error) {

@@ -120,6 +120,33 @@ TEST_F(RunBadInputTest, ARobotWithoutPlanarJointsIsNamed) {
   EXPECT_NE(r.err.find("planar"), std::string::npos) << r.err;
 }
 
+TEST_F(RunBadInputTest, AWorldWithoutWallsOrFirstSupplyPucksIsNamed) {
+  // The world's rules need the arena's walls (stuck-at-a-wall) and the first supply pucks'
+  // places (refills): no silent fallback.
+  std::string scene = MiniScene();
+  for (const char* side : {"east", "west", "north", "south"}) {
+    const std::string wall = std::string("<geom name=\"wall_") + side + "\"";
+    const size_t at = scene.find(wall);
+    ASSERT_NE(at, std::string::npos) << wall;
+    scene.erase(at, scene.find("/>", at) + 2 - at);
+  }
+  WriteFile(dir_ + "/nowalls.xml", scene);
+  auto r = Run({dir_ + "/nowalls.xml"});
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("nowalls.xml"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("wall_east"), std::string::npos) << r.err;
+  std::string far = MiniScene();
+  const std::string puck = "<body name=\"puck_00\" pos=\"0.6 0 0.01\">";
+  ASSERT_NE(far.find(puck), std::string::npos);
+  far.replace(far.find(puck), puck.size(), "<body name=\"puck_00\" pos=\"-0.6 0 0.01\">");
+  WriteFile(dir_ + "/nosupply.xml", far);
+  r = Run({dir_ + "/nosupply.xml"});
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("forager_pucks_at_source is 1 but the scene lays out 0"),
+            std::string::npos)
+      << r.err;
+}
+
 TEST_F(RunBadInputTest, BadCliValuesExitTwo) {
   std::string scene = std::string(FORAGER_SOURCE_DIR) + "/models/thesis_si.xml";
   for (const auto& args : std::vector<std::vector<std::string>>{

@@ -440,12 +440,14 @@ TEST_F(ViewTest, EachKeyMovesItsBeaconAndTheRecordingReplays) {
                         std::to_string(p1.x) + ", " + std::to_string(p1.y) + ", " +
                         std::to_string(p1.h) + ") at t=" + std::to_string(b.t);
     std::string move = c.move;
+    // Straight on, give or take the bump of a robot wandering round its beacon (split.xml's
+    // robots reach theirs in about 15 s): a turn under 20 degrees.
     if (move == "forwards") {
       EXPECT_GT(along, 0.08) << where;
-      EXPECT_LT(std::fabs(turn), 0.2) << where;
+      EXPECT_LT(std::fabs(turn), 0.35) << where;
     } else if (move == "backwards") {
       EXPECT_LT(along, -0.08) << where;
-      EXPECT_LT(std::fabs(turn), 0.2) << where;
+      EXPECT_LT(std::fabs(turn), 0.35) << where;
     } else if (move == "left") {
       EXPECT_GT(turn, 0.3) << where;  // counter-clockwise
       EXPECT_LT(dist, 0.05) << where;

@@ -1,5 +1,5 @@
-// The smallest scene ReadSceneConfig accepts: one planar SimBot with its drive servos and eye,
-// one planar puck, the nest and source markers. Shared by the tests that feed the scene reader
+// The smallest scene ReadSceneConfig and World accept: one planar SimBot with its drive servos
+// and eye, one planar puck next to the source, the nest and source markers, four walls. Shared by the tests that feed the scene reader
 // bad input through the library and through `forager run`.
 #ifndef FORAGER_TESTS_COMMON_MINI_SCENE_H_
 #define FORAGER_TESTS_COMMON_MINI_SCENE_H_
@@ -20,6 +20,10 @@ inline std::string MiniScene(const std::string& custom, bool with_yaw_servo = tr
   </custom>
   <worldbody>
     <geom name="floor" type="plane" size="1 1 0.1"/>
+    <geom name="wall_east" type="box" size="0.02 1 0.05" pos="1.02 0 0.05"/>
+    <geom name="wall_west" type="box" size="0.02 1 0.05" pos="-1.02 0 0.05"/>
+    <geom name="wall_north" type="box" size="1 0.02 0.05" pos="0 1.02 0.05"/>
+    <geom name="wall_south" type="box" size="1 0.02 0.05" pos="0 -1.02 0.05"/>
     <geom name="nest_marker" type="box" size="0.025 0.025 0.001" pos="-0.5 0 0.001"/>
     <geom name="source_marker" type="box" size="0.025 0.025 0.001" pos="0.5 0 0.001"/>
     <body name="simbot_0" pos="0 0 0.02">

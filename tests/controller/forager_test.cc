@@ -114,10 +114,16 @@ TEST(EventsTest, NamesRoundTripAndMirrorTheAbi) {
   EXPECT_STREQ(EventName(Event::kExperimentEnd), "experiment_end");
   int n = 0;
   for (Event e : kAllEvents) {
-    EXPECT_EQ(static_cast<int>(e), n++);
+    if (IsBehaviour(e)) EXPECT_EQ(static_cast<int>(e), n++) << "mirrors forager_event_kind";
     EXPECT_EQ(ParseEventName(EventName(e)), e);
   }
   EXPECT_EQ(n, FORAGER_EVENT_EXPERIMENT_END + 1);
+  // The world's own: outside the ABI's kinds, neither wandering nor active.
+  EXPECT_STREQ(EventName(Event::kPuckDeposited), "puck_deposited");
+  EXPECT_FALSE(IsBehaviour(Event::kPuckDeposited));
+  EXPECT_GT(static_cast<int>(Event::kPuckDeposited), FORAGER_EVENT_EXPERIMENT_END);
+  EXPECT_FALSE(IsWandering(Event::kPuckDeposited));
+  EXPECT_FALSE(IsActive(Event::kPuckDeposited));
   EXPECT_FALSE(ParseEventName("Deposit").has_value());
   EXPECT_FALSE(ParseEventName("").has_value());
   EXPECT_STREQ(EventName(static_cast<Event>(99)), "");

@@ -121,6 +121,49 @@ TEST(MetricsTest, ADepositCountsOnlyAfterAPickUp) {
       << FormatMetricsTable(m);
 }
 
+// The world's puck_deposited rows (a simulated run) are the deposits: the pucks that reached
+// the nest, credited to the robot that last held each; they end no behaviour, so wandering and
+// active time are those of the log without them. The controllers' own count stays beside.
+TEST(MetricsTest, TheWorldsConfirmedDepositsAreTheDeposits) {
+  std::string log = kLog;
+  // simbot_0's two deposits are confirmed a little after its deposit events; simbot_1's
+  // deposit at 160 never reached the nest (dropped on the way), but simbot_0 pushed a puck in
+  // at 236 (credited to it: it last held that one).
+  const auto insert_before = [&](const std::string& row, const std::string& line) {
+    const size_t at = log.find(row);
+    ASSERT_NE(at, std::string::npos) << row;
+    log.insert(at, line);
+  };
+  insert_before("103.000,simbot_0,wander_without_puck,", "101.500,simbot_0,puck_deposited,puck_03\n");
+  insert_before("233.000,simbot_0,wander_without_puck,", "231.500,simbot_0,puck_deposited,puck_07\n");
+  insert_before("240.000,simbot_0,experiment_end,", "236.000,simbot_0,puck_deposited,puck_11\n");
+  RunMetrics m;
+  std::string error;
+  ASSERT_TRUE(Compute(log, &m, &error)) << error;
+  ASSERT_EQ(m.robots.size(), 2u);
+  EXPECT_TRUE(m.swarm.deposits_confirmed_by_world);
+  EXPECT_EQ(m.robots[0].deposits, 3);
+  EXPECT_EQ(m.robots[0].world_deposits, 3);
+  EXPECT_EQ(m.robots[0].controller_deposits, 2);
+  EXPECT_NEAR(*m.robots[0].avg_time_per_deposit_min, 236.0 / 3 / 60, 1e-12);
+  EXPECT_EQ(m.robots[1].deposits, 0);
+  EXPECT_EQ(m.robots[1].controller_deposits, 1);
+  EXPECT_FALSE(m.robots[1].avg_time_per_deposit_min.has_value());
+  // The same wandering and active time as without the world's rows (HandWorkedLog).
+  EXPECT_NEAR(m.robots[0].wandering_time_min, 2.9, 1e-12);
+  EXPECT_NEAR(m.robots[0].active_time_min, 1.1, 1e-12);
+  EXPECT_EQ(m.swarm.deposits_total, 3);
+  EXPECT_EQ(m.swarm.world_deposits_total, 3);
+  EXPECT_EQ(m.swarm.controller_deposits_total, 3);
+  EXPECT_EQ(MetricsToJson(m)["swarm"]["deposits_confirmed_by_world"], true);
+  EXPECT_EQ(MetricsToJson(m)["robots"][0]["controller_deposits"], 2);
+  // Without world rows (a real robot's log) the controllers' count is the deposits.
+  RunMetrics plain;
+  ASSERT_TRUE(Compute(kLog, &plain, &error)) << error;
+  EXPECT_FALSE(plain.swarm.deposits_confirmed_by_world);
+  EXPECT_EQ(plain.swarm.deposits_total, plain.swarm.controller_deposits_total);
+}
+
 TEST(MetricsTest, JsonShape) {
   RunMetrics m;
   std::string error;

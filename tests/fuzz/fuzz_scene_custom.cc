@@ -218,11 +218,11 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     Check(error.rfind("/fuzz/scene.xml: ", 0) == 0);
     return 0;
   }
-  Check(config.pucks_to_forage >= 1 && config.pucks_total >= 1 && config.pucks_at_source >= 1);
-  Check(config.pucks_at_source <= config.pucks_total);
+  Check(config.rules.pucks_to_forage >= 1 && config.rules.pucks_total >= 1 && config.rules.pucks_at_source >= 1);
+  Check(config.rules.pucks_at_source <= config.rules.pucks_total);
   Check(config.control_hz > 0 && std::isfinite(config.control_hz));
-  Check(config.source_radius > 0 && config.nest_radius > 0 && config.camera_far > 0);
-  Check(config.nest_clear_after >= 0 && std::isfinite(config.nest_clear_after));
+  Check(config.rules.source_radius > 0 && config.rules.nest_radius > 0 && config.camera_far > 0);
+  Check(config.rules.nest_clear_after >= 0 && std::isfinite(config.rules.nest_clear_after));
   Check(config.camera_mesh_slices >= 3 && config.camera_mesh_stacks >= 2);
   Check(config.robots.size() == 2 && config.beacons.size() == 1);
   return 0;

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <string>
 
 #include "forager/mujoco_util.h"
@@ -82,6 +83,56 @@ TEST(SceneConfigTest, SightingRangesAreReadAndBadOnesNamed) {
   EXPECT_NE(with("nest_marker -1").find("range of 'nest_marker'"), std::string::npos);
   EXPECT_NE(with("nest_marker nan").find("range of 'nest_marker'"), std::string::npos);
   EXPECT_NE(with("nest_marker").find("'nest_marker' has no range"), std::string::npos);
+}
+
+// The world's rules (forager/experiment_rules.h): every key read into SceneConfig::rules, every
+// bad value refused naming its key, unknown keys refused by name.
+TEST(SceneConfigTest, TheWorldsRulesAreReadAndBadValuesNamed) {
+  std::string error;
+  ModelPtr m = LoadModelFromString(
+      Scene(std::string(kOneOfEach) + R"(
+        <numeric name="forager_refill_clearance" data="0.2"/>
+        <numeric name="forager_rest_speed" data="0.02"/>
+        <numeric name="forager_deposit_rest" data="1"/>
+        <numeric name="forager_return_after" data="45"/>
+        <numeric name="forager_stuck_at_wall" data="0.05"/>
+        <numeric name="forager_nest_clear_after" data="5"/>
+        <numeric name="forager_beacon_speed" data="0.1"/>
+        <numeric name="forager_gripper_zone" data="0.05 0.13 0.03"/>
+        <numeric name="forager_proximity_reach" data="0.25"/>)"),
+      "scene_config_test", &error);
+  ASSERT_TRUE(m) << error;
+  SceneConfig c;
+  ASSERT_TRUE(ReadSceneConfig(m.get(), "scene.xml", &c, &error)) << error;
+  const ExperimentRules& r = c.rules;
+  EXPECT_DOUBLE_EQ(r.refill_clearance, 0.2);
+  EXPECT_DOUBLE_EQ(r.rest_speed, 0.02);
+  EXPECT_DOUBLE_EQ(r.deposit_rest, 1);
+  EXPECT_DOUBLE_EQ(r.return_after, 45);
+  EXPECT_DOUBLE_EQ(r.stuck_at_wall, 0.05);
+  EXPECT_DOUBLE_EQ(r.nest_clear_after, 5);
+  EXPECT_DOUBLE_EQ(r.beacon_speed, 0.1);
+  EXPECT_DOUBLE_EQ(r.gripper_from, 0.05);
+  EXPECT_DOUBLE_EQ(r.gripper_to, 0.13);
+  EXPECT_DOUBLE_EQ(r.gripper_half_width, 0.03);
+  EXPECT_DOUBLE_EQ(r.proximity_reach, 0.25);
+  int n = 0;
+  const char* const* keys = RuleKeys(&n);
+  for (int k = 0; k < n; ++k) {
+    const std::string key = keys[k];
+    EXPECT_NE(std::find(KnownSceneKeys().begin(), KnownSceneKeys().end(), key),
+              KnownSceneKeys().end())
+        << key;
+    if (key == "forager_pucks_total" || key == "forager_pucks_at_source") continue;  // in kOneOfEach
+    for (const char* bad : {"-1", "nan", "1 2 3 4"}) {
+      const std::string why = Read(std::string(kOneOfEach) + "<numeric name=\"" + key +
+                                   "\" data=\"" + bad + "\"/>");
+      EXPECT_NE(why.find(key), std::string::npos) << key << " = " << bad << ": " << why;
+    }
+  }
+  EXPECT_NE(Read(std::string(kOneOfEach) + R"(<numeric name="forager_retun_after" data="5"/>)")
+                .find("forager_retun_after"),
+            std::string::npos);
 }
 
 }  // namespace

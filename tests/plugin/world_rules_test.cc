@@ -142,6 +142,106 @@ TEST_F(WorldRulesTest, ADroppedPuckIsReturnedADepositedOneIsNot) {
 
 // forager_nest_clear_after: a counted deposit leaves the arena after that many seconds (out of
 // the physics, never laid out again); the count stays. Without it (above) deposits stay.
+// Thesis 5.3.1.1: when a puck is taken "another puck simply takes its place": refills go to the
+// places of the scene's first supply pucks (on the arena's side of the source marker), never
+// behind the marker, and wait while a place is occupied.
+TEST_F(WorldRulesTest, RefillsTakeThePlacesOfTheFirstPucks) {
+  StepTo(0.5);
+  const WorldView v0 = world_->View();
+  std::vector<std::pair<double, double>> places;
+  for (size_t p = 0; p < v0.pucks.size(); ++p) {
+    if (std::strcmp(v0.puck_states[p], "supply") == 0) places.push_back({v0.pucks[p].x, v0.pucks[p].y});
+  }
+  ASSERT_EQ(places.size(), 3u);
+  for (const auto& [x, y] : places) EXPECT_GT(x, v0.source_x) << "the arena's side";
+  // Take pucks away one by one (to the middle of the arena); each time the free place refills.
+  for (int round = 0; round < 8; ++round) {
+    const int p = First("supply");
+    ASSERT_GE(p, 0);
+    world_->PlacePuck(p, -0.5 + 0.1 * round, 1.5);
+    StepTo(d_->time + 0.3);
+    const WorldView v = world_->View();
+    int supply = 0;
+    for (size_t q = 0; q < v.pucks.size(); ++q) {
+      if (std::strcmp(v.puck_states[q], "supply") != 0) continue;
+      ++supply;
+      EXPECT_GT(v.pucks[q].x, v.source_x) << "never behind the source marker";
+      double nearest = 1e9;
+      for (const auto& [x, y] : places) nearest = std::min(nearest, std::hypot(v.pucks[q].x - x, v.pucks[q].y - y));
+      EXPECT_LT(nearest, 0.005) << "on a first puck's place";
+    }
+    EXPECT_EQ(supply, 3) << round;
+  }
+  EXPECT_EQ(world_->refills(), 8);
+  // A robot standing on a free place holds its refill back until it leaves.
+  const int p = First("supply");
+  const Pose2 on{world_->View().pucks[p].x, world_->View().pucks[p].y, 0};
+  world_->PlacePuck(p, 1.0, 1.5);
+  world_->PlaceRobot(0, on);
+  StepTo(d_->time + 0.3);
+  EXPECT_EQ(Count("supply"), 2);
+  EXPECT_EQ(world_->refills(), 8);
+  world_->PlaceRobot(0, Pose2{0.0, -1.5, 0});
+  StepTo(d_->time + 0.3);
+  EXPECT_EQ(Count("supply"), 3);
+  EXPECT_EQ(world_->refills(), 9);
+}
+
+// A puck that comes to rest in the nest is logged by the world as puck_deposited, credited to
+// the robot that last held it.
+TEST(WorldRulesDepositTest, TheWorldLogsEachDepositForTheRobotThatBroughtThePuck) {
+  InstallMujocoHandlers();
+  std::string error;
+  ModelPtr m = LoadModel(kScene, &error);
+  ASSERT_TRUE(m) << error;
+  DataPtr d(mj_makeData(m.get()));
+  const std::string log = ::testing::TempDir() + "/world_deposit_events.csv";
+  WorldOptions o;
+  o.scene_path = kScene;
+  o.controller_path = kController;
+  o.render = false;
+  o.events_path = log;
+  auto world = World::Create(m.get(), d.get(), o, &error);
+  ASSERT_TRUE(world) << error;
+  std::vector<std::pair<int, std::string>> credited;
+  world->SetEventObserver([&](int robot, const forager_event& e) {
+    if (std::strcmp(world->EventName(e.kind), "puck_deposited") == 0) {
+      credited.push_back({robot, e.detail});
+    }
+  });
+  const auto step_to = [&](double t) {
+    while (d->time < t) ASSERT_TRUE(world->Step(&error)) << error;
+  };
+  step_to(0.5);
+  // simbot_4 holds a supply puck in its gripper a moment (the world sees who holds what at
+  // each tick), then the puck lies at rest in the nest zone, away from every gripper.
+  const WorldView v = world->View();
+  int p = -1;
+  for (size_t k = 0; k < v.puck_states.size() && p < 0; ++k) {
+    if (std::strcmp(v.puck_states[k], "supply") == 0) p = static_cast<int>(k);
+  }
+  ASSERT_GE(p, 0);
+  const Pose2 robot{0.0, -1.0, 0.0};
+  world->PlaceRobot(4, robot);
+  world->PlacePuck(p, robot.x + 0.091, robot.y);
+  step_to(d->time + 0.25);
+  ASSERT_TRUE(world->View().robot_has_puck[4]);
+  world->PlaceRobot(4, Pose2{0.0, -2.0, 0.0});
+  world->PlacePuck(p, v.nest_x - 0.1, v.nest_y - 0.2);
+  step_to(d->time + 1.5);
+  EXPECT_EQ(world->deposited(), 1);
+  ASSERT_EQ(credited.size(), 1u);
+  EXPECT_EQ(credited[0].first, 4);
+  EXPECT_EQ(credited[0].second, world->config().pucks[p].name);
+  world->Finish();
+  std::ifstream in(log);
+  std::stringstream text;
+  text << in.rdbuf();
+  EXPECT_NE(text.str().find(",simbot_4,puck_deposited," + world->config().pucks[p].name),
+            std::string::npos)
+      << text.str().substr(0, 2000);
+}
+
 TEST(WorldRulesClearTest, ADepositedPuckLeavesTheArenaAfterTheClearTime) {
   InstallMujocoHandlers();
   std::ifstream in(kScene);
@@ -162,7 +262,7 @@ TEST(WorldRulesClearTest, ADepositedPuckLeavesTheArenaAfterTheClearTime) {
   o.render = false;
   auto world = World::Create(m.get(), d.get(), o, &error);
   ASSERT_TRUE(world) << error;
-  ASSERT_DOUBLE_EQ(world->config().nest_clear_after, 2.0);
+  ASSERT_DOUBLE_EQ(world->config().rules.nest_clear_after, 2.0);
   auto step_to = [&](double t) {
     while (d->time < t) ASSERT_TRUE(world->Step(&error)) << error;
   };
@@ -211,7 +311,7 @@ TEST(WorldRulesSourceTest, APuckReturnedAfterTheSourceRanOutPutsTheSourceBack) {
   o.render = false;
   auto world = World::Create(m.get(), d.get(), o, &error);
   ASSERT_TRUE(world) << error;
-  ASSERT_EQ(world->config().pucks_total, 3);
+  ASSERT_EQ(world->config().rules.pucks_total, 3);
   const int marker = world->config().source_geom;
   const double marker_z = m->geom_pos[3 * marker + 2];
   auto step_to = [&](double t) {

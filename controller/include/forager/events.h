@@ -1,8 +1,12 @@
 // The event vocabulary of thesis section 6.2: the one set of names that the controller emits,
 // the run host writes into events.csv, and the metrics parser reads back.
 //
-// Each Event mirrors one forager_event_kind of controller_abi.h with the same numeric value, so
-// converting between them is a static_cast.
+// Each behaviour Event mirrors one forager_event_kind of controller_abi.h with the same numeric
+// value, so converting between them is a static_cast. kPuckDeposited is the world's own: the
+// simulation logs it when a puck comes to rest in the nest (forager/experiment_rules.h),
+// crediting the robot that last held it; no controller emits it (its value lies outside
+// forager_event_kind's), and it is no behaviour (it starts and ends no wandering or active
+// time).
 #ifndef FORAGER_EVENTS_H_
 #define FORAGER_EVENTS_H_
 
@@ -24,6 +28,7 @@ enum class Event : int {
   kDeposit = FORAGER_EVENT_DEPOSIT,
   kFollowBeacon = FORAGER_EVENT_FOLLOW_BEACON,
   kExperimentEnd = FORAGER_EVENT_EXPERIMENT_END,
+  kPuckDeposited = 100,
 };
 
 // Every event, in numeric order.
@@ -31,7 +36,11 @@ inline constexpr Event kAllEvents[] = {
     Event::kExperimentStart, Event::kWanderWithPuck, Event::kWanderWithoutPuck,
     Event::kApproachNest,    Event::kApproachSource, Event::kPickUp,
     Event::kDeposit,         Event::kFollowBeacon,   Event::kExperimentEnd,
+    Event::kPuckDeposited,
 };
+
+// True for the events a robot's behaviour changes log (all but the world's kPuckDeposited).
+bool IsBehaviour(Event event);
 
 // The canonical string form ("experiment_start", "wander_with_puck", ...). Never NULL; "" for
 // a value outside the enum.

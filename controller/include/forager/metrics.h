@@ -37,11 +37,16 @@ struct EventRow {
 
 struct RobotMetrics {
   std::string robot;
-  // Deposits of a puck the robot picked up: a deposit counts when a pick_up of the robot comes
-  // after its previous counted deposit (or the start). A deposit without one is a puck
-  // already lying in the nest pushed into the gripper and left again; it is active time but
-  // delivers nothing, and is counted in repeat_deposits instead.
+  // Deposits: the pucks the world saw come to rest in the nest that this robot brought there
+  // (puck_deposited rows, credited to the robot that last held the puck), when the log has
+  // them (a simulated run); otherwise (a real robot's log) the controller's counted deposits.
   int deposits = 0;
+  int world_deposits = 0;  // puck_deposited rows of this robot
+  // The controller's own deposit events (thesis 6.2 counts these): a deposit counts when a
+  // pick_up of the robot comes after its previous counted deposit (or the start). A deposit
+  // without one is a puck already lying in the nest pushed into the gripper and left again; it
+  // is active time but delivers nothing, and is counted in repeat_deposits instead.
+  int controller_deposits = 0;
   int repeat_deposits = 0;
   std::optional<double> avg_time_per_deposit_min;  // none when deposits == 0
   double wandering_time_min = 0;
@@ -50,8 +55,12 @@ struct RobotMetrics {
 
 struct SwarmMetrics {
   int robots = 0;
+  // Whether `deposits` are the world's confirmed ones (the log holds puck_deposited rows).
+  bool deposits_confirmed_by_world = false;
   int deposits_total = 0;
-  int repeat_deposits_total = 0;  // not in deposits_total (see RobotMetrics)
+  int world_deposits_total = 0;
+  int controller_deposits_total = 0;
+  int repeat_deposits_total = 0;  // not in controller_deposits_total (see RobotMetrics)
   double deposits_mean = 0;  // per robot
   double deposits_sd = 0;    // sample standard deviation over robots (0 for one robot)
   // Mean over the robots with at least one deposit; none if no robot deposited.

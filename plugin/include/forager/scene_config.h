@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "forager/drive.h"
+#include "forager/experiment_rules.h"
 #include "forager/spherical_renderer.h"
 
 namespace forager {
@@ -48,14 +49,7 @@ struct PuckSpec {
 
 struct SceneConfig {
   // Settings (<custom> fields), defaults as in docs/CONVENTIONS.md.
-  int pucks_to_forage = 30;
-  int pucks_total = 30;
-  int pucks_at_source = 3;
-  double source_radius = 0.75;  // m
-  double nest_radius = 0.35;    // m
-  // `forager_nest_clear_after`: s after its deposit counts that a puck is taken out of the
-  // arena (as if collected from the nest); 0 (the default): deposited pucks stay.
-  double nest_clear_after = 0;
+  ExperimentRules rules;  // the world's rules (forager/experiment_rules.h)
   double control_hz = 10;
   int camera_width = 512;
   int camera_height = 256;

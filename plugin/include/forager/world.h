@@ -22,6 +22,7 @@
 #include "forager/beacon_keys.h"
 #include "forager/controller_abi.h"
 #include "forager/controller_loader.h"
+#include "forager/events.h"
 #include "forager/robot_io.h"
 #include "forager/scene_config.h"
 
@@ -121,7 +122,12 @@ class World {
   using EventObserver = std::function<void(int robot, const forager_event& event)>;
   void SetEventObserver(EventObserver observer) { observer_ = std::move(observer); }
   const std::string& robot_name(int i) const { return config_.robots[i].name; }
-  const char* EventName(int32_t kind) const { return library_->EventName(kind); }
+  // The name of an event kind: the controller library's, or the world's own (forager/events.h).
+  const char* EventName(int32_t kind) const {
+    return kind == static_cast<int32_t>(Event::kPuckDeposited)
+               ? forager::EventName(Event::kPuckDeposited)
+               : library_->EventName(kind);
+  }
   // Latches a beacon command (what a key press does).
   void CommandBeacon(int beacon, BeaconMove move);
 
@@ -130,6 +136,8 @@ class World {
   int deposited() const { return deposited_; }
   int target() const { return target_; }
   int taken_from_source() const { return taken_; }
+  // Pucks laid out at the source after the first ones, so far.
+  int refills() const { return refills_; }
   // Pucks put back into the source's stock (see ReturnIdlePucks), so far, and why: dropped in
   // the arena (taken from the source, lying idle outside the nest) or stuck at a wall (a supply
   // puck pushed against a wall inside the supply zone).
@@ -199,6 +207,11 @@ class World {
   // kCleared: deposited and then taken out of the arena (forager_nest_clear_after).
   enum class PuckState { kParked, kSupply, kTaken, kDeposited, kCleared };
   std::vector<PuckState> puck_state_;
+  std::vector<int> puck_holder_;  // the robot whose gripper last held the puck, or -1
+  std::vector<std::array<double, 2>> supply_slots_;  // the scene's first supply pucks' places
+  int refills_ = 0;
+  // Logs one of the world's own events (puck_deposited) for robot `robot`.
+  void WriteWorldEvent(int robot, Event event, const std::string& detail);
   std::vector<double> puck_rest_since_;  // time the puck came to rest in the nest, or -1
   std::vector<double> puck_deposited_at_;  // time its deposit counted, or -1
   void ClearDepositedPucks();
