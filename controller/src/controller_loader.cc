@@ -105,9 +105,21 @@ std::unique_ptr<ControllerLibrary> ControllerLibrary::Open(const std::string& pa
   std::unique_ptr<ControllerLibrary> lib(new ControllerLibrary());
   lib->path_ = path;
   lib->handle_ = handle;
-  // Resolve every function of the ABI before calling any.
-  bool ok = Resolve(handle, "forager_controller_abi_version", path, &lib->version_fn_, error) &&
-            Resolve(handle, "forager_controller_name", path, &lib->name_fn_, error) &&
+  // The version first: a library built for another ABI may not have this one's functions, and
+  // its author needs to hear which versions differ, not which symbol is missing.
+  if (!Resolve(handle, "forager_controller_abi_version", path, &lib->version_fn_, error)) {
+    return nullptr;
+  }
+  const int32_t version = lib->version_fn_();
+  if (version != FORAGER_CONTROLLER_ABI_VERSION) {
+    *error = "controller library " + path + ": built for controller ABI version " +
+             std::to_string(version) + ", this host speaks version " +
+             std::to_string(FORAGER_CONTROLLER_ABI_VERSION) +
+             " (rebuild it against this host's forager/controller_abi.h)";
+    return nullptr;
+  }
+  // Then every other function of the ABI, before calling any.
+  bool ok = Resolve(handle, "forager_controller_name", path, &lib->name_fn_, error) &&
             Resolve(handle, "forager_controller_create", path, &lib->create_fn_, error) &&
             Resolve(handle, "forager_controller_step", path, &lib->step_fn_, error) &&
             Resolve(handle, "forager_controller_finish", path, &lib->finish_fn_, error) &&
@@ -117,12 +129,6 @@ std::unique_ptr<ControllerLibrary> ControllerLibrary::Open(const std::string& pa
             Resolve(handle, "forager_controller_destroy", path, &lib->destroy_fn_, error) &&
             Resolve(handle, "forager_event_name", path, &lib->event_name_fn_, error);
   if (!ok) return nullptr;
-  int32_t version = lib->version_fn_();
-  if (version != FORAGER_CONTROLLER_ABI_VERSION) {
-    *error = "controller library " + path + ": ABI version " + std::to_string(version) +
-             ", this host expects " + std::to_string(FORAGER_CONTROLLER_ABI_VERSION);
-    return nullptr;
-  }
   // Its name and event names, read once and checked: they go into every log and run.json.
   const char* name = lib->name_fn_();
   if (name == nullptr || *name == '\0') {

@@ -54,6 +54,16 @@ TEST(UntrustedControllerTest, NullNameIsBadInputNamingTheLibrary) {
       << r.err;
 }
 
+// A library built for another ABI version: bad input, both versions named (controller_abi.h).
+TEST(UntrustedControllerTest, AnotherAbiVersionIsBadInputNamingBothVersions) {
+  const auto r = RunWith(Hostile("next_abi"), MakeTempDir("hostile_abi"));
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("controller library " + Hostile("next_abi") +
+                       ": built for controller ABI version 2, this host speaks version 1"),
+            std::string::npos)
+      << r.err;
+}
+
 // Was: the create() error read past its buffer.
 TEST(UntrustedControllerTest, UnterminatedCreateErrorIsBounded) {
   const auto r = RunWith(Hostile("unterminated_error"), MakeTempDir("hostile_create"));

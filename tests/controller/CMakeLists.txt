@@ -27,7 +27,7 @@ add_dependencies(controller_abi_test forager_priority)
 # promise, in build/tests/hostile/libhostile_<name>.so. Loaded through the real loader by
 # controller_loader_test here and by the CLI's and the bridge's tests.
 set(FORAGER_HOSTILE_CONTROLLERS null_name bad_event_name unterminated_error null_last_error
-    step_fails nan_speed detail)
+    step_fails nan_speed detail next_abi)
 foreach(name ${FORAGER_HOSTILE_CONTROLLERS})
   add_library(hostile_${name} SHARED hostile/hostile_controller.c)
   string(TOUPPER ${name} upper)

@@ -50,6 +50,19 @@ bool StepTimes(ControllerInstance* c, int n, forager_command* cmd, std::string* 
   return true;
 }
 
+// The versioning rule of controller_abi.h: a library built for another ABI version is refused
+// with both versions named, before any other symbol is looked up (this one lacks describe()).
+TEST(ControllerLoaderTest, ALibraryOfAnotherAbiVersionIsRefusedNamingBothVersions) {
+  std::string error;
+  EXPECT_EQ(ControllerLibrary::Open(Hostile("next_abi"), &error), nullptr);
+  EXPECT_EQ(error, "controller library " + Hostile("next_abi") +
+                       ": built for controller ABI version " +
+                       std::to_string(FORAGER_CONTROLLER_ABI_VERSION + 1) +
+                       ", this host speaks version " +
+                       std::to_string(FORAGER_CONTROLLER_ABI_VERSION) +
+                       " (rebuild it against this host's forager/controller_abi.h)");
+}
+
 TEST(ControllerLoaderTest, NullNameIsRefusedNamingTheLibrary) {
   std::string error;
   EXPECT_EQ(ControllerLibrary::Open(Hostile("null_name"), &error), nullptr);

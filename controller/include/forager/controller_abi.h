@@ -8,7 +8,9 @@
  * Rules of the contract:
  *  - No C++ types cross it; all structs are plain C with fixed-width fields.
  *  - A host calls forager_controller_abi_version() first and refuses a library whose value is
- *    not FORAGER_CONTROLLER_ABI_VERSION.
+ *    not FORAGER_CONTROLLER_ABI_VERSION (forager's hosts: "controller library PATH: built for
+ *    controller ABI version N, this host speaks version 1"), before it looks up any other
+ *    function.
  *  - One handle per robot. Handles are independent: a host may step different handles from
  *    different threads, but never one handle from two threads at once.
  *  - The controller keeps no pointer into an observation after step() returns.
@@ -25,7 +27,30 @@
 extern "C" {
 #endif
 
-/* Bumped on any change of a struct layout or a function signature below. */
+/* Versioning. FORAGER_CONTROLLER_ABI_VERSION is bumped on any change of a struct layout, a
+ * function signature, an enum value or a documented meaning below; a host loads only a library
+ * built for its own version, so there is no partial compatibility to reason about. What a
+ * controller built against version 1 of this header can rely on, with every host that accepts
+ * it (the MuJoCo simulation, forager-bupimo on the robot, any later release that still speaks
+ * version 1):
+ *  - the nine functions below are looked up by these names and called with these signatures;
+ *    the structs keep their layout, the enums their values, the macros their values;
+ *  - the calling order, per handle: create, step zero or more times (once per control tick,
+ *    time_s never decreasing), finish at most once, destroy; describe and last_error at any
+ *    time between create and destroy; abi_version, name and event_name at any time;
+ *  - observation images are FORAGER_PIXEL_RGB8 (simulation) or FORAGER_PIXEL_BGR8 (robot), one
+ *    size for the whole run; proximity and Pixy counts within the FORAGER_MAX_* bounds;
+ *  - params_json is one JSON object: the experiment's parameter file (or {}) with what the
+ *    host sets per robot. The simulation sets "behaviour.priorities" (an array of colour
+ *    names, highest first; [] when the scene gives none), "behaviour.approach" ("si" or
+ *    "hsi") and, in doughnut-camera scenes, "vision.geometry"; forager-bupimo sets "profile"
+ *    ("bupimo"), "vision.geometry" from its calibration file and "behaviour.priorities" when
+ *    its config lists them. Every other key is the file's: a controller reads its own section
+ *    and may leave the other sections alone;
+ *  - the host checks every command (finite speeds, known gripper and event kinds, 0 to
+ *    FORAGER_MAX_EVENTS_PER_STEP events, NUL-terminated details) and treats a violation like a
+ *    failed step: a stopped robot and an error naming the library.
+ * Anything a later version adds comes with a new version number. */
 #define FORAGER_CONTROLLER_ABI_VERSION 1
 
 /* Pixel formats of forager_image. */

@@ -25,10 +25,11 @@ class ControllerInstance;
 // One dlopen()ed controller library. Outlives every instance created from it.
 class ControllerLibrary {
  public:
-  // Opens the library at `path`, resolves every ABI function and reads its name and event
-  // names. Returns nullptr and writes a message naming the path and the problem (missing file,
-  // missing symbol, ABI version found vs expected, a NULL or unusable name, an event name that
-  // is not the ABI's) into *error on failure.
+  // Opens the library at `path`, checks its ABI version (before looking up anything else),
+  // resolves every other ABI function and reads its name and event names. Returns nullptr and
+  // writes a message naming the path and the problem (missing file, missing symbol, "built for
+  // controller ABI version N, this host speaks version 1", a NULL or unusable name, an event
+  // name that is not the ABI's) into *error on failure.
   static std::unique_ptr<ControllerLibrary> Open(const std::string& path, std::string* error);
 
   // The library that this build installs next to the forager executable

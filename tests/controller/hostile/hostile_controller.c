@@ -11,6 +11,9 @@
  *   HOSTILE_NAN_SPEED          step 3 returns a NaN wheel speed
  *   HOSTILE_DETAIL             details with commas, quotes and newlines, one of 32 bytes and no
  *                              NUL, one that is not UTF-8; describe() returns NULL
+ *   HOSTILE_NEXT_ABI           built for the next ABI version: forager_controller_abi_version()
+ *                              says FORAGER_CONTROLLER_ABI_VERSION + 1, and describe() is
+ *                              exported under another name, as a later ABI might rename it
  *
  * Otherwise it behaves: experiment_start on its first step, 0.05 m/s forwards, one
  * wander_without_puck event, experiment_end on finish.
@@ -32,7 +35,12 @@ static const char* kEventNames[] = {"experiment_start", "wander_with_puck", "wan
                                     "approach_nest",    "approach_source",  "pick_up",
                                     "deposit",          "follow_beacon",    "experiment_end"};
 
+#ifdef HOSTILE_NEXT_ABI
+EXPORT int32_t forager_controller_abi_version(void) { return FORAGER_CONTROLLER_ABI_VERSION + 1; }
+#define forager_controller_describe forager_controller_describe_v2
+#else
 EXPORT int32_t forager_controller_abi_version(void) { return FORAGER_CONTROLLER_ABI_VERSION; }
+#endif
 
 EXPORT const char* forager_controller_name(void) {
 #ifdef HOSTILE_NULL_NAME
