@@ -1,6 +1,8 @@
 # The MuJoCo-side library: spherical camera (EGL offscreen), the experiment host (world rules,
-# one controller per robot through the C ABI, beacons, event log) and its C entry point
-# (include/forager/plugin.h).
+# one controller per robot through the C ABI, beacons, event log), its C entry point
+# (include/forager/plugin.h) and where the installed files lie (install_paths.h).
+# Installed as forager::plugin (cmake/ForagerInstall.cmake): the controller's static libraries
+# are inside it, so outside the build tree its interface is its headers, MuJoCo and Eigen.
 add_library(forager_plugin SHARED
   src/mujoco_util.cc
   src/drive.cc
@@ -8,13 +10,24 @@ add_library(forager_plugin SHARED
   src/world.cc
   src/operator.cc
   src/plugin_abi.cc
+  src/install_paths.cc
 )
 target_include_directories(forager_plugin PUBLIC
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 target_link_libraries(forager_plugin
-  PUBLIC mujoco::mujoco forager_controller_loader forager_controller_core
-  PRIVATE nlohmann_json::nlohmann_json OpenGL::EGL OpenGL::OpenGL)
+  PUBLIC mujoco::mujoco Eigen3::Eigen forager_controller_abi
+         $<BUILD_INTERFACE:forager_controller_loader> $<BUILD_INTERFACE:forager_controller_core>
+  PRIVATE nlohmann_json::nlohmann_json OpenGL::EGL OpenGL::OpenGL ${CMAKE_DL_LIBS})
+set_target_properties(forager_plugin PROPERTIES EXPORT_NAME plugin)
 forager_target_warnings(forager_plugin)
+
+# The build tree has the install's layout for data too: build/share/forager/models is a link
+# to the source's models/, so DataDir() (<libdir>/../share/forager) works from build/lib.
+file(MAKE_DIRECTORY ${PROJECT_BINARY_DIR}/share/forager)
+if(NOT IS_SYMLINK ${PROJECT_BINARY_DIR}/share/forager/models)
+  file(CREATE_LINK ${PROJECT_SOURCE_DIR}/models ${PROJECT_BINARY_DIR}/share/forager/models
+       SYMBOLIC)
+endif()
 
 # Spherical camera: its own EGL context, cube faces offscreen, one equirectangular image per
 # robot (the resampling itself is forager::SphericalMap in forager_controller_core).

@@ -36,6 +36,7 @@
 
 #include "command.h"
 #include "files.h"
+#include "forager/install_paths.h"
 #include "forager/mujoco_util.h"
 #include "forager/scene_config.h"
 #include "forager/operator.h"
@@ -698,7 +699,10 @@ Registrar reg("bench", "Measure the cost of a control tick (spherical cameras, .
                                "optimisations to turn off: cull, crop, fast, keep_freed_memory, "
                                "single_thread_raster, ground_as_background, layered")
                     ->delimiter(',');
-                return [a]() { return Bench(*a); };
+                return [a]() {
+                  a->scene = FindScene(a->scene);  // an installed scene from any folder
+                  return Bench(*a);
+                };
               });
 
 }  // namespace

@@ -12,6 +12,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "command.h"
+#include "forager/install_paths.h"
 #include "forager/mujoco_util.h"
 #include "forager/scene_config.h"
 #include "forager/spherical_renderer.h"
@@ -133,7 +134,10 @@ Registrar reg("render", "Write one robot's spherical camera image as PNG",
                                "override the scene's cube-face size, pixels")
                     ->check(CLI::PositiveNumber);
                 sub.add_flag("--bilinear", a->bilinear, "bilinear instead of nearest sampling");
-                return [a]() { return Render(*a); };
+                return [a]() {
+                  a->scene = FindScene(a->scene);  // an installed scene from any folder
+                  return Render(*a);
+                };
               });
 
 }  // namespace

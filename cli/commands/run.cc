@@ -1,4 +1,6 @@
-// forager run SCENE: one headless experiment, results in --out DIR.
+// forager run SCENE: one headless experiment, results in --out DIR. SCENE is a path, or the
+// name of an installed scene (forager::FindScene: `thesis_hsi.xml` finds
+// <prefix>/share/forager/models/thesis_hsi.xml from any folder).
 //
 // DIR/run.json is written first with status "running" and rewritten last with "complete" or
 // "incomplete"; every file is written atomically except events.csv, which grows tick by tick
@@ -16,6 +18,7 @@
 
 #include "command.h"
 #include "files.h"
+#include "forager/install_paths.h"
 #include "forager/metrics.h"
 #include "forager/mujoco_util.h"
 #include "forager/operator.h"
@@ -36,6 +39,7 @@ struct RunArgs {
   double nest_clear_after = -1;  // < 0: the scene's
   std::string approach;
   std::string controller;
+  std::string params;
   std::string op;
   bool quiet = false;
   double trajectory_s = 0;  // > 0: write DIR/trajectory.csv every this many simulated seconds
@@ -107,6 +111,7 @@ int Run(const RunArgs& a) {
   options.nest_clear_after = a.nest_clear_after;
   options.approach = a.approach;
   options.controller_path = a.controller;
+  options.params_path = a.params;
   options.events_path = a.out + "/events.csv";
   auto world = World::Create(m.get(), d.get(), options, &error);
   if (!world) throw BadInput(error);
@@ -255,12 +260,18 @@ Registrar reg("run", "Run one headless experiment on a scene and write its resul
                                "beacons")
                     ->check(CLI::IsMember({"si", "hsi"}));
                 sub.add_option("--controller", a->controller,
-                               "Controller library (default: build/lib/libforager_priority.so)");
+                               "Controller library (default: $FORAGER_CONTROLLER, else the "
+                               "libforager_priority.so next to libforager_plugin.so)");
+                sub.add_option("--params", a->params,
+                               "Controller parameter file (default: the scene's forager_params)");
                 sub.add_option("--operator", a->op,
                                "Beacon operator: scripted, scripted:PARAMS.json, none or "
                                "timeline:FILE (default: the scene's forager_operator)");
                 sub.add_flag("--quiet", a->quiet, "Print nothing but errors");
-                return [a]() { return Run(*a); };
+                return [a]() {
+                  a->scene = FindScene(a->scene);  // an installed scene from any folder
+                  return Run(*a);
+                };
               });
 
 }  // namespace

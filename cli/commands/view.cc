@@ -9,6 +9,7 @@
 #include "command.h"
 
 #ifdef FORAGER_HAVE_VIEWER
+#include "forager/install_paths.h"
 #include "forager/viewer.h"
 #endif
 
@@ -126,7 +127,10 @@ Registrar reg(
           ->check(CLI::Range(64, 8192))
           ->capture_default_str();
       sub.add_option("--title", a->title, "Window title (default: forager view: SCENE)");
-      return [a]() { return View(*a); };
+      return [a]() {
+        a->scene = FindScene(a->scene);  // an installed scene from any folder
+        return View(*a);
+      };
     });
 
 }  // namespace

@@ -10,6 +10,7 @@
 
 #include "forager/csv.h"
 #include "forager/drive.h"
+#include "forager/install_paths.h"
 #include "forager/spherical_renderer.h"
 #include "forager/text_file.h"
 
@@ -175,6 +176,16 @@ std::unique_ptr<World> World::Create(mjModel* m, mjData* d, const WorldOptions& 
   w->rng_.seed(SplitMix64(options.seed));
   w->target_ = options.pucks_to_forage > 0 ? options.pucks_to_forage : c.pucks_to_forage;
   if (options.nest_clear_after >= 0) c.nest_clear_after = options.nest_clear_after;
+  if (!options.params_path.empty()) c.params_path = options.params_path;
+  for (const auto& [name, list] : options.priorities) {
+    auto it = std::find_if(c.robots.begin(), c.robots.end(),
+                           [&n = name](const RobotSpec& r) { return r.name == n; });
+    if (it == c.robots.end()) {
+      *error = options.scene_path + ": priorities for '" + name + "': no such camera robot";
+      return nullptr;
+    }
+    it->priorities = list;
+  }
   if (w->target_ > c.pucks_total) {
     *error = options.scene_path + ": " + std::to_string(w->target_) +
              " pucks to forage, but the source holds only " + std::to_string(c.pucks_total);
@@ -196,12 +207,13 @@ std::unique_ptr<World> World::Create(mjModel* m, mjData* d, const WorldOptions& 
 
   // Controller library and parameters.
   std::string lib_path =
-      options.controller_path.empty() ? ControllerLibrary::DefaultPath() : options.controller_path;
+      options.controller_path.empty() ? DefaultControllerPath() : options.controller_path;
   w->library_ = ControllerLibrary::Open(lib_path, error);
   if (!w->library_) return nullptr;
   std::string params_text;
   if (std::string why; !ReadTextFile(c.params_path, &params_text, &why)) {
-    *error = options.scene_path + ": forager_params: " + why;
+    *error = options.params_path.empty() ? options.scene_path + ": forager_params: " + why
+                                         : "params: " + why;
     return nullptr;
   }
   nlohmann::ordered_json params;

@@ -14,6 +14,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <functional>
+#include <map>
 #include <memory>
 #include <random>
 #include <string>
@@ -36,7 +37,11 @@ struct WorldOptions {
   int pucks_to_forage = 0;      // > 0 overrides the scene's forager_pucks_to_forage
   double nest_clear_after = -1;  // >= 0 overrides the scene's forager_nest_clear_after
   std::string approach;         // "", "si" or "hsi" ("" = what the scene contains)
-  std::string controller_path;  // "" = ControllerLibrary::DefaultPath()
+  std::string controller_path;  // "" = DefaultControllerPath() (forager/install_paths.h)
+  std::string params_path;      // "" = the scene's forager_params
+  // Beacon lists by camera robot name, highest first; each replaces the scene's
+  // forager_priority_<robot> for that robot (an unknown robot name is refused).
+  std::map<std::string, std::vector<std::string>> priorities;
   std::string events_path;      // "" = no event log
   bool render = true;           // false: no camera (robots see a blank image); for tests
 };
