@@ -44,6 +44,13 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
 
+# GoogleTest: the suites, and forager::testing (plugin/), which is built whenever it is found.
+if(FORAGER_BUILD_TESTS)
+  find_package(GTest REQUIRED)
+elseif(FORAGER_BUILD_PLUGIN)
+  find_package(GTest QUIET)
+endif()
+
 add_subdirectory(controller)
 if(FORAGER_BUILD_PLUGIN)
   find_package(mujoco REQUIRED)
@@ -57,7 +64,6 @@ endif()
 
 if(FORAGER_BUILD_TESTS)
   enable_testing()
-  find_package(GTest REQUIRED)
   add_subdirectory(tests)
 endif()
 if(FORAGER_BUILD_FUZZ)

@@ -29,6 +29,15 @@ if(NOT IS_SYMLINK ${PROJECT_BINARY_DIR}/share/forager/models)
        SYMBOLIC)
 endif()
 
+# The public in-loop test API (include/forager/testing.h), forager::testing: static, so that a
+# test program links exactly one GoogleTest, its own. Built when GoogleTest is found.
+if(TARGET GTest::gtest)
+  add_library(forager_testing STATIC src/testing.cc)
+  target_link_libraries(forager_testing PUBLIC forager_plugin GTest::gtest)
+  set_target_properties(forager_testing PROPERTIES EXPORT_NAME testing)
+  forager_target_warnings(forager_testing)
+endif()
+
 # Spherical camera: its own EGL context, cube faces offscreen, one equirectangular image per
 # robot (the resampling itself is forager::SphericalMap in forager_controller_core).
 target_sources(forager_plugin PRIVATE src/egl_context.cc src/spherical_renderer.cc)

@@ -6,12 +6,16 @@ forager_add_test(NAME plugin_operator_test SOURCES operator_test.cc LIBS forager
 forager_add_test(NAME spherical_renderer_test SOURCES spherical_renderer_test.cc
                  LIBS forager_plugin LABELS plugin egl TIMEOUT 600)
 
-# In-loop: real controller library, physics and rendering on the project's scenes.
+# In-loop: real controller library, physics and rendering on the project's scenes, through the
+# public test API (forager_testing, include/forager/testing.h), which has its own tests too.
 forager_add_test(NAME plugin_closed_loop_test SOURCES closed_loop_test.cc ../common/process.cc
-                 LIBS forager_plugin TIMEOUT 1200)
+                 LIBS forager_testing TIMEOUT 1200)
 add_dependencies(plugin_closed_loop_test forager forager_priority)
-forager_add_test(NAME plugin_world_rules_test SOURCES world_rules_test.cc LIBS forager_plugin)
+forager_add_test(NAME plugin_world_rules_test SOURCES world_rules_test.cc LIBS forager_testing)
 add_dependencies(plugin_world_rules_test forager_priority)
+forager_add_test(NAME plugin_testing_api_test SOURCES testing_api_test.cc ../common/process.cc
+                 LIBS forager_testing)
+add_dependencies(plugin_testing_api_test forager_priority)
 
 # The live viewer's keyboard operator and timeline recorder (no display needed).
 if(TARGET forager_viewer)

@@ -1,5 +1,6 @@
 // In-loop tests: the real controller library, real MuJoCo physics, real EGL rendering of the
-// spherical cameras, on the project's scenes.
+// spherical cameras, on the project's scenes, through the public test API (forager/testing.h),
+// as a lab's own tests use it.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -10,170 +11,111 @@
 #include <vector>
 
 #include "../common/process.h"
-#include "forager/mujoco_util.h"
-#include "forager/operator.h"
-#include "forager/world.h"
+#include "forager/testing.h"
 
 namespace forager {
 namespace {
 
+using testing::Sim;
+using testing::SimOptions;
+
 const std::string kController = std::string(FORAGER_BINARY_DIR) + "/lib/libforager_priority.so";
 
-struct LoggedEvent {
-  double time = 0;
-  int robot = 0;
-  std::string name;
-  std::string detail;
-  double x = 0, y = 0;  // the robot's position when the event was logged
-};
-
-class ClosedLoopTest : public ::testing::Test {
- protected:
-  void SetUp() override { InstallMujocoHandlers(); }
-
-  // Loads `scene`, builds its world and records every event with the robot's position.
-  void Open(const std::string& scene, uint64_t seed = 1, int pucks = 0,
-            const std::string& op = "none") {
-    std::string error;
-    m_ = LoadModel(scene, &error);
-    ASSERT_TRUE(m_) << error;
-    d_.reset(mj_makeData(m_.get()));
-    WorldOptions o;
-    o.scene_path = scene;
-    o.seed = seed;
-    o.pucks_to_forage = pucks;
-    o.controller_path = kController;
-    world_ = World::Create(m_.get(), d_.get(), o, &error);
-    ASSERT_TRUE(world_) << error;
-    auto oper = MakeOperator(op, *world_, &error);
-    ASSERT_TRUE(error.empty()) << error;
-    world_->SetOperator(std::move(oper));
-    world_->SetEventObserver([this](int robot, const forager_event& e) {
-      LoggedEvent le;
-      le.time = e.time_s;
-      le.robot = robot;
-      le.name = world_->EventName(e.kind);
-      le.detail = e.detail;
-      int body = world_->config().robots[robot].body;
-      le.x = d_->xpos[3 * body];
-      le.y = d_->xpos[3 * body + 1];
-      events_.push_back(le);
-    });
-  }
-
-  // Steps until `done()` or `max_time` simulated seconds; returns whether done() became true.
-  template <typename Pred>
-  bool RunUntil(Pred done, double max_time) {
-    std::string error;
-    while (d_->time < max_time) {
-      if (done()) return true;
-      if (!world_->Step(&error)) {
-        ADD_FAILURE() << error;
-        return false;
-      }
-    }
-    return done();
-  }
-
-  std::vector<LoggedEvent> Named(const std::string& name) const {
-    std::vector<LoggedEvent> out;
-    for (const auto& e : events_) {
-      if (e.name == name) out.push_back(e);
-    }
-    return out;
-  }
-
-  ModelPtr m_;
-  DataPtr d_;
-  std::unique_ptr<World> world_;
-  std::vector<LoggedEvent> events_;
-};
+// The scene (an installed one by name: the build tree has the install's layout) with the
+// default controller, fails the test when it does not open.
+std::unique_ptr<Sim> Open(const std::string& scene, uint64_t seed = 1, int pucks = 0,
+                          const std::string& op = "none") {
+  SimOptions o;
+  o.scene = testing::ScenePath(scene);
+  o.seed = seed;
+  o.pucks_to_forage = pucks;
+  o.operator_spec = op;
+  std::string error;
+  auto sim = Sim::Open(o, &error);
+  EXPECT_NE(sim, nullptr) << error;
+  return sim;
+}
 
 double Dist(double x0, double y0, double x1, double y1) { return std::hypot(x1 - x0, y1 - y0); }
 
-TEST_F(ClosedLoopTest, SingleForagerPicksAPuckAndDepositsItAtTheNest) {
-  Open("models/testing/single_forager.xml");
-  ASSERT_TRUE(RunUntil([&] { return world_->Done(); }, 300.0))
-      << "no deposit within 300 s; events: " << events_.size();
-  world_->Finish();
-  // In order: start, pick up (the robot starts within "at the source" range of it), approach
-  // the nest, deposit, end.
-  std::vector<std::string> want = {"experiment_start", "pick_up", "approach_nest", "deposit",
-                                   "experiment_end"};
-  size_t next = 0;
-  for (const auto& e : events_) {
-    if (next < want.size() && e.name == want[next]) ++next;
-  }
-  EXPECT_EQ(next, want.size()) << "events out of order";
-  EXPECT_EQ(world_->deposited(), 1);
-  EXPECT_EQ(events_.front().name, "experiment_start");
-  EXPECT_EQ(events_.back().name, "experiment_end");
+TEST(ClosedLoopTest, TheDefaultControllerIsTheBuildsOwn) {
+  if (std::getenv("FORAGER_CONTROLLER") != nullptr) GTEST_SKIP() << "FORAGER_CONTROLLER is set";
+  EXPECT_EQ(testing::DefaultController(), kController);
+  auto sim = Open("testing/single_forager.xml");
+  ASSERT_NE(sim, nullptr);
+  EXPECT_EQ(sim->world().controller_path(), kController);
 }
 
-TEST_F(ClosedLoopTest, ReversedPrioritiesSplitTheSwarmBetweenTwoBeacons) {
+TEST(ClosedLoopTest, SingleForagerPicksAPuckAndDepositsItAtTheNest) {
+  auto sim = Open("testing/single_forager.xml");
+  ASSERT_NE(sim, nullptr);
+  ASSERT_TRUE(sim->RunUntil([&] { return sim->world().Done(); }, 300.0, "one puck deposited"));
+  sim->Finish();
+  // In order: start, pick up (the robot starts within "at the source" range of it), approach
+  // the nest, deposit, end.
+  EXPECT_TRUE(sim->EventsInOrder(
+      "simbot_0", {"experiment_start", "pick_up", "approach_nest", "deposit", "experiment_end"}));
+  EXPECT_EQ(sim->deposited(), 1);
+  ASSERT_FALSE(sim->events().empty());
+  EXPECT_EQ(sim->events().front().event, "experiment_start");
+  EXPECT_EQ(sim->events().back().event, "experiment_end");
+}
+
+TEST(ClosedLoopTest, ReversedPrioritiesSplitTheSwarmBetweenTwoBeacons) {
   // Thesis Figure 5.2: simbot_0 ranks green first and starts nearer cyan; simbot_1 the reverse.
   // Each reaches its beacon in about 15 s and then circles it (at the beacon it wanders, sees
   // the beacon again, comes back): judged on the distances over the last 40 s, not at one
   // instant of that orbit.
-  Open("models/testing/split.xml");
+  auto sim = Open("testing/split.xml");
+  ASSERT_NE(sim, nullptr);
   double own[2] = {0, 0}, other[2] = {0, 0}, farthest[2] = {0, 0};
   int samples = 0;
-  ASSERT_FALSE(RunUntil(
-      [&] {
-        if (d_->time < 20.0) return false;
-        const WorldView v = world_->View();
-        for (int r = 0; r < 2; ++r) {
-          const auto& bot = v.robots[r];
-          const double mine = Dist(bot.x, bot.y, v.beacons[r].x, v.beacons[r].y);
-          own[r] += mine;
-          other[r] += Dist(bot.x, bot.y, v.beacons[1 - r].x, v.beacons[1 - r].y);
-          farthest[r] = std::max(farthest[r], mine);
-        }
-        ++samples;
-        return false;
-      },
-      60.0));
-  const WorldView v = world_->View();
+  ASSERT_TRUE(sim->RunTo(60.0, [&] {
+    if (sim->time() < 20.0) return;
+    const WorldView v = sim->View();
+    for (int r = 0; r < 2; ++r) {
+      const auto& bot = v.robots[r];
+      const double mine = Dist(bot.x, bot.y, v.beacons[r].x, v.beacons[r].y);
+      own[r] += mine;
+      other[r] += Dist(bot.x, bot.y, v.beacons[1 - r].x, v.beacons[1 - r].y);
+      farthest[r] = std::max(farthest[r], mine);
+    }
+    ++samples;
+  }));
+  const WorldView v = sim->View();
   ASSERT_EQ(v.beacons.size(), 2u);
   ASSERT_EQ(v.beacon_colours[0], "green");
   ASSERT_GT(samples, 0);
   for (int r = 0; r < 2; ++r) {
     SCOPED_TRACE("simbot_" + std::to_string(r) + " and beacon_" + std::to_string(r));
-    EXPECT_LT(own[r], other[r]) << "closer to the other beacon on average";
-    EXPECT_LT(own[r] / samples, 0.6) << "mean distance to its beacon, m";
-    EXPECT_LT(farthest[r], 1.0) << "strayed from its beacon, m";
+    EXPECT_LT(own[r], other[r]) << "closer to the other beacon on average\n" << sim->Report();
+    EXPECT_LT(own[r] / samples, 0.6) << "mean distance to its beacon, m\n" << sim->Report();
+    EXPECT_LT(farthest[r], 1.0) << "strayed from its beacon, m\n" << sim->Report();
   }
-  EXPECT_FALSE(Named("follow_beacon").empty());
+  EXPECT_FALSE(sim->Events("", "follow_beacon").empty()) << sim->Report();
 }
 
 // The thesis scenes run to completion with a small puck target, and no robot ever picks up away
 // from a source or deposits away from the nest.
-void ExpectRulesHeld(const std::vector<LoggedEvent>& pick_ups,
-                     const std::vector<LoggedEvent>& deposits, const WorldView& v) {
-  for (const auto& e : pick_ups) {
-    EXPECT_LT(Dist(e.x, e.y, v.source_x, v.source_y), 1.0)
-        << "pick-up away from the source at t=" << e.time;
-  }
-  for (const auto& e : deposits) {
-    EXPECT_LT(Dist(e.x, e.y, v.nest_x, v.nest_y), 0.8)
-        << "deposit away from the nest at t=" << e.time;
-  }
+void ExpectRulesHeld(const Sim& sim) {
+  EXPECT_TRUE(sim.NoEventIn("pick_up", sim.Beyond("source", 1.0)));
+  EXPECT_TRUE(sim.NoEventIn("deposit", sim.Beyond("nest", 0.8)));
 }
 
-TEST_F(ClosedLoopTest, ThesisSiSceneForagesThreePucks) {
-  Open("models/thesis_si.xml", 1, 3);
-  ASSERT_TRUE(RunUntil([&] { return world_->Done(); }, 3600.0))
-      << world_->deposited() << " deposited in an hour";
-  ExpectRulesHeld(Named("pick_up"), Named("deposit"), world_->View());
-  EXPECT_GE(Named("deposit").size(), 3u);
+TEST(ClosedLoopTest, ThesisSiSceneForagesThreePucks) {
+  auto sim = Open("thesis_si.xml", 1, 3);
+  ASSERT_NE(sim, nullptr);
+  ASSERT_TRUE(sim->RunUntil([&] { return sim->world().Done(); }, 3600.0, "3 pucks deposited"));
+  ExpectRulesHeld(*sim);
+  EXPECT_GE(sim->Events("", "deposit").size(), 3u);
 }
 
-TEST_F(ClosedLoopTest, ThesisHsiSceneWithScriptedOperatorForagesThreePucks) {
-  Open("models/thesis_hsi.xml", 1, 3, "scripted");
-  ASSERT_TRUE(RunUntil([&] { return world_->Done(); }, 3600.0))
-      << world_->deposited() << " deposited in an hour";
-  ExpectRulesHeld(Named("pick_up"), Named("deposit"), world_->View());
-  EXPECT_FALSE(Named("follow_beacon").empty());
+TEST(ClosedLoopTest, ThesisHsiSceneWithScriptedOperatorForagesThreePucks) {
+  auto sim = Open("thesis_hsi.xml", 1, 3, "scripted");
+  ASSERT_NE(sim, nullptr);
+  ASSERT_TRUE(sim->RunUntil([&] { return sim->world().Done(); }, 3600.0, "3 pucks deposited"));
+  ExpectRulesHeld(*sim);
+  EXPECT_FALSE(sim->Events("", "follow_beacon").empty()) << sim->Report();
 }
 
 // Same seed -> byte-identical events.csv; another seed -> a different one (the CLI, as a user

@@ -1,5 +1,6 @@
 // The world's puck rules on the thesis scene, with real MuJoCo physics and the real controller
-// library (cameras off: these rules do not depend on what the robots see).
+// library (cameras off: these rules do not depend on what the robots see), through the public
+// test API (forager/testing.h).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -8,35 +9,37 @@
 #include <sstream>
 #include <string>
 
-#include "forager/mujoco_util.h"
-#include "forager/world.h"
+#include "forager/testing.h"
 
 namespace forager {
 namespace {
 
+using testing::Sim;
+using testing::SimOptions;
+
 const std::string kController = std::string(FORAGER_BINARY_DIR) + "/lib/libforager_priority.so";
 const std::string kScene = "models/thesis_si.xml";
+
+SimOptions RulesOptions(const std::string& scene) {
+  SimOptions o;
+  o.scene = scene;
+  o.controller = kController;
+  o.render = false;
+  return o;
+}
 
 class WorldRulesTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    InstallMujocoHandlers();
     std::string error;
-    m_ = LoadModel(kScene, &error);
-    ASSERT_TRUE(m_) << error;
-    d_.reset(mj_makeData(m_.get()));
-    WorldOptions o;
-    o.scene_path = kScene;
-    o.controller_path = kController;
-    o.render = false;
-    world_ = World::Create(m_.get(), d_.get(), o, &error);
-    ASSERT_TRUE(world_) << error;
+    sim_ = Sim::Open(RulesOptions(kScene), &error);
+    ASSERT_TRUE(sim_) << error;
+    m_ = sim_->model();
+    d_ = sim_->data();
+    world_ = &sim_->world();
   }
 
-  void StepTo(double t) {
-    std::string error;
-    while (d_->time < t) ASSERT_TRUE(world_->Step(&error)) << error;
-  }
+  void StepTo(double t) { ASSERT_TRUE(sim_->RunTo(t)); }
 
   int Count(const char* state) const {
     int n = 0;
@@ -53,18 +56,15 @@ class WorldRulesTest : public ::testing::Test {
     return -1;
   }
 
-  // Puts puck p at (x, y) on the floor, at rest.
+  // Puts puck p at (x, y) on the floor, at rest, its state unchanged.
   void Place(int p, double x, double y) {
-    const PuckSpec& ps = world_->config().pucks[p];
-    mjtNum* q = d_->qpos + ps.qpos_adr;
-    q[0] = x, q[1] = y, q[2] = 0;  // planar joints: x, y, heading
-    for (int k = 0; k < 3; ++k) d_->qvel[ps.qvel_adr + k] = 0;
-    mj_forward(m_.get(), d_.get());
+    ASSERT_TRUE(sim_->MovePuck(world_->config().pucks[p].name, x, y));
   }
 
-  ModelPtr m_;
-  DataPtr d_;
-  std::unique_ptr<World> world_;
+  std::unique_ptr<Sim> sim_;
+  mjModel* m_ = nullptr;
+  mjData* d_ = nullptr;
+  World* world_ = nullptr;
 };
 
 TEST_F(WorldRulesTest, ParkedPucksStayOutOfThePhysicsAndLaidOutOnesJoinIt) {
@@ -143,7 +143,6 @@ TEST_F(WorldRulesTest, ADroppedPuckIsReturnedADepositedOneIsNot) {
 // forager_nest_clear_after: a counted deposit leaves the arena after that many seconds (out of
 // the physics, never laid out again); the count stays. Without it (above) deposits stay.
 TEST(WorldRulesClearTest, ADepositedPuckLeavesTheArenaAfterTheClearTime) {
-  InstallMujocoHandlers();
   std::ifstream in(kScene);
   std::stringstream text;
   text << in.rdbuf();
@@ -152,20 +151,16 @@ TEST(WorldRulesClearTest, ADepositedPuckLeavesTheArenaAfterTheClearTime) {
   ASSERT_NE(xml.find(anchor), std::string::npos);
   xml.insert(xml.find(anchor) + anchor.size(),
              R"(<numeric name="forager_nest_clear_after" data="2"/>)");
+  SimOptions o = RulesOptions(kScene);
+  o.scene_xml = xml;  // thesis_si + clear, read as if it were models/thesis_si.xml
   std::string error;
-  ModelPtr m = LoadModelFromString(xml, "thesis_si + clear", &error, "models");
-  ASSERT_TRUE(m) << error;
-  DataPtr d(mj_makeData(m.get()));
-  WorldOptions o;
-  o.scene_path = kScene;
-  o.controller_path = kController;
-  o.render = false;
-  auto world = World::Create(m.get(), d.get(), o, &error);
-  ASSERT_TRUE(world) << error;
+  auto sim = Sim::Open(o, &error);
+  ASSERT_TRUE(sim) << error;
+  World* world = &sim->world();
+  mjModel* m = sim->model();
+  mjData* d = sim->data();
   ASSERT_DOUBLE_EQ(world->config().nest_clear_after, 2.0);
-  auto step_to = [&](double t) {
-    while (d->time < t) ASSERT_TRUE(world->Step(&error)) << error;
-  };
+  auto step_to = [&](double t) { ASSERT_TRUE(sim->RunTo(t)); };
   step_to(1.0);
   const auto states = world->View().puck_states;
   int p = -1;
@@ -175,10 +170,7 @@ TEST(WorldRulesClearTest, ADepositedPuckLeavesTheArenaAfterTheClearTime) {
   ASSERT_GE(p, 0);
   const PuckSpec& ps = world->config().pucks[p];
   const WorldView v = world->View();
-  mjtNum* q = d->qpos + ps.qpos_adr;
-  q[0] = v.nest_x + 0.1, q[1] = v.nest_y - 0.25, q[2] = 0;
-  for (int k = 0; k < 3; ++k) d->qvel[ps.qvel_adr + k] = 0;
-  mj_forward(m.get(), d.get());
+  ASSERT_TRUE(sim->MovePuck(ps.name, v.nest_x + 0.1, v.nest_y - 0.25));
   step_to(2.0);
   ASSERT_STREQ(world->View().puck_states[p], "deposited");
   EXPECT_EQ(world->deposited(), 1);
@@ -199,35 +191,22 @@ TEST(WorldRulesClearTest, ADepositedPuckLeavesTheArenaAfterTheClearTime) {
 TEST(WorldRulesSourceTest, APuckReturnedAfterTheSourceRanOutPutsTheSourceBack) {
   // single_forager: 3 pucks in all, all at the source. Take all three (the marker goes), then
   // let one lie idle away from the nest: it returns, and the source comes back with it.
-  InstallMujocoHandlers();
-  const std::string scene = "models/testing/single_forager.xml";
   std::string error;
-  ModelPtr m = LoadModel(scene, &error);
-  ASSERT_TRUE(m) << error;
-  DataPtr d(mj_makeData(m.get()));
-  WorldOptions o;
-  o.scene_path = scene;
-  o.controller_path = kController;
-  o.render = false;
-  auto world = World::Create(m.get(), d.get(), o, &error);
-  ASSERT_TRUE(world) << error;
+  auto sim = Sim::Open(RulesOptions("models/testing/single_forager.xml"), &error);
+  ASSERT_TRUE(sim) << error;
+  World* world = &sim->world();
+  mjModel* m = sim->model();
   ASSERT_EQ(world->config().pucks_total, 3);
   const int marker = world->config().source_geom;
   const double marker_z = m->geom_pos[3 * marker + 2];
-  auto step_to = [&](double t) {
-    while (d->time < t) ASSERT_TRUE(world->Step(&error)) << error;
-  };
+  auto step_to = [&](double t) { ASSERT_TRUE(sim->RunTo(t)); };
   step_to(0.5);
   // Out of the supply zone, far from the nest and the robot, spread along the north wall's
   // side of the arena but not at it.
   const double spots[3][2] = {{-0.5, 0.85}, {-0.3, 0.85}, {-0.1, 0.85}};
   for (int p = 0; p < 3; ++p) {
-    const PuckSpec& ps = world->config().pucks[p];
-    mjtNum* q = d->qpos + ps.qpos_adr;
-    q[0] = spots[p][0], q[1] = spots[p][1], q[2] = 0;
-    for (int k = 0; k < 3; ++k) d->qvel[ps.qvel_adr + k] = 0;
+    ASSERT_TRUE(sim->MovePuck(world->config().pucks[p].name, spots[p][0], spots[p][1]));
   }
-  mj_forward(m.get(), d.get());
   step_to(1.0);
   EXPECT_EQ(world->taken_from_source(), 3);
   EXPECT_FALSE(world->View().source_present);
