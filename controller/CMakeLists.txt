@@ -1,10 +1,12 @@
 # The controller: vision, behaviours, events. Depends on OpenCV and apriltag only; knows nothing
 # of MuJoCo or OpenGL.
 
-# The ABI header alone: what hosts compile against.
+# The ABI header alone: what hosts and controllers compile against. Installed as
+# forager::controller_abi (cmake/ForagerInstall.cmake).
 add_library(forager_controller_abi INTERFACE)
 target_include_directories(forager_controller_abi INTERFACE
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
+set_target_properties(forager_controller_abi PROPERTIES EXPORT_NAME controller_abi)
 
 # What every part shares, in both the simulation and the robot build: whole-file reads, the one
 # strict JSON settings reader, RFC 4180 CSV cells and records, image sizes read from headers,

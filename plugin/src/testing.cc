@@ -292,6 +292,20 @@ std::string Sim::Report(size_t last_events) const {
     out << "  " << c.beacons[b].name << " (" << v.beacon_colours[b] << ") at "
         << PoseText(v.beacons[b]) << "\n";
   }
+  // Pucks in play (not parked or cleared), the first few.
+  int listed = 0, in_play = 0;
+  std::string pucks;
+  for (size_t p = 0; p < v.pucks.size(); ++p) {
+    const std::string state = v.puck_states[p];
+    if (state == "parked" || state == "cleared") continue;
+    ++in_play;
+    if (listed++ < 8) {
+      pucks += " " + c.pucks[p].name + " " + state + " (" + Fixed(v.pucks[p].x) + ", " +
+               Fixed(v.pucks[p].y) + ")";
+    }
+  }
+  out << "  pucks in play: " << in_play << (in_play ? ":" : "") << pucks
+      << (in_play > listed ? " ..." : "") << "\n";
   const size_t first = events_.size() > last_events ? events_.size() - last_events : 0;
   out << "  events: " << events_.size() << " in all";
   if (events_.empty()) out << " (none logged)";
