@@ -25,7 +25,7 @@ endif()
 
 # The Bupimo in the loop (issue 9): doughnut camera, AprilTag wall markers, one forager.
 forager_add_test(NAME plugin_bupimo_loop_test SOURCES bupimo_loop_test.cc ../common/process.cc
-                 LIBS forager_plugin opencv_imgcodecs LABELS plugin egl TIMEOUT 600)
+                 LIBS forager_testing opencv_imgcodecs LABELS plugin egl TIMEOUT 600)
 add_dependencies(plugin_bupimo_loop_test forager forager_priority)
 
 # The C entry point (plugin.h) through a host program written as an outside user would: C,

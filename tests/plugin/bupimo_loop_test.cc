@@ -21,6 +21,7 @@
 #include "forager/params.h"
 #include "forager/scene_config.h"
 #include "forager/spherical_renderer.h"
+#include "forager/testing.h"
 #include "forager/text_file.h"
 #include "forager/vision.h"
 #include "forager/world.h"
@@ -37,82 +38,61 @@ std::string ReadText(const std::string& path) {
   return ReadTextFile(path, &text, &error) ? text : "";
 }
 
-struct LoggedEvent {
-  double time = 0;
-  std::string name;
-  double x = 0, y = 0;  // the robot's position when the event was logged
-};
-
 // One Bupimo near the source (models/testing/bupimo_forager.xml): it picks a puck at the
-// source and deposits it at the nest, the events in the thesis' order, within 300 s.
+// source and deposits it at the nest, the events in the thesis' order, within 300 s. Through
+// the public test API (forager/testing.h), as a lab's Bupimo controller test would run.
 TEST(BupimoLoopTest, OneBupimoPicksAtTheSourceAndDepositsAtTheNest) {
-  InstallMujocoHandlers();
-  const std::string scene = "models/testing/bupimo_forager.xml";
-  std::string error;
-  ModelPtr m = LoadModel(scene, &error);
-  ASSERT_TRUE(m) << error;
-  DataPtr d(mj_makeData(m.get()));
-  WorldOptions o;
-  o.scene_path = scene;
+  testing::SimOptions o;
+  o.scene = "models/testing/bupimo_forager.xml";
   o.seed = 1;
-  o.controller_path = kController;
-  auto world = World::Create(m.get(), d.get(), o, &error);
-  ASSERT_TRUE(world) << error;
+  o.controller = kController;
+  std::string error;
+  auto sim = testing::Sim::Open(o, &error);
+  ASSERT_TRUE(sim) << error;
+  World* world = &sim->world();
+  const mjModel* m = sim->model();
+  const mjData* d = sim->data();
   ASSERT_EQ(world->config().robots.size(), 1u);
   ASSERT_TRUE(world->config().camera_doughnut);
-  world->SetOperator(MakeOperator("none", *world, &error));
-  ASSERT_TRUE(error.empty()) << error;
-  std::vector<LoggedEvent> events;
   const int body = world->config().robots[0].body;
-  world->SetEventObserver([&](int, const forager_event& e) {
-    events.push_back({e.time_s, world->EventName(e.kind), d->xpos[3 * body], d->xpos[3 * body + 1]});
-  });
   const auto t0 = std::chrono::steady_clock::now();
+  // FORAGER_TEST_TRACE=S prints the robot's pose, drive targets and proximity every S seconds.
   const bool trace = std::getenv("FORAGER_TEST_TRACE") != nullptr;
   double next_trace = 0;
-  while (!world->Done() && d->time < 300.0) {
-    ASSERT_TRUE(world->Step(&error)) << error;
-    if (trace && d->time >= next_trace) {
-      next_trace += std::atof(std::getenv("FORAGER_TEST_TRACE"));
-      const auto& r = world->config().robots[0];
-      std::printf("t %6.1f pos (%.3f, %.3f) heading %.0f deg, drive %.2f %.2f %.2f, proximity",
-                  d->time, d->xpos[3 * body], d->xpos[3 * body + 1],
-                  std::atan2(d->xmat[9 * body + 3], d->xmat[9 * body]) * 180 / kPi,
-                  d->ctrl[r.drive.servo_x], d->ctrl[r.drive.servo_y], d->ctrl[r.drive.servo_yaw]);
-      for (int s : r.proximity_sensors) std::printf(" %.3f", d->sensordata[m->sensor_adr[s]]);
-      std::printf("\n");
-    }
-  }
+  const ::testing::AssertionResult done = sim->RunUntil(
+      [&] {
+        if (trace && d->time >= next_trace) {
+          next_trace += std::atof(std::getenv("FORAGER_TEST_TRACE"));
+          const auto& r = world->config().robots[0];
+          std::printf("t %6.1f pos (%.3f, %.3f) heading %.0f deg, drive %.2f %.2f %.2f, proximity",
+                      d->time, d->xpos[3 * body], d->xpos[3 * body + 1],
+                      std::atan2(d->xmat[9 * body + 3], d->xmat[9 * body]) * 180 / kPi,
+                      d->ctrl[r.drive.servo_x], d->ctrl[r.drive.servo_y],
+                      d->ctrl[r.drive.servo_yaw]);
+          for (int s : r.proximity_sensors) std::printf(" %.3f", d->sensordata[m->sensor_adr[s]]);
+          std::printf("\n");
+        }
+        return world->Done();
+      },
+      300.0, "one puck deposited");
   const double wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::printf("bupimo_forager: %s at t = %.1f s sim, %.1f s wall, %zu events\n",
-              world->Done() ? "deposited" : "NOT deposited", d->time, wall_s, events.size());
-  for (const auto& e : events) std::printf("  %7.2f %-20s (%.2f, %.2f)\n", e.time, e.name.c_str(), e.x, e.y);
-  ASSERT_TRUE(world->Done()) << "no deposit within 300 s";
-  world->Finish();
+              world->Done() ? "deposited" : "NOT deposited", d->time, wall_s,
+              sim->events().size());
+  ASSERT_TRUE(done);
+  sim->Finish();
   EXPECT_EQ(world->deposited(), 1);
 
   // In order: start, pick up, approach the nest, deposit, end.
-  const std::vector<std::string> want = {"experiment_start", "pick_up", "approach_nest",
-                                         "deposit", "experiment_end"};
-  size_t next = 0;
-  for (const auto& e : events) {
-    if (next < want.size() && e.name == want[next]) ++next;
-  }
-  EXPECT_EQ(next, want.size()) << "events out of order";
-  ASSERT_FALSE(events.empty());
-  EXPECT_EQ(events.front().name, "experiment_start");
-  EXPECT_EQ(events.back().name, "experiment_end");
+  EXPECT_TRUE(sim->EventsInOrder(
+      "bupimo_0", {"experiment_start", "pick_up", "approach_nest", "deposit", "experiment_end"}));
+  ASSERT_FALSE(sim->events().empty());
+  EXPECT_EQ(sim->events().front().event, "experiment_start");
+  EXPECT_EQ(sim->events().back().event, "experiment_end");
   // Picked at the source (west wall, x = -0.94), deposited at the nest (east wall, x = 0.94).
-  const WorldView v = world->View();
-  for (const auto& e : events) {
-    if (e.name == "pick_up") {
-      EXPECT_LT(std::hypot(e.x - v.source_x, e.y - v.source_y), 0.7) << "pick-up at t=" << e.time;
-    }
-    if (e.name == "deposit") {
-      EXPECT_LT(std::hypot(e.x - v.nest_x, e.y - v.nest_y), 0.6) << "deposit at t=" << e.time;
-    }
-  }
+  EXPECT_TRUE(sim->NoEventIn("pick_up", sim->Beyond("source", 0.7)));
+  EXPECT_TRUE(sim->NoEventIn("deposit", sim->Beyond("nest", 0.6)));
 }
 
 // Renders bupimo_0's doughnut in the Bupimo scene with the robot placed `range` metres (eye to
