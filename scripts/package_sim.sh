@@ -31,8 +31,8 @@ fi
 
 tmp="$(mktemp -d "${TMPDIR:-/tmp}/forager-sim.XXXXXX")"
 trap 'rm -rf "$tmp"' EXIT
-(cd "$tmp" && cpack -G DEB --config "$build/CPackConfig.cmake" -B "$tmp/out" > "$tmp/cpack.log" 2>&1) ||
-  { cat "$tmp/cpack.log"; fail "cpack failed"; }
+(cd "$tmp" && cpack -G DEB --config "$build/CPackConfig.cmake" -B "$tmp/out" \
+   > "$tmp/cpack.log" 2>&1) || { cat "$tmp/cpack.log"; fail "cpack failed"; }
 deb="$(ls "$tmp"/out/forager-sim_*.deb)"
 cp "$deb" "$build/"
 deb="$build/$(basename "$deb")"
@@ -61,8 +61,7 @@ import json, sys
 usr, path = sys.argv[1], sys.argv[2]
 r = json.load(open(path))
 assert r["scene"] == usr + "/share/forager/models/thesis_hsi.xml", r["scene"]
-assert r["software"]["controller_path"] in (usr + "/lib/libforager_priority.so",
-                                            usr + "/bin/../lib/libforager_priority.so"), r["software"]
+assert r["software"]["controller_path"] == usr + "/lib/libforager_priority.so", r["software"]
 assert r["settings"]["params"] == usr + "/share/forager/models/params/simbot.json", r["settings"]
 print("package_sim: installed forager ran %s with %s (%s, %d robots, %.1f s simulated)" % (
     r["scene"], r["software"]["controller_path"], r["status"], len(r["settings"]["robots"]),
@@ -95,12 +94,14 @@ rec = sys.argv[1]
 with open(rec + "/readings.jsonl", "w") as r:
     for i in range(2):
         png("%s/frames/%06d.png" % (rec, i), 64, 48)
-        r.write('{"t": %.1f, "frame": "frames/%06d.png", "proximity": [0, 0, 0, 0]}\n' % (0.1 * i, i))
+        r.write('{"t": %.1f, "frame": "frames/%06d.png", "proximity": [0, 0, 0, 0]}\n'
+                % (0.1 * i, i))
 PY
 "$usr/bin/forager-bupimo" --replay "$rec" --fast --controller "$tmp/example/libnearest_beacon.so" \
     --config "$usr/share/forager-bupimo/config/bupimo.json" --out "$tmp/replay"
 grep -q '"controller_name": "nearest_beacon"' "$tmp/replay/run.json" ||
   { cat "$tmp/replay/run.json"; fail "the replay ran another controller"; }
 grep -q "experiment_start" "$tmp/replay/events.csv" || fail "the replay logged no events"
-echo "package_sim: forager-bupimo --replay ran nearest_beacon: $(wc -l < "$tmp/replay/events.csv") event rows"
+rows="$(wc -l < "$tmp/replay/events.csv")"
+echo "package_sim: forager-bupimo --replay ran nearest_beacon: $rows rows in events.csv"
 echo "package_sim: OK $deb"

@@ -40,8 +40,8 @@ constexpr double kPi = 3.14159265358979323846;
 // ---- Parameters. ----
 
 struct Params {
-  bool bupimo = false;  // "profile": "bupimo"
-  bool hsi = true;      // "behaviour.approach": "hsi" (follow beacons) or "si"
+  bool bupimo = false;               // "profile": "bupimo"
+  bool hsi = true;                   // "behaviour.approach": "hsi" (follow beacons) or "si"
   std::vector<std::string> beacons;  // "behaviour.priorities": the beacons it knows
 
   // "nearest_beacon" section. Speeds in m/s of wheel surface; bearings in rad (0 ahead,
@@ -50,20 +50,20 @@ struct Params {
   // doughnut's outer radius).
   double forward_speed = 0.15;
   double backward_speed = 0.15;
-  double turn_speed = 0.08;       // the driving wheel of a turn; the other stops
-  double hard_turn_speed = 0.10;  // the forward wheel of an avoidance turn ...
+  double turn_speed = 0.08;            // the driving wheel of a turn; the other stops
+  double hard_turn_speed = 0.10;       // the forward wheel of an avoidance turn ...
   double hard_turn_ratio = 2.0 / 3.0;  // ... the other runs this much of it backwards
-  double ahead_bearing = 0.15;    // a target within +- this is "ahead"
-  double at_nest = 0.30;          // "at" a marker below these distances
+  double ahead_bearing = 0.15;         // a target within +- this is "ahead"
+  double at_nest = 0.30;               // "at" a marker below these distances
   double at_source = 0.44;
   double at_beacon = 0.455;
-  double centre_bearing = 0.07;   // a puck within +- this is centred: drive onto it
-  double source_memory_s = 2.0;   // a pick-up goes on this long after the source was last seen
-  double seat_s = 0.3;            // drive on this long once a puck shows as held
-  double blind_drive_s = 0.5;     // and this long at most when a centred puck drops from view
-  double backup_s = 1.5;          // deposit: back up, ...
-  double leave_s = 1.0;           // ... then turn away
-  int wander_hold_ticks = 3;      // Algorithm 5.2
+  double centre_bearing = 0.07;  // a puck within +- this is centred: drive onto it
+  double source_memory_s = 2.0;  // a pick-up goes on this long after the source was last seen
+  double seat_s = 0.3;           // drive on this long once a puck shows as held
+  double blind_drive_s = 0.5;    // and this long at most when a centred puck drops from view
+  double backup_s = 1.5;         // deposit: back up, ...
+  double leave_s = 1.0;          // ... then turn away
+  int wander_hold_ticks = 3;     // Algorithm 5.2
   // Blobs narrower or lower than this many pixels are dropped: a far flat marker seen edge-on
   // is a line of pixels (forager's own vision drops them as contours of area 0). With 2, the
   // flat source marker of the test scenes counts from about 1.5 m, not from 2 m.
@@ -142,10 +142,10 @@ bool ParseParams(const char* text, Params* p, std::string* error) {
     return false;
   }
   static const char* const kKeys[] = {
-      "forward_speed", "backward_speed", "turn_speed",      "hard_turn_speed", "hard_turn_ratio",
-      "ahead_bearing", "at_nest",        "at_source",       "at_beacon",       "centre_bearing",
-      "source_memory_s", "seat_s",       "blind_drive_s",   "backup_s",        "leave_s",
-      "wander_hold_ticks", "min_blob_side", "switch_ratio"};
+      "forward_speed",     "backward_speed", "turn_speed",    "hard_turn_speed", "hard_turn_ratio",
+      "ahead_bearing",     "at_nest",        "at_source",     "at_beacon",       "centre_bearing",
+      "source_memory_s",   "seat_s",         "blind_drive_s", "backup_s",        "leave_s",
+      "wander_hold_ticks", "min_blob_side",  "switch_ratio"};
   for (const auto& [key, value] : own->items()) {
     if (std::find_if(std::begin(kKeys), std::end(kKeys),
                      [&k = key](const char* known) { return k == known; }) == std::end(kKeys)) {
@@ -190,7 +190,7 @@ struct Colour {
 
 // The rendered SimBot arena's colours, and the Bupimo lab's (forager's own defaults).
 const std::vector<Colour> kSimbotColours = {
-    {"puck", 170, 120, 50, 10, 255, 255},   {"nest", 20, 120, 50, 35, 255, 255},
+    {"puck", 170, 120, 50, 10, 255, 255},    {"nest", 20, 120, 50, 35, 255, 255},
     {"source", 132, 120, 40, 155, 255, 255}, {"green", 45, 120, 40, 75, 255, 255},
     {"cyan", 82, 120, 40, 98, 255, 255},     {"obstacle", 105, 120, 40, 128, 255, 255}};
 const std::vector<Colour> kBupimoColours = {
@@ -273,12 +273,12 @@ struct Controller {
   std::string last_detail;
   Behaviour behaviour = Behaviour::kNone;
   double last_at_source = -1e9;
-  double held_since = -1;     // the puck first showed as held (seating)
-  double blind_since = -1;    // a centred puck dropped from view
+  double held_since = -1;   // the puck first showed as held (seating)
+  double blind_since = -1;  // a centred puck dropped from view
   bool puck_was_centred = false;
   double deposit_since = -1;  // the deposit began
   int wander_draw = 2, wander_left = 0;
-  std::string followed;       // the beacon followed, "" when none
+  std::string followed;  // the beacon followed, "" when none
 
   const std::vector<Colour>& Colours() const { return p.bupimo ? kBupimoColours : kSimbotColours; }
 
@@ -293,25 +293,25 @@ struct Controller {
     }
     const int w = img.width, h = img.height;
     const cv::Mat view(h, w, CV_8UC3, const_cast<uint8_t*>(img.data), img.stride);
-    cv::cvtColor(view, hsv, img.format == FORAGER_PIXEL_RGB8 ? cv::COLOR_RGB2HSV
-                                                             : cv::COLOR_BGR2HSV);
+    cv::cvtColor(view, hsv,
+                 img.format == FORAGER_PIXEL_RGB8 ? cv::COLOR_RGB2HSV : cv::COLOR_BGR2HSV);
     for (const Colour& c : Colours()) {
       if (c.lo_h <= c.hi_h) {
         cv::inRange(hsv, cv::Scalar(c.lo_h, c.lo_s, c.lo_v), cv::Scalar(c.hi_h, c.hi_s, c.hi_v),
                     mask);
       } else {
         cv::Mat upper;
-        cv::inRange(hsv, cv::Scalar(c.lo_h, c.lo_s, c.lo_v), cv::Scalar(179, c.hi_s, c.hi_v),
-                    mask);
-        cv::inRange(hsv, cv::Scalar(0, c.lo_s, c.lo_v), cv::Scalar(c.hi_h, c.hi_s, c.hi_v),
-                    upper);
+        cv::inRange(hsv, cv::Scalar(c.lo_h, c.lo_s, c.lo_v), cv::Scalar(179, c.hi_s, c.hi_v), mask);
+        cv::inRange(hsv, cv::Scalar(0, c.lo_s, c.lo_v), cv::Scalar(c.hi_h, c.hi_s, c.hi_v), upper);
         mask |= upper;
       }
       if (c.name == "obstacle") {
         // Thesis 4.5.2: any obstacle pixel in a region near the robot blocks that direction.
         const Rect ahead = p.bupimo ? Rect{0.601, 0.46, 0.05, 0.078} : Rect{0.40, 0.64, 0.20, 0.36};
-        const Rect left = p.bupimo ? Rect{0.47, 0.2975, 0.06, 0.0664} : Rect{0.60, 0.75, 0.15, 0.25};
-        const Rect right = p.bupimo ? Rect{0.47, 0.6348, 0.06, 0.0664} : Rect{0.25, 0.75, 0.15, 0.25};
+        const Rect left =
+            p.bupimo ? Rect{0.47, 0.2975, 0.06, 0.0664} : Rect{0.60, 0.75, 0.15, 0.25};
+        const Rect right =
+            p.bupimo ? Rect{0.47, 0.6348, 0.06, 0.0664} : Rect{0.25, 0.75, 0.15, 0.25};
         seen->can_forward = cv::countNonZero(mask(ToPixels(ahead, w, h))) == 0;
         seen->can_left = cv::countNonZero(mask(ToPixels(left, w, h))) == 0;
         seen->can_right = cv::countNonZero(mask(ToPixels(right, w, h))) == 0;
@@ -464,11 +464,11 @@ struct Controller {
     }
     if (!has_puck) held_since = -1;
 
-    const bool at_source = t - last_at_source <= (behaviour == Behaviour::kPickUp
-                                                      ? p.source_memory_s : 0.0);
+    const bool at_source =
+        t - last_at_source <= (behaviour == Behaviour::kPickUp ? p.source_memory_s : 0.0);
     // A centred puck that vanished during a pick-up (under the camera): drive on blind a moment.
-    if (behaviour == Behaviour::kPickUp && puck == nullptr && puck_was_centred &&
-        blind_since < 0 && p.blind_drive_s > 0) {
+    if (behaviour == Behaviour::kPickUp && puck == nullptr && puck_was_centred && blind_since < 0 &&
+        p.blind_drive_s > 0) {
       blind_since = t;
     }
     puck_was_centred = false;
@@ -523,9 +523,8 @@ struct Controller {
   }
 
   bool Describe(double t, const Seen& s, bool has_puck, const forager_command* c) {
-    static const char* const kNames[] = {"none",           "wander",  "approach_nest",
-                                         "approach_source", "pick_up", "deposit",
-                                         "follow_beacon"};
+    static const char* const kNames[] = {"none",    "wander",  "approach_nest", "approach_source",
+                                         "pick_up", "deposit", "follow_beacon"};
     json d = {{"controller", "nearest_beacon"},
               {"time_s", t},
               {"behaviour", kNames[static_cast<int>(behaviour)]},
@@ -618,9 +617,9 @@ EXPORT void forager_controller_destroy(forager_controller* handle) {
 }
 
 EXPORT const char* forager_event_name(int32_t kind) {
-  static const char* const kNames[] = {"experiment_start", "wander_with_puck",
-                                       "wander_without_puck", "approach_nest",
-                                       "approach_source", "pick_up", "deposit", "follow_beacon",
-                                       "experiment_end"};
+  static const char* const kNames[] = {
+      "experiment_start", "wander_with_puck", "wander_without_puck",
+      "approach_nest",    "approach_source",  "pick_up",
+      "deposit",          "follow_beacon",    "experiment_end"};
   return kind >= 0 && kind <= FORAGER_EVENT_EXPERIMENT_END ? kNames[kind] : "";
 }

@@ -21,8 +21,7 @@ bool Exists(const fs::path& p) {
 std::string PluginLibraryDir() {
   // The shared object that holds this very function.
   Dl_info info{};
-  if (dladdr(reinterpret_cast<void*>(&PluginLibraryDir), &info) == 0 ||
-      info.dli_fname == nullptr) {
+  if (dladdr(reinterpret_cast<void*>(&PluginLibraryDir), &info) == 0 || info.dli_fname == nullptr) {
     return ".";
   }
   std::error_code ec;

@@ -20,8 +20,8 @@ std::string Fixed(double v, int digits = 2) {
 }
 
 std::string PoseText(const Pose2& p) {
-  return "(" + Fixed(p.x) + ", " + Fixed(p.y) + ") heading " +
-         Fixed(p.heading * 180.0 / M_PI, 0) + " deg";
+  return "(" + Fixed(p.x) + ", " + Fixed(p.y) + ") heading " + Fixed(p.heading * 180.0 / M_PI, 0) +
+         " deg";
 }
 
 std::string EventText(const RecordedEvent& e) {
@@ -203,8 +203,8 @@ void Sim::InstallKeys() {
     if (!world_->Step(&error)) return Failure("the world failed: " + error);
   }
   if (done()) return ::testing::AssertionSuccess();
-  return Failure("not " + (what.empty() ? std::string("done") : what) + " by t=" +
-                 Fixed(max_time_s, 1) + " s");
+  return Failure("not " + (what.empty() ? std::string("done") : what) +
+                 " by t=" + Fixed(max_time_s, 1) + " s");
 }
 
 ::testing::AssertionResult Sim::RunTo(double time_s, const std::function<void()>& each_step) {

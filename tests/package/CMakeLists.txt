@@ -12,5 +12,5 @@ add_test(NAME install_example_test
 add_test(NAME package_sim_test
          COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/package_sim.sh ${PROJECT_BINARY_DIR})
 set_tests_properties(install_example_test package_sim_test PROPERTIES
-  LABELS "package;egl" TIMEOUT 1200 ENVIRONMENT "EGL_PLATFORM=surfaceless;FORAGER_PACKAGE_NO_BUILD=1"
-  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  LABELS "package;egl" TIMEOUT 1200 WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+  ENVIRONMENT "EGL_PLATFORM=surfaceless;FORAGER_PACKAGE_NO_BUILD=1")

@@ -49,10 +49,11 @@ cd "$tmp"
 set +e
 "$prefix/bin/forager" run thesis_hsi.xml --max-time 2 --out "$tmp/run_default" --quiet
 rc=$?
-"$prefix/bin/forager" run testing/single_forager.xml --controller "$tmp/example/libnearest_beacon.so" \
+mine="$tmp/example/libnearest_beacon.so"
+"$prefix/bin/forager" run testing/single_forager.xml --controller "$mine" \
     --params "$src/examples/my_controller/params.json" --max-time 5 --out "$tmp/run_mine" --quiet
 rc2=$?
-FORAGER_CONTROLLER="$tmp/example/libnearest_beacon.so" "$prefix/bin/forager" batch \
+FORAGER_CONTROLLER="$mine" "$prefix/bin/forager" batch \
     --scene "$prefix/share/forager/models/testing/single_forager.xml" --runs 1 --jobs 1 \
     --max-time 5 --out "$tmp/batch" > "$tmp/batch.log" 2>&1
 rc3=$?
@@ -68,12 +69,13 @@ def run(path):
 d = run(tmp + "/run_default/run.json")
 assert d["scene"] == prefix + "/share/forager/models/thesis_hsi.xml", d["scene"]
 assert d["software"]["controller_path"] == prefix + "/lib/libforager_priority.so", d["software"]
-assert d["settings"]["params"].startswith(prefix + "/share/forager/models/"), d["settings"]["params"]
+assert d["settings"]["params"] == prefix + "/share/forager/models/params/simbot.json", d["settings"]
 for name in ("run_mine", "batch/single_forager/run_0"):
     r = run("%s/%s/run.json" % (tmp, name))
     assert r["software"]["controller"] == "nearest_beacon", (name, r["software"])
     assert r["status"] == "incomplete", (name, r["status"])
-print("installed forager run: scene %s, controller %s" % (d["scene"], d["software"]["controller_path"]))
+print("installed forager run: scene %s, controller %s" % (d["scene"],
+                                                         d["software"]["controller_path"]))
 print("forager run --controller and FORAGER_CONTROLLER=... forager batch ran nearest_beacon")
 PY
 echo "install_example_test: OK"

@@ -1,14 +1,13 @@
 // The public in-loop test API itself (forager/testing.h): setting a scene up, scripting the
 // beacons, reading the world, and what its failures say. Cameras are off where what is checked
 // does not depend on what the robots see.
-#include "forager/testing.h"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <string>
 
 #include "../common/process.h"
+#include "forager/testing.h"
 
 namespace forager {
 namespace {
@@ -61,8 +60,9 @@ TEST(TestingApiTest, KeysAtGivenTimesMoveTheBeacons) {
   // A timeline file: beacon 1 turns left on the spot for 1 s, its wheels at -+0.075 m/s on an
   // 8 cm track: 1.875 rad; times are absolute.
   const std::string dir = testing::MakeTempDir("timeline");
-  testing::WriteFile(dir + "/ops.csv", "time_s,key,action\n4.5,j,press\n4.6,j,release\n"
-                                       "5.5,o,press\n");
+  testing::WriteFile(dir + "/ops.csv",
+                     "time_s,key,action\n4.5,j,press\n4.6,j,release\n"
+                     "5.5,o,press\n");
   ASSERT_TRUE(sim->LoadTimeline(dir + "/ops.csv"));
   ASSERT_TRUE(sim->RunTo(7.0));
   const Pose2 turned = *sim->Where("beacon_1");
@@ -109,8 +109,7 @@ TEST(TestingApiTest, PrioritiesAndParametersAreTheTestsChoice) {
   auto sim = Open(o);
   ASSERT_NE(sim, nullptr);
   EXPECT_EQ(sim->world().config().robots[0].priorities, std::vector<std::string>({"cyan"}));
-  EXPECT_EQ(sim->world().config().robots[1].priorities,
-            std::vector<std::string>({"cyan", "green"}))
+  EXPECT_EQ(sim->world().config().robots[1].priorities, std::vector<std::string>({"cyan", "green"}))
       << "the scene's list";
   // What the controller was given: its describe() names its list.
   ASSERT_TRUE(sim->RunTo(0.2));

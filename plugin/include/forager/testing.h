@@ -61,9 +61,9 @@ struct SimOptions {
   // the scene's forager_priority_<robot> of that robot.
   std::map<std::string, std::vector<std::string>> priorities;
   uint64_t seed = 1;
-  int pucks_to_forage = 0;        // > 0 overrides the scene's forager_pucks_to_forage
-  double nest_clear_after = -1;   // >= 0 overrides the scene's forager_nest_clear_after
-  std::string approach;           // "si", "hsi" or "" (hsi when the scene has beacons)
+  int pucks_to_forage = 0;       // > 0 overrides the scene's forager_pucks_to_forage
+  double nest_clear_after = -1;  // >= 0 overrides the scene's forager_nest_clear_after
+  std::string approach;          // "si", "hsi" or "" (hsi when the scene has beacons)
   // Who moves the beacons: "none" (they stand still unless the test presses keys), "scene"
   // (the scene's forager_operator), or any `forager run --operator` value ("scripted",
   // "scripted:PARAMS.json", "timeline:FILE"). Keys pressed with PressKey replace it.
@@ -74,12 +74,12 @@ struct SimOptions {
 
 // An event the controller logged, with where its robot was at that tick.
 struct RecordedEvent {
-  double time = 0;       // s
-  int robot = 0;         // camera robot index
+  double time = 0;  // s
+  int robot = 0;    // camera robot index
   std::string robot_name;
-  std::string event;     // "pick_up", "follow_beacon", ... (events.csv's names)
-  std::string detail;    // e.g. the beacon colour
-  Pose2 pose;            // the robot's pose when the event was logged
+  std::string event;   // "pick_up", "follow_beacon", ... (events.csv's names)
+  std::string detail;  // e.g. the beacon colour
+  Pose2 pose;          // the robot's pose when the event was logged
 };
 
 // A disc on the floor, or everything outside it.
@@ -124,8 +124,7 @@ class Sim {
                                       const std::string& what = "");
   // Steps until simulated time `time_s`, calling `each_step` (when given) before every physics
   // step and once at the end, e.g. to sample distances; fails only when the World fails.
-  ::testing::AssertionResult RunTo(double time_s,
-                                   const std::function<void()>& each_step = nullptr);
+  ::testing::AssertionResult RunTo(double time_s, const std::function<void()>& each_step = nullptr);
   // Ends the experiment: every controller logs experiment_end (World::Finish).
   void Finish();
 
