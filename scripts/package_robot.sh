@@ -44,22 +44,7 @@ echo "package_robot: installed forager-bupimo --help OK"
 # A two-tick recording (grey 64x48 PNGs written without any image library) replayed by the
 # installed binary with no --controller: it must load $root/usr/lib/libforager_priority.so.
 rec="$root/rec"
-mkdir -p "$rec/frames"
-python3 - "$rec" <<'PY'
-import struct, sys, zlib
-def png(path, w, h, bgr=(90, 90, 90)):
-    raw = b"".join(b"\x00" + bytes(bgr[::-1]) * w for _ in range(h))
-    def chunk(t, d):
-        return struct.pack(">I", len(d)) + t + d + struct.pack(">I", zlib.crc32(t + d) & 0xffffffff)
-    with open(path, "wb") as f:
-        f.write(b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", struct.pack(">IIBBBBB", w, h, 8, 2, 0, 0, 0))
-                + chunk(b"IDAT", zlib.compress(raw)) + chunk(b"IEND", b""))
-rec = sys.argv[1]
-with open(rec + "/readings.jsonl", "w") as r:
-    for i in range(2):
-        png("%s/frames/%06d.png" % (rec, i), 64, 48)
-        r.write('{"t": %.1f, "frame": "frames/%06d.png", "proximity": [0, 0, 0, 0]}\n' % (0.1 * i, i))
-PY
+python3 scripts/synthetic_recording.py "$rec"
 env -u FORAGER_CONTROLLER "$root/usr/bin/forager-bupimo" --replay "$rec" --fast \
     --config "$root/usr/share/forager-bupimo/config/bupimo.json" --out "$root/out"
 grep -q "$root/usr/bin/../lib/libforager_priority.so\|$root/usr/lib/libforager_priority.so" \

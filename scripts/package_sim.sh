@@ -80,23 +80,7 @@ ctest --test-dir "$tmp/example" --output-on-failure
 
 echo "== the example's controller on the installed forager-bupimo --replay"
 rec="$tmp/rec"
-mkdir -p "$rec/frames"
-python3 - "$rec" <<'PY'
-import struct, sys, zlib
-def png(path, w, h, bgr=(90, 90, 90)):
-    raw = b"".join(b"\x00" + bytes(bgr[::-1]) * w for _ in range(h))
-    def chunk(t, d):
-        return struct.pack(">I", len(d)) + t + d + struct.pack(">I", zlib.crc32(t + d) & 0xffffffff)
-    with open(path, "wb") as f:
-        f.write(b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", struct.pack(">IIBBBBB", w, h, 8, 2, 0, 0, 0))
-                + chunk(b"IDAT", zlib.compress(raw)) + chunk(b"IEND", b""))
-rec = sys.argv[1]
-with open(rec + "/readings.jsonl", "w") as r:
-    for i in range(2):
-        png("%s/frames/%06d.png" % (rec, i), 64, 48)
-        r.write('{"t": %.1f, "frame": "frames/%06d.png", "proximity": [0, 0, 0, 0]}\n'
-                % (0.1 * i, i))
-PY
+python3 "$src/scripts/synthetic_recording.py" "$rec"
 "$usr/bin/forager-bupimo" --replay "$rec" --fast --controller "$tmp/example/libnearest_beacon.so" \
     --config "$usr/share/forager-bupimo/config/bupimo.json" --out "$tmp/replay"
 grep -q '"controller_name": "nearest_beacon"' "$tmp/replay/run.json" ||

@@ -30,12 +30,9 @@ std::string EventText(const RecordedEvent& e) {
   return s + " at (" + Fixed(e.pose.x) + ", " + Fixed(e.pose.y) + ")";
 }
 
-Pose2 BodyPose(const mjData* d, int body) {
-  Pose2 p;
-  p.x = d->xpos[3 * body];
-  p.y = d->xpos[3 * body + 1];
-  p.heading = std::atan2(d->xmat[9 * body + 3], d->xmat[9 * body]);
-  return p;
+// A frame's pose on the floor: its position, and the heading of its x axis.
+Pose2 FramePose(const mjtNum* pos, const mjtNum* mat) {
+  return Pose2{pos[0], pos[1], std::atan2(mat[3], mat[0])};
 }
 
 }  // namespace
@@ -105,7 +102,8 @@ void Sim::RecordEvent(int robot, const forager_event& e) {
   r.robot_name = world_->robot_name(robot);
   r.event = world_->EventName(e.kind);
   r.detail = std::string(e.detail, strnlen(e.detail, FORAGER_EVENT_DETAIL_SIZE));
-  r.pose = BodyPose(d_.get(), world_->config().robots[robot].body);
+  const int body = world_->config().robots[robot].body;
+  r.pose = FramePose(d_->xpos + 3 * body, d_->xmat + 9 * body);
   events_.push_back(std::move(r));
 }
 
@@ -243,16 +241,15 @@ std::optional<Pose2> Sim::Where(const std::string& name) const {
   if (int p = PuckIndex(name); p >= 0) return v.pucks[p];
   const mjModel* m = m_.get();
   const mjData* d = d_.get();
-  auto frame = [](const mjtNum* pos, const mjtNum* mat) {
-    return Pose2{pos[0], pos[1], std::atan2(mat[3], mat[0])};
-  };
   if (int s = mj_name2id(m, mjOBJ_SITE, name.c_str()); s >= 0) {
-    return frame(d->site_xpos + 3 * s, d->site_xmat + 9 * s);
+    return FramePose(d->site_xpos + 3 * s, d->site_xmat + 9 * s);
   }
   if (int g = mj_name2id(m, mjOBJ_GEOM, name.c_str()); g >= 0) {
-    return frame(d->geom_xpos + 3 * g, d->geom_xmat + 9 * g);
+    return FramePose(d->geom_xpos + 3 * g, d->geom_xmat + 9 * g);
   }
-  if (int b = mj_name2id(m, mjOBJ_BODY, name.c_str()); b >= 0) return BodyPose(d, b);
+  if (int b = mj_name2id(m, mjOBJ_BODY, name.c_str()); b >= 0) {
+    return FramePose(d->xpos + 3 * b, d->xmat + 9 * b);
+  }
   return std::nullopt;
 }
 

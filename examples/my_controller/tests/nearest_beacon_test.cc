@@ -65,12 +65,9 @@ TEST(NearestBeaconTest, DepositsAPuckAtTheNest) {
 // 60 s, since a robot at its beacon wanders around it: within 0.8 m of its beacon on average,
 // and less than half as far from it as from the other (seeds 1 to 6 gave 0.31 to 0.77 m against
 // 1.41 to 1.81 m).
-struct Orbit {
-  double own[2] = {0, 0};    // mean distance of simbot_r to the beacon it should be at
+::testing::AssertionResult EndAtBeacons(Sim* sim, const int goal[2]) {
+  double own[2] = {0, 0};    // summed distance of simbot_k to the beacon it should be at
   double other[2] = {0, 0};  // ... and to the other one
-};
-
-::testing::AssertionResult RunSplit(Sim* sim, const int goal[2], Orbit* orbit) {
   int samples = 0;
   auto r = sim->RunTo(60, [&] {
     if (sim->time() < 20) return;
@@ -79,16 +76,23 @@ struct Orbit {
       const auto& bot = v.robots[k];
       const auto& mine = v.beacons[goal[k]];
       const auto& theirs = v.beacons[1 - goal[k]];
-      orbit->own[k] += std::hypot(bot.x - mine.x, bot.y - mine.y);
-      orbit->other[k] += std::hypot(bot.x - theirs.x, bot.y - theirs.y);
+      own[k] += std::hypot(bot.x - mine.x, bot.y - mine.y);
+      other[k] += std::hypot(bot.x - theirs.x, bot.y - theirs.y);
     }
     ++samples;
   });
+  if (!r) return r;
+  std::string wrong;
   for (int k = 0; k < 2; ++k) {
-    orbit->own[k] /= samples;
-    orbit->other[k] /= samples;
+    const double mean_own = own[k] / samples, mean_other = other[k] / samples;
+    if (mean_own >= 0.8 || 2 * mean_own >= mean_other) {
+      wrong += "simbot_" + std::to_string(k) + ": mean distance " + std::to_string(mean_own) +
+               " m to beacon_" + std::to_string(goal[k]) + ", " + std::to_string(mean_other) +
+               " m to the other\n";
+    }
   }
-  return r;
+  if (wrong.empty()) return ::testing::AssertionSuccess();
+  return ::testing::AssertionFailure() << wrong << sim->Report();
 }
 
 TEST(NearestBeaconTest, TwoRobotsWithDifferentListsEndAtDifferentBeacons) {
@@ -97,15 +101,12 @@ TEST(NearestBeaconTest, TwoRobotsWithDifferentListsEndAtDifferentBeacons) {
   ASSERT_NE(sim, nullptr);
   EXPECT_TRUE(sim->ReachesWithin("simbot_0", "beacon_0", 0.5, 40));
   const int goal[2] = {0, 1};  // simbot_0 at beacon_0 (green), simbot_1 at beacon_1 (cyan)
-  Orbit o;
-  ASSERT_TRUE(RunSplit(sim.get(), goal, &o));
-  for (int k = 0; k < 2; ++k) {
-    SCOPED_TRACE("simbot_" + std::to_string(k));
-    EXPECT_LT(o.own[k], 0.8) << sim->Report();
-    EXPECT_LT(2 * o.own[k], o.other[k]) << sim->Report();
-  }
-  EXPECT_EQ(sim->Events("simbot_0", "follow_beacon").front().detail, "green");
-  EXPECT_EQ(sim->Events("simbot_1", "follow_beacon").front().detail, "cyan");
+  EXPECT_TRUE(EndAtBeacons(sim.get(), goal));
+  const auto first0 = sim->Events("simbot_0", "follow_beacon");
+  const auto first1 = sim->Events("simbot_1", "follow_beacon");
+  ASSERT_FALSE(first0.empty() || first1.empty()) << sim->Report();
+  EXPECT_EQ(first0.front().detail, "green");
+  EXPECT_EQ(first1.front().detail, "cyan");
 }
 
 TEST(NearestBeaconTest, KnowingBothBeaconsEachRobotGoesToTheNearerOne) {
@@ -115,13 +116,7 @@ TEST(NearestBeaconTest, KnowingBothBeaconsEachRobotGoesToTheNearerOne) {
   auto sim = Open("testing/split.xml");
   ASSERT_NE(sim, nullptr);
   const int goal[2] = {1, 0};
-  Orbit o;
-  ASSERT_TRUE(RunSplit(sim.get(), goal, &o));
-  for (int k = 0; k < 2; ++k) {
-    SCOPED_TRACE("simbot_" + std::to_string(k));
-    EXPECT_LT(o.own[k], 0.8) << sim->Report();
-    EXPECT_LT(2 * o.own[k], o.other[k]) << sim->Report();
-  }
+  EXPECT_TRUE(EndAtBeacons(sim.get(), goal));
 }
 
 }  // namespace
