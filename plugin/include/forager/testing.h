@@ -47,10 +47,12 @@ namespace forager::testing {
 // where libforager_plugin.so lies, so it is the install's own copy.
 std::string ScenePath(const std::string& name);
 
-// The default controller library (libforager_priority.so next to libforager_plugin.so).
+// The default controller library: $FORAGER_CONTROLLER when set, else the
+// libforager_priority.so next to libforager_plugin.so (forager::DefaultControllerPath).
 std::string DefaultController();
 
-// How a Sim is set up. Everything left empty is the scene's own setting.
+// How a Sim is set up. What is left empty (or at -1, 0) is the scene's own setting; the beacon
+// operator is the exception: "none" unless the test asks for one.
 struct SimOptions {
   std::string scene;       // MJCF file (forager::FindScene: a path, or an installed scene)
   std::string scene_xml;   // when not empty: the MJCF text itself; `scene` then names it in
