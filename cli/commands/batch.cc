@@ -86,6 +86,7 @@ struct BatchArgs {
   std::optional<double> nest_clear_after;
   std::optional<std::string> approach;
   std::optional<std::string> controller;
+  std::optional<std::string> params;
   std::optional<std::string> op;
   std::optional<double> trajectory;
   std::optional<double> timeout;
@@ -271,6 +272,7 @@ ordered_json Batch::Settings() const {
   s["approach"] = opt(a_.approach);
   s["operator"] = opt(a_.op);
   s["controller"] = opt(a_.controller);
+  s["params"] = opt(a_.params);
   s["trajectory_s"] = opt(a_.trajectory);
   s["scenes"] = ordered_json::array();
   for (size_t i = 0; i < a_.scenes.size(); ++i) {
@@ -307,7 +309,7 @@ void Batch::CheckResume() {
       {"max_time_s", "--max-time"},  {"pucks", "--pucks"},
       {"nest_clear_after_s", "--nest-clear-after"}, {"approach", "--approach"},
       {"operator", "--operator"},    {"controller", "--controller"},
-      {"trajectory_s", "--trajectory"}};
+      {"params", "--params"},        {"trajectory_s", "--trajectory"}};
   const auto show = [](const ordered_json& v) {
     return v.is_null() ? std::string("not given") : v.dump();
   };
@@ -420,6 +422,19 @@ void Batch::LoadExisting() {
                  *a_.controller + " (sha256 " + hex.substr(0, 12) + "...)");
         }
       }
+      // Every file the run read (includes, parameters, operator file) must be unchanged.
+      auto files = prov->find("files");
+      if (files != prov->end() && files->is_array()) {
+        for (const auto& f : *files) {
+          if (!f.is_object() || !f.contains("path") || !f["path"].is_string()) continue;
+          std::string file = f["path"], recorded = f.value("sha256", ""), now, error;
+          if (!Sha256File(file, &now, &error)) now = "unreadable";
+          if (now != recorded) {
+            refuse("whose " + f.value("role", "file") + " " + file + " has changed since (sha256 " +
+                   recorded.substr(0, 12) + "... then, " + now.substr(0, 12) + "... now)");
+          }
+        }
+      }
     }
     r.status = "complete";
     r.skipped = true;
@@ -452,6 +467,7 @@ void Batch::Launch(RunState& r) {
   if (a_.nest_clear_after) args.insert(args.end(), {"--nest-clear-after", Number(*a_.nest_clear_after)});
   if (a_.approach) args.insert(args.end(), {"--approach", *a_.approach});
   if (a_.controller) args.insert(args.end(), {"--controller", *a_.controller});
+  if (a_.params) args.insert(args.end(), {"--params", *a_.params});
   if (a_.op) args.insert(args.end(), {"--operator", *a_.op});
   if (a_.trajectory) args.insert(args.end(), {"--trajectory", Number(*a_.trajectory)});
   std::vector<char*> argv;
@@ -855,6 +871,9 @@ Registrar reg(
           ->check(CLI::IsMember({"si", "hsi"}));
       sub.add_option("--controller", a->controller,
                      "Passed to every run: the controller library");
+      sub.add_option("--params", a->params,
+                     "Passed to every run: the controller parameter file (default: each "
+                     "scene's forager_params)");
       sub.add_option("--operator", a->op,
                      "Passed to every run: scripted, scripted:PARAMS.json, none or timeline:FILE");
       sub.add_option("--trajectory", a->trajectory,

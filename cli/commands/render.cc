@@ -13,6 +13,7 @@
 
 #include "command.h"
 #include "options.h"
+#include "forager/install_paths.h"
 #include "forager/mujoco_util.h"
 #include "forager/scene_config.h"
 #include "forager/spherical_renderer.h"
@@ -135,7 +136,10 @@ Registrar reg("render", "Write one robot's spherical camera image as PNG",
                                "override the scene's cube-face size, pixels")
                     ->check(CLI::PositiveNumber);
                 sub.add_flag("--bilinear", a->bilinear, "bilinear instead of nearest sampling");
-                return [a]() { return Render(*a); };
+                return [a]() {
+                  a->scene = FindScene(a->scene);  // an installed scene from any folder
+                  return Render(*a);
+                };
               });
 
 }  // namespace

@@ -1,4 +1,6 @@
-// forager run SCENE: one headless experiment, results in --out DIR.
+// forager run SCENE: one headless experiment, results in --out DIR. SCENE is a path, or the
+// name of an installed scene (forager::FindScene: `thesis_hsi.xml` finds
+// <prefix>/share/forager/models/thesis_hsi.xml from any folder).
 //
 // Nothing in DIR is touched until every input has been checked (options, scene, controller,
 // operator). The run then writes into DIR/.partial/ (its run.json says "running" there), and
@@ -22,6 +24,7 @@
 #include "files.h"
 #include "options.h"
 #include "forager/build_info.h"
+#include "forager/install_paths.h"
 #include "forager/metrics.h"
 #include "forager/mujoco_util.h"
 #include "forager/operator.h"
@@ -46,6 +49,7 @@ struct RunArgs {
   double nest_clear_after = -1;  // < 0: the scene's
   std::string approach;
   std::string controller;
+  std::string params;
   std::string op;
   bool quiet = false;
   double trajectory_s = 0;  // > 0: write DIR/trajectory.csv every this many simulated seconds
@@ -119,6 +123,7 @@ void LoadFrom(RunArgs* a) {
   a->pucks = Field(settings, path, "pucks_to_forage", "number").get<int>();
   a->nest_clear_after = Field(settings, path, "nest_clear_after_s", "number").get<double>();
   a->controller = Field(software, path, "controller_path", "string").get<std::string>();
+  a->params = Field(settings, path, "params", "string").get<std::string>();
   auto traj = j.find("trajectory_s");
   a->trajectory_s = traj != j.end() && traj->is_number() ? traj->get<double>() : 0;
 
@@ -180,6 +185,7 @@ int Run(RunArgs a) {
   options.nest_clear_after = a.nest_clear_after;
   options.approach = a.approach;
   options.controller_path = a.controller;
+  options.params_path = a.params;
   options.events_path = out->Staged("events.csv");
   auto world = World::Create(m.get(), d.get(), options, &error);
   if (!world) throw BadInput(error);
@@ -297,8 +303,8 @@ int Run(RunArgs a) {
 // The options that define an experiment, which --from takes from the run.json instead.
 constexpr const char* kExperimentOptions[] = {"scene",      "--seed",     "--max-time",
                                               "--pucks",    "--nest-clear-after",
-                                              "--approach", "--controller", "--operator",
-                                              "--trajectory"};
+                                              "--approach", "--controller", "--params",
+                                              "--operator", "--trajectory"};
 
 Registrar reg("run", "Run one headless experiment on a scene and write its results",
               [](CLI::App& sub) -> Action {
@@ -332,7 +338,10 @@ Registrar reg("run", "Run one headless experiment on a scene and write its resul
                                "beacons")
                     ->check(CLI::IsMember({"si", "hsi"}));
                 sub.add_option("--controller", a->controller,
-                               "Controller library (default: build/lib/libforager_priority.so)");
+                               "Controller library (default: $FORAGER_CONTROLLER, else the "
+                               "libforager_priority.so next to libforager_plugin.so)");
+                sub.add_option("--params", a->params,
+                               "Controller parameter file (default: the scene's forager_params)");
                 sub.add_option("--operator", a->op,
                                "Beacon operator: scripted, scripted:PARAMS.json, none or "
                                "timeline:FILE (default: the scene's forager_operator)");
@@ -357,6 +366,7 @@ Registrar reg("run", "Run one headless experiment on a scene and write its resul
                   } else if (a->ignore_provenance) {
                     throw BadInput("--ignore-provenance goes with --from");
                   }
+                  a->scene = FindScene(a->scene);  // an installed scene from any folder
                   return Run(*a);
                 };
               });

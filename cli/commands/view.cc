@@ -10,6 +10,7 @@
 #include "options.h"
 
 #ifdef FORAGER_HAVE_VIEWER
+#include "forager/install_paths.h"
 #include "forager/viewer.h"
 #endif
 
@@ -143,7 +144,10 @@ Registrar reg(
           ->check(CLI::Range(64, 8192))
           ->capture_default_str();
       sub.add_option("--title", a->title, "Window title (default: forager view: SCENE)");
-      return [a]() { return View(*a); };
+      return [a]() {
+        a->scene = FindScene(a->scene);  // an installed scene from any folder
+        return View(*a);
+      };
     });
 
 }  // namespace

@@ -239,6 +239,30 @@ TEST(BatchTest, NestClearAfterReachesEveryRunAndAnotherValueIsRefused) {
   EXPECT_NE(r.err.find("--nest-clear-after"), std::string::npos) << r.err;
 }
 
+// --params reaches every run (run.json settings.params, its sha256 in the provenance); a resume
+// after the file's content changed is refused naming the file, not mixed into the batch.
+TEST(BatchTest, ParamsReachEveryRunAndAnEditedFileIsRefusedOnResume) {
+  std::string tmp = MakeTempDir("batch_params");
+  std::string dir = tmp + "/b", params = tmp + "/mine.json";
+  testing::WriteFile(params, ReadFile("models/params/simbot.json"));
+  auto args = BatchArgs(dir, 2);
+  args.insert(args.end(), {"--params", params});
+  ProcessResult r = Forager(args);
+  ASSERT_EQ(r.exit_code, 0) << Describe(r);
+  for (int k = 0; k < 2; ++k) {
+    json rj = ReadJsonFile(dir + "/single_forager/run_" + std::to_string(k) + "/run.json");
+    EXPECT_EQ(rj["settings"]["params"], params) << k;
+    bool listed = false;
+    for (const auto& f : rj["provenance"]["files"]) listed |= f["path"] == params;
+    EXPECT_TRUE(listed) << rj["provenance"].dump();
+  }
+  EXPECT_EQ(ReadJsonFile(dir + "/batch.json")["settings"]["params"], params);
+  testing::WriteFile(params, ReadFile("models/params/simbot.json") + "\n");
+  r = Forager(args);
+  EXPECT_EQ(r.exit_code, 2) << Describe(r);
+  EXPECT_NE(r.err.find(params + " has changed"), std::string::npos) << r.err;
+}
+
 TEST(BatchTest, MaxTimeRunIsIncompleteAndReportListsItWithoutAveraging) {
   std::string dir = MakeTempDir("batch_maxtime") + "/b";
   auto args = BatchArgs(dir, 1, 1);
