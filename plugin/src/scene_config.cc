@@ -6,6 +6,8 @@
 #include <regex>
 #include <sstream>
 
+#include "forager/mujoco_util.h"
+
 namespace forager {
 namespace {
 
@@ -31,24 +33,10 @@ std::vector<std::string> SplitList(const std::string& text) {
   return out;
 }
 
-constexpr int kMaxCount = 1000000;  // pucks; far more than any scene's bodies
 constexpr int kMaxPixels = 16384;   // a camera image's or cube face's side
 
 // True when v is a whole number in [lo, hi] (so it converts to int).
 bool Whole(mjtNum v, int lo, int hi) { return v == std::floor(v) && v >= lo && v <= hi; }
-
-// Reads one numeric custom field into a positive integer.
-bool ReadCount(const std::string& key, const mjtNum* v, int size, int min, int* out,
-               std::string* why) {
-  // Bounded before the conversion: a double past int's range has no int (found by fuzzing).
-  if (size != 1 || v[0] != std::floor(v[0]) || v[0] < min || v[0] > kMaxCount) {
-    *why = key + ": expected one whole number from " + std::to_string(min) + " to " +
-           std::to_string(kMaxCount);
-    return false;
-  }
-  *out = static_cast<int>(v[0]);
-  return true;
-}
 
 bool ReadPositive(const std::string& key, const mjtNum* v, int size, double* out,
                   std::string* why) {

@@ -14,6 +14,7 @@
 #include <sstream>
 
 #include "forager/egl_context.h"
+#include "forager/mujoco_util.h"
 
 namespace forager {
 namespace {
@@ -80,14 +81,6 @@ struct SphericalRenderer::LayerGl {
     return layers;
   }
 };
-
-bool NameMatchesPattern(const std::string& name, const std::string& pattern) {
-  const size_t star = pattern.find('*');
-  if (star == std::string::npos) return name == pattern;
-  const std::string head = pattern.substr(0, star), tail = pattern.substr(star + 1);
-  return name.size() >= head.size() + tail.size() && name.compare(0, head.size(), head) == 0 &&
-         name.compare(name.size() - tail.size(), tail.size(), tail) == 0;
-}
 
 SphericalRenderer::SphericalRenderer(const CameraConfig& config, SphericalMap map)
     : config_(config), map_(std::move(map)) {

@@ -68,10 +68,12 @@ forager_add_fuzzer(NAME fuzz_pixy
 forager_add_fuzzer(NAME fuzz_events_csv
                    SOURCES fuzz_events_csv.cc ${SRC}/controller/src/metrics.cc
                            ${SRC}/controller/src/events.cc
-                   LIBS forager_common)
+                   LIBS forager_common forager_atomic_file)
 # The scene's <custom> reader on a compiled model.
 forager_add_fuzzer(NAME fuzz_scene_custom
                    SOURCES fuzz_scene_custom.cc ${SRC}/plugin/src/scene_config.cc
+                           ${SRC}/plugin/src/experiment_rules.cc ${SRC}/plugin/src/drive.cc
+                           ${SRC}/plugin/src/mujoco_util.cc
                            ${SRC}/controller/src/spherical_map.cc ${SRC}/controller/src/profile.cc
                    INCLUDES ${SRC}/plugin/include ${SRC}/controller/include
                    LIBS mujoco::mujoco Eigen3::Eigen)

@@ -20,6 +20,9 @@ struct DataDeleter {
 using ModelPtr = std::unique_ptr<mjModel, ModelDeleter>;
 using DataPtr = std::unique_ptr<mjData, DataDeleter>;
 
+// True if `name` matches `pattern`, in which one '*' stands for any text (possibly none).
+bool NameMatchesPattern(const std::string& name, const std::string& pattern);
+
 // Compiles the MJCF file at `path`. Returns nullptr with a message naming the file (and, for a
 // parse error, MuJoCo's line information) on failure.
 ModelPtr LoadModel(const std::string& path, std::string* error);

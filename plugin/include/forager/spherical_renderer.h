@@ -31,9 +31,6 @@ namespace forager {
 
 class EglContext;
 
-// True if `name` matches `pattern`, in which one '*' stands for any text (possibly none).
-bool NameMatchesPattern(const std::string& name, const std::string& pattern);
-
 // A sighting range: the cameras draw geoms named like `pattern` (NameMatchesPattern) only
 // within `range` m of the eye (nearest point of the geom), whatever `far` says. The scene's
 // `forager_camera_sighting` (docs/CONVENTIONS.md).
