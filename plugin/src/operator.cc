@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -41,14 +42,39 @@ class TimelineOperator : public BeaconOperator {
 
 // The thesis' strategy (Figure 5.5): each beacon leads the robots that rank its colour first
 // from the nest to the source along one lane and back along the other, waiting at each end.
+// Each tick every beacon's phase is advanced (a wait ends, a leg begins); then the beacons
+// that need driving (a leg, or a follower to herd) are driven: all of them, or with
+// one_beacon_at_a_time the one that has needed it longest, the others standing still.
 class ScriptedOperator : public BeaconOperator {
  public:
   explicit ScriptedOperator(const ScriptedOperatorParams& p) : p_(p) {}
 
   void Update(const WorldView& view, std::vector<BeaconKey>* out) override {
     if (beacons_.empty()) Init(view);
+    dt_ = last_time_ < 0 ? 0 : std::max(0.0, view.time - last_time_);
+    last_time_ = view.time;
+    for (size_t b = 0; b < beacons_.size(); ++b) AdvanceWait(view, b);
     for (size_t b = 0; b < beacons_.size(); ++b) {
-      BeaconMove move = Decide(view, b);
+      BeaconState& s = beacons_[b];
+      bool needs = NeedsDriving(view, b);
+      if (needs && s.needs_since < 0) s.needs_since = view.time;
+      if (!needs) s.needs_since = -1;
+    }
+    if (p_.one_beacon_at_a_time) {
+      if (focus_ < 0 || beacons_[static_cast<size_t>(focus_)].needs_since < 0) {
+        focus_ = -1;
+        for (size_t b = 0; b < beacons_.size(); ++b) {
+          double since = beacons_[b].needs_since;
+          if (since >= 0 && (focus_ < 0 || since < beacons_[static_cast<size_t>(focus_)].needs_since)) {
+            focus_ = static_cast<int>(b);
+          }
+        }
+      }
+    }
+    for (size_t b = 0; b < beacons_.size(); ++b) {
+      bool driven = beacons_[b].needs_since >= 0 &&
+                    (!p_.one_beacon_at_a_time || focus_ == static_cast<int>(b));
+      BeaconMove move = driven ? Drive(view, b) : BeaconMove::kStop;
       if (move != beacons_[b].last_move) {
         out->push_back({static_cast<int>(b), move});
         beacons_[b].last_move = move;
@@ -64,7 +90,11 @@ class ScriptedOperator : public BeaconOperator {
     std::vector<Vec> path;
     size_t waypoint = 0;
     double phase_since = 0;
-    int herding = -1;  // robot being herded, or -1
+    double needs_since = -1;     // since when it needs driving; -1: it does not
+    int herding = -1;            // robot being herded, or -1
+    std::map<int, double> herded;  // time spent herding each follower in this leg
+    double lag_waited = 0;       // time stood waiting for laggers in this leg
+    std::vector<int> left_behind;  // given up for this leg (herd_max)
     BeaconMove last_move = BeaconMove::kStop;
     std::vector<int> followers;  // robots ranking this beacon's colour first
   };
@@ -85,7 +115,7 @@ class ScriptedOperator : public BeaconOperator {
         }
       }
     }
-    // Beacon 0 leaves at once; the others hold at the nest until it reaches the source.
+    // Beacon 0 leaves at once; the others hold at the nest until it heads back.
     if (!beacons_.empty()) StartLeg(0, Phase::kToSource, view.time);
   }
 
@@ -104,10 +134,15 @@ class ScriptedOperator : public BeaconOperator {
   }
 
   void StartLeg(size_t b, Phase phase, double now) {
-    beacons_[b].phase = phase;
-    beacons_[b].path = Path(b, phase);
-    beacons_[b].waypoint = 0;
-    beacons_[b].phase_since = now;
+    BeaconState& s = beacons_[b];
+    s.phase = phase;
+    s.path = Path(b, phase);
+    s.waypoint = 0;
+    s.phase_since = now;
+    s.lag_waited = 0;
+    s.herding = -1;
+    s.herded.clear();
+    s.left_behind.clear();
   }
 
   // Steers toward `target` with the keyboard's moves; true once there.
@@ -130,43 +165,69 @@ class ScriptedOperator : public BeaconOperator {
 
   double Dist(const Pose2& a, const Pose2& b) const { return std::hypot(a.x - b.x, a.y - b.y); }
 
-  BeaconMove Decide(const WorldView& view, size_t b) {
-    BeaconState& s = beacons_[b];
+  static bool Leading(Phase p) { return p == Phase::kToSource || p == Phase::kToNest; }
+
+  // Followers the beacon keeps with it now: on the way to the nest those with a puck (unless
+  // herd_empty_to_nest), otherwise all; less those left behind in this leg.
+  bool Keeps(const WorldView& view, const BeaconState& s, int r) const {
+    if (std::find(s.left_behind.begin(), s.left_behind.end(), r) != s.left_behind.end()) {
+      return false;
+    }
+    return s.phase != Phase::kToNest || p_.herd_empty_to_nest || view.robot_has_puck[r];
+  }
+
+  // The follower to fetch or wait for: one lost beyond sight first; while leading, one lagging
+  // beyond keep_within. -1: none.
+  int ToHerd(const WorldView& view, size_t b) const {
+    const BeaconState& s = beacons_[b];
+    if (s.phase == Phase::kHold) return -1;
     const Pose2& me = view.beacons[b];
-    BeaconMove move = BeaconMove::kStop;
-
-    // Herding: fetch a follower that lost sight of the beacon, then resume.
-    if (s.herding < 0 && s.phase != Phase::kHold) {
+    for (double beyond : {p_.sight, p_.keep_within}) {
+      if (beyond == p_.keep_within && !Leading(s.phase)) break;
       for (int r : s.followers) {
-        if (Dist(view.robots[r], me) > p_.sight) {
-          s.herding = r;
-          break;
-        }
+        if (Keeps(view, s, r) && Dist(view.robots[r], me) > beyond) return r;
       }
     }
-    if (s.herding >= 0) {
-      const Pose2& lost = view.robots[s.herding];
-      if (Dist(lost, me) < p_.herd_until) {
-        s.herding = -1;
-      } else {
-        Steer(me, {lost.x, lost.y}, &move);
-        return move;
-      }
-    }
+    return -1;
+  }
 
-    auto all = [&](bool want_puck) {
-      for (int r : s.followers) {
-        if (view.robot_has_puck[r] != want_puck) return false;
-      }
-      return true;
+  // Waiting at the source or the nest but pushed or herded off its post (the leg's last
+  // waypoint).
+  bool OffPost(const WorldView& view, size_t b) const {
+    const BeaconState& s = beacons_[b];
+    if (!p_.return_to_post || (s.phase != Phase::kAtSource && s.phase != Phase::kAtNest) ||
+        s.path.empty()) {
+      return false;
+    }
+    const Vec post = s.path.back();
+    return Norm(post - Vec{view.beacons[b].x, view.beacons[b].y}) > 2 * p_.arrive_radius;
+  }
+
+  bool NeedsDriving(const WorldView& view, size_t b) const {
+    const BeaconState& s = beacons_[b];
+    return Leading(s.phase) || s.herding >= 0 || ToHerd(view, b) >= 0 || OffPost(view, b);
+  }
+
+  // Ends the waits at the source and the nest: the operator's decisions that need no driving.
+  void AdvanceWait(const WorldView& view, size_t b) {
+    BeaconState& s = beacons_[b];
+    auto count = [&](bool with_puck) {
+      int n = 0;
+      for (int r : s.followers) n += view.robot_has_puck[r] == with_puck;
+      return n;
     };
-    auto some = [&](bool want_puck) {
-      for (int r : s.followers) {
-        if (view.robot_has_puck[r] == want_puck) return true;
+    if (s.herding >= 0) return;  // the operator finishes herding first
+    const int holders = count(true), empty = count(false);
+    double waited = view.time - s.phase_since;
+    auto other_at_source = [&]() {
+      for (size_t o = 0; o < beacons_.size(); ++o) {
+        if (o != b && (beacons_[o].phase == Phase::kToSource ||
+                       beacons_[o].phase == Phase::kAtSource)) {
+          return true;
+        }
       }
       return false;
     };
-    double waited = view.time - s.phase_since;
     switch (s.phase) {
       case Phase::kHold:
         // Beacon 1 and up linger at the nest with their subswarm while beacon 0's goes to the
@@ -174,42 +235,92 @@ class ScriptedOperator : public BeaconOperator {
         if (beacons_[0].phase == Phase::kToNest || beacons_[0].phase == Phase::kAtNest) {
           StartLeg(b, view.source_present ? Phase::kToSource : Phase::kHold, view.time);
         }
-        return BeaconMove::kStop;
-      case Phase::kToSource:
-      case Phase::kToNest: {
-        // Keep within sight of the subswarm: wait for a follower that lags behind.
-        for (int r : s.followers) {
-          double dr = Dist(view.robots[r], me);
-          if (dr > p_.keep_within && dr <= p_.sight) return BeaconMove::kStop;
-        }
-        if (Steer(me, s.path[s.waypoint], &move)) {
-          if (++s.waypoint >= s.path.size()) {
-            s.phase = s.phase == Phase::kToSource ? Phase::kAtSource : Phase::kAtNest;
-            s.phase_since = view.time;
-          }
-        }
-        return move;
-      }
-      case Phase::kAtSource:
-        // Back to the nest once every follower holds a puck, or once some do and the rest had
-        // source_wait_some to find one, or after source_wait_max in any case.
-        if (all(true) || (some(true) && waited > p_.source_wait_some) ||
-            waited > p_.source_wait_max || !view.source_present) {
+        break;
+      case Phase::kAtSource: {
+        bool done = p_.leave_source == "all" ? empty == 0 : holders > 0 && !AnyCanGetAPuck(view, s);
+        if (done || (holders > 0 && waited > p_.source_wait_some) || waited > p_.source_wait_max ||
+            !view.source_present) {
           StartLeg(b, Phase::kToNest, view.time);
         }
-        return BeaconMove::kStop;
+        break;
+      }
       case Phase::kAtNest:
-        if (view.source_present && (all(false) || waited > p_.nest_wait_max)) {
+        if (view.source_present && (holders == 0 || waited > p_.nest_wait_max) &&
+            (p_.share_source || !other_at_source())) {
           StartLeg(b, Phase::kToSource, view.time);
         }
-        return BeaconMove::kStop;
+        break;
+      default:
+        break;
     }
-    return BeaconMove::kStop;
+  }
+
+  // Whether a follower without a puck is within source_reach of a puck still at the source.
+  bool AnyCanGetAPuck(const WorldView& view, const BeaconState& s) const {
+    for (int r : s.followers) {
+      if (view.robot_has_puck[r]) continue;
+      for (size_t k = 0; k < view.pucks.size(); ++k) {
+        if (std::string(view.puck_states[k]) == "supply" &&
+            Dist(view.robots[r], view.pucks[k]) <= p_.source_reach) {
+          return true;
+        }
+      }
+    }
+    return false;
+  }
+
+  // The move of a beacon being driven: herd a follower, else follow the leg's path.
+  BeaconMove Drive(const WorldView& view, size_t b) {
+    BeaconState& s = beacons_[b];
+    const Pose2& me = view.beacons[b];
+    BeaconMove move = BeaconMove::kStop;
+
+    if (s.herding < 0) {
+      int r = ToHerd(view, b);
+      if (r >= 0) {
+        const bool lost = Dist(view.robots[r], me) > p_.sight;
+        if (lost || p_.herd_lagging) {
+          s.herding = r;
+        } else if (s.lag_waited < p_.lag_wait_max) {
+          // Stand and wait for a follower that lags behind but still sees the beacon.
+          s.lag_waited += dt_;
+          return BeaconMove::kStop;
+        }
+      }
+    }
+    if (s.herding >= 0) {
+      const Pose2& lost = view.robots[s.herding];
+      if (Dist(lost, me) < p_.herd_until || !Keeps(view, s, s.herding)) {
+        s.herding = -1;
+      } else if ((s.herded[s.herding] += dt_) > p_.herd_max) {
+        // Summed over the leg: one that cannot come would otherwise be fetched again and again.
+        s.left_behind.push_back(s.herding);
+        s.herding = -1;
+      } else {
+        Steer(me, {lost.x, lost.y}, &move);
+        return move;
+      }
+    }
+    if (!Leading(s.phase)) {
+      if (OffPost(view, b)) Steer(me, s.path.back(), &move);
+      return move;
+    }
+    if (Steer(me, s.path[s.waypoint], &move)) {
+      if (++s.waypoint >= s.path.size()) {
+        s.phase = s.phase == Phase::kToSource ? Phase::kAtSource : Phase::kAtNest;
+        s.phase_since = view.time;
+        s.herded.clear();
+        s.left_behind.clear();
+      }
+    }
+    return move;
   }
 
   ScriptedOperatorParams p_;
   Vec nest_, source_, u_, v_;
   std::vector<BeaconState> beacons_;
+  int focus_ = -1;  // the beacon being driven (one_beacon_at_a_time)
+  double last_time_ = -1, dt_ = 0;
 };
 
 }  // namespace
@@ -297,11 +408,23 @@ bool ParseScriptedOperatorParams(const std::string& text, const std::string& nam
       {"keep_within", &p.keep_within, true},
       {"herd_until", &p.herd_until, true},
       {"wait_offset", &p.wait_offset, false},
+      {"lag_wait_max", &p.lag_wait_max, false},
+      {"herd_max", &p.herd_max, false},
+      {"source_reach", &p.source_reach, false},
       {"source_wait_some", &p.source_wait_some, false},
       {"source_wait_max", &p.source_wait_max, false},
       {"nest_wait_max", &p.nest_wait_max, false},
   };
   for (const Field& f : fields) r.Number(f.key, f.value, 0, kInf, /*min_open=*/f.positive);
+  r.Bool("herd_lagging", &p.herd_lagging);
+  r.Bool("herd_empty_to_nest", &p.herd_empty_to_nest);
+  r.Bool("return_to_post", &p.return_to_post);
+  r.Bool("one_beacon_at_a_time", &p.one_beacon_at_a_time);
+  r.Bool("share_source", &p.share_source);
+  int leave = p.leave_source == "all" ? 1 : 0;
+  if (r.Choice("leave_source", {"reachable", "all"}, &leave)) {
+    p.leave_source = leave == 1 ? "all" : "reachable";
+  }
   if (!r.Finish()) return false;
   *out = p;
   return true;
@@ -314,10 +437,6 @@ std::unique_ptr<BeaconOperator> MakeScriptedOperator(const ScriptedOperatorParam
 std::unique_ptr<BeaconOperator> MakeTimelineOperator(std::vector<KeyEvent> events) {
   return std::make_unique<TimelineOperator>(std::move(events));
 }
-
-namespace {
-
-}  // namespace
 
 std::unique_ptr<BeaconOperator> MakeOperator(const std::string& spec, const World& world,
                                              std::string* error) {

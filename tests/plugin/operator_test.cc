@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -132,8 +133,33 @@ TEST(ScriptedOperatorTest, FirstBeaconLeadsOutAlongItsLaneSecondHolds) {
   EXPECT_TRUE(keys.empty());
 }
 
-TEST(ScriptedOperatorTest, WaitsForALaggingFollowerAndHerdsALostOne) {
+ScriptedOperatorParams Patient() {
+  ScriptedOperatorParams p;
+  std::string error;
+  const std::string path = std::string(FORAGER_SOURCE_DIR) + "/models/operator/patient.json";
+  std::string text;
+  EXPECT_TRUE(ReadTextFile(path, &text, &error)) << error;
+  EXPECT_TRUE(ParseScriptedOperatorParams(text, path, &p, &error)) << error;
+  return p;
+}
+
+TEST(ScriptedOperatorTest, HerdsALaggingFollowerAndALostOne) {
   auto op = MakeScriptedOperator(ScriptedOperatorParams());
+  WorldView v = ScriptedView();
+  v.beacons[0].heading = std::atan2(0.4, -0.15);
+  std::vector<BeaconKey> keys;
+  op->Update(v, &keys);
+  EXPECT_EQ(LastMove(keys, 0, BeaconMove::kStop), BeaconMove::kForwards);
+  // A follower 1.2 m behind (within sight, beyond keep_within): the beacon turns back to it.
+  v.robots[1] = {-2.7, 0.3, 0};
+  v.time = 0.1;
+  keys.clear();
+  op->Update(v, &keys);
+  EXPECT_EQ(LastMove(keys, 0, BeaconMove::kForwards), BeaconMove::kLeft);
+}
+
+TEST(ScriptedOperatorTest, PatientWaitsForALaggingFollowerAndHerdsALostOne) {
+  auto op = MakeScriptedOperator(Patient());
   WorldView v = ScriptedView();
   v.beacons[0].heading = std::atan2(0.4, -0.15);
   std::vector<BeaconKey> keys;
@@ -151,6 +177,166 @@ TEST(ScriptedOperatorTest, WaitsForALaggingFollowerAndHerdsALostOne) {
   EXPECT_EQ(LastMove(keys, 0, BeaconMove::kStop), BeaconMove::kLeft);
 }
 
+// A toy arena for the operator alone: beacons move with their latched key commands at
+// 0.15 m/s (turning at 1 rad/s). Robots drive at 0.15 m/s: one without a puck that is within
+// 1 m of a supply puck (the thesis' 100 cm sighting of the source) drives to the nearest and
+// takes it after 5 s there; one holding a puck within 1 m of the nest drives to it and
+// deposits it 0.3 m from its centre; otherwise a robot within 1.5 m of its beacon drives
+// toward it until 0.25 m away. Robots listed in `frozen` never move. Ticks of 0.1 s, as the
+// control rate.
+struct ToyArena {
+  WorldView v = ScriptedView();
+  std::vector<BeaconMove> moves = {BeaconMove::kStop, BeaconMove::kStop};
+  std::vector<double> near_puck_since = std::vector<double>(4, -1);
+  std::vector<int> frozen;
+  int deposits = 0;
+  int both_moving_ticks = 0;   // ticks with both beacons commanded to move
+  int both_at_source_ticks = 0;  // ticks with both beacons within 1 m of the source
+  // When beacon 0 first arrived within 1 m of the source, and when it first left it again.
+  double b0_at_source = -1, b0_left_source = -1;
+
+  explicit ToyArena(int supply) {
+    for (int k = 0; k < supply; ++k) {
+      // A 0.25 m square of pucks on the source's nest side, 5 across.
+      v.pucks.push_back({1.8 + 0.05 * (k % 5), -0.1 + 0.05 * ((k / 5) % 5), 0});
+      v.puck_states.push_back("supply");
+    }
+  }
+
+  static bool Moving(BeaconMove m) { return m != BeaconMove::kStop; }
+
+  void Run(BeaconOperator* op, double seconds) {
+    std::vector<BeaconKey> keys;
+    const double dt = 0.1;
+    for (int tick = 0; tick * dt < seconds; ++tick) {
+      keys.clear();
+      op->Update(v, &keys);
+      for (const auto& k : keys) moves[static_cast<size_t>(k.beacon)] = k.move;
+      both_moving_ticks += Moving(moves[0]) && Moving(moves[1]);
+      for (size_t b = 0; b < 2; ++b) {
+        Pose2& p = v.beacons[b];
+        if (moves[b] == BeaconMove::kForwards) {
+          p.x += 0.15 * dt * std::cos(p.heading);
+          p.y += 0.15 * dt * std::sin(p.heading);
+        }
+        if (moves[b] == BeaconMove::kLeft) p.heading += 1.0 * dt;
+        if (moves[b] == BeaconMove::kRight) p.heading -= 1.0 * dt;
+      }
+      auto to_source = [&](const Pose2& p) { return std::hypot(p.x - 2, p.y); };
+      both_at_source_ticks += to_source(v.beacons[0]) < 1.0 && to_source(v.beacons[1]) < 1.0;
+      if (b0_at_source < 0 && to_source(v.beacons[0]) < 1.0) b0_at_source = v.time;
+      if (b0_at_source >= 0 && b0_left_source < 0 && to_source(v.beacons[0]) > 1.0) {
+        b0_left_source = v.time;
+      }
+      for (size_t r = 0; r < v.robots.size(); ++r) Robot(r, dt);
+      v.time += dt;
+    }
+  }
+
+  void Robot(size_t r, double dt) {
+    Pose2& me = v.robots[r];
+    if (std::find(frozen.begin(), frozen.end(), static_cast<int>(r)) != frozen.end()) return;
+    auto drive_to = [&](double x, double y, double stop) {
+      const double d = std::hypot(x - me.x, y - me.y);
+      if (d <= stop) return;
+      me.x += 0.15 * dt * (x - me.x) / d;
+      me.y += 0.15 * dt * (y - me.y) / d;
+    };
+    if (v.robot_has_puck[r]) {
+      const double to_nest = std::hypot(me.x + 2, me.y);
+      if (to_nest < 0.3) {
+        v.robot_has_puck[r] = false;
+        ++deposits;
+      } else if (to_nest < 1.0) {
+        drive_to(-2, 0, 0);
+        return;
+      }
+    } else {
+      int nearest = -1;
+      double nearest_d = 1.0;
+      for (size_t k = 0; k < v.pucks.size(); ++k) {
+        const double d = std::hypot(v.pucks[k].x - me.x, v.pucks[k].y - me.y);
+        if (std::string(v.puck_states[k]) == "supply" && d < nearest_d) {
+          nearest = static_cast<int>(k);
+          nearest_d = d;
+        }
+      }
+      if (nearest >= 0) {
+        const Pose2& puck = v.pucks[static_cast<size_t>(nearest)];
+        drive_to(puck.x, puck.y, 0.1);
+        if (nearest_d <= 0.1) Pick(r, nearest);
+        return;
+      }
+      near_puck_since[r] = -1;
+    }
+    const Pose2& b = v.beacons[r < 2 ? 0 : 1];
+    if (std::hypot(b.x - me.x, b.y - me.y) <= 1.5) drive_to(b.x, b.y, 0.25);
+  }
+
+  void Pick(size_t r, int puck) {
+    if (near_puck_since[r] < 0) near_puck_since[r] = v.time;
+    if (v.time - near_puck_since[r] >= 5) {
+      v.puck_states[static_cast<size_t>(puck)] = "taken";
+      v.robot_has_puck[r] = true;
+      near_puck_since[r] = -1;
+    }
+  }
+};
+
+TEST(ScriptedOperatorTest, DrivesOneBeaconAtATimeAndOneSubswarmUsesTheSource) {
+  ToyArena arena(100);
+  auto op = MakeScriptedOperator(ScriptedOperatorParams());
+  arena.Run(op.get(), 1200);
+  EXPECT_EQ(arena.both_moving_ticks, 0);
+  EXPECT_EQ(arena.both_at_source_ticks, 0);
+  EXPECT_GE(arena.deposits, 12) << "both subswarms keep foraging";
+
+  // Patient: both beacons driven at once, and both subswarms at the source at times.
+  ToyArena patient(100);
+  auto op2 = MakeScriptedOperator(Patient());
+  patient.Run(op2.get(), 1200);
+  EXPECT_GT(patient.both_moving_ticks, 0);
+  EXPECT_GE(patient.deposits, 12);
+}
+
+TEST(ScriptedOperatorTest, AFollowerThatNeverComesStallsOnlyThePatientOperator) {
+  // Robot 1 (beacon 0's) stays at the nest, 1.2 m from the beacon's first waypoint: within
+  // sight but lagging.
+  ToyArena arena(100);
+  arena.frozen = {1};
+  arena.v.robots[1] = {-2.6, -0.5, 0};
+  auto op = MakeScriptedOperator(ScriptedOperatorParams());
+  arena.Run(op.get(), 1200);
+  EXPECT_GE(arena.deposits, 8) << "herding it times out, and the rest go on";
+
+  ToyArena patient(100);
+  patient.frozen = {1};
+  patient.v.robots[1] = {-2.6, -0.5, 0};
+  auto op2 = MakeScriptedOperator(Patient());
+  patient.Run(op2.get(), 1200);
+  EXPECT_EQ(patient.deposits, 0) << "beacon 0 waits for it forever, beacon 1 holds";
+  EXPECT_LT(patient.b0_at_source, 0);
+}
+
+TEST(ScriptedOperatorTest, LeavesTheSourceOnceTheFollowersThatCanGetAPuckHaveOne) {
+  // One puck at the source for two followers: once one has it, the other cannot get one.
+  ToyArena arena(1);
+  auto op = MakeScriptedOperator(ScriptedOperatorParams());
+  arena.Run(op.get(), 400);
+  ASSERT_GE(arena.b0_at_source, 0);
+  ASSERT_GE(arena.b0_left_source, 0);
+  EXPECT_LT(arena.b0_left_source - arena.b0_at_source, ScriptedOperatorParams().source_wait_some)
+      << "left with one of two loaded, before the 60 s of patience";
+
+  // Patient: waits for every follower, so with one puck it stays source_wait_some.
+  ToyArena patient(1);
+  auto op2 = MakeScriptedOperator(Patient());
+  patient.Run(op2.get(), 400);
+  ASSERT_GE(patient.b0_at_source, 0);
+  ASSERT_GE(patient.b0_left_source, 0);
+  EXPECT_GT(patient.b0_left_source - patient.b0_at_source, Patient().source_wait_some);
+}
+
 // The file's text, "" when it cannot be read (forager::ReadTextFile).
 std::string ReadFile(const std::string& path) {
   std::string text, error;
@@ -163,6 +349,13 @@ TEST(ScriptedOperatorParamsTest, TheShippedFileHoldsTheDefaults) {
   ASSERT_FALSE(text.empty()) << path;
   ScriptedOperatorParams p;
   p.lane_offset = p.source_stand_off = p.nest_stand_off = p.wait_offset = -1;
+  p.lag_wait_max = p.herd_max = p.source_reach = -1;
+  p.herd_lagging = !p.herd_lagging;  // the file must set every one of them
+  p.herd_empty_to_nest = !p.herd_empty_to_nest;
+  p.return_to_post = !p.return_to_post;
+  p.one_beacon_at_a_time = !p.one_beacon_at_a_time;
+  p.share_source = !p.share_source;
+  p.leave_source = "all";
   std::string error;
   ASSERT_TRUE(ParseScriptedOperatorParams(text, path, &p, &error)) << error;
   const ScriptedOperatorParams d;
@@ -178,6 +371,15 @@ TEST(ScriptedOperatorParamsTest, TheShippedFileHoldsTheDefaults) {
   EXPECT_EQ(p.source_wait_some, d.source_wait_some);
   EXPECT_EQ(p.source_wait_max, d.source_wait_max);
   EXPECT_EQ(p.nest_wait_max, d.nest_wait_max);
+  EXPECT_EQ(p.herd_lagging, d.herd_lagging);
+  EXPECT_EQ(p.lag_wait_max, d.lag_wait_max);
+  EXPECT_EQ(p.herd_max, d.herd_max);
+  EXPECT_EQ(p.herd_empty_to_nest, d.herd_empty_to_nest);
+  EXPECT_EQ(p.return_to_post, d.return_to_post);
+  EXPECT_EQ(p.one_beacon_at_a_time, d.one_beacon_at_a_time);
+  EXPECT_EQ(p.share_source, d.share_source);
+  EXPECT_EQ(p.leave_source, d.leave_source);
+  EXPECT_EQ(p.source_reach, d.source_reach);
 }
 
 TEST(ScriptedOperatorParamsTest, AMissingKeyKeepsItsDefaultABadOneIsNamed) {

@@ -35,7 +35,11 @@ bool ParseTimeline(const std::string& text, const std::string& name, std::vector
 // The timeline header line.
 inline constexpr const char* kTimelineHeader = "time_s,key,action";
 
-// Parameters of the scripted operator. Lengths in metres, times in seconds.
+// Parameters of the scripted operator. Lengths in metres, times in seconds. The defaults play
+// a practised operator (thesis 5.2.2, 5.3.1.2 and 6.5): one beacon driven at a time, lagging
+// followers herded, every wait bounded. models/operator/patient.json is the other end: both
+// beacons driven at once, waiting for every lagging follower and for every follower to hold
+// a puck.
 struct ScriptedOperatorParams {
   double lane_offset = 0.7;      // the two paths run this far either side of the nest-source line
   double source_stand_off = 0.6; // waits this far short of the source marker (its robots then
@@ -45,9 +49,26 @@ struct ScriptedOperatorParams {
   double arrive_radius = 0.15;   // a waypoint is reached within this distance
   double heading_tolerance = 0.35;  // rad; beyond it the beacon turns on the spot
   double sight = 1.5;            // a follower farther than this has lost its beacon
-  double keep_within = 1.0;      // while leading, wait when a follower lags farther than this
-  double herd_until = 0.8;       // herding a lost follower ends this close to it
+  double keep_within = 1.0;      // while leading, a follower farther than this lags behind
+  double herd_until = 0.8;       // herding a follower ends this close to it
   double wait_offset = 0.3;      // beacon 0 waits this far to the +v side of the line, 1 to -v
+  bool herd_lagging = true;      // herd a lagging follower (true) or stand and wait for it
+  double lag_wait_max = 20;      // waiting for laggers ends after this long in one leg
+  double herd_max = 30;          // herding one follower ends after this long in one leg: it is left
+                                 // behind until the beacon's next leg
+  bool herd_empty_to_nest = false;  // on the way to the nest, also herd followers without a puck
+  bool return_to_post = true;    // pushed or herded off its waiting place, a beacon drives back
+  bool one_beacon_at_a_time = true; // the operator drives one beacon, the others stand still
+                                    // (thesis 6.5); false: every beacon moves at once
+  bool share_source = false;     // a beacon may lead its subswarm to the source while another
+                                 // subswarm is there (false: it lingers at the nest meanwhile,
+                                 // thesis 5.3.1.2)
+  // When a beacon leaves the source: "reachable" once some follower holds a puck and no
+  // follower without one is within source_reach of a puck still at the source; "all" once
+  // every follower holds one. Either way also once some hold a puck and source_wait_some has
+  // passed, or after source_wait_max.
+  std::string leave_source = "reachable";
+  double source_reach = 1.0;     // a follower this close to a supply puck can get it
   double source_wait_some = 60;  // leaves the source this long after arriving if some hold a puck
   double source_wait_max = 120;  // leaves the source after this long even if none holds a puck
   double nest_wait_max = 90;     // leaves the nest after this long even if some still hold one
