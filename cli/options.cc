@@ -55,6 +55,22 @@ uint64_t ParseSeed(const std::string& flag, const std::string& text) {
   return std::strtoull(text.c_str(), nullptr, 10);
 }
 
+std::map<std::string, std::string> ParseSceneSet(const std::string& flag,
+                                                 const std::vector<std::string>& words) {
+  std::map<std::string, std::string> set;
+  for (const auto& w : words) {
+    const size_t eq = w.find('=');
+    if (eq == std::string::npos || eq == 0) {
+      throw BadInput(flag + " " + w + ": expected KEY=VALUE, e.g. " + flag +
+                     " forager_control_hz=20");
+    }
+    if (!set.emplace(w.substr(0, eq), w.substr(eq + 1)).second) {
+      throw BadInput(flag + " " + w.substr(0, eq) + ": given twice");
+    }
+  }
+  return set;
+}
+
 void CheckOutDir(const std::string& flag, const std::string& dir) {
   std::string error;
   if (!CheckOutputDir(flag, dir, &error)) throw BadInput(error);

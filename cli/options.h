@@ -5,7 +5,9 @@
 
 #include <CLI/CLI.hpp>
 #include <cstdint>
+#include <map>
 #include <string>
+#include <vector>
 
 namespace forager::cli {
 
@@ -26,6 +28,12 @@ void CheckOutDir(const std::string& flag, const std::string& dir);
 // Throws BadInput unless `path` can be written as a file: not empty, not a folder, its folder
 // existing and writable.
 void CheckOutFile(const std::string& flag, const std::string& path);
+
+// `--set KEY=VALUE` words into a map; throws BadInput naming `flag` for a word without '=', an
+// empty key or a key given twice. The values are checked where the scene is read
+// (forager::ReadSceneConfig).
+std::map<std::string, std::string> ParseSceneSet(const std::string& flag,
+                                                 const std::vector<std::string>& words);
 
 }  // namespace forager::cli
 

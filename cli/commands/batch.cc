@@ -89,6 +89,7 @@ struct BatchArgs {
   std::optional<std::string> params;
   std::optional<std::string> op;
   std::optional<double> trajectory;
+  std::vector<std::string> set;  // --set KEY=VALUE, passed to every run
   std::optional<double> timeout;
   std::string shard;
   std::vector<std::string> argv;  // for batch.json
@@ -225,6 +226,7 @@ void Batch::Validate() {
   if (a_.max_time && !(*a_.max_time > 0)) throw BadInput("--max-time must be a positive number");
   if (a_.pucks && *a_.pucks < 1) throw BadInput("--pucks must be at least 1");
   if (a_.out.empty()) throw BadInput("--out: empty directory name");
+  ParseSceneSet("--set", a_.set);  // the values themselves are checked by each run
   for (const auto& s : a_.scenes) {
     struct stat st {};
     if (stat(s.c_str(), &st) != 0) {
@@ -274,6 +276,7 @@ ordered_json Batch::Settings() const {
   s["controller"] = opt(a_.controller);
   s["params"] = opt(a_.params);
   s["trajectory_s"] = opt(a_.trajectory);
+  s["scene_set"] = ParseSceneSet("--set", a_.set);
   s["scenes"] = ordered_json::array();
   for (size_t i = 0; i < a_.scenes.size(); ++i) {
     s["scenes"].push_back({{"path", a_.scenes[i]},
@@ -309,7 +312,8 @@ void Batch::CheckResume() {
       {"max_time_s", "--max-time"},  {"pucks", "--pucks"},
       {"nest_clear_after_s", "--nest-clear-after"}, {"approach", "--approach"},
       {"operator", "--operator"},    {"controller", "--controller"},
-      {"params", "--params"},        {"trajectory_s", "--trajectory"}};
+      {"params", "--params"},        {"trajectory_s", "--trajectory"},
+      {"scene_set", "--set"}};
   const auto show = [](const ordered_json& v) {
     return v.is_null() ? std::string("not given") : v.dump();
   };
@@ -470,6 +474,7 @@ void Batch::Launch(RunState& r) {
   if (a_.params) args.insert(args.end(), {"--params", *a_.params});
   if (a_.op) args.insert(args.end(), {"--operator", *a_.op});
   if (a_.trajectory) args.insert(args.end(), {"--trajectory", Number(*a_.trajectory)});
+  for (const auto& kv : a_.set) args.insert(args.end(), {"--set", kv});
   std::vector<char*> argv;
   for (auto& s : args) argv.push_back(s.data());
   argv.push_back(nullptr);
@@ -880,6 +885,11 @@ Registrar reg(
                      "Passed to every run: write trajectory.csv every this many simulated s")
           ->check(FiniteNumber())
           ->check(CLI::PositiveNumber);
+      sub.add_option("--set", a->set,
+                     "Passed to every run: KEY=VALUE, the scene's <custom> field KEY replaced "
+                     "or added; repeat for several")
+          ->take_all()
+          ->allow_extra_args(false);
       sub.add_option("--timeout", a->timeout,
                      "Kill a run (recorded as failed: timeout) after this many wall seconds")
           ->check(FiniteNumber());

@@ -71,6 +71,7 @@ struct ReportArgs {
   std::string out;
   std::string reference = "auto";
   bool pool = false;
+  std::string beacon_wandering = "wandering";  // or "active" (MetricsOptions)
 };
 
 struct RunRecord {
@@ -208,15 +209,16 @@ std::optional<double> NumberAt(const json& obj, const char* key) {
   return it->get<double>();
 }
 
-RunRecord ReadRunFields(const fs::path& run_json, RunRecord r);
+RunRecord ReadRunFields(const fs::path& run_json, RunRecord r, const MetricsOptions& options);
 
 // Reads one run; a run.json that is not JSON or has a field of the wrong type gives status
-// "corrupt" with the reason, never an exception.
-RunRecord ReadRun(const fs::path& run_json) {
+// "corrupt" with the reason, never an exception. With options other than the defaults the
+// metrics are computed again from the run's events.csv.
+RunRecord ReadRun(const fs::path& run_json, const MetricsOptions& options) {
   RunRecord r;
   r.dir = run_json.parent_path().lexically_normal().string();
   try {
-    return ReadRunFields(run_json, r);
+    return ReadRunFields(run_json, r, options);
   } catch (const json::exception& e) {
     RunRecord bad;
     bad.dir = r.dir;
@@ -226,7 +228,7 @@ RunRecord ReadRun(const fs::path& run_json) {
   }
 }
 
-RunRecord ReadRunFields(const fs::path& run_json, RunRecord r) {
+RunRecord ReadRunFields(const fs::path& run_json, RunRecord r, const MetricsOptions& options) {
   std::string why;
   auto run = ReadJson(run_json.string(), &why);
   if (!run) {
@@ -275,6 +277,16 @@ RunRecord ReadRunFields(const fs::path& run_json, RunRecord r) {
     r.status = "failed";
     r.error = r.dir + "/metrics.json lacks total_time_min or a swarm metric";
     return r;
+  }
+  if (!options.beacon_wandering_is_wandering) {
+    RunMetrics again;
+    if (!ParseEventsFile(r.dir + "/events.csv", &again, &why, options)) {
+      r.status = "failed";
+      r.error = why;
+      return r;
+    }
+    r.values[static_cast<int>(MetricId::kWanderingTime)] = again.swarm.wandering_time_min;
+    r.values[static_cast<int>(MetricId::kActiveTime)] = again.swarm.active_time_min;
   }
   auto robots = metrics->find("robots");
   if (robots != metrics->end() && robots->is_array()) {
@@ -473,7 +485,9 @@ int Report(const ReportArgs& a) {
     }
   }
   std::vector<RunRecord> all;
-  for (const auto& p : found) all.push_back(ReadRun(p));
+  MetricsOptions metrics_options;
+  metrics_options.beacon_wandering_is_wandering = a.beacon_wandering == "wandering";
+  for (const auto& p : found) all.push_back(ReadRun(p, metrics_options));
   // Rows in a stable order: approach, scene, then directory with run_2 before run_10.
   std::sort(all.begin(), all.end(), [](const RunRecord& x, const RunRecord& y) {
     if (x.approach != y.approach) return x.approach < y.approach;
@@ -696,6 +710,10 @@ int Report(const ReportArgs& a) {
   md << "Each run's values are its swarm means (per robot) from metrics.json, in minutes except "
         "deposits. Only complete runs are averaged; sd is the sample standard deviation "
         "(n - 1) over runs.\n\n";
+  if (!metrics_options.beacon_wandering_is_wandering) {
+    md << "`--beacon-wandering active`: wandering round a reached beacon counts as active "
+          "following, not as wandering (computed again from each run's events.csv).\n\n";
+  }
 
   md << "## Provenance\n\n| approach | commit (dirty) | MuJoCo | GL renderer | scene sha256 | "
         "controller sha256 | params sha256 | runs |\n| --- | --- | --- | --- | --- | --- | --- | "
@@ -892,6 +910,11 @@ Registrar reg(
       sub.add_option("--reference", a->reference,
                      "Thesis numbers to compare with: simulation (Tables 6.1-6.5), "
                      "bupimo (6.6-6.10) or auto (bupimo when every run is)")
+          ->capture_default_str();
+      sub.add_option("--beacon-wandering", a->beacon_wandering,
+                     "Wandering round a reached beacon counts as wandering (the thesis, "
+                     "default) or active (following; computed again from events.csv)")
+          ->check(CLI::IsMember({"wandering", "active"}))
           ->capture_default_str();
       sub.add_flag("--pool", a->pool,
                    "Average runs of one approach even when their settings or provenance differ "

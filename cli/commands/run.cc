@@ -51,6 +51,7 @@ struct RunArgs {
   std::string controller;
   std::string params;
   std::string op;
+  std::vector<std::string> set;  // --set KEY=VALUE: scene <custom> fields replaced or added
   bool quiet = false;
   double trajectory_s = 0;  // > 0: write DIR/trajectory.csv every this many simulated seconds
   std::string from;         // a run.json to re-run
@@ -124,6 +125,13 @@ void LoadFrom(RunArgs* a) {
   a->nest_clear_after = Field(settings, path, "nest_clear_after_s", "number").get<double>();
   a->controller = Field(software, path, "controller_path", "string").get<std::string>();
   a->params = Field(settings, path, "params", "string").get<std::string>();
+  auto set = settings.find("scene_set");
+  if (set != settings.end() && set->is_object()) {
+    for (const auto& [key, value] : set->items()) {
+      if (!value.is_string()) throw BadInput("--from " + path + ": settings.scene_set." + key + ": expected a string");
+      a->set.push_back(key + "=" + value.get<std::string>());
+    }
+  }
   auto traj = j.find("trajectory_s");
   a->trajectory_s = traj != j.end() && traj->is_number() ? traj->get<double>() : 0;
 
@@ -186,6 +194,7 @@ int Run(RunArgs a) {
   options.approach = a.approach;
   options.controller_path = a.controller;
   options.params_path = a.params;
+  options.scene_set = ParseSceneSet("--set", a.set);
   options.events_path = out->Staged("events.csv");
   auto world = World::Create(m.get(), d.get(), options, &error);
   if (!world) throw BadInput(error);
@@ -304,7 +313,7 @@ int Run(RunArgs a) {
 constexpr const char* kExperimentOptions[] = {"scene",      "--seed",     "--max-time",
                                               "--pucks",    "--nest-clear-after",
                                               "--approach", "--controller", "--params",
-                                              "--operator", "--trajectory"};
+                                              "--operator", "--trajectory", "--set"};
 
 Registrar reg("run", "Run one headless experiment on a scene and write its results",
               [](CLI::App& sub) -> Action {
@@ -345,6 +354,12 @@ Registrar reg("run", "Run one headless experiment on a scene and write its resul
                 sub.add_option("--operator", a->op,
                                "Beacon operator: scripted, scripted:PARAMS.json, none or "
                                "timeline:FILE (default: the scene's forager_operator)");
+                sub.add_option("--set", a->set,
+                               "KEY=VALUE: replace or add the scene's <custom> field KEY "
+                               "(docs/CONVENTIONS.md), e.g. --set forager_control_hz=20; "
+                               "repeat for several")
+                    ->take_all()
+                    ->allow_extra_args(false);
                 sub.add_option("--from", a->from,
                                "Re-run the run recorded in this run.json (scene, seed, every "
                                "setting); refused when it is from another commit or its files "

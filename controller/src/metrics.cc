@@ -114,7 +114,7 @@ bool ParseEventsCsv(std::string_view text, const std::string& name, std::vector<
 }
 
 bool ComputeMetrics(const std::vector<EventRow>& rows, const std::string& name, RunMetrics* out,
-                    std::string* error) {
+                    std::string* error, const MetricsOptions& options) {
   // Group the rows by robot, in file order, checking each robot's sequence.
   struct RobotLog {
     std::vector<const EventRow*> rows;
@@ -196,8 +196,10 @@ bool ComputeMetrics(const std::vector<EventRow>& rows, const std::string& name, 
       // The behaviour lasts until the robot's next one, the last one until the run's end.
       const double until = i + 1 < behaviour.size() ? behaviour[i + 1]->time_s : end_s;
       const double dt = std::max(0.0, until - r.time_s);
-      if (IsWandering(r.event)) wander_s += dt;
-      if (IsActive(r.event)) active_s += dt;
+      const bool by_beacon = IsWandering(r.event) && !r.detail.empty();
+      const bool following = by_beacon && !options.beacon_wandering_is_wandering;
+      if (IsWandering(r.event) && !following) wander_s += dt;
+      if (IsActive(r.event) || following) active_s += dt;
       if (r.event == Event::kPickUp) picked = true;
       if (r.event == Event::kDeposit && picked) {
         ++rm.controller_deposits;
@@ -259,11 +261,13 @@ bool ComputeMetrics(const std::vector<EventRow>& rows, const std::string& name, 
   return true;
 }
 
-bool ParseEventsFile(const std::string& path, RunMetrics* out, std::string* error) {
+bool ParseEventsFile(const std::string& path, RunMetrics* out, std::string* error,
+                     const MetricsOptions& options) {
   std::string text;
   if (!ReadTextFile(path, &text, error, "events file")) return false;
   std::vector<EventRow> rows;
-  return ParseEventsCsv(text, path, &rows, error) && ComputeMetrics(rows, path, out, error);
+  return ParseEventsCsv(text, path, &rows, error) &&
+         ComputeMetrics(rows, path, out, error, options);
 }
 
 nlohmann::json MetricsToJson(const RunMetrics& m) {

@@ -11,7 +11,7 @@ const char* const kRuleKeys[] = {
     "forager_source_radius",   "forager_refill_clearance", "forager_nest_radius",
     "forager_rest_speed",      "forager_deposit_rest",     "forager_return_after",
     "forager_stuck_at_wall",   "forager_nest_clear_after", "forager_beacon_speed",
-    "forager_gripper_zone",    "forager_proximity_reach",
+    "forager_gripper_zone",    "forager_proximity_reach", "forager_refill_ring",
 };
 
 bool Count(const std::string& key, const mjtNum* v, int n, int* out, std::string* why) {
@@ -80,6 +80,17 @@ bool ReadRuleKey(const std::string& key, const mjtNum* v, int n, ExperimentRules
   }
   if (key == "forager_proximity_reach") {
     return Number(key, v, n, 0, true, 10, "metres", &r->proximity_reach, why);
+  }
+  if (key == "forager_refill_ring") {
+    if (n != 2 || !std::isfinite(v[0]) || !std::isfinite(v[1]) || v[0] < 0 || v[1] > 100 ||
+        !(v[0] < v[1] || (v[0] == 0 && v[1] == 0))) {
+      *why = key + ": expected 2 numbers of metres: inner < outer (or 0 0: the first pucks' "
+                   "places)";
+      return false;
+    }
+    r->refill_ring_inner = v[0];
+    r->refill_ring_outer = v[1];
+    return true;
   }
   if (key == "forager_gripper_zone") {
     if (n != 3 || !std::isfinite(v[0]) || !std::isfinite(v[1]) || !std::isfinite(v[2]) ||

@@ -279,6 +279,7 @@ ordered_json SettingsJson(const World& w, const mjModel* m) {
                  {"face_size", c.camera_face_size}, {"far_m", c.camera_far}};
   s["profile"] = c.profile;
   s["params"] = c.params_path;
+  s["scene_set"] = w.options().scene_set;  // --set: the scene's fields given on the command line
   s["robots"] = ordered_json::array();
   for (const auto& r : c.robots) {
     s["robots"].push_back({{"name", r.name}, {"priorities", r.priorities}});

@@ -119,8 +119,87 @@ const std::vector<std::string>& KnownSceneKeys() {
   return keys;
 }
 
+bool IsTextSceneKey(const std::string& key) {
+  return key == "forager_profile" || key == "forager_params" || key == "forager_operator" ||
+         key == "forager_camera_sighting" || key.rfind(kPriorityPrefix, 0) == 0;
+}
+
+namespace {
+
+// One of the scene's <custom> fields, or a --set that replaces or adds it.
+struct CustomField {
+  std::string key;
+  bool text = false;
+  std::vector<mjtNum> numbers;  // a numeric field's data
+  std::string value;            // a text field's data
+  bool from_set = false;
+};
+
+// The scene's forager_ fields, then `set` applied: numbers separated by spaces for a numeric
+// key, the text as it is for a text key.
+bool CustomFields(const mjModel* m, const std::map<std::string, std::string>& set,
+                  std::vector<CustomField>* out, std::string* why) {
+  for (int i = 0; i < m->nnumeric; ++i) {
+    CustomField f;
+    f.key = Name(m, m->name_numericadr[i]);
+    if (f.key.rfind(kPrefix, 0) != 0) continue;  // not ours
+    const mjtNum* v = m->numeric_data + m->numeric_adr[i];
+    f.numbers.assign(v, v + m->numeric_size[i]);
+    out->push_back(std::move(f));
+  }
+  for (int i = 0; i < m->ntext; ++i) {
+    CustomField f;
+    f.key = Name(m, m->name_textadr[i]);
+    if (f.key.rfind(kPrefix, 0) != 0) continue;
+    f.text = true;
+    f.value = m->text_data + m->text_adr[i];
+    out->push_back(std::move(f));
+  }
+  const std::vector<std::string>& known = KnownSceneKeys();
+  for (const auto& [key, value] : set) {
+    CustomField f;
+    f.key = key;
+    f.text = IsTextSceneKey(key);
+    f.value = value;
+    f.from_set = true;
+    if (!f.text && std::find(known.begin(), known.end(), key) == known.end()) {
+      std::string list;
+      for (const auto& k : known) list += (list.empty() ? "" : ", ") + k;
+      *why = "--set " + key + ": not a scene setting (known: " + list + ", forager_priority_<robot>)";
+      return false;
+    }
+    if (!f.text) {
+      std::istringstream in(value);
+      std::string word;
+      while (in >> word) {
+        char* end = nullptr;
+        const double x = std::strtod(word.c_str(), &end);
+        if (end == word.c_str() || *end != '\0' || !std::isfinite(x)) {
+          *why = "--set " + key + "=" + value + ": '" + word + "' is not a number";
+          return false;
+        }
+        f.numbers.push_back(x);
+      }
+      if (f.numbers.empty()) {
+        *why = "--set " + key + "=: a numeric setting needs at least one number";
+        return false;
+      }
+    }
+    auto same = std::find_if(out->begin(), out->end(),
+                             [&](const CustomField& g) { return g.key == key; });
+    if (same != out->end()) {
+      *same = std::move(f);
+    } else {
+      out->push_back(std::move(f));
+    }
+  }
+  return true;
+}
+
+}  // namespace
+
 bool ReadSceneConfig(const mjModel* m, const std::string& scene_path, SceneConfig* out,
-                     std::string* error) {
+                     std::string* error, const std::map<std::string, std::string>& set) {
   SceneConfig c;
   std::string why;
   auto fail = [&](const std::string& what) {
@@ -128,13 +207,17 @@ bool ReadSceneConfig(const mjModel* m, const std::string& scene_path, SceneConfi
     return false;
   };
   std::map<std::string, std::string> priority_texts;
+  std::vector<CustomField> fields;
+  if (!CustomFields(m, set, &fields, &why)) return fail(why);
+  // A field's message says when the value came from --set.
+  auto from = [](const CustomField& f) { return f.from_set ? std::string("--set ") : ""; };
 
   // Numeric custom fields.
-  for (int i = 0; i < m->nnumeric; ++i) {
-    std::string key = Name(m, m->name_numericadr[i]);
-    if (key.rfind(kPrefix, 0) != 0) continue;  // not ours
-    const mjtNum* v = m->numeric_data + m->numeric_adr[i];
-    int n = m->numeric_size[i];
+  for (const CustomField& f : fields) {
+    if (f.text) continue;
+    const std::string& key = f.key;
+    const mjtNum* v = f.numbers.data();
+    int n = static_cast<int>(f.numbers.size());
     bool ok = true;
     bool rule = false;  // a world rule (forager/experiment_rules.h)
     const bool rule_ok = ReadRuleKey(key, v, n, &c.rules, &rule, &why);
@@ -196,15 +279,19 @@ bool ReadSceneConfig(const mjModel* m, const std::string& scene_path, SceneConfi
       ok = false;
       why = "unknown numeric custom field '" + key + "' (known: see docs/CONVENTIONS.md)";
     }
-    if (!ok) return fail(why);
+    if (!ok) return fail(from(f) + why);
   }
 
   // Text custom fields.
   std::string params_rel = "params/simbot.json";
-  for (int i = 0; i < m->ntext; ++i) {
-    std::string key = Name(m, m->name_textadr[i]);
-    if (key.rfind(kPrefix, 0) != 0) continue;
-    std::string value(m->text_data + m->text_adr[i]);
+  for (const CustomField& f : fields) {
+    if (!f.text) continue;
+    const std::string& key = f.key;
+    const std::string& value = f.value;
+    auto fail = [&](const std::string& what) {
+      *error = scene_path + ": " + from(f) + what;
+      return false;
+    };
     if (key == "forager_profile") {
       if (value != "simbot" && value != "bupimo") {
         return fail(key + ": expected 'simbot' or 'bupimo', found '" + value + "'");

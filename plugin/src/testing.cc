@@ -71,6 +71,7 @@ std::unique_ptr<Sim> Sim::Open(const SimOptions& options, std::string* error) {
   w.controller_path = o.controller.empty() ? DefaultController() : o.controller;
   w.params_path = o.params;
   w.priorities = o.priorities;
+  w.scene_set = o.scene_set;
   w.events_path = o.events_path;
   w.render = o.render;
   sim->world_ = World::Create(sim->m_.get(), sim->d_.get(), w, error);

@@ -162,7 +162,9 @@ std::unique_ptr<World> World::Create(mjModel* m, mjData* d, const WorldOptions& 
                                      std::string* error) {
   std::unique_ptr<World> w(new World(m, d));
   w->options_ = options;
-  if (!ReadSceneConfig(m, options.scene_path, &w->config_, error)) return nullptr;
+  if (!ReadSceneConfig(m, options.scene_path, &w->config_, error, options.scene_set)) {
+    return nullptr;
+  }
   SceneConfig& c = w->config_;
   w->rng_.seed(SplitMix64(options.seed));
   w->target_ = options.pucks_to_forage > 0 ? options.pucks_to_forage : c.rules.pucks_to_forage;
@@ -433,6 +435,46 @@ bool World::PuckInGripper(int puck, int robot) const {
   return fwd > z.gripper_from && fwd < z.gripper_to && std::fabs(side) < z.gripper_half_width;
 }
 
+// forager_refill_ring: puck `p` at a random free spot of the ring round the source (uniform
+// by area, rejection sampling from the run's seed). False when 200 tries found none free.
+bool World::RefillInRing(int p) {
+  const SceneConfig& c = config_;
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  const double r0 = c.rules.refill_ring_inner, r1 = c.rules.refill_ring_outer;
+  for (int attempt = 0; attempt < 200; ++attempt) {
+    const double r = std::sqrt(r0 * r0 + (r1 * r1 - r0 * r0) * unit(rng_));
+    const double a = 2 * M_PI * unit(rng_);
+    const double x = source_x_ + r * std::cos(a), y = source_y_ + r * std::sin(a);
+    bool clear = std::fabs(x) < arena_half_x_ - c.rules.refill_clearance &&
+                 std::fabs(y) < arena_half_y_ - c.rules.refill_clearance;
+    for (int b = 1; b < m_->nbody && clear; ++b) {
+      if (m_->body_parentid[b] != 0 || b == c.pucks[p].body) continue;
+      const mjtNum* q = d_->xpos + 3 * b;
+      clear = std::hypot(q[0] - x, q[1] - y) > c.rules.refill_clearance;
+    }
+    if (clear) {
+      PlaceSupplyPuck(p, x, y);
+      return true;
+    }
+  }
+  return false;
+}
+
+void World::PlaceSupplyPuck(int next, double x, double y) {
+  const PuckSpec& p = config_.pucks[next];
+  mjtNum* qpos = d_->qpos + p.qpos_adr;
+  qpos[0] = x;
+  qpos[1] = y;
+  qpos[2] = 0;
+  for (int k = 0; k < 3; ++k) d_->qvel[p.qvel_adr + k] = 0;
+  m_->geom_contype[p.geom] = puck_contact_bits_[next][0];
+  m_->geom_conaffinity[p.geom] = puck_contact_bits_[next][1];
+  puck_state_[next] = PuckState::kSupply;
+  puck_holder_[next] = -1;
+  ++refills_;
+  mj_kinematics(m_, d_);  // the next refill's check sees this puck where it now lies
+}
+
 void World::RefillSource() {
   const SceneConfig& c = config_;
   auto count = [&](PuckState s) {
@@ -452,6 +494,10 @@ void World::RefillSource() {
       }
     }
     if (next < 0) return;
+    if (c.rules.refill_ring_outer > 0) {
+      if (!RefillInRing(next)) return;
+      continue;
+    }
     int slot = -1;
     for (size_t k = 0; k < supply_slots_.size() && slot < 0; ++k) {
       const double x = supply_slots_[k][0], y = supply_slots_[k][1];
@@ -464,18 +510,7 @@ void World::RefillSource() {
       if (clear) slot = static_cast<int>(k);
     }
     if (slot < 0) return;
-    const PuckSpec& p = c.pucks[next];
-    mjtNum* qpos = d_->qpos + p.qpos_adr;
-    qpos[0] = supply_slots_[slot][0];
-    qpos[1] = supply_slots_[slot][1];
-    qpos[2] = 0;
-    for (int k = 0; k < 3; ++k) d_->qvel[p.qvel_adr + k] = 0;
-    m_->geom_contype[p.geom] = puck_contact_bits_[next][0];
-    m_->geom_conaffinity[p.geom] = puck_contact_bits_[next][1];
-    puck_state_[next] = PuckState::kSupply;
-    puck_holder_[next] = -1;
-    ++refills_;
-    mj_kinematics(m_, d_);  // the next slot's check sees this puck where it now lies
+    PlaceSupplyPuck(next, supply_slots_[slot][0], supply_slots_[slot][1]);
   }
 }
 

@@ -263,6 +263,31 @@ TEST(BatchTest, ParamsReachEveryRunAndAnEditedFileIsRefusedOnResume) {
   EXPECT_NE(r.err.find(params + " has changed"), std::string::npos) << r.err;
 }
 
+// --set reaches every run and batch.json; a resume with another --set is refused by name.
+TEST(BatchTest, SceneSetReachesEveryRunAndAnotherOneIsRefusedOnResume) {
+  std::string dir = MakeTempDir("batch_set") + "/b";
+  auto args = BatchArgs(dir, 2);
+  args.insert(args.end(), {"--set", "forager_control_hz=20", "--set", "forager_refill_ring=0.1 0.4"});
+  ProcessResult r = Forager(args);
+  ASSERT_EQ(r.exit_code, 0) << Describe(r);
+  const json want = {{"forager_control_hz", "20"}, {"forager_refill_ring", "0.1 0.4"}};
+  for (int k = 0; k < 2; ++k) {
+    json rj = ReadJsonFile(dir + "/single_forager/run_" + std::to_string(k) + "/run.json");
+    EXPECT_EQ(rj["settings"]["scene_set"], want) << k;
+    EXPECT_EQ(rj["settings"]["control_hz"], 20.0) << k;
+  }
+  EXPECT_EQ(ReadJsonFile(dir + "/batch.json")["settings"]["scene_set"], want);
+  args = BatchArgs(dir, 2);
+  args.insert(args.end(), {"--set", "forager_control_hz=10"});
+  r = Forager(args);
+  EXPECT_EQ(r.exit_code, 2) << Describe(r);
+  EXPECT_NE(r.err.find("this batch was made with --set"), std::string::npos) << r.err;
+  // A malformed --set is refused before any run.
+  r = Forager({"batch", "--scene", kScene, "--runs", "1", "--out", dir + "2", "--set", "hz"});
+  EXPECT_EQ(r.exit_code, 2) << Describe(r);
+  EXPECT_NE(r.err.find("--set hz: expected KEY=VALUE"), std::string::npos) << r.err;
+}
+
 TEST(BatchTest, MaxTimeRunIsIncompleteAndReportListsItWithoutAveraging) {
   std::string dir = MakeTempDir("batch_maxtime") + "/b";
   auto args = BatchArgs(dir, 1, 1);

@@ -552,8 +552,11 @@ TEST(ResultsTest, FromRunJsonReproducesTheEventLogByteForByte) {
   const std::string root = MakeTempDir("results_from");
   ProcessResult r = Forager({"run", "models/thesis_hsi.xml", "--seed", "7", "--pucks", "2",
                              "--max-time", "4", "--nest-clear-after", "2", "--trajectory", "1",
-                             "--out", root + "/a"});
+                             "--set", "forager_control_hz=20", "--out", root + "/a"});
   ASSERT_EQ(r.exit_code, 3) << Describe(r);
+  EXPECT_EQ(ReadJsonFile(root + "/a/run.json")["settings"]["control_hz"], 20.0);
+  EXPECT_EQ(ReadJsonFile(root + "/a/run.json")["settings"]["scene_set"],
+            json({{"forager_control_hz", "20"}}));
   r = Forager({"run", "--from", root + "/a/run.json", "--out", root + "/b"});
   ASSERT_EQ(r.exit_code, 3) << Describe(r);
   const std::string a = ReadFile(root + "/a/events.csv");

@@ -90,6 +90,32 @@ TEST(MetricsTest, HandWorkedLog) {
   EXPECT_NEAR(m.swarm.active_time_min, 2.05, 1e-12);
 }
 
+// Wandering round a reached beacon (a wander row with the beacon's colour) is wandering; with
+// beacon_wandering_is_wandering false it is active following instead, nothing else changes.
+TEST(MetricsTest, WanderingByABeaconIsWanderingUnlessToldOtherwise) {
+  const std::string log =
+      "time_s,robot,event,detail\n"
+      "0.000,simbot_0,experiment_start,\n"
+      "0.000,simbot_0,wander_without_puck,\n"         // 30 s plain wandering
+      "30.000,simbot_0,follow_beacon,green\n"         // 30 s following
+      "60.000,simbot_0,wander_without_puck,green\n"   // 60 s round the beacon
+      "120.000,simbot_0,experiment_end,\n";
+  std::vector<EventRow> rows;
+  std::string error;
+  ASSERT_TRUE(ParseEventsCsv(log, "events.csv", &rows, &error)) << error;
+  RunMetrics m;
+  ASSERT_TRUE(ComputeMetrics(rows, "events.csv", &m, &error)) << error;
+  EXPECT_NEAR(m.robots[0].wandering_time_min, 1.5, 1e-12);
+  EXPECT_NEAR(m.robots[0].active_time_min, 0.5, 1e-12);
+  MetricsOptions following;
+  following.beacon_wandering_is_wandering = false;
+  RunMetrics f;
+  ASSERT_TRUE(ComputeMetrics(rows, "events.csv", &f, &error, following)) << error;
+  EXPECT_NEAR(f.robots[0].wandering_time_min, 0.5, 1e-12);
+  EXPECT_NEAR(f.robots[0].active_time_min, 1.5, 1e-12);
+  EXPECT_DOUBLE_EQ(f.total_time_min, m.total_time_min);
+}
+
 TEST(MetricsTest, ADepositCountsOnlyAfterAPickUp) {
   // simbot_0 picks up once and deposits three times (the puck it left in the nest, pushed
   // into its gripper again): one deposit, two repeats. simbot_1 deposits without ever

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <map>
 #include <string>
 
 #include "forager/mujoco_util.h"
@@ -87,6 +88,48 @@ TEST(SceneConfigTest, SightingRangesAreReadAndBadOnesNamed) {
 
 // The world's rules (forager/experiment_rules.h): every key read into SceneConfig::rules, every
 // bad value refused naming its key, unknown keys refused by name.
+// `set` (forager run --set) replaces a field the scene has, adds one it lacks, and is
+// refused by name when the key is unknown or the value bad, the message saying it came from
+// --set.
+TEST(SceneConfigTest, SetReplacesAndAddsFieldsAndBadOnesAreNamed) {
+  std::string error;
+  ModelPtr m = LoadModelFromString(
+      Scene(std::string(kOneOfEach) + R"(
+        <numeric name="forager_control_hz" data="10"/>
+        <text name="forager_operator" data="none"/>)"),
+      "scene_config_test", &error);
+  ASSERT_TRUE(m) << error;
+  SceneConfig c;
+  ASSERT_TRUE(ReadSceneConfig(m.get(), "scene.xml", &c, &error,
+                              {{"forager_control_hz", "20"},
+                               {"forager_operator", "scripted"},
+                               {"forager_refill_ring", " 0.12  0.45 "}}))
+      << error;
+  EXPECT_DOUBLE_EQ(c.control_hz, 20);
+  EXPECT_EQ(c.operator_spec, "scripted");
+  EXPECT_DOUBLE_EQ(c.rules.refill_ring_inner, 0.12);
+  EXPECT_DOUBLE_EQ(c.rules.refill_ring_outer, 0.45);
+  EXPECT_TRUE(c.camera_sighting.empty());
+
+  struct Case {
+    std::map<std::string, std::string> set;
+    std::string expect;
+  };
+  const Case cases[] = {
+      {{{"forager_bogus", "1"}}, "scene.xml: --set forager_bogus: not a scene setting"},
+      {{{"forager_control_hz", "fast"}}, "scene.xml: --set forager_control_hz=fast: 'fast' is not"},
+      {{{"forager_control_hz", ""}}, "--set forager_control_hz=: a numeric setting needs"},
+      {{{"forager_control_hz", "-5"}}, "scene.xml: --set forager_control_hz: expected one number > 0"},
+      {{{"forager_profile", "roomba"}}, "scene.xml: --set forager_profile: expected 'simbot'"},
+      {{{"forager_refill_ring", "0.4"}}, "--set forager_refill_ring: expected 2 numbers"},
+  };
+  for (const Case& k : cases) {
+    SceneConfig bad;
+    EXPECT_FALSE(ReadSceneConfig(m.get(), "scene.xml", &bad, &error, k.set)) << k.expect;
+    EXPECT_NE(error.find(k.expect), std::string::npos) << error;
+  }
+}
+
 TEST(SceneConfigTest, TheWorldsRulesAreReadAndBadValuesNamed) {
   std::string error;
   ModelPtr m = LoadModelFromString(
@@ -99,7 +142,8 @@ TEST(SceneConfigTest, TheWorldsRulesAreReadAndBadValuesNamed) {
         <numeric name="forager_nest_clear_after" data="5"/>
         <numeric name="forager_beacon_speed" data="0.1"/>
         <numeric name="forager_gripper_zone" data="0.05 0.13 0.03"/>
-        <numeric name="forager_proximity_reach" data="0.25"/>)"),
+        <numeric name="forager_proximity_reach" data="0.25"/>
+        <numeric name="forager_refill_ring" data="0.1 0.4"/>)"),
       "scene_config_test", &error);
   ASSERT_TRUE(m) << error;
   SceneConfig c;
@@ -116,6 +160,8 @@ TEST(SceneConfigTest, TheWorldsRulesAreReadAndBadValuesNamed) {
   EXPECT_DOUBLE_EQ(r.gripper_to, 0.13);
   EXPECT_DOUBLE_EQ(r.gripper_half_width, 0.03);
   EXPECT_DOUBLE_EQ(r.proximity_reach, 0.25);
+  EXPECT_DOUBLE_EQ(r.refill_ring_inner, 0.1);
+  EXPECT_DOUBLE_EQ(r.refill_ring_outer, 0.4);
   int n = 0;
   const char* const* keys = RuleKeys(&n);
   for (int k = 0; k < n; ++k) {

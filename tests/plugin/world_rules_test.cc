@@ -187,6 +187,48 @@ TEST_F(WorldRulesTest, RefillsTakeThePlacesOfTheFirstPucks) {
   EXPECT_EQ(world_->refills(), 9);
 }
 
+// forager_refill_ring (set as `forager run --set` does): refills land at random free spots
+// between the two distances of the source marker, on every side of it, wall side included.
+TEST(WorldRulesRingTest, RingRefillsLandInTheRingOnEverySide) {
+  SimOptions o = RulesOptions(kScene);
+  o.scene_set = {{"forager_refill_ring", "0.12 0.45"}};
+  std::string error;
+  auto sim = Sim::Open(o, &error);
+  ASSERT_TRUE(sim) << error;
+  World& world = sim->world();
+  ASSERT_TRUE(sim->RunTo(0.5));
+  int behind = 0;
+  for (int round = 0; round < 12; ++round) {
+    const WorldView before = world.View();
+    int p = -1;
+    for (size_t q = 0; q < before.puck_states.size() && p < 0; ++q) {
+      if (std::strcmp(before.puck_states[q], "supply") == 0) p = static_cast<int>(q);
+    }
+    ASSERT_GE(p, 0);
+    world.PlacePuck(p, -0.6 + 0.1 * round, 1.5);
+    ASSERT_TRUE(sim->RunTo(sim->data()->time + 0.3));
+    const WorldView v = world.View();
+    int supply = 0;
+    for (size_t q = 0; q < v.pucks.size(); ++q) {
+      if (std::strcmp(v.puck_states[q], "supply") != 0) continue;
+      ++supply;
+      const double r = std::hypot(v.pucks[q].x - v.source_x, v.pucks[q].y - v.source_y);
+      EXPECT_GT(r, 0.12 - 0.01);
+      EXPECT_LT(r, 0.45 + 0.01);
+    }
+    EXPECT_EQ(supply, 3) << round;
+    for (size_t q = 0; q < v.pucks.size(); ++q) {
+      if (std::strcmp(v.puck_states[q], "supply") == 0 && v.pucks[q].x < v.source_x) ++behind;
+    }
+  }
+  EXPECT_EQ(world.refills(), 12);
+  EXPECT_GT(behind, 0) << "some refills behind the marker, on the wall side";
+  // A bad ring is refused by name, as from the command line.
+  o.scene_set = {{"forager_refill_ring", "0.5 0.1"}};
+  EXPECT_FALSE(Sim::Open(o, &error));
+  EXPECT_NE(error.find("--set forager_refill_ring: expected 2 numbers"), std::string::npos) << error;
+}
+
 // A puck that comes to rest in the nest is logged by the world as puck_deposited, credited to
 // the robot that last held it.
 TEST(WorldRulesDepositTest, TheWorldLogsEachDepositForTheRobotThatBroughtThePuck) {

@@ -97,12 +97,22 @@ bool ParseEventsCsv(std::string_view text, const std::string& name, std::vector<
 // experiment_start (a robot that never started, e.g. a misspelt name), a second
 // experiment_start or experiment_end of a robot, and a log without experiment_start or
 // experiment_end rows.
+// How the metrics read the log where the reading is a choice.
+struct MetricsOptions {
+  // A wander row with a detail (the colour of the beacon the robot reached and wanders round,
+  // Algorithm 5.4) is wandering, as the thesis counts it (6.5: its HSI swarm wandered 5.3
+  // min); false counts it as active following instead, to measure what the choice changes
+  // (`forager report --beacon-wandering active`).
+  bool beacon_wandering_is_wandering = true;
+};
+
 bool ComputeMetrics(const std::vector<EventRow>& rows, const std::string& name, RunMetrics* out,
-                    std::string* error);
+                    std::string* error, const MetricsOptions& options = {});
 
 // Reads and parses the events.csv at `path`, then computes its metrics; errors name the path
 // and line.
-bool ParseEventsFile(const std::string& path, RunMetrics* out, std::string* error);
+bool ParseEventsFile(const std::string& path, RunMetrics* out, std::string* error,
+                     const MetricsOptions& options = {});
 
 // The JSON form (documented in controller/README.md, "metrics.json"):
 //   {"units": "minutes", "start_s", "end_s", "total_time_min",

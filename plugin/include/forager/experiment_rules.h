@@ -24,6 +24,11 @@ struct ExperimentRules {
   int pucks_at_source = 3;
   double source_radius = 0.75;
   double refill_clearance = 0.12;
+  // `forager_refill_ring` (inner outer, m): 0 0 refills the slots as above; otherwise a refill
+  // lands at a random free spot (the run's seed) between these distances of the source marker,
+  // on every side of it, wall side included: the alternative reading, kept to measure what the
+  // choice changes (README, "What each decision changes").
+  double refill_ring_inner = 0, refill_ring_outer = 0;
   // Deposit: a taken puck at rest (speed below `forager_rest_speed`, m/s) for
   // `forager_deposit_rest` (s) within `forager_nest_radius` (m) of the nest marker, in no
   // gripper. The world logs it (puck_deposited), crediting the robot that last held it.

@@ -80,9 +80,15 @@ struct SceneConfig {
 
 // Reads and validates the settings and layout of `m`, compiled from `scene_path` (used for
 // messages and to resolve relative paths). Returns false with a message naming the scene and
-// the field, body or actuator at fault.
+// the field, body or actuator at fault. `set` replaces or adds <custom> fields as if the scene
+// said them (`forager run --set KEY=VALUE`): numbers separated by spaces for a numeric key, the
+// text as it is for a text key (`IsTextSceneKey`); an unknown key is refused.
 bool ReadSceneConfig(const mjModel* m, const std::string& scene_path, SceneConfig* out,
-                     std::string* error);
+                     std::string* error, const std::map<std::string, std::string>& set = {});
+
+// Whether `key` is a text <custom> field (forager_profile, forager_params, forager_operator,
+// forager_camera_sighting, forager_priority_<robot>); the other keys are numeric.
+bool IsTextSceneKey(const std::string& key);
 
 // The camera of every camera robot as the scene's `forager_camera`, `forager_camera_far` and
 // `forager_camera_doughnut` describe it (renderer defaults for everything else).

@@ -62,6 +62,9 @@ struct SimOptions {
   // Beacon lists by robot name, highest first, e.g. {{"simbot_0", {"green"}}}; each replaces
   // the scene's forager_priority_<robot> of that robot.
   std::map<std::string, std::vector<std::string>> priorities;
+  // Scene <custom> fields replaced or added, as `forager run --set KEY=VALUE` does, e.g.
+  // {{"forager_control_hz", "20"}}.
+  std::map<std::string, std::string> scene_set;
   uint64_t seed = 1;
   int pucks_to_forage = 0;       // > 0 overrides the scene's forager_pucks_to_forage
   double nest_clear_after = -1;  // >= 0 overrides the scene's forager_nest_clear_after

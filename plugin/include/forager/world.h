@@ -43,6 +43,8 @@ struct WorldOptions {
   // Beacon lists by camera robot name, highest first; each replaces the scene's
   // forager_priority_<robot> for that robot (an unknown robot name is refused).
   std::map<std::string, std::vector<std::string>> priorities;
+  // Scene <custom> fields replaced or added (`forager run --set KEY=VALUE`; ReadSceneConfig).
+  std::map<std::string, std::string> scene_set;
   std::string events_path;      // "" = no event log
   bool render = true;           // false: no camera (robots see a blank image); for tests
 };
@@ -183,6 +185,8 @@ class World {
   bool ControlTick(std::string* error);
   void UpdatePucks();
   void RefillSource();
+  bool RefillInRing(int puck);
+  void PlaceSupplyPuck(int puck, double x, double y);
   void RemoveSource();
   void RestoreSource();  // after RemoveSource, when a returned puck refills the source
   double source_marker_z_ = 0;
