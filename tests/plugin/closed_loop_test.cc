@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "../common/process.h"
+#include "forager/metrics.h"
 #include "forager/testing.h"
 
 namespace forager {
@@ -24,12 +25,13 @@ const std::string kController = std::string(FORAGER_BINARY_DIR) + "/lib/libforag
 // The scene (an installed one by name: the build tree has the install's layout) with the
 // default controller, fails the test when it does not open.
 std::unique_ptr<Sim> Open(const std::string& scene, uint64_t seed = 1, int pucks = 0,
-                          const std::string& op = "none") {
+                          const std::string& op = "none", const std::string& events_path = "") {
   SimOptions o;
   o.scene = testing::ScenePath(scene);
   o.seed = seed;
   o.pucks_to_forage = pucks;
   o.operator_spec = op;
+  o.events_path = events_path;
   std::string error;
   auto sim = Sim::Open(o, &error);
   EXPECT_NE(sim, nullptr) << error;
@@ -102,20 +104,63 @@ void ExpectRulesHeld(const Sim& sim) {
   EXPECT_TRUE(sim.NoEventIn("deposit", sim.Beyond("nest", 0.8)));
 }
 
+// The run's events.csv through the metrics parser (forager/metrics.h, as forager run writes
+// metrics.json): its deposits are the world's confirmed ones, per robot and in all.
+RunMetrics ExpectMetricsMatchTheWorld(Sim* sim, const std::string& events_path) {
+  sim->Finish();
+  RunMetrics m;
+  std::string error;
+  EXPECT_TRUE(ParseEventsFile(events_path, &m, &error)) << error;
+  EXPECT_TRUE(m.swarm.deposits_confirmed_by_world);
+  EXPECT_EQ(m.swarm.deposits_total, sim->deposited());
+  EXPECT_EQ(m.swarm.world_deposits_total, sim->deposited());
+  for (const RobotMetrics& r : m.robots) {
+    int confirmed = 0;
+    for (const auto& e : sim->events()) confirmed += e.robot_name == r.robot && e.event == "puck_deposited";
+    EXPECT_EQ(r.deposits, confirmed) << r.robot;
+  }
+  return m;
+}
+
 TEST(ClosedLoopTest, ThesisSiSceneForagesThreePucks) {
-  auto sim = Open("thesis_si.xml", 1, 3);
+  const std::string events = testing::MakeTempDir("si3") + "/events.csv";
+  auto sim = Open("thesis_si.xml", 1, 3, "none", events);
   ASSERT_NE(sim, nullptr);
   ASSERT_TRUE(sim->RunUntil([&] { return sim->world().Done(); }, 3600.0, "3 pucks deposited"));
   ExpectRulesHeld(*sim);
   EXPECT_GE(sim->Events("", "deposit").size(), 3u);
+  const RunMetrics m = ExpectMetricsMatchTheWorld(sim.get(), events);
+  EXPECT_EQ(m.swarm.deposits_total, 3);
+  EXPECT_GT(m.swarm.wandering_time_min, 0);
 }
 
+// Thesis 6.5: a robot that reached its beacon wanders round it, and that is wandering time.
 TEST(ClosedLoopTest, ThesisHsiSceneWithScriptedOperatorForagesThreePucks) {
-  auto sim = Open("thesis_hsi.xml", 1, 3, "scripted");
+  const std::string events = testing::MakeTempDir("hsi3") + "/events.csv";
+  auto sim = Open("thesis_hsi.xml", 1, 3, "scripted", events);
   ASSERT_NE(sim, nullptr);
   ASSERT_TRUE(sim->RunUntil([&] { return sim->world().Done(); }, 3600.0, "3 pucks deposited"));
   ExpectRulesHeld(*sim);
   EXPECT_FALSE(sim->Events("", "follow_beacon").empty()) << sim->Report();
+  // Wandering by a beacon: a wander row whose detail is the colour of a beacon the robot ranks.
+  int by_beacon = 0;
+  const WorldView v = sim->View();
+  for (const auto& e : sim->events()) {
+    if (e.event.rfind("wander_", 0) != 0 || e.detail.empty()) continue;
+    ++by_beacon;
+    const auto& ranks = v.robot_priorities[static_cast<size_t>(e.robot)];
+    EXPECT_NE(std::find(ranks.begin(), ranks.end(), e.detail), ranks.end()) << e.detail;
+  }
+  EXPECT_GT(by_beacon, 0) << sim->Report();
+  const RunMetrics m = ExpectMetricsMatchTheWorld(sim.get(), events);
+  EXPECT_EQ(m.swarm.deposits_total, 3);
+  // Counted as wandering, not as active following: the same log read the other way has less.
+  MetricsOptions following;
+  following.beacon_wandering_is_wandering = false;
+  RunMetrics f;
+  std::string error;
+  ASSERT_TRUE(ParseEventsFile(events, &f, &error, following)) << error;
+  EXPECT_GT(m.swarm.wandering_time_min, f.swarm.wandering_time_min + 0.05);
 }
 
 // Same seed -> byte-identical events.csv; another seed -> a different one (the CLI, as a user
