@@ -279,9 +279,8 @@ ordered_json Batch::Settings() const {
   s["scene_set"] = ParseSceneSet("--set", a_.set);
   s["scenes"] = ordered_json::array();
   for (size_t i = 0; i < a_.scenes.size(); ++i) {
-    s["scenes"].push_back({{"path", a_.scenes[i]},
-                           {"stem", SceneStem(a_.scenes[i])},
-                           {"sha256", scene_sha256_[i]}});
+    s["scenes"].push_back(
+        {{"path", a_.scenes[i]}, {"stem", SceneStem(a_.scenes[i])}, {"sha256", scene_sha256_[i]}});
   }
   return s;
 }
@@ -294,7 +293,8 @@ void Batch::CheckResume() {
   if (!ReadWholeFile(index, &text)) return;  // a new batch
   ordered_json old = ordered_json::parse(text, nullptr, false);
   if (old.is_discarded() || !old.is_object()) {
-    throw BadInput(index + ": not a JSON object; cannot tell what this batch was (remove it, or "
+    throw BadInput(index +
+                   ": not a JSON object; cannot tell what this batch was (remove it, or "
                    "use another --out)");
   }
   const std::string advice = "; resume with the batch's own options, or use another --out";
@@ -309,10 +309,14 @@ void Batch::CheckResume() {
     }
   }
   static const std::pair<const char*, const char*> kFlags[] = {
-      {"max_time_s", "--max-time"},  {"pucks", "--pucks"},
-      {"nest_clear_after_s", "--nest-clear-after"}, {"approach", "--approach"},
-      {"operator", "--operator"},    {"controller", "--controller"},
-      {"params", "--params"},        {"trajectory_s", "--trajectory"},
+      {"max_time_s", "--max-time"},
+      {"pucks", "--pucks"},
+      {"nest_clear_after_s", "--nest-clear-after"},
+      {"approach", "--approach"},
+      {"operator", "--operator"},
+      {"controller", "--controller"},
+      {"params", "--params"},
+      {"trajectory_s", "--trajectory"},
       {"scene_set", "--set"}};
   const auto show = [](const ordered_json& v) {
     return v.is_null() ? std::string("not given") : v.dump();
@@ -321,8 +325,8 @@ void Batch::CheckResume() {
     if (!recorded.contains(key)) continue;
     const ordered_json& was = recorded[key];
     const ordered_json& is = now[key];
-    bool same = was == is || (was.is_number() && is.is_number() &&
-                              was.get<double>() == is.get<double>());
+    bool same =
+        was == is || (was.is_number() && is.is_number() && was.get<double>() == is.get<double>());
     if (!same) {
       throw BadInput(index + ": this batch was made with " + flag + " " + show(was) +
                      ", this command has " + flag + " " + show(is) + advice);
@@ -336,11 +340,10 @@ void Batch::CheckResume() {
         if (SceneStem(a_.scenes[i]) != stem) continue;
         const std::string sha = sc.value("sha256", "");
         if (!sha.empty() && sha != scene_sha256_[i]) {
-          throw BadInput(index + ": the scene " + stem + " of this batch (" +
-                         sc.value("path", "") + ", sha256 " + sha.substr(0, 12) +
-                         "...) is not --scene " + a_.scenes[i] + " (sha256 " +
-                         scene_sha256_[i].substr(0, 12) + "...): another file or changed" +
-                         advice);
+          throw BadInput(index + ": the scene " + stem + " of this batch (" + sc.value("path", "") +
+                         ", sha256 " + sha.substr(0, 12) + "...) is not --scene " + a_.scenes[i] +
+                         " (sha256 " + scene_sha256_[i].substr(0, 12) +
+                         "...): another file or changed" + advice);
         }
       }
     }
@@ -468,7 +471,8 @@ void Batch::Launch(RunState& r) {
     args.insert(args.end(), {"--max-time", buf});
   }
   if (a_.pucks) args.insert(args.end(), {"--pucks", std::to_string(*a_.pucks)});
-  if (a_.nest_clear_after) args.insert(args.end(), {"--nest-clear-after", Number(*a_.nest_clear_after)});
+  if (a_.nest_clear_after)
+    args.insert(args.end(), {"--nest-clear-after", Number(*a_.nest_clear_after)});
   if (a_.approach) args.insert(args.end(), {"--approach", *a_.approach});
   if (a_.controller) args.insert(args.end(), {"--controller", *a_.controller});
   if (a_.params) args.insert(args.end(), {"--params", *a_.params});
@@ -874,8 +878,7 @@ Registrar reg(
           ->check(CLI::NonNegativeNumber);
       sub.add_option("--approach", a->approach, "Passed to every run: si or hsi")
           ->check(CLI::IsMember({"si", "hsi"}));
-      sub.add_option("--controller", a->controller,
-                     "Passed to every run: the controller library");
+      sub.add_option("--controller", a->controller, "Passed to every run: the controller library");
       sub.add_option("--params", a->params,
                      "Passed to every run: the controller parameter file (default: each "
                      "scene's forager_params)");

@@ -1,4 +1,5 @@
-// forager metrics EVENTS.csv [--json] [--beacon-wandering active]: the thesis' five metrics (6.1-6.2) of one run's log.
+// forager metrics EVENTS.csv [--json] [--beacon-wandering active]: the thesis' five metrics
+// (6.1-6.2) of one run's log.
 #include "forager/metrics.h"
 
 #include <cstdio>

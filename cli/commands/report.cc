@@ -299,7 +299,6 @@ RunRecord ReadRunFields(const fs::path& run_json, RunRecord r, const MetricsOpti
   return r;
 }
 
-
 // One approach's numbers.
 struct Group {
   std::vector<const RunRecord*> runs;  // all runs of this approach after de-duplication
@@ -437,7 +436,9 @@ std::vector<std::string> ProvenanceRows(const std::map<std::string, Group>& grou
         distinct[{"none recorded", "–", "–", "–", "–", "–"}]++;
         continue;
       }
-      distinct[{commit + (dirty == "true" ? " (dirty)" : dirty == "false" ? "" : " (?)"),
+      distinct[{commit + (dirty == "true"    ? " (dirty)"
+                          : dirty == "false" ? ""
+                                             : " (?)"),
                 get("provenance.mujoco_version"), get("provenance.gl_renderer"), sha("scene"),
                 sha("controller"), sha("params")}]++;
     }
@@ -567,8 +568,9 @@ int Report(const ReportArgs& a) {
       std::string line = "the " + name + " runs differ in " + key + ": " + a_value + " in " +
                          first->dir + ", " + b_value + " in " + r->dir;
       if (!a.pool) {
-        throw BadInput(line + "; report them separately, or pass --pool to average them "
-                              "together");
+        throw BadInput(line +
+                       "; report them separately, or pass --pool to average them "
+                       "together");
       }
       // One line per distinct difference, with its first example.
       const std::string what = key + a_value + b_value;
@@ -876,8 +878,9 @@ int Report(const ReportArgs& a) {
   if (!duplicates.empty()) std::printf("; %zu duplicates counted once", duplicates.size());
   if (!unknown_approach.empty()) std::printf("; %zu of unknown approach", unknown_approach.size());
   if (!corrupt.empty()) std::printf("; %zu corrupt, left out", corrupt.size());
-  std::printf("\nprovenance (approach | commit | MuJoCo | GL renderer | scene | controller | "
-              "params | runs):");
+  std::printf(
+      "\nprovenance (approach | commit | MuJoCo | GL renderer | scene | controller | "
+      "params | runs):");
   for (const auto& row : ProvenanceRows(groups)) std::printf("\n  %s", row.c_str());
   for (const auto& d : pooled_differences) std::printf("\npooled (--pool): %s", d.c_str());
   std::printf("\n%-26s %22s %22s %8s %8s\n", "metric", "with HSI", "without HSI", "HSI/SI",

@@ -10,10 +10,10 @@
 // that run.json alone and no temporary file.
 //
 // forager run --from DIR/run.json --out NEW re-runs a recorded run from its run.json alone.
-#include <csignal>
+#include <cerrno>
 #include <chrono>
 #include <cmath>
-#include <cerrno>
+#include <csignal>
 #include <cstdio>
 #include <cstring>
 #include <iostream>
@@ -22,7 +22,6 @@
 
 #include "command.h"
 #include "files.h"
-#include "options.h"
 #include "forager/build_info.h"
 #include "forager/install_paths.h"
 #include "forager/metrics.h"
@@ -31,6 +30,7 @@
 #include "forager/run_record.h"
 #include "forager/sha256.h"
 #include "forager/world.h"
+#include "options.h"
 
 namespace forager::cli {
 namespace {
@@ -73,8 +73,7 @@ bool WriteTrajectory(std::FILE* f, const World& w) {
   }
   for (size_t b = 0; b < v.beacons.size(); ++b) {
     std::fprintf(f, "%.3f,beacon,%s,%.4f,%.4f,%.4f,%s\n", v.time, c.beacons[b].name.c_str(),
-                 v.beacons[b].x, v.beacons[b].y, v.beacons[b].heading,
-                 v.beacon_colours[b].c_str());
+                 v.beacons[b].x, v.beacons[b].y, v.beacons[b].heading, v.beacon_colours[b].c_str());
   }
   for (size_t p = 0; p < v.pucks.size(); ++p) {
     const char* state = v.puck_states[p];
@@ -89,11 +88,10 @@ bool WriteTrajectory(std::FILE* f, const World& w) {
 const ordered_json& Field(const ordered_json& j, const std::string& path, const char* key,
                           const char* kind) {
   auto it = j.find(key);
-  bool ok = it != j.end() &&
-            (std::strcmp(kind, "string") == 0   ? it->is_string()
-             : std::strcmp(kind, "number") == 0 ? it->is_number()
-             : std::strcmp(kind, "seed") == 0   ? it->is_number_unsigned()
-                                                : it->is_object());
+  bool ok = it != j.end() && (std::strcmp(kind, "string") == 0   ? it->is_string()
+                              : std::strcmp(kind, "number") == 0 ? it->is_number()
+                              : std::strcmp(kind, "seed") == 0   ? it->is_number_unsigned()
+                                                                 : it->is_object());
   if (!ok) throw BadInput("--from " + path + ": field \"" + key + "\" missing or not a " + kind);
   return *it;
 }
@@ -128,7 +126,8 @@ void LoadFrom(RunArgs* a) {
   auto set = settings.find("scene_set");
   if (set != settings.end() && set->is_object()) {
     for (const auto& [key, value] : set->items()) {
-      if (!value.is_string()) throw BadInput("--from " + path + ": settings.scene_set." + key + ": expected a string");
+      if (!value.is_string())
+        throw BadInput("--from " + path + ": settings.scene_set." + key + ": expected a string");
       a->set.push_back(key + "=" + value.get<std::string>());
     }
   }
@@ -275,9 +274,7 @@ int Run(RunArgs a) {
   }
   double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
 
-  std::string status = !failure.empty() ? "failed"
-                       : world->Done()  ? "complete"
-                                        : "incomplete";
+  std::string status = !failure.empty() ? "failed" : world->Done() ? "complete" : "incomplete";
   FinishRunJson(*world, status, failure, g_stop != 0, wall, &run);
   if (write_failed) {
     // A cut log is no result: DIR gets the failed run.json alone, no temporary file.
@@ -294,11 +291,12 @@ int Run(RunArgs a) {
   }
 
   if (!a.quiet) {
-    std::printf("%s: %s (%s, seed %llu), %d/%d pucks deposited in %.2f min sim time, "
-                "%.1f s wall (%.1fx real time)\n",
-                a.scene.c_str(), status.c_str(), world->options().approach.c_str(),
-                static_cast<unsigned long long>(seed), world->deposited(), world->target(),
-                world->time() / 60, wall, world->time() / std::max(wall, 1e-9));
+    std::printf(
+        "%s: %s (%s, seed %llu), %d/%d pucks deposited in %.2f min sim time, "
+        "%.1f s wall (%.1fx real time)\n",
+        a.scene.c_str(), status.c_str(), world->options().approach.c_str(),
+        static_cast<unsigned long long>(seed), world->deposited(), world->target(),
+        world->time() / 60, wall, world->time() / std::max(wall, 1e-9));
     std::printf("%s", FormatMetricsTable(metrics).c_str());
     std::printf("results in %s/\n", a.out.c_str());
   }
@@ -310,10 +308,10 @@ int Run(RunArgs a) {
 }
 
 // The options that define an experiment, which --from takes from the run.json instead.
-constexpr const char* kExperimentOptions[] = {"scene",      "--seed",     "--max-time",
-                                              "--pucks",    "--nest-clear-after",
-                                              "--approach", "--controller", "--params",
-                                              "--operator", "--trajectory", "--set"};
+constexpr const char* kExperimentOptions[] = {
+    "scene",      "--seed",       "--max-time", "--pucks",    "--nest-clear-after",
+    "--approach", "--controller", "--params",   "--operator", "--trajectory",
+    "--set"};
 
 Registrar reg("run", "Run one headless experiment on a scene and write its results",
               [](CLI::App& sub) -> Action {

@@ -1,7 +1,5 @@
 #include "forager/metrics.h"
 
-#include "forager/atomic_file.h"
-
 #include <algorithm>
 #include <cctype>
 #include <cerrno>
@@ -12,6 +10,7 @@
 #include <map>
 #include <sstream>
 
+#include "forager/atomic_file.h"
 #include "forager/csv.h"
 #include "forager/text_file.h"
 #include "forager/utf8.h"
@@ -22,7 +21,6 @@ namespace {
 constexpr char kHeader[] = "time_s,robot,event,detail";
 
 std::string At(const std::string& name, int line) { return name + ":" + std::to_string(line); }
-
 
 double Minutes(double s) { return s / 60.0; }
 
@@ -180,7 +178,8 @@ bool ComputeMetrics(const std::vector<EventRow>& rows, const std::string& name, 
   m.end_s = end_s;
   m.total_time_min = Minutes(end_s - start_s);
   bool world_confirms = false;
-  for (const EventRow& r : rows) world_confirms = world_confirms || r.event == Event::kPuckDeposited;
+  for (const EventRow& r : rows)
+    world_confirms = world_confirms || r.event == Event::kPuckDeposited;
   for (const auto& [robot, log] : logs) {
     RobotMetrics rm;
     rm.robot = robot;

@@ -11,7 +11,7 @@ const char* const kRuleKeys[] = {
     "forager_source_radius",   "forager_refill_clearance", "forager_nest_radius",
     "forager_rest_speed",      "forager_deposit_rest",     "forager_return_after",
     "forager_stuck_at_wall",   "forager_nest_clear_after", "forager_beacon_speed",
-    "forager_gripper_zone",    "forager_proximity_reach", "forager_refill_ring",
+    "forager_gripper_zone",    "forager_proximity_reach",  "forager_refill_ring",
 };
 
 bool Count(const std::string& key, const mjtNum* v, int n, int* out, std::string* why) {
@@ -44,8 +44,8 @@ const char* const* RuleKeys(int* count) {
   return kRuleKeys;
 }
 
-bool ReadRuleKey(const std::string& key, const mjtNum* v, int n, ExperimentRules* r,
-                 bool* known, std::string* why) {
+bool ReadRuleKey(const std::string& key, const mjtNum* v, int n, ExperimentRules* r, bool* known,
+                 std::string* why) {
   *known = true;
   if (key == "forager_pucks_to_forage") return Count(key, v, n, &r->pucks_to_forage, why);
   if (key == "forager_pucks_total") return Count(key, v, n, &r->pucks_total, why);
@@ -84,8 +84,9 @@ bool ReadRuleKey(const std::string& key, const mjtNum* v, int n, ExperimentRules
   if (key == "forager_refill_ring") {
     if (n != 2 || !std::isfinite(v[0]) || !std::isfinite(v[1]) || v[0] < 0 || v[1] > 100 ||
         !(v[0] < v[1] || (v[0] == 0 && v[1] == 0))) {
-      *why = key + ": expected 2 numbers of metres: inner < outer (or 0 0: the first pucks' "
-                   "places)";
+      *why = key +
+             ": expected 2 numbers of metres: inner < outer (or 0 0: the first pucks' "
+             "places)";
       return false;
     }
     r->refill_ring_inner = v[0];

@@ -65,7 +65,8 @@ class ScriptedOperator : public BeaconOperator {
         focus_ = -1;
         for (size_t b = 0; b < beacons_.size(); ++b) {
           double since = beacons_[b].needs_since;
-          if (since >= 0 && (focus_ < 0 || since < beacons_[static_cast<size_t>(focus_)].needs_since)) {
+          if (since >= 0 &&
+              (focus_ < 0 || since < beacons_[static_cast<size_t>(focus_)].needs_since)) {
             focus_ = static_cast<int>(b);
           }
         }
@@ -90,10 +91,10 @@ class ScriptedOperator : public BeaconOperator {
     std::vector<Vec> path;
     size_t waypoint = 0;
     double phase_since = 0;
-    double needs_since = -1;     // since when it needs driving; -1: it does not
-    int herding = -1;            // robot being herded, or -1
+    double needs_since = -1;       // since when it needs driving; -1: it does not
+    int herding = -1;              // robot being herded, or -1
     std::map<int, double> herded;  // time spent herding each follower in this leg
-    double lag_waited = 0;       // time stood waiting for laggers in this leg
+    double lag_waited = 0;         // time stood waiting for laggers in this leg
     std::vector<int> left_behind;  // given up for this leg (herd_max)
     BeaconMove last_move = BeaconMove::kStop;
     std::vector<int> followers;  // robots ranking this beacon's colour first
@@ -221,8 +222,8 @@ class ScriptedOperator : public BeaconOperator {
     double waited = view.time - s.phase_since;
     auto other_at_source = [&]() {
       for (size_t o = 0; o < beacons_.size(); ++o) {
-        if (o != b && (beacons_[o].phase == Phase::kToSource ||
-                       beacons_[o].phase == Phase::kAtSource)) {
+        if (o != b &&
+            (beacons_[o].phase == Phase::kToSource || beacons_[o].phase == Phase::kAtSource)) {
           return true;
         }
       }

@@ -33,7 +33,7 @@ std::vector<std::string> SplitList(const std::string& text) {
   return out;
 }
 
-constexpr int kMaxPixels = 16384;   // a camera image's or cube face's side
+constexpr int kMaxPixels = 16384;  // a camera image's or cube face's side
 
 // True when v is a whole number in [lo, hi] (so it converts to int).
 bool Whole(mjtNum v, int lo, int hi) { return v == std::floor(v) && v >= lo && v <= hi; }
@@ -58,11 +58,10 @@ bool FindPlanarJoints(const mjModel* m, const std::string& name, int b, int* qpo
     const std::string jname = name + kSuffix[k];
     const int j = mj_name2id(m, mjOBJ_JOINT, jname.c_str());
     const int type = k < 2 ? mjJNT_SLIDE : mjJNT_HINGE;
-    if (j < 0 || m->jnt_bodyid[j] != b || m->jnt_type[j] != type ||
-        (k > 0 && j != first + k)) {
+    if (j < 0 || m->jnt_bodyid[j] != b || m->jnt_type[j] != type || (k > 0 && j != first + k)) {
       *problem = "needs planar joints '" + name + "_x', '" + name + "_y' (slides) and '" + name +
-                 "_yaw' (hinge), in this order, on its own body (docs/CONVENTIONS.md); '" +
-                 jname + "' is " + (j < 0 ? "missing" : "not as required");
+                 "_yaw' (hinge), in this order, on its own body (docs/CONVENTIONS.md); '" + jname +
+                 "' is " + (j < 0 ? "missing" : "not as required");
       return false;
     }
     if (k == 0) first = j;
@@ -106,10 +105,10 @@ CameraConfig SceneCameraConfig(const SceneConfig& c) {
 
 const std::vector<std::string>& KnownSceneKeys() {
   static const std::vector<std::string> keys = [] {
-    std::vector<std::string> k = {"forager_control_hz",        "forager_camera",
-                                  "forager_camera_far",        "forager_profile",
-                                  "forager_params",            "forager_operator",
-                                  "forager_camera_doughnut",   "forager_camera_tessellation",
+    std::vector<std::string> k = {"forager_control_hz",      "forager_camera",
+                                  "forager_camera_far",      "forager_profile",
+                                  "forager_params",          "forager_operator",
+                                  "forager_camera_doughnut", "forager_camera_tessellation",
                                   "forager_camera_sighting"};
     int n = 0;
     const char* const* rules = RuleKeys(&n);
@@ -165,7 +164,8 @@ bool CustomFields(const mjModel* m, const std::map<std::string, std::string>& se
     if (!f.text && std::find(known.begin(), known.end(), key) == known.end()) {
       std::string list;
       for (const auto& k : known) list += (list.empty() ? "" : ", ") + k;
-      *why = "--set " + key + ": not a scene setting (known: " + list + ", forager_priority_<robot>)";
+      *why =
+          "--set " + key + ": not a scene setting (known: " + list + ", forager_priority_<robot>)";
       return false;
     }
     if (!f.text) {
@@ -185,8 +185,8 @@ bool CustomFields(const mjModel* m, const std::map<std::string, std::string>& se
         return false;
       }
     }
-    auto same = std::find_if(out->begin(), out->end(),
-                             [&](const CustomField& g) { return g.key == key; });
+    auto same =
+        std::find_if(out->begin(), out->end(), [&](const CustomField& g) { return g.key == key; });
     if (same != out->end()) {
       *same = std::move(f);
     } else {
@@ -264,8 +264,10 @@ bool ReadSceneConfig(const mjModel* m, const std::string& scene_path, SceneConfi
     } else if (key == "forager_camera_doughnut") {
       if (n != 6) {
         ok = false;
-        why = key + ": expected 6 numbers (cx cy inner_radius outer_radius elev_inner_deg "
-                    "elev_outer_deg), found " + std::to_string(n);
+        why = key +
+              ": expected 6 numbers (cx cy inner_radius outer_radius elev_inner_deg "
+              "elev_outer_deg), found " +
+              std::to_string(n);
       } else {
         c.camera_doughnut = true;
         c.doughnut.cx = v[0];
@@ -376,7 +378,8 @@ bool ReadSceneConfig(const mjModel* m, const std::string& scene_path, SceneConfi
       if (!FindDrive(m, name, r.qpos_adr, &r.drive, &problem)) return fail(problem);
       if (r.kind != RobotKind::kBeacon) {
         r.eye_site = mj_name2id(m, mjOBJ_SITE, (name + "_eye").c_str());
-        if (r.eye_site < 0) return fail("robot '" + name + "' lacks camera site '" + name + "_eye'");
+        if (r.eye_site < 0)
+          return fail("robot '" + name + "' lacks camera site '" + name + "_eye'");
       }
       if (r.kind == RobotKind::kBupimo) {
         r.gripper_servo = mj_name2id(m, mjOBJ_ACTUATOR, (name + "_gripper_servo").c_str());
@@ -384,8 +387,7 @@ bool ReadSceneConfig(const mjModel* m, const std::string& scene_path, SceneConfi
           return fail("robot '" + name + "' lacks actuator '" + name + "_gripper_servo'");
         }
         for (int k = 0;; ++k) {
-          int s = mj_name2id(m, mjOBJ_SENSOR,
-                             (name + "_proximity_" + std::to_string(k)).c_str());
+          int s = mj_name2id(m, mjOBJ_SENSOR, (name + "_proximity_" + std::to_string(k)).c_str());
           if (s < 0) break;
           r.proximity_sensors.push_back(s);
         }
@@ -438,8 +440,8 @@ bool ReadSceneConfig(const mjModel* m, const std::string& scene_path, SceneConfi
   if (c.nest_geom < 0) return fail("no geom named 'nest_marker'");
   if (c.source_geom < 0) return fail("no geom named 'source_marker'");
   if (static_cast<int>(c.pucks.size()) < c.rules.pucks_total) {
-    return fail("forager_pucks_total is " + std::to_string(c.rules.pucks_total) + " but the scene has " +
-                std::to_string(c.pucks.size()) + " puck bodies");
+    return fail("forager_pucks_total is " + std::to_string(c.rules.pucks_total) +
+                " but the scene has " + std::to_string(c.pucks.size()) + " puck bodies");
   }
   *out = std::move(c);
   return true;

@@ -267,7 +267,8 @@ TEST(BatchTest, ParamsReachEveryRunAndAnEditedFileIsRefusedOnResume) {
 TEST(BatchTest, SceneSetReachesEveryRunAndAnotherOneIsRefusedOnResume) {
   std::string dir = MakeTempDir("batch_set") + "/b";
   auto args = BatchArgs(dir, 2);
-  args.insert(args.end(), {"--set", "forager_control_hz=20", "--set", "forager_refill_ring=0.1 0.4"});
+  args.insert(args.end(),
+              {"--set", "forager_control_hz=20", "--set", "forager_refill_ring=0.1 0.4"});
   ProcessResult r = Forager(args);
   ASSERT_EQ(r.exit_code, 0) << Describe(r);
   const json want = {{"forager_control_hz", "20"}, {"forager_refill_ring", "0.1 0.4"}};

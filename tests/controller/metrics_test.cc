@@ -96,9 +96,9 @@ TEST(MetricsTest, WanderingByABeaconIsWanderingUnlessToldOtherwise) {
   const std::string log =
       "time_s,robot,event,detail\n"
       "0.000,simbot_0,experiment_start,\n"
-      "0.000,simbot_0,wander_without_puck,\n"         // 30 s plain wandering
-      "30.000,simbot_0,follow_beacon,green\n"         // 30 s following
-      "60.000,simbot_0,wander_without_puck,green\n"   // 60 s round the beacon
+      "0.000,simbot_0,wander_without_puck,\n"        // 30 s plain wandering
+      "30.000,simbot_0,follow_beacon,green\n"        // 30 s following
+      "60.000,simbot_0,wander_without_puck,green\n"  // 60 s round the beacon
       "120.000,simbot_0,experiment_end,\n";
   std::vector<EventRow> rows;
   std::string error;
@@ -122,13 +122,14 @@ TEST(MetricsTest, ADepositCountsOnlyAfterAPickUp) {
   // picking up: none. Repeats stay active time.
   RunMetrics m;
   std::string error;
-  ASSERT_TRUE(Compute("time_s,robot,event,detail\n"
-                      "0,simbot_0,experiment_start,\n0,simbot_1,experiment_start,\n"
-                      "0,simbot_0,pick_up,\n0,simbot_1,wander_with_puck,\n"
-                      "30,simbot_0,deposit,\n40,simbot_0,deposit,\n50,simbot_0,deposit,\n"
-                      "60,simbot_1,deposit,\n"
-                      "120,simbot_0,experiment_end,\n120,simbot_1,experiment_end,\n",
-                      &m, &error))
+  ASSERT_TRUE(
+      Compute("time_s,robot,event,detail\n"
+              "0,simbot_0,experiment_start,\n0,simbot_1,experiment_start,\n"
+              "0,simbot_0,pick_up,\n0,simbot_1,wander_with_puck,\n"
+              "30,simbot_0,deposit,\n40,simbot_0,deposit,\n50,simbot_0,deposit,\n"
+              "60,simbot_1,deposit,\n"
+              "120,simbot_0,experiment_end,\n120,simbot_1,experiment_end,\n",
+              &m, &error))
       << error;
   ASSERT_EQ(m.robots.size(), 2u);
   EXPECT_EQ(m.robots[0].deposits, 1);
@@ -160,8 +161,10 @@ TEST(MetricsTest, TheWorldsConfirmedDepositsAreTheDeposits) {
     ASSERT_NE(at, std::string::npos) << row;
     log.insert(at, line);
   };
-  insert_before("103.000,simbot_0,wander_without_puck,", "101.500,simbot_0,puck_deposited,puck_03\n");
-  insert_before("233.000,simbot_0,wander_without_puck,", "231.500,simbot_0,puck_deposited,puck_07\n");
+  insert_before("103.000,simbot_0,wander_without_puck,",
+                "101.500,simbot_0,puck_deposited,puck_03\n");
+  insert_before("233.000,simbot_0,wander_without_puck,",
+                "231.500,simbot_0,puck_deposited,puck_07\n");
   insert_before("240.000,simbot_0,experiment_end,", "236.000,simbot_0,puck_deposited,puck_11\n");
   RunMetrics m;
   std::string error;

@@ -116,7 +116,8 @@ RunMetrics ExpectMetricsMatchTheWorld(Sim* sim, const std::string& events_path) 
   EXPECT_EQ(m.swarm.world_deposits_total, sim->deposited());
   for (const RobotMetrics& r : m.robots) {
     int confirmed = 0;
-    for (const auto& e : sim->events()) confirmed += e.robot_name == r.robot && e.event == "puck_deposited";
+    for (const auto& e : sim->events())
+      confirmed += e.robot_name == r.robot && e.event == "puck_deposited";
     EXPECT_EQ(r.deposits, confirmed) << r.robot;
   }
   return m;
@@ -170,9 +171,18 @@ TEST(ClosedLoopCliTest, SameSeedSameLogOtherSeedOtherLog) {
   auto run = [&](int seed, const std::string& out, bool trajectory = false) {
     // The HSI scene: its robots' ways depend on the seed within seconds (in the SI scene they
     // may only wander, unseen by anything, for the 40 s, which logs nothing after the start).
-    std::vector<std::string> argv = {testing::ForagerExe(), "run", "models/thesis_hsi.xml",
-                                     "--seed", std::to_string(seed), "--max-time", "40",
-                                     "--out", out, "--controller", kController, "--quiet"};
+    std::vector<std::string> argv = {testing::ForagerExe(),
+                                     "run",
+                                     "models/thesis_hsi.xml",
+                                     "--seed",
+                                     std::to_string(seed),
+                                     "--max-time",
+                                     "40",
+                                     "--out",
+                                     out,
+                                     "--controller",
+                                     kController,
+                                     "--quiet"};
     if (trajectory) argv.insert(argv.end(), {"--trajectory", "5"});
     auto r = testing::RunProcess(argv, 300);
     EXPECT_EQ(r.exit_code, 3) << r.err;  // incomplete: stopped by --max-time

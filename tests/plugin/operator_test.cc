@@ -91,7 +91,6 @@ TEST(TimelineTest, TimelineOperatorPressesAtTheRecordedTime) {
   EXPECT_EQ(keys[0].move, BeaconMove::kRight);
 }
 
-
 // An arena like the thesis': nest at x=-2, source at x=+2, beacon 0 green, beacon 1 cyan;
 // robots 0,1 rank green first, robots 2,3 cyan first.
 WorldView ScriptedView() {
@@ -101,8 +100,7 @@ WorldView ScriptedView() {
   v.beacons = {{-1.5, 0.3, 0}, {-1.5, -0.3, 0}};
   v.beacon_colours = {"green", "cyan"};
   v.robots = {{-1.7, 0.3, 0}, {-1.7, 0.4, 0}, {-1.7, -0.3, 0}, {-1.7, -0.4, 0}};
-  v.robot_priorities = {{"green", "cyan"}, {"green", "cyan"}, {"cyan", "green"},
-                        {"cyan", "green"}};
+  v.robot_priorities = {{"green", "cyan"}, {"green", "cyan"}, {"cyan", "green"}, {"cyan", "green"}};
   v.robot_has_puck = {false, false, false, false};
   return v;
 }
@@ -190,7 +188,7 @@ struct ToyArena {
   std::vector<double> near_puck_since = std::vector<double>(4, -1);
   std::vector<int> frozen;
   int deposits = 0;
-  int both_moving_ticks = 0;   // ticks with both beacons commanded to move
+  int both_moving_ticks = 0;     // ticks with both beacons commanded to move
   int both_at_source_ticks = 0;  // ticks with both beacons within 1 m of the source
   // When beacon 0 first arrived within 1 m of the source, and when it first left it again.
   double b0_at_source = -1, b0_left_source = -1;

@@ -9,9 +9,8 @@
 #include <map>
 #include <string>
 
-#include "forager/mujoco_util.h"
-
 #include "../common/mini_scene.h"
+#include "forager/mujoco_util.h"
 
 namespace forager {
 namespace {
@@ -76,11 +75,10 @@ TEST(SceneConfigTest, SightingRangesAreReadAndBadOnesNamed) {
   EXPECT_TRUE(NameMatchesPattern("beacon_3_marker", "beacon_*_marker"));
   EXPECT_FALSE(NameMatchesPattern("beacon_3_chassis", "beacon_*_marker"));
   const auto with = [&](const std::string& data) {
-    return Read(std::string(kOneOfEach) + R"(<text name="forager_camera_sighting" data=")" +
-                data + R"("/>)");
+    return Read(std::string(kOneOfEach) + R"(<text name="forager_camera_sighting" data=")" + data +
+                R"("/>)");
   };
-  EXPECT_NE(with("nest_markr 1.5").find("no geom is named like 'nest_markr'"),
-            std::string::npos);
+  EXPECT_NE(with("nest_markr 1.5").find("no geom is named like 'nest_markr'"), std::string::npos);
   EXPECT_NE(with("nest_marker -1").find("range of 'nest_marker'"), std::string::npos);
   EXPECT_NE(with("nest_marker nan").find("range of 'nest_marker'"), std::string::npos);
   EXPECT_NE(with("nest_marker").find("'nest_marker' has no range"), std::string::npos);
@@ -93,11 +91,10 @@ TEST(SceneConfigTest, SightingRangesAreReadAndBadOnesNamed) {
 // --set.
 TEST(SceneConfigTest, SetReplacesAndAddsFieldsAndBadOnesAreNamed) {
   std::string error;
-  ModelPtr m = LoadModelFromString(
-      Scene(std::string(kOneOfEach) + R"(
+  ModelPtr m = LoadModelFromString(Scene(std::string(kOneOfEach) + R"(
         <numeric name="forager_control_hz" data="10"/>
         <text name="forager_operator" data="none"/>)"),
-      "scene_config_test", &error);
+                                   "scene_config_test", &error);
   ASSERT_TRUE(m) << error;
   SceneConfig c;
   ASSERT_TRUE(ReadSceneConfig(m.get(), "scene.xml", &c, &error,
@@ -119,7 +116,8 @@ TEST(SceneConfigTest, SetReplacesAndAddsFieldsAndBadOnesAreNamed) {
       {{{"forager_bogus", "1"}}, "scene.xml: --set forager_bogus: not a scene setting"},
       {{{"forager_control_hz", "fast"}}, "scene.xml: --set forager_control_hz=fast: 'fast' is not"},
       {{{"forager_control_hz", ""}}, "--set forager_control_hz=: a numeric setting needs"},
-      {{{"forager_control_hz", "-5"}}, "scene.xml: --set forager_control_hz: expected one number > 0"},
+      {{{"forager_control_hz", "-5"}},
+       "scene.xml: --set forager_control_hz: expected one number > 0"},
       {{{"forager_profile", "roomba"}}, "scene.xml: --set forager_profile: expected 'simbot'"},
       {{{"forager_refill_ring", "0.4"}}, "--set forager_refill_ring: expected 2 numbers"},
   };
@@ -132,8 +130,7 @@ TEST(SceneConfigTest, SetReplacesAndAddsFieldsAndBadOnesAreNamed) {
 
 TEST(SceneConfigTest, TheWorldsRulesAreReadAndBadValuesNamed) {
   std::string error;
-  ModelPtr m = LoadModelFromString(
-      Scene(std::string(kOneOfEach) + R"(
+  ModelPtr m = LoadModelFromString(Scene(std::string(kOneOfEach) + R"(
         <numeric name="forager_refill_clearance" data="0.2"/>
         <numeric name="forager_rest_speed" data="0.02"/>
         <numeric name="forager_deposit_rest" data="1"/>
@@ -144,7 +141,7 @@ TEST(SceneConfigTest, TheWorldsRulesAreReadAndBadValuesNamed) {
         <numeric name="forager_gripper_zone" data="0.05 0.13 0.03"/>
         <numeric name="forager_proximity_reach" data="0.25"/>
         <numeric name="forager_refill_ring" data="0.1 0.4"/>)"),
-      "scene_config_test", &error);
+                                   "scene_config_test", &error);
   ASSERT_TRUE(m) << error;
   SceneConfig c;
   ASSERT_TRUE(ReadSceneConfig(m.get(), "scene.xml", &c, &error)) << error;
@@ -169,10 +166,11 @@ TEST(SceneConfigTest, TheWorldsRulesAreReadAndBadValuesNamed) {
     EXPECT_NE(std::find(KnownSceneKeys().begin(), KnownSceneKeys().end(), key),
               KnownSceneKeys().end())
         << key;
-    if (key == "forager_pucks_total" || key == "forager_pucks_at_source") continue;  // in kOneOfEach
+    if (key == "forager_pucks_total" || key == "forager_pucks_at_source")
+      continue;  // in kOneOfEach
     for (const char* bad : {"-1", "nan", "1 2 3 4"}) {
-      const std::string why = Read(std::string(kOneOfEach) + "<numeric name=\"" + key +
-                                   "\" data=\"" + bad + "\"/>");
+      const std::string why =
+          Read(std::string(kOneOfEach) + "<numeric name=\"" + key + "\" data=\"" + bad + "\"/>");
       EXPECT_NE(why.find(key), std::string::npos) << key << " = " << bad << ": " << why;
     }
   }

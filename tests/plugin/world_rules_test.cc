@@ -150,7 +150,8 @@ TEST_F(WorldRulesTest, RefillsTakeThePlacesOfTheFirstPucks) {
   const WorldView v0 = world_->View();
   std::vector<std::pair<double, double>> places;
   for (size_t p = 0; p < v0.pucks.size(); ++p) {
-    if (std::strcmp(v0.puck_states[p], "supply") == 0) places.push_back({v0.pucks[p].x, v0.pucks[p].y});
+    if (std::strcmp(v0.puck_states[p], "supply") == 0)
+      places.push_back({v0.pucks[p].x, v0.pucks[p].y});
   }
   ASSERT_EQ(places.size(), 3u);
   for (const auto& [x, y] : places) EXPECT_GT(x, v0.source_x) << "the arena's side";
@@ -167,7 +168,8 @@ TEST_F(WorldRulesTest, RefillsTakeThePlacesOfTheFirstPucks) {
       ++supply;
       EXPECT_GT(v.pucks[q].x, v.source_x) << "never behind the source marker";
       double nearest = 1e9;
-      for (const auto& [x, y] : places) nearest = std::min(nearest, std::hypot(v.pucks[q].x - x, v.pucks[q].y - y));
+      for (const auto& [x, y] : places)
+        nearest = std::min(nearest, std::hypot(v.pucks[q].x - x, v.pucks[q].y - y));
       EXPECT_LT(nearest, 0.005) << "on a first puck's place";
     }
     EXPECT_EQ(supply, 3) << round;
@@ -226,7 +228,8 @@ TEST(WorldRulesRingTest, RingRefillsLandInTheRingOnEverySide) {
   // A bad ring is refused by name, as from the command line.
   o.scene_set = {{"forager_refill_ring", "0.5 0.1"}};
   EXPECT_FALSE(Sim::Open(o, &error));
-  EXPECT_NE(error.find("--set forager_refill_ring: expected 2 numbers"), std::string::npos) << error;
+  EXPECT_NE(error.find("--set forager_refill_ring: expected 2 numbers"), std::string::npos)
+      << error;
 }
 
 // A puck that comes to rest in the nest is logged by the world as puck_deposited, credited to
