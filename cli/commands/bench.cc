@@ -495,6 +495,12 @@ LoopResult MeasureLoop(const BenchArgs& a, BenchScene& b, int deposited) {
   if (!world) throw BadInput(error);
   auto op = MakeOperator(world->config().beacons.empty() ? "none" : "scripted", *world, &error);
   world->SetOperator(std::move(op));
+  if (deposited >= world->target()) {
+    throw BadInput("--deposited " + std::to_string(deposited) + ": the run ends at " +
+                   std::to_string(world->target()) +
+                   " deposits, after which the controllers stand still; use at most " +
+                   std::to_string(world->target() - 1));
+  }
   PileAtTheNest(world.get(), b.m.get(), deposited);
   // Warm up one simulated second, then measure.
   while (world->time() < 1.0) {

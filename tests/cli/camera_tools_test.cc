@@ -99,6 +99,11 @@ TEST(BenchToolTest, BadModeAndValuesAreBadInput) {
   EXPECT_EQ(r.exit_code, 2);
   r = Forager({"bench", kScene, "--robots", "0"});
   EXPECT_EQ(r.exit_code, 2);
+  // A pile as large as the run's target would measure controllers that stand still.
+  r = Forager({"bench", "models/thesis_hsi.xml", "--mode", "loop", "--seconds", "0.5",
+               "--deposited", "30"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--deposited 30: the run ends at 30 deposits"), std::string::npos) << r.err;
 }
 
 }  // namespace
