@@ -84,6 +84,10 @@ struct RunRecord {
   std::string error;
   std::string profile;
   double sim_time_s = 0;
+  // From run.json: wall time, pucks the world put back at the source (all, dropped in the
+  // arena, stuck at a wall), physics and whole-tick ms (sum of ms_per_tick).
+  std::optional<double> wall_time_s, returned, returned_dropped, returned_wall, physics_ms,
+      tick_ms;
   std::array<std::optional<double>, kMetricCount> values;
   std::vector<double> robot_deposits;
   std::string note;  // why it was not averaged
@@ -249,6 +253,17 @@ RunRecord ReadRunFields(const fs::path& run_json, RunRecord r, const MetricsOpti
   r.status = run->value("status", "");
   if (run->contains("error") && (*run)["error"].is_string()) r.error = (*run)["error"];
   r.sim_time_s = NumberAt(*run, "sim_time_s").value_or(0);
+  r.wall_time_s = NumberAt(*run, "wall_time_s");
+  r.returned = NumberAt(*run, "returned_to_source");
+  r.returned_dropped = NumberAt(*run, "returned_dropped_in_arena");
+  r.returned_wall = NumberAt(*run, "returned_stuck_at_wall");
+  auto split = run->find("ms_per_tick");
+  if (split != run->end() && split->is_object()) {
+    r.physics_ms = NumberAt(*split, "physics");
+    double sum = 0;
+    for (const auto& [part, ms] : split->items()) sum += ms.is_number() ? ms.get<double>() : 0;
+    r.tick_ms = sum;
+  }
   auto settings = run->find("settings");
   if (settings != run->end() && settings->is_object()) r.profile = settings->value("profile", "");
   if (r.status != "complete" && r.status != "incomplete" && r.status != "failed" &&
@@ -667,12 +682,17 @@ int Report(const ReportArgs& a) {
     std::ostringstream s;
     s << "dir,scene,approach,seed,status,averaged,note,sim_time_s";
     for (const MetricInfo& m : kMetrics) s << "," << m.key;
-    s << ",error\n";
+    s << ",wall_time_s,returned_to_source,returned_dropped_in_arena,returned_stuck_at_wall,"
+         "physics_ms_per_tick,ms_per_tick,error\n";
     for (const auto& r : all) {
       s << CsvField(r.dir) << "," << CsvField(r.scene) << "," << CsvField(r.approach) << ","
         << (r.seed ? std::to_string(*r.seed) : "") << "," << r.status << ","
         << (r.used ? "yes" : "no") << "," << CsvField(r.note) << "," << Num(r.sim_time_s);
       for (int i = 0; i < kMetricCount; ++i) s << "," << Opt(r.values[i]);
+      for (const auto& v : {r.wall_time_s, r.returned, r.returned_dropped, r.returned_wall,
+                            r.physics_ms, r.tick_ms}) {
+        s << "," << Opt(v);
+      }
       s << "," << CsvField(r.error) << "\n";
     }
     if (!WriteFileAtomic(out + "/runs.csv", s.str(), &error)) throw std::runtime_error(error);
@@ -808,6 +828,50 @@ int Report(const ReportArgs& a) {
       md << "not computable: it needs complete runs of both approaches.\n\n";
     }
   }
+
+  // What the averaged runs cost and the pucks they lost (issue 14's figures), from run.json.
+  md << "## Cost and lost pucks\n\n"
+     << "Per averaged run, from its run.json: wall time, pucks the world put back at the source "
+        "(all; dropped in the arena; stuck at a wall) and physics' share of the tick "
+        "(ms_per_tick). min / mean / max over runs.\n\n"
+     << "| approach | n | wall time (min) | returned | dropped in the arena | stuck at a wall | "
+        "physics ms per tick | physics share |\n"
+     << "| --- | --- | --- | --- | --- | --- | --- | --- |\n";
+  for (const char* ap : kApproaches) {
+    std::vector<const RunRecord*> used;
+    for (const auto& r : all) {
+      if (r.used && r.approach == ap) used.push_back(&r);
+    }
+    if (used.empty()) continue;
+    auto range = [&](auto get, double scale) {
+      double lo = INFINITY, hi = -INFINITY, sum = 0;
+      int n = 0;
+      for (const RunRecord* r : used) {
+        const std::optional<double> v = get(*r);
+        if (!v) continue;
+        lo = std::min(lo, *v * scale);
+        hi = std::max(hi, *v * scale);
+        sum += *v * scale;
+        ++n;
+      }
+      if (n == 0) return std::string("–");
+      return f3(lo) + " / " + f3(sum / n) + " / " + f3(hi);
+    };
+    md << "| " << ApproachLabel(ap) << " | " << used.size() << " | "
+       << range([](const RunRecord& r) { return r.wall_time_s; }, 1.0 / 60) << " | "
+       << range([](const RunRecord& r) { return r.returned; }, 1) << " | "
+       << range([](const RunRecord& r) { return r.returned_dropped; }, 1) << " | "
+       << range([](const RunRecord& r) { return r.returned_wall; }, 1) << " | "
+       << range([](const RunRecord& r) { return r.physics_ms; }, 1) << " | "
+       << range(
+              [](const RunRecord& r) -> std::optional<double> {
+                if (!r.physics_ms || !r.tick_ms || *r.tick_ms <= 0) return std::nullopt;
+                return *r.physics_ms / *r.tick_ms;
+              },
+              1)
+       << " |\n";
+  }
+  md << "\n";
 
   md << "## Box plots\n\n"
      << "Rule: the box spans the first to the third quartile (Q1..Q3, quantiles by linear "

@@ -85,6 +85,11 @@ void MakeRun(const std::string& dir, const std::string& approach, uint64_t seed,
               {"seed", seed},
               {"status", status},
               {"sim_time_s", v ? v->total * 60 : 12.5},
+              {"wall_time_s", 60.0 * seed},
+              {"returned_to_source", seed},
+              {"returned_dropped_in_arena", seed},
+              {"returned_stuck_at_wall", 0},
+              {"ms_per_tick", {{"physics", 1.0}, {"render", 3.0}}},
               {"settings", {{"profile", "simbot"}}}};
   if (status == "failed") run["error"] = "controller crashed at t=3.2";
   WriteFile(dir + "/run.json", run.dump(2));
@@ -203,6 +208,13 @@ TEST_F(ReportTest, MeanSdRatioAndThesisColumnsInSummaryCsv) {
   EXPECT_NE(md.find("30.024 ± 3.539"), std::string::npos);
   EXPECT_NE(md.find("20.000 ± 10.000 (n=3)"), std::string::npos) << md;
   EXPECT_NE(r.out.find("1 duplicates counted once"), std::string::npos) << r.out;
+  // What the averaged runs cost and lost (seeds 1, 2, 3: 1, 2, 3 min and pucks; physics 1 of 4
+  // ms).
+  EXPECT_NE(md.find("| With HSI | 3 | 1.000 / 2.000 / 3.000 | 1.000 / 2.000 / 3.000 | 1.000 / "
+                    "2.000 / 3.000 | 0.000 / 0.000 / 0.000 | 1.000 / 1.000 / 1.000 | 0.250 / "
+                    "0.250 / 0.250 |"),
+            std::string::npos)
+      << md;
 
   std::string runs = ReadFile(root_ + "/rep/runs.csv");
   EXPECT_NE(runs.find("thesis_si/run_3,models/thesis_si.xml,si,7,failed,no,"), std::string::npos)
