@@ -183,8 +183,9 @@ class ScriptedOperator : public BeaconOperator {
     const BeaconState& s = beacons_[b];
     if (s.phase == Phase::kHold) return -1;
     const Pose2& me = view.beacons[b];
-    for (double beyond : {p_.sight, p_.keep_within}) {
-      if (beyond == p_.keep_within && !Leading(s.phase)) break;
+    for (int pass = 0; pass < 2; ++pass) {
+      if (pass == 1 && !Leading(s.phase)) break;
+      const double beyond = pass == 0 ? p_.sight : p_.keep_within;
       for (int r : s.followers) {
         if (Keeps(view, s, r) && Dist(view.robots[r], me) > beyond) return r;
       }
@@ -232,8 +233,10 @@ class ScriptedOperator : public BeaconOperator {
     switch (s.phase) {
       case Phase::kHold:
         // Beacon 1 and up linger at the nest with their subswarm while beacon 0's goes to the
-        // source (thesis 5.3.1.2), and set out when beacon 0 heads back.
-        if (beacons_[0].phase == Phase::kToNest || beacons_[0].phase == Phase::kAtNest) {
+        // source (thesis 5.3.1.2), and set out when beacon 0 heads back (and, unless
+        // share_source, no other beacon is on its way to or at the source).
+        if ((beacons_[0].phase == Phase::kToNest || beacons_[0].phase == Phase::kAtNest) &&
+            (p_.share_source || !view.source_present || !other_at_source())) {
           StartLeg(b, view.source_present ? Phase::kToSource : Phase::kHold, view.time);
         }
         break;
@@ -308,10 +311,9 @@ class ScriptedOperator : public BeaconOperator {
     }
     if (Steer(me, s.path[s.waypoint], &move)) {
       if (++s.waypoint >= s.path.size()) {
+        // The wait belongs to the leg: who was given up stays given up until the next one.
         s.phase = s.phase == Phase::kToSource ? Phase::kAtSource : Phase::kAtNest;
         s.phase_since = view.time;
-        s.herded.clear();
-        s.left_behind.clear();
       }
     }
     return move;

@@ -352,6 +352,13 @@ bool ReadSceneConfig(const mjModel* m, const std::string& scene_path, SceneConfi
   c.params_path = params_rel.empty() || params_rel[0] == '/'
                       ? params_rel
                       : Folder(scene_path) + "/" + params_rel;
+  if (c.rules.refill_ring_outer > c.rules.source_radius) {
+    std::ostringstream msg;
+    msg << "forager_refill_ring: outer radius " << c.rules.refill_ring_outer
+        << " m exceeds forager_source_radius " << c.rules.source_radius
+        << " m (a refill there would leave the supply zone at once)";
+    return fail(msg.str());
+  }
   if (c.rules.pucks_at_source > c.rules.pucks_total) {
     return fail("forager_pucks_at_source (" + std::to_string(c.rules.pucks_at_source) +
                 ") exceeds forager_pucks_total (" + std::to_string(c.rules.pucks_total) + ")");

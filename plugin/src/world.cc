@@ -405,9 +405,12 @@ WorldView World::View() const {
   for (size_t i = 0; i < config_.robots.size(); ++i) {
     v.robots.push_back(BodyPose(d_, config_.robots[i].body));
     v.robot_priorities.push_back(config_.robots[i].priorities);
+    // A puck in the gripper that is still in play: just picked (still `supply` within the
+    // source zone) or carried (`taken`); a deposited one pushed into it does not count.
     bool held = false;
     for (size_t p = 0; p < config_.pucks.size() && !held; ++p) {
-      held = puck_state_[p] == PuckState::kTaken && PuckInGripper(p, i);
+      held = (puck_state_[p] == PuckState::kTaken || puck_state_[p] == PuckState::kSupply) &&
+             PuckInGripper(p, i);
     }
     v.robot_has_puck.push_back(held);
   }

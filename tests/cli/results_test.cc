@@ -104,7 +104,7 @@ TEST(ResultsTest, EmptyOrUnusableOutIsBadInputForEveryCommandThatWrites) {
   const std::vector<std::vector<std::string>> commands = {
       {"run", kScene, "--max-time", "1", "--out"},
       {"batch", "--scene", kScene, "--runs", "1", "--max-time", "1", "--out"},
-      {"report", "results/thesis", "--out"},
+      {"report", "results/reproduction", "--out"},
       {"view", kScene, "--out"},
       {"render", kScene, "--robot", "0", "--out"},
       {"marker-texture", "--tag", "0", "--band", "255,255,0", "--out"},
@@ -386,7 +386,7 @@ TEST(ResultsTest, ReportRefusesToAverageRunsOfOtherSettingsOrProvenanceUnlessPoo
   const std::string root = MakeTempDir("results_mix");
   const json stay = {{"profile", "simbot"}, {"nest_clear_after_s", 0}};
   const json clear = {{"profile", "simbot"}, {"nest_clear_after_s", 5}};
-  // The same seeds in both folders, as results/thesis_stay and results/thesis_clear.
+  // The same seeds in both folders, as two batches that differ in one setting.
   for (int k = 0; k < 2; ++k) {
     MakeCompleteRun(root + "/stay/thesis_si/run_" + std::to_string(k), "si", k + 1, stay, 60);
     MakeCompleteRun(root + "/clear/thesis_si/run_" + std::to_string(k), "si", k + 1, clear, 26);

@@ -120,6 +120,8 @@ TEST(SceneConfigTest, SetReplacesAndAddsFieldsAndBadOnesAreNamed) {
        "scene.xml: --set forager_control_hz: expected one number > 0"},
       {{{"forager_profile", "roomba"}}, "scene.xml: --set forager_profile: expected 'simbot'"},
       {{{"forager_refill_ring", "0.4"}}, "--set forager_refill_ring: expected 2 numbers"},
+      {{{"forager_refill_ring", "0.1 0.9"}},
+       "forager_refill_ring: outer radius 0.9 m exceeds forager_source_radius 0.75 m"},
   };
   for (const Case& k : cases) {
     SceneConfig bad;

@@ -189,6 +189,23 @@ TEST_F(WorldRulesTest, RefillsTakeThePlacesOfTheFirstPucks) {
   EXPECT_EQ(world_->refills(), 9);
 }
 
+// The operator's view of who holds a puck: a puck just picked at the source is still `supply`
+// (within the supply zone) but it is in the gripper, so the robot holds one.
+TEST_F(WorldRulesTest, APuckJustPickedAtTheSourceIsHeld) {
+  StepTo(0.5);
+  const int p = First("supply");
+  ASSERT_GE(p, 0);
+  const WorldView v0 = world_->View();
+  const Pose2 at{v0.source_x + 0.3, v0.source_y, 0};  // facing +x, inside the supply zone
+  world_->PlaceRobot(0, at);
+  // Between the gripper's cuboids, its state unchanged (supply).
+  ASSERT_TRUE(sim_->MovePuck(world_->config().pucks[p].name, at.x + 0.09, at.y));
+  ASSERT_STREQ(world_->View().puck_states[p], "supply");
+  EXPECT_TRUE(world_->View().robot_has_puck[0]);
+  world_->PlaceRobot(0, Pose2{at.x, at.y + 0.5, 0});
+  EXPECT_FALSE(world_->View().robot_has_puck[0]);
+}
+
 // forager_refill_ring (set as `forager run --set` does): refills land at random free spots
 // between the two distances of the source marker, on every side of it, wall side included.
 TEST(WorldRulesRingTest, RingRefillsLandInTheRingOnEverySide) {
