@@ -321,6 +321,10 @@ void Batch::CheckResume() {
   const auto show = [](const ordered_json& v) {
     return v.is_null() ? std::string("not given") : v.dump();
   };
+  // An index written before --set existed had none.
+  if (!recorded.empty() && !recorded.contains("scene_set")) {
+    recorded["scene_set"] = ordered_json::object();
+  }
   for (const auto& [key, flag] : kFlags) {
     if (!recorded.contains(key)) continue;
     const ordered_json& was = recorded[key];
@@ -404,6 +408,16 @@ void Batch::LoadExisting() {
         refuse("with trajectory_s " + Number(t) + ", but --trajectory is " +
                Number(*a_.trajectory));
       }
+    }
+    {
+      // --set: the run's settings.scene_set ({} when it has none) must be this batch's.
+      ordered_json want = ordered_json::object(), had = ordered_json::object();
+      for (const auto& [key, value] : ParseSceneSet("--set", a_.set)) want[key] = value;
+      auto settings = run->find("settings");
+      if (settings != run->end() && settings->is_object() && settings->contains("scene_set")) {
+        had = (*settings)["scene_set"];
+      }
+      if (had != want) refuse("with --set " + had.dump() + ", but this batch has " + want.dump());
     }
     if (a_.max_time) {
       auto it = run->find("max_time_s");

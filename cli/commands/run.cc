@@ -124,7 +124,10 @@ void LoadFrom(RunArgs* a) {
   a->controller = Field(software, path, "controller_path", "string").get<std::string>();
   a->params = Field(settings, path, "params", "string").get<std::string>();
   auto set = settings.find("scene_set");
-  if (set != settings.end() && set->is_object()) {
+  if (set != settings.end() && !set->is_object()) {
+    throw BadInput("--from " + path + ": settings.scene_set: expected an object");
+  }
+  if (set != settings.end()) {
     for (const auto& [key, value] : set->items()) {
       if (!value.is_string())
         throw BadInput("--from " + path + ": settings.scene_set." + key + ": expected a string");

@@ -283,6 +283,20 @@ TEST(BatchTest, SceneSetReachesEveryRunAndAnotherOneIsRefusedOnResume) {
   r = Forager(args);
   EXPECT_EQ(r.exit_code, 2) << Describe(r);
   EXPECT_NE(r.err.find("this batch was made with --set"), std::string::npos) << r.err;
+  // An index from before --set (no scene_set) had none: a resume with one is refused too.
+  json index = ReadJsonFile(dir + "/batch.json");
+  index["settings"].erase("scene_set");
+  testing::WriteFile(dir + "/batch.json", index.dump(2));
+  r = Forager(args);
+  EXPECT_EQ(r.exit_code, 2) << Describe(r);
+  EXPECT_NE(r.err.find("this batch was made with --set {}"), std::string::npos) << r.err;
+  // Without any index, each complete run's own scene_set must match.
+  fs::remove(dir + "/batch.json");
+  r = Forager(args);
+  EXPECT_EQ(r.exit_code, 2) << Describe(r);
+  EXPECT_NE(r.err.find("complete run with --set {\"forager_control_hz\":\"20\""),
+            std::string::npos)
+      << r.err;
   // A malformed --set is refused before any run.
   r = Forager({"batch", "--scene", kScene, "--runs", "1", "--out", dir + "2", "--set", "hz"});
   EXPECT_EQ(r.exit_code, 2) << Describe(r);

@@ -289,7 +289,7 @@ TEST(ScriptedOperatorTest, DrivesOneBeaconAtATimeAndOneSubswarmUsesTheSource) {
   EXPECT_EQ(arena.both_at_source_ticks, 0);
   EXPECT_GE(arena.deposits, 12) << "both subswarms keep foraging";
 
-  // Patient: both beacons driven at once, and both subswarms at the source at times.
+  // Patient: both beacons driven at once at times.
   ToyArena patient(100);
   auto op2 = MakeScriptedOperator(Patient());
   patient.Run(op2.get(), 1200);
@@ -298,8 +298,8 @@ TEST(ScriptedOperatorTest, DrivesOneBeaconAtATimeAndOneSubswarmUsesTheSource) {
 }
 
 TEST(ScriptedOperatorTest, AFollowerThatNeverComesStallsOnlyThePatientOperator) {
-  // Robot 1 (beacon 0's) stays at the nest, 1.2 m from the beacon's first waypoint: within
-  // sight but lagging.
+  // Robot 1 (beacon 0's) never moves, 0.6 m behind the nest marker: beacon 0 leaves it
+  // behind, lagging and then lost.
   ToyArena arena(100);
   arena.frozen = {1};
   arena.v.robots[1] = {-2.6, -0.5, 0};
