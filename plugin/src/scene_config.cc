@@ -155,7 +155,11 @@ bool CustomFields(const mjModel* m, const std::map<std::string, std::string>& se
     out->push_back(std::move(f));
   }
   const std::vector<std::string>& known = KnownSceneKeys();
-  for (const auto& [key, value] : set) {
+  for (const auto& entry : set) {
+    // Named copies: a lambda below needs `key`, and C++17 lambdas cannot capture a structured
+    // binding (clang refuses it).
+    const std::string& key = entry.first;
+    const std::string& value = entry.second;
     CustomField f;
     f.key = key;
     f.text = IsTextSceneKey(key);
