@@ -9,8 +9,8 @@
 #include "command.h"
 #include "options.h"
 
-#ifdef FORAGER_HAVE_VIEWER
 #include "forager/install_paths.h"
+#ifdef FORAGER_HAVE_VIEWER
 #include "forager/viewer.h"
 #endif
 
