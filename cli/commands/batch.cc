@@ -444,18 +444,8 @@ void Batch::LoadExisting() {
         }
       }
       // Every file the run read (includes, parameters, operator file) must be unchanged.
-      auto files = prov->find("files");
-      if (files != prov->end() && files->is_array()) {
-        for (const auto& f : *files) {
-          if (!f.is_object() || !f.contains("path") || !f["path"].is_string()) continue;
-          std::string file = f["path"], recorded = f.value("sha256", ""), now, error;
-          if (!Sha256File(file, &now, &error)) now = "unreadable";
-          if (now != recorded) {
-            refuse("whose " + f.value("role", "file") + " " + file + " has changed since (sha256 " +
-                   recorded.substr(0, 12) + "... then, " + now.substr(0, 12) + "... now)");
-          }
-        }
-      }
+      const std::vector<std::string> changed = ChangedProvenanceFiles(*prov);
+      if (!changed.empty()) refuse("whose " + changed.front());
     }
     r.status = "complete";
     r.skipped = true;

@@ -148,18 +148,8 @@ void LoadFrom(RunArgs* a) {
       differences.push_back("it was made at commit " + commit + ", this forager is built from " +
                             BuildGitCommit());
     }
-    auto files = prov->find("files");
-    if (files != prov->end() && files->is_array()) {
-      for (const auto& f : *files) {
-        if (!f.is_object() || !f.contains("path") || !f["path"].is_string()) continue;
-        std::string file = f["path"], recorded = f.value("sha256", ""), now, error;
-        if (!Sha256File(file, &now, &error)) now = "unreadable";
-        if (now != recorded) {
-          differences.push_back("its " + f.value("role", "file") + " " + file +
-                                " has changed (sha256 " + recorded.substr(0, 12) +
-                                "... recorded, " + now.substr(0, 12) + "... now)");
-        }
-      }
+    for (const std::string& changed : ChangedProvenanceFiles(*prov)) {
+      differences.push_back("its " + changed);
     }
   }
   if (differences.empty()) return;
