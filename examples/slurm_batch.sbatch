@@ -27,8 +27,8 @@
 # directories or copied from different clusters; a run found twice is counted once.)
 #
 # Each task runs JOBS runs at a time (default: the CPUs Slurm gave it); every run renders with
-# llvmpipe on one thread (LP_NUM_THREADS=1, set by forager batch), or on the node's GPU through
-# EGL when there is one.
+# llvmpipe in the run's own thread (LP_NUM_THREADS=0, set by forager batch), or on the node's
+# GPU through EGL when there is one.
 #
 #SBATCH --job-name=forager-sweep
 #SBATCH --cpus-per-task=2

@@ -16,11 +16,13 @@
 //
 // Seeds: see batch_plan.h (a run's seed depends on --seed, the scene's stem and the run index).
 //
-// Threads: N processes share the machine's cores, so each child gets LP_NUM_THREADS=1
-// (llvmpipe's render threads), OMP_NUM_THREADS=1, OPENCV_FOR_THREADS_NUM=1 (OpenCV's
-// parallel_for), OPENBLAS_NUM_THREADS=1 and MKL_NUM_THREADS=1, unless the variable is already
-// set in the batch's environment (then the user's value is passed on). --jobs should not exceed
-// the number of cores.
+// Threads: N processes share the machine's cores, so each child runs in one thread:
+// LP_NUM_THREADS=0 (llvmpipe rasterises in the calling thread, the renderer's own default; 1
+// would start one rasteriser thread beside it), OMP_NUM_THREADS=1, OPENCV_FOR_THREADS_NUM=1
+// (OpenCV's parallel_for), OPENBLAS_NUM_THREADS=1 and MKL_NUM_THREADS=1, unless the variable is
+// already set in the batch's environment (then the user's value is passed on). Each run.json
+// records the values its run saw (provenance.environment). --jobs should not exceed the number
+// of cores.
 //
 // Exit code: 0 every run of this batch (or shard) complete; 3 some incomplete (--max-time), none
 // failed; 1 some failed or timed out; 2 bad input (options, or a scene `forager run` refused);
@@ -47,6 +49,7 @@
 #include <optional>
 #include <set>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "batch_plan.h"
@@ -66,9 +69,10 @@ using ordered_json = nlohmann::ordered_json;
 
 constexpr double kStopGraceS = 15;  // after SIGTERM to the children, SIGKILL
 constexpr size_t kErrorTailBytes = 2000;
-constexpr const char* kThreadVars[] = {"LP_NUM_THREADS", "OMP_NUM_THREADS",
-                                       "OPENCV_FOR_THREADS_NUM", "OPENBLAS_NUM_THREADS",
-                                       "MKL_NUM_THREADS"};
+// Each child's thread variables, unless the batch's environment sets them.
+constexpr std::pair<const char*, const char*> kThreadVars[] = {
+    {"LP_NUM_THREADS", "0"},         {"OMP_NUM_THREADS", "1"}, {"OPENCV_FOR_THREADS_NUM", "1"},
+    {"OPENBLAS_NUM_THREADS", "1"}, {"MKL_NUM_THREADS", "1"}};
 
 volatile sig_atomic_t g_signal = 0;
 void OnSignal(int signo) { g_signal = signo; }
@@ -744,8 +748,8 @@ int Batch::Run() {
   LoadExisting();
 
   for (char** e = environ; *e != nullptr; ++e) env_.emplace_back(*e);
-  for (const char* var : kThreadVars) {
-    if (std::getenv(var) == nullptr) env_.push_back(std::string(var) + "=1");
+  for (const auto& [var, value] : kThreadVars) {
+    if (std::getenv(var) == nullptr) env_.push_back(std::string(var) + "=" + value);
   }
 
   tty_ = isatty(STDERR_FILENO) == 1;

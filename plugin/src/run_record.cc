@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -295,6 +296,15 @@ ordered_json ProvenanceJson(const World& w, const RunSpec& spec) {
   p["git_dirty"] = DirtyValue(BuildGitDirty());
   p["mujoco_version"] = mj_versionString();
   p["gl_renderer"] = w.renderer_description();
+  // The variables that choose how the process renders and how many threads it runs, as the run
+  // saw them after the renderer set its defaults (null: unset).
+  ordered_json env = ordered_json::object();
+  for (const char* var : {"EGL_PLATFORM", "LP_NUM_THREADS", "GALLIUM_DRIVER",
+                          "MESA_SHADER_CACHE_DISABLE", "OMP_NUM_THREADS", "OPENCV_FOR_THREADS_NUM"}) {
+    const char* value = std::getenv(var);
+    env[var] = value != nullptr ? ordered_json(value) : ordered_json(nullptr);
+  }
+  p["environment"] = env;
   ordered_json files = ordered_json::array();
   for (const SceneFile& f : SceneFiles(spec.scene)) files.push_back(FileEntry(f.role, f.path));
   files.push_back(FileEntry("params", w.config().params_path));

@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdlib>
 #include <filesystem>
 #include <map>
 #include <nlohmann/json.hpp>
@@ -152,6 +153,31 @@ std::string Describe(const ProcessResult& r) {
 // Content of a complete run's run.json: a rerun rewrites it with another wall time.
 std::string RunJson(const std::string& batch, int k) {
   return ReadFile(batch + "/single_forager/run_" + std::to_string(k) + "/run.json");
+}
+
+// Each run renders in its own thread only: llvmpipe rasterises in the calling thread
+// (LP_NUM_THREADS=0, not a rasteriser thread beside it), one OpenCV thread; a value the batch's
+// environment sets is passed on. The run's run.json records what it saw.
+TEST(BatchTest, EachRunGetsOneThreadUnlessTheEnvironmentSaysOtherwise) {
+  const auto expect_env = [](const std::string& dir, const char* var, const std::string& want) {
+    json rj = ReadJsonFile(dir + "/single_forager/run_0/run.json");
+    ASSERT_TRUE(rj["provenance"]["environment"].contains(var)) << rj["provenance"].dump(1);
+    EXPECT_EQ(rj["provenance"]["environment"][var], want) << var;
+  };
+  const char* outer_lp = std::getenv("LP_NUM_THREADS");
+  const char* outer_cv = std::getenv("OPENCV_FOR_THREADS_NUM");
+  std::string dir = MakeTempDir("batch_threads") + "/b";
+  ProcessResult r = Forager(BatchArgs(dir, 1, 1));
+  ASSERT_EQ(r.exit_code, 0) << Describe(r);
+  expect_env(dir, "LP_NUM_THREADS", outer_lp != nullptr ? outer_lp : "0");
+  expect_env(dir, "OPENCV_FOR_THREADS_NUM", outer_cv != nullptr ? outer_cv : "1");
+
+  dir = MakeTempDir("batch_threads_set") + "/b";
+  std::vector<std::string> argv = {ForagerExe()};
+  for (const auto& a : BatchArgs(dir, 1, 1)) argv.push_back(a);
+  r = RunProcess(argv, 280, {"LP_NUM_THREADS=2"});
+  ASSERT_EQ(r.exit_code, 0) << Describe(r);
+  expect_env(dir, "LP_NUM_THREADS", "2");
 }
 
 TEST(BatchTest, TinyBatchCompletesThenResumesSkippingCompleteRuns) {
@@ -324,9 +350,12 @@ TEST(BatchTest, MaxTimeRunIsIncompleteAndReportListsItWithoutAveraging) {
 }
 
 TEST(BatchTest, TimedOutRunIsRecordedAsFailedWithItsStderrAndTheBatchGoesOn) {
+  // The thesis scene's 30 pucks take minutes of wall time, far beyond the 0.5 s allowed (the
+  // single-forager scene can finish within it).
   std::string dir = MakeTempDir("batch_timeout") + "/b";
-  auto args = BatchArgs(dir, 2, 2);
-  args.insert(args.end(), {"--timeout", "0.5"});
+  std::vector<std::string> args = {"batch",  "--scene", "models/thesis_si.xml", "--runs", "2",
+                                   "--jobs", "2",       "--seed",               "11",     "--out",
+                                   dir,      "--timeout", "0.5"};
   ProcessResult r = Forager(args);
   ASSERT_EQ(r.exit_code, 1) << Describe(r);
   json bj = ReadJsonFile(dir + "/batch.json");
