@@ -248,6 +248,10 @@ ViewerStatus Viewer::Setup(std::string* error) {
         std::printf(" beacon%zu %.6f %.6f %.6f", b, v.beacons[b].x, v.beacons[b].y,
                     v.beacons[b].heading);
       }
+      for (size_t r = 0; r < v.robots.size(); ++r) {
+        std::printf(" robot%zu %.6f %.6f %.6f", r, v.robots[r].x, v.robots[r].y,
+                    v.robots[r].heading);
+      }
       std::printf("\n");
       std::fflush(stdout);
     });

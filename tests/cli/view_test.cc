@@ -13,6 +13,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <condition_variable>
@@ -260,7 +261,7 @@ class XvfbCleanup : public ::testing::Environment {
 };
 const auto* const kXvfbCleanup = ::testing::AddGlobalTestEnvironment(new XvfbCleanup);
 
-// One parsed `--trace` tick line: "tick T beacon0 x y h beacon1 x y h".
+// One parsed `--trace` tick line: "tick T beacon0 x y h beacon1 x y h robot0 x y h ...".
 struct Tick {
   double t = -1;
   std::string t_text;
@@ -268,6 +269,7 @@ struct Tick {
     double x = 0, y = 0, h = 0;
   };
   std::vector<Pose> beacons;
+  std::vector<Pose> robots;
 };
 
 bool ParseTick(const std::string& line, Tick* tick) {
@@ -276,10 +278,23 @@ bool ParseTick(const std::string& line, Tick* tick) {
   ss >> tick->t_text;
   tick->t = std::stod(tick->t_text);
   tick->beacons.clear();
+  tick->robots.clear();
   std::string name;
   Tick::Pose p;
-  while (ss >> name >> p.x >> p.y >> p.h) tick->beacons.push_back(p);
+  while (ss >> name >> p.x >> p.y >> p.h) {
+    (name.rfind("robot", 0) == 0 ? tick->robots : tick->beacons).push_back(p);
+  }
   return true;
+}
+
+// The nearest robot's distance from `beacon`, at either end of an interval.
+double NearestRobot(const Tick& a, const Tick& b, int beacon) {
+  double d = 1e9;
+  for (const Tick* k : {&a, &b}) {
+    const Tick::Pose& q = k->beacons[static_cast<size_t>(beacon)];
+    for (const Tick::Pose& r : k->robots) d = std::min(d, std::hypot(r.x - q.x, r.y - q.y));
+  }
+  return d;
 }
 
 double WrapAngle(double a) { return std::atan2(std::sin(a), std::cos(a)); }
@@ -371,15 +386,16 @@ class ViewTest : public ::testing::Test {
   // `live_out`'s, byte for byte.
   void ExpectReplayIdentical(const std::string& scene, const std::string& seed,
                              const std::string& ops, const std::string& live_out,
-                             const std::string& out) {
+                             const std::string& out, const std::string& approach = "") {
     nlohmann::json run = nlohmann::json::parse(ReadFile(live_out + "/run.json"));
     double end = run["sim_time_s"].get<double>();
     char end_text[64];
     std::snprintf(end_text, sizeof(end_text), "%.17g", end);
-    ProcessResult r =
-        RunProcess({ForagerExe(), "run", scene, "--seed", seed, "--operator", "timeline:" + ops,
-                    "--max-time", end_text, "--out", out, "--quiet"},
-                   300, {"EGL_PLATFORM=surfaceless"});
+    std::vector<std::string> argv = {
+        ForagerExe(),      "run",        scene,    "--seed", seed, "--operator",
+        "timeline:" + ops, "--max-time", end_text, "--out",  out,  "--quiet"};
+    if (!approach.empty()) argv.insert(argv.end(), {"--approach", approach});
+    ProcessResult r = RunProcess(argv, 300, {"EGL_PLATFORM=surfaceless"});
     ASSERT_TRUE(r.exit_code == 0 || r.exit_code == 3) << r.exit_code << "\n" << r.err;
     std::string live = ReadFile(live_out + "/events.csv");
     std::string replay = ReadFile(out + "/events.csv");
@@ -397,10 +413,10 @@ class ViewTest : public ::testing::Test {
 TEST_F(ViewTest, EachKeyMovesItsBeaconAndTheRecordingReplays) {
   const std::string title = "forager-view-test-keys";
   const std::string scene = "models/testing/split.xml";
-  Child v(
-      ViewArgs({scene, "--seed", "5", "--trace", "--speed", "0", "--record", dir_ + "/ops.csv",
-                "--out", dir_ + "/live", "--title", title, "--width", "800", "--height", "600"}),
-      env_);
+  Child v(ViewArgs({scene, "--seed", "5", "--approach", "si", "--trace", "--speed", "0", "--record",
+                    dir_ + "/ops.csv", "--out", dir_ + "/live", "--title", title, "--width", "800",
+                    "--height", "600"}),
+          env_);
   size_t cursor = 0;
   ASSERT_GE(WaitTick(&v, 0, &cursor, 120).t, 0) << v.Err();
   std::string window = FocusWindow(title);
@@ -415,20 +431,35 @@ TEST_F(ViewTest, EachKeyMovesItsBeaconAndTheRecordingReplays) {
                         {'d', 0, "right"},     {'q', 0, "stop"},      {'i', 1, "forwards"},
                         {'k', 1, "backwards"}, {'j', 1, "left"},      {'l', 1, "right"},
                         {'o', 1, "stop"}};
+  // The robots must not touch the beacons: following them (HSI), split.xml's robots reach
+  // theirs in about 8 s and then circle it at 0.16-0.23 m, bumping it. So the swarm runs SI
+  // (the beacons are in the arena and the keys drive them, the robots ignore them), and a key's
+  // move is judged over a second in which no robot came within kClear of either beacon; a key
+  // whose second was not clear (a wandering robot passing) is pressed again.
+  constexpr double kClear = 0.3;  // m between centres: beacon and robot radii plus 0.1 m
+  constexpr int kTries = 6;
   for (const Case& c : cases) {
     SCOPED_TRACE(std::string("key ") + c.key + " (beacon " + std::to_string(c.beacon + 1) + " " +
                  c.move + ")");
-    std::string t_text = SendKey(&v, window, c.key, &cursor);
-    ASSERT_FALSE(t_text.empty()) << "the viewer never applied the key\n" << v.Err();
-    double t = std::stod(t_text);
     bool stop = std::string(c.move) == "stop";
-    // A stop is measured once the beacon has come to rest.
-    Tick a = stop ? WaitTick(&v, t + 0.3, &cursor) : TickAt(&v, t_text);
-    Tick b = WaitTick(&v, a.t + 1.0, &cursor);
-    ASSERT_GE(a.t, 0);
-    ASSERT_GE(b.t, 0) << v.Err();
-    ASSERT_EQ(a.beacons.size(), 2u);
-    ASSERT_EQ(b.beacons.size(), 2u);
+    Tick a, b;
+    double clear = 0;
+    for (int attempt = 0; attempt < kTries; ++attempt) {
+      std::string t_text = SendKey(&v, window, c.key, &cursor);
+      ASSERT_FALSE(t_text.empty()) << "the viewer never applied the key\n" << v.Err();
+      double t = std::stod(t_text);
+      // A stop is measured once the beacon has come to rest.
+      a = stop ? WaitTick(&v, t + 0.3, &cursor) : TickAt(&v, t_text);
+      b = WaitTick(&v, a.t + 1.0, &cursor);
+      ASSERT_GE(a.t, 0);
+      ASSERT_GE(b.t, 0) << v.Err();
+      ASSERT_EQ(a.beacons.size(), 2u);
+      ASSERT_EQ(b.beacons.size(), 2u);
+      ASSERT_EQ(a.robots.size(), 2u);
+      clear = std::min(NearestRobot(a, b, 0), NearestRobot(a, b, 1));
+      if (clear >= kClear) break;
+    }
+    ASSERT_GE(clear, kClear) << "a robot stayed by a beacon through " << kTries << " presses";
     const Tick::Pose& p0 = a.beacons[c.beacon];
     const Tick::Pose& p1 = b.beacons[c.beacon];
     double dx = p1.x - p0.x, dy = p1.y - p0.y;
@@ -440,8 +471,7 @@ TEST_F(ViewTest, EachKeyMovesItsBeaconAndTheRecordingReplays) {
                         std::to_string(p1.x) + ", " + std::to_string(p1.y) + ", " +
                         std::to_string(p1.h) + ") at t=" + std::to_string(b.t);
     std::string move = c.move;
-    // Straight on, give or take the bump of a robot wandering round its beacon (split.xml's
-    // robots reach theirs in about 15 s): a turn under 20 degrees.
+    // Straight on: a turn under 20 degrees.
     if (move == "forwards") {
       EXPECT_GT(along, 0.08) << where;
       EXPECT_LT(std::fabs(turn), 0.35) << where;
@@ -488,7 +518,7 @@ TEST_F(ViewTest, EachKeyMovesItsBeaconAndTheRecordingReplays) {
   EXPECT_GE(presses, 10);
   EXPECT_GE(releases, 10);
 
-  ExpectReplayIdentical(scene, "5", dir_ + "/ops.csv", dir_ + "/live", dir_ + "/replay");
+  ExpectReplayIdentical(scene, "5", dir_ + "/ops.csv", dir_ + "/live", dir_ + "/replay", "si");
 }
 
 // A session on the thesis arena with the scripted operator under the keyboard, ending itself at
@@ -545,14 +575,13 @@ TEST_F(ViewTest, ScriptedAndKeyboardSessionReplaysToTheSameEvents) {
 // seed, same operator, same end time, byte-identical event logs.
 TEST_F(ViewTest, ScriptedViewEqualsTheHeadlessRun) {
   const std::string scene = "models/thesis_hsi.xml";
-  Child v(ViewArgs({scene, "--seed", "7", "--operator", "scripted", "--speed", "0",
-                    "--max-time", "20", "--exit-at-end", "--out", dir_ + "/live", "--title",
+  Child v(ViewArgs({scene, "--seed", "7", "--operator", "scripted", "--speed", "0", "--max-time",
+                    "20", "--exit-at-end", "--out", dir_ + "/live", "--title",
                     "forager-view-test-equal", "--width", "320", "--height", "240"}),
           env_);
   ASSERT_EQ(v.Wait(300), 0) << v.Err();
-  ProcessResult r = RunProcess({ForagerExe(), "run", scene, "--seed", "7", "--operator",
-                                "scripted", "--max-time", "20", "--out", dir_ + "/headless",
-                                "--quiet"},
+  ProcessResult r = RunProcess({ForagerExe(), "run", scene, "--seed", "7", "--operator", "scripted",
+                                "--max-time", "20", "--out", dir_ + "/headless", "--quiet"},
                                300, {"EGL_PLATFORM=surfaceless"});
   ASSERT_TRUE(r.exit_code == 0 || r.exit_code == 3) << r.exit_code << "\n" << r.err;
   const std::string live = ReadFile(dir_ + "/live/events.csv");
@@ -572,9 +601,8 @@ TEST_F(ViewTest, ScriptedViewEqualsTheHeadlessRun) {
 // metrics.json, and `forager report` averages it.
 TEST_F(ViewTest, FinishedViewerRunIsACompleteResultThatReportCounts) {
   Child v(ViewArgs({"models/testing/single_forager.xml", "--seed", "5", "--speed", "0",
-                    "--max-time", "300", "--exit-at-end", "--out", dir_ + "/live/run_0",
-                    "--title", "forager-view-test-complete", "--width", "320", "--height",
-                    "240"}),
+                    "--max-time", "300", "--exit-at-end", "--out", dir_ + "/live/run_0", "--title",
+                    "forager-view-test-complete", "--width", "320", "--height", "240"}),
           env_);
   ASSERT_EQ(v.Wait(300), 0) << v.Err();
   nlohmann::json run = nlohmann::json::parse(ReadFile(dir_ + "/live/run_0/run.json"));
@@ -583,8 +611,8 @@ TEST_F(ViewTest, FinishedViewerRunIsACompleteResultThatReportCounts) {
   EXPECT_TRUE(run.contains("provenance"));
   EXPECT_NE(ReadFile(dir_ + "/live/run_0/metrics.json").find("total_time_min"), std::string::npos);
   EXPECT_FALSE(std::filesystem::exists(dir_ + "/live/run_0/.partial"));
-  ProcessResult r = RunProcess({ForagerExe(), "report", dir_ + "/live", "--out", dir_ + "/rep"},
-                               120);
+  ProcessResult r =
+      RunProcess({ForagerExe(), "report", dir_ + "/live", "--out", dir_ + "/rep"}, 120);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("si: 1 complete of 1"), std::string::npos) << r.out;
 }
