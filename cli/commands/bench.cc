@@ -19,7 +19,6 @@
 // copies of the scene's first camera robot into a temporary copy of the scene, on a grid of
 // free floor cells, so that cost growth with the swarm can be measured (e.g. 6, 20, 60).
 #include <mujoco/mujoco.h>
-
 #include <time.h>
 
 #include <algorithm>
@@ -36,12 +35,12 @@
 
 #include "command.h"
 #include "files.h"
-#include "forager/marker_sweep.h"
 #include "forager/install_paths.h"
+#include "forager/marker_sweep.h"
 #include "forager/mujoco_util.h"
-#include "forager/scene_config.h"
 #include "forager/operator.h"
 #include "forager/params.h"
+#include "forager/scene_config.h"
 #include "forager/spherical_renderer.h"
 #include "forager/vision.h"
 #include "forager/world.h"
@@ -166,7 +165,8 @@ std::string AddRobots(const std::string& xml, const mjModel* m, const mjData* d,
   const int first = static_cast<int>(c.robots.size());
   for (int k = 0; k < extra; ++k) {
     const std::string name = prefix + std::to_string(first + k);
-    std::string copy = std::regex_replace(block, std::regex("\"" + proto + "\""), "\"" + name + "\"");
+    std::string copy =
+        std::regex_replace(block, std::regex("\"" + proto + "\""), "\"" + name + "\"");
     copy = std::regex_replace(copy, std::regex("\"" + proto + "_"), "\"" + name + "_");
     // New position in the opening tag, heading as the prototype's (the planar joints' slide axes
     // are written in the body's frame); the x and y slides' refs follow, so that qpos stays the
@@ -226,9 +226,9 @@ BenchScene Prepare(const BenchArgs& a) {
   b.steps_per_tick = std::max(1, static_cast<int>(std::lround(tick / b.m->opt.timestep)));
   std::ostringstream desc;
   desc << a.scene << ": " << b.robots.size() << " camera robots"
-       << (want > have ? " (" + std::to_string(want - have) + " added)" : "") << ", "
-       << b.m->ngeom << " geoms, " << b.config.control_hz << " Hz control, "
-       << b.steps_per_tick << " physics steps a tick";
+       << (want > have ? " (" + std::to_string(want - have) + " added)" : "") << ", " << b.m->ngeom
+       << " geoms, " << b.config.control_hz << " Hz control, " << b.steps_per_tick
+       << " physics steps a tick";
   b.description = desc.str();
   return b;
 }
@@ -349,15 +349,23 @@ int BenchCameraInto(const BenchArgs& a, BenchScene& b, CameraSummary* summary) {
   }
   std::printf("; %s %d x %d px; far %.2f m; round geoms %d slices x %d stacks\n",
               fast->layered() ? "faces in texture-array layers, read back as" : "atlas",
-              fast->atlas_width(), fast->atlas_height(), cam.far, cam.mesh_slices,
-              cam.mesh_stacks);
-  std::printf("%d ticks (%.1f s simulated) after 3 warm-up ticks; ms per tick, whole swarm, wall\n"
-              "time except cpu (process CPU time in the renderer, all threads)\n\n",
-              ticks, ticks / b.config.control_hz);
+              fast->atlas_width(), fast->atlas_height(), cam.far, cam.mesh_slices, cam.mesh_stacks);
+  std::printf(
+      "%d ticks (%.1f s simulated) after 3 warm-up ticks; ms per tick, whole swarm, wall\n"
+      "time except cpu (process CPU time in the renderer, all threads)\n\n",
+      ticks, ticks / b.config.control_hz);
 
   const Totals ft = RunCamera(b, *fast, b.m.get(), ticks);
   const RenderTiming f = ft.Mean();
   fast.reset();
+  // The same faces with nothing drawn in them: the fixed cost of a render pass, against which
+  // fewer passes (fewer or larger faces) or fewer draws (fewer geoms) can be weighed.
+  CameraConfig empty_cam = cam;
+  empty_cam.draw_geoms = false;
+  auto empty = SphericalRenderer::Create(b.m.get(), b.robots, empty_cam, &error);
+  if (!empty) throw BadInput(a.scene + ": camera without geoms: " + error);
+  const RenderTiming e = RunCamera(b, *empty, b.m.get(), ticks).Mean();
+  empty.reset();
   if (summary) {
     summary->robots = static_cast<int>(b.robots.size());
     summary->mean = f;
@@ -387,8 +395,8 @@ int BenchCameraInto(const BenchArgs& a, BenchScene& b, CameraSummary* summary) {
   }
 
   const int n = static_cast<int>(b.robots.size());
-  std::printf("  %-10s %8s %8s %9s %9s %9s %10s %8s %7s %8s\n", "", "scene", "faces",
-              "readback", "resample", "total", "per robot", "cpu", "faces", "geoms/f");
+  std::printf("  %-10s %8s %8s %9s %9s %9s %10s %8s %7s %8s\n", "", "scene", "faces", "readback",
+              "resample", "total", "per robot", "cpu", "faces", "geoms/f");
   PrintRow("optimised", ft, n);
   if (!a.no_baseline) PrintRow("baseline", bt, n);
   std::printf("\n");
@@ -397,6 +405,12 @@ int BenchCameraInto(const BenchArgs& a, BenchScene& b, CameraSummary* summary) {
   std::printf("geoms in the scene: %d; physics %.3f ms per tick\n", f.geoms_in_scene, physics);
   std::printf("optimised: readback + resampling = %.1f %% of the face renders\n",
               100 * (f.readback_ms + f.resample_ms) / std::max(1e-9, f.render_ms));
+  const int faces = std::max(1, f.faces);
+  std::printf(
+      "face renders: %.4f ms a face, of which %.4f ms (%.0f %%) a pass with nothing drawn, "
+      "%.2f us a geom drawn beyond it\n",
+      f.render_ms / faces, e.render_ms / faces, 100 * e.render_ms / std::max(1e-9, f.render_ms),
+      1000 * (f.render_ms - e.render_ms) / std::max(1, f.geoms_drawn));
   std::printf("real-time factor at %.0f Hz: cameras alone %.1fx, cameras + physics %.1fx\n",
               b.config.control_hz, tick_ms / f.total_ms(), tick_ms / (f.total_ms() + physics));
   if (!a.no_baseline) {
@@ -419,12 +433,12 @@ int BenchMarkers(const BenchArgs& a, BenchScene& b) {
   if (!SweepMarkers(b.m.get(), b.config, o, &sightings, &error)) {
     throw BadInput(a.scene + ": " + error);
   }
-  std::printf("%s: markers detected by %s's camera and vision (share of %d poses: %zu "
-              "directions x %zu marker turns x %zu distance offsets) at each distance from its "
-              "eye\n",
-              a.scene.c_str(), b.config.robots[0].name.c_str(),
-              sightings.empty() ? 0 : sightings[0].poses, o.bearings_deg.size(),
-              o.marker_turns_deg.size(), o.distance_offsets.size());
+  std::printf(
+      "%s: markers detected by %s's camera and vision (share of %d poses: %zu "
+      "directions x %zu marker turns x %zu distance offsets) at each distance from its "
+      "eye\n",
+      a.scene.c_str(), b.config.robots[0].name.c_str(), sightings.empty() ? 0 : sightings[0].poses,
+      o.bearings_deg.size(), o.marker_turns_deg.size(), o.distance_offsets.size());
   std::printf("  %-10s %-8s", "marker", "colour");
   for (double dist : o.distances) std::printf(" %5.2fm", dist);
   std::printf("\n");
@@ -550,21 +564,24 @@ int BenchLoop(const BenchArgs& a, BenchScene& b) {
     const double render = (t.scene_update_ms + t.render_ms + t.readback_ms + t.resample_ms) / n;
     const double controllers = t.controller_ms / n;
     const double rest = t.physics_ms / n + controllers + (t.rules_ms + t.logging_ms) / n;
-    std::printf("full loop, %zu camera robots, %zu beacons, %d pucks in a pile at the nest "
-                "(%d counted deposited), %.0f s simulated at %.0f Hz (%d physics steps per "
-                "tick)\n",
-                b.config.robots.size(), b.config.beacons.size(), pile, r.deposited, a.seconds,
-                b.config.control_hz, t.physics_steps / std::max(1, t.ticks));
-    std::printf("  ms per tick: physics %.2f | scene update %.3f | renders %.2f | readback %.2f | "
-                "resample %.2f | vision %.2f | behaviour %.2f | rules %.3f | logging %.3f\n",
-                t.physics_ms / n, t.scene_update_ms / n, t.render_ms / n, t.readback_ms / n,
-                t.resample_ms / n, r.vision_ms, std::max(0.0, controllers - r.vision_ms),
-                t.rules_ms / n, t.logging_ms / n);
+    std::printf(
+        "full loop, %zu camera robots, %zu beacons, %d pucks in a pile at the nest "
+        "(%d counted deposited), %.0f s simulated at %.0f Hz (%d physics steps per "
+        "tick)\n",
+        b.config.robots.size(), b.config.beacons.size(), pile, r.deposited, a.seconds,
+        b.config.control_hz, t.physics_steps / std::max(1, t.ticks));
+    std::printf(
+        "  ms per tick: physics %.2f | scene update %.3f | renders %.2f | readback %.2f | "
+        "resample %.2f | vision %.2f | behaviour %.2f | rules %.3f | logging %.3f\n",
+        t.physics_ms / n, t.scene_update_ms / n, t.render_ms / n, t.readback_ms / n,
+        t.resample_ms / n, r.vision_ms, std::max(0.0, controllers - r.vision_ms), t.rules_ms / n,
+        t.logging_ms / n);
     const double total = rest + render;
-    std::printf("  physics: %.1f %% of the tick; everything but rendering / rendering: %.2f (%.0f "
-                "%% of the tick is not rendering)\n",
-                100 * t.physics_ms / n / std::max(total, 1e-9), rest / std::max(render, 1e-9),
-                100 * rest / std::max(total, 1e-9));
+    std::printf(
+        "  physics: %.1f %% of the tick; everything but rendering / rendering: %.2f (%.0f "
+        "%% of the tick is not rendering)\n",
+        100 * t.physics_ms / n / std::max(total, 1e-9), rest / std::max(render, 1e-9),
+        100 * rest / std::max(total, 1e-9));
     std::printf("  real-time factor %.1fx wall, %.1fx CPU (%.2f ms wall, %.2f ms CPU per tick)\n",
                 a.seconds * 1e3 / r.wall_ms, a.seconds * 1e3 / r.cpu_ms, r.wall_ms / n,
                 r.cpu_ms / n);
@@ -588,9 +605,8 @@ int BenchLoop(const BenchArgs& a, BenchScene& b) {
 
 using Mode = std::function<int(const BenchArgs&, BenchScene&)>;
 const std::map<std::string, Mode>& Modes() {
-  static const std::map<std::string, Mode> modes = {{"camera", BenchCamera},
-                                                    {"markers", BenchMarkers},
-                                                    {"loop", BenchLoop}};
+  static const std::map<std::string, Mode> modes = {
+      {"camera", BenchCamera}, {"markers", BenchMarkers}, {"loop", BenchLoop}};
   return modes;
 }
 
@@ -628,8 +644,9 @@ int Bench(const BenchArgs& a) {
     rows.push_back(row);
     std::printf("\n");
   }
-  std::printf("cost with the swarm's size (ms per tick, wall: face renders + readback + "
-              "resample + scene update):\n");
+  std::printf(
+      "cost with the swarm's size (ms per tick, wall: face renders + readback + "
+      "resample + scene update):\n");
   std::printf("  %7s %9s %10s %9s %15s %14s\n", "robots", "total", "per robot", "geoms/f",
               "per robot vs first", "us per geom");
   const double first = rows[0].mean.total_ms() / std::max(1, rows[0].robots);

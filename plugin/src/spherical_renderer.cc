@@ -681,7 +681,7 @@ bool SphericalRenderer::Render(const mjModel* m, mjData* d, std::string* error) 
       const int count =
           SelectGeoms(k, eye, rot, w, may_skip_ground && horizontal, &frustum_far, &ground_z);
       scn_.geoms = face_geoms_.data();
-      scn_.ngeom = count;
+      scn_.ngeom = config_.draw_geoms ? count : 0;
       timing_.geoms_drawn += count;
       const mjvGLCamera cam = FaceCamera(eye, rot, w, frustum_far);
       scn_.camera[0] = cam;

@@ -24,8 +24,8 @@ testing::ProcessResult Forager(const std::vector<std::string>& args, double time
 
 TEST(RenderToolTest, WritesTheImageAndTheFaceAtlas) {
   const std::string dir = testing::MakeTempDir("render_tool");
-  auto r = Forager({"render", kScene, "--robot", "0", "--time", "0.2", "--out",
-                    dir + "/view.png", "--faces"});
+  auto r = Forager(
+      {"render", kScene, "--robot", "0", "--time", "0.2", "--out", dir + "/view.png", "--faces"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const cv::Mat view = cv::imread(dir + "/view.png", cv::IMREAD_COLOR);
   ASSERT_FALSE(view.empty()) << r.out;
@@ -56,8 +56,9 @@ TEST(RenderToolTest, UnknownRobotIsBadInput) {
 TEST(BenchToolTest, CameraModePrintsTheSplitBaselineAndRatio) {
   auto r = Forager({"bench", kScene, "--seconds", "0.3", "--robots", "3"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  for (const char* want : {"3 camera robots (2 added)", "optimised", "baseline", "readback",
-                           "resample", "speed-up over the baseline", "real-time factor"}) {
+  for (const char* want :
+       {"3 camera robots (2 added)", "optimised", "baseline", "readback", "resample",
+        "speed-up over the baseline", "real-time factor", "a pass with nothing drawn"}) {
     EXPECT_NE(r.out.find(want), std::string::npos) << want << "\n" << r.out;
   }
 }

@@ -8,10 +8,12 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <set>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -62,7 +64,8 @@ std::string Scene(double yaw_deg, double half = 0.05, const std::string& extra =
       <geom name="target" type="box" size=")"
       << half << " " << half << " " << half << R"(" rgba="1 0 0 1" contype="0" conaffinity="0"/>
     </body>
-    )" << extra << R"(
+    )" << extra
+      << R"(
   </worldbody>
   <option gravity="0 0 0"/>
 </mujoco>)";
@@ -154,9 +157,8 @@ TEST_F(SphericalRendererTest, ContextIsCreatedHeadless) {
 
 // A red box at a known azimuth and elevation shows at the expected pixel, within 2 px, on both
 // sides (mirrored), at 0, +-90, 180 (the seam) and on face edges (+-45, 135), the robot turned.
-class GoldenGeometryTest
-    : public SphericalRendererTest,
-      public ::testing::WithParamInterface<std::tuple<double, double>> {};
+class GoldenGeometryTest : public SphericalRendererTest,
+                           public ::testing::WithParamInterface<std::tuple<double, double>> {};
 
 TEST_P(GoldenGeometryTest, BoxAppearsAtItsAzimuthAndElevation) {
   const auto [az, el] = GetParam();
@@ -176,8 +178,8 @@ TEST_P(GoldenGeometryTest, BoxAppearsAtItsAzimuthAndElevation) {
 }
 
 INSTANTIATE_TEST_SUITE_P(AroundTheRobot, GoldenGeometryTest,
-                         ::testing::Combine(::testing::Values(0.0, 20.0, -20.0, 45.0, -45.0,
-                                                              90.0, -90.0, 135.0, 180.0),
+                         ::testing::Combine(::testing::Values(0.0, 20.0, -20.0, 45.0, -45.0, 90.0,
+                                                              -90.0, 135.0, 180.0),
                                             ::testing::Values(0.0, 14.0, -18.0)));
 
 // Rendered behind the robot, the target straddles the image's seam; the controller's vision
@@ -225,7 +227,9 @@ TEST_F(SphericalRendererTest, NoSeamGapAcrossFaceEdges) {
     EXPECT_NEAR(edge.count, want_count, 0.25 * want_count) << "azimuth " << az;
     if (std::getenv("FORAGER_TEST_DUMP")) {
       FILE* f = std::fopen((std::string(std::getenv("FORAGER_TEST_DUMP")) + "/az" +
-                            std::to_string(static_cast<int>(az)) + ".ppm").c_str(), "wb");
+                            std::to_string(static_cast<int>(az)) + ".ppm")
+                               .c_str(),
+                           "wb");
       std::fprintf(f, "P6 512 256 255\n");
       std::fwrite(renderer_->Image(0), 1, 512 * 256 * 3, f);
       std::fclose(f);
@@ -510,8 +514,8 @@ TEST_F(SphericalRendererTest, FaceAtlasHoldsEveryRobotsTile) {
   ASSERT_NO_FATAL_FAILURE(Make(Scene(0, 0.05, bot1), CameraConfig{}, {"bot_0", "bot_1"}));
   ASSERT_NO_FATAL_FAILURE(PlaceAndRender(0, 0, 0));
   const std::vector<uint8_t> atlas = renderer_->FaceAtlas();
-  ASSERT_EQ(atlas.size(), static_cast<size_t>(renderer_->atlas_width()) *
-                              renderer_->atlas_height() * 3);
+  ASSERT_EQ(atlas.size(),
+            static_cast<size_t>(renderer_->atlas_width()) * renderer_->atlas_height() * 3);
   // The front window of bot_0's tile sees the target in its middle.
   int tx, ty;
   renderer_->AtlasTileOrigin(0, &tx, &ty);
@@ -522,7 +526,6 @@ TEST_F(SphericalRendererTest, FaceAtlasHoldsEveryRobotsTile) {
   EXPECT_GT(p[0], 128);
   EXPECT_LT(p[1], 64);
 }
-
 
 // The thesis scenes' floor is filled in after the readback instead of drawn in every face
 // (CameraConfig::ground_as_background): the same images, but for pixels within 4 rows (1 deg)
@@ -591,8 +594,6 @@ TEST(SphericalRendererGroundTest, FillingTheGroundInGivesTheSameImagesAndPercept
             }
           }
           (edge ? silhouette : off_horizon) += 1;
-
-
         }
       }
       Percept pa, pb;
@@ -616,10 +617,11 @@ TEST(SphericalRendererGroundTest, FillingTheGroundInGivesTheSameImagesAndPercept
   }
   // Near the horizon they differ where the drawn floor's huge quads, clipped by the far plane,
   // leave the odd pixel uncovered.
-  std::printf("%d images: %d pixels differ (%.4f %%): %d silhouette pixels of geoms, %d others "
-              "farther than 4 rows from the horizon; %d blobs, largest centre shift %.3f px\n",
-              poses, differ, 100.0 * differ / (poses * 512.0 * 256.0), silhouette, off_horizon,
-              blobs, worst_shift);
+  std::printf(
+      "%d images: %d pixels differ (%.4f %%): %d silhouette pixels of geoms, %d others "
+      "farther than 4 rows from the horizon; %d blobs, largest centre shift %.3f px\n",
+      poses, differ, 100.0 * differ / (poses * 512.0 * 256.0), silhouette, off_horizon, blobs,
+      worst_shift);
   EXPECT_EQ(off_horizon, 0);
   EXPECT_LT(silhouette, poses * 2);
   EXPECT_LT(differ, poses * 512 * 0.5);  // at most half a row's worth per image
@@ -651,6 +653,30 @@ TEST_F(SphericalRendererTest, AShinyGroundIsDrawnNotFilledIn) {
 
 // Faces drawn into layers of a texture array (CameraConfig::layered) give exactly the images of
 // faces drawn into one framebuffer, frame after frame as things move.
+// draw_geoms = false (the benchmark's fixed cost of a pass) draws nothing: without a ground
+// plane every pixel is the clear colour, where the normal render shows the target.
+TEST_F(SphericalRendererTest, WithoutGeomsEveryFaceIsEmpty) {
+  const std::string extra = R"(
+    <geom name="post" type="cylinder" size="0.05 0.2" pos="-1 0.5 0.2" rgba="0 1 1 1"/>)";
+  ASSERT_NO_FATAL_FAILURE(Make(Scene(10, 0.05, extra), CameraConfig{}));
+  CameraConfig empty;
+  empty.draw_geoms = false;
+  std::string error;
+  auto other = SphericalRenderer::Create(m_.get(), {"bot_0"}, empty, &error);
+  ASSERT_TRUE(other) << error;
+  ASSERT_NO_FATAL_FAILURE(PlaceAndRender(10, 40, -5));
+  ASSERT_TRUE(other->Render(m_.get(), d_.get(), &error)) << error;
+  const uint8_t* full = renderer_->Image(0);
+  const uint8_t* bare = other->Image(0);
+  std::set<std::array<uint8_t, 3>> full_colours, bare_colours;
+  for (int i = 0; i < 512 * 256; ++i) {
+    full_colours.insert({full[3 * i], full[3 * i + 1], full[3 * i + 2]});
+    bare_colours.insert({bare[3 * i], bare[3 * i + 1], bare[3 * i + 2]});
+  }
+  EXPECT_EQ(bare_colours.size(), 1u) << "an empty pass is one colour";
+  EXPECT_GT(full_colours.size(), 1u) << "the normal render shows the target";
+}
+
 TEST_F(SphericalRendererTest, LayeredFacesGiveTheImagesOfOneFramebuffer) {
   const std::string extra = R"(
     <geom name="floor" type="plane" size="3 3 0.1" rgba="0.5 0.5 0.5 1"/>
@@ -668,8 +694,8 @@ TEST_F(SphericalRendererTest, LayeredFacesGiveTheImagesOfOneFramebuffer) {
   for (double az : {40.0, 120.0, -100.0, 175.0}) {
     ASSERT_NO_FATAL_FAILURE(PlaceAndRender(10, az, -5));
     ASSERT_TRUE(other->Render(m_.get(), d_.get(), &error)) << error;
-    EXPECT_TRUE(std::equal(renderer_->Image(0), renderer_->Image(0) + 512 * 256 * 3,
-                           other->Image(0)))
+    EXPECT_TRUE(
+        std::equal(renderer_->Image(0), renderer_->Image(0) + 512 * 256 * 3, other->Image(0)))
         << "target at " << az << " deg";
   }
 }

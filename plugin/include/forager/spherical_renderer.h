@@ -84,6 +84,9 @@ struct CameraConfig {
   // fast tile clear (callgrind: a quarter of the instructions of a 128 x 104 face's clear).
   // Falls back to the single framebuffer when the context lacks texture arrays.
   bool layered = true;
+  // false (benchmarks only): every face is rendered with no geom in it, so that a render
+  // measures the fixed cost of one pass (clear, camera, lights, flush) without any draw.
+  bool draw_geoms = true;
   // Fast mode: the built-in spheres, cylinders and capsules of the camera's renders have at
   // most this many slices (around the axis) and stacks (along it). llvmpipe's cost grows with
   // the vertices drawn: round geoms at MuJoCo's 12 x 6 are most of a face's cost.
