@@ -160,6 +160,19 @@ World::~World() {
 
 std::unique_ptr<World> World::Create(mjModel* m, mjData* d, const WorldOptions& options,
                                      std::string* error) {
+  std::unique_ptr<World> w = CreateUnchecked(m, d, options, error);
+  if (!w && !options.scene_set.empty() && error->find("--set") == std::string::npos) {
+    std::string fields;
+    for (const auto& [key, value] : options.scene_set) {
+      fields += (fields.empty() ? "" : ", ") + key + "=" + value;
+    }
+    *error += " (with the scene's fields given by --set: " + fields + ")";
+  }
+  return w;
+}
+
+std::unique_ptr<World> World::CreateUnchecked(mjModel* m, mjData* d, const WorldOptions& options,
+                                              std::string* error) {
   std::unique_ptr<World> w(new World(m, d));
   w->options_ = options;
   if (!ReadSceneConfig(m, options.scene_path, &w->config_, error, options.scene_set)) {

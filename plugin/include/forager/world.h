@@ -101,7 +101,9 @@ class World {
  public:
   // Builds the world for `m`/`d` (which the caller owns and which must outlive it): reads the
   // scene's settings, loads the controller library, creates one controller per camera robot,
-  // prepares the renderer, lays out the puck supply. Returns nullptr with a message on failure.
+  // prepares the renderer, lays out the puck supply. Returns nullptr with a message on failure;
+  // with options.scene_set, a message that does not already name them ends with the fields it
+  // replaced, since any check of the scene may have failed on one of them.
   static std::unique_ptr<World> Create(mjModel* m, mjData* d, const WorldOptions& options,
                                        std::string* error);
   ~World();
@@ -181,6 +183,8 @@ class World {
   std::string renderer_description() const;
 
  private:
+  static std::unique_ptr<World> CreateUnchecked(mjModel* m, mjData* d,
+                                                const WorldOptions& options, std::string* error);
   World(mjModel* m, mjData* d);
   bool ControlTick(std::string* error);
   void UpdatePucks();
