@@ -9,12 +9,15 @@ naming the file, when a committed file differs from what this script would write
 Usage:
   python3 models/generate.py            # (re)write the files
   python3 models/generate.py --check    # exit 1 if any committed file is stale
+  python3 models/generate.py scene --robots N --beacons K ... --out FILE   # one new scene
+                                                          # (not committed; `scene --help`)
 
 Every length is in metres, every angle in radians; z is up and the floor is z = 0. Where each
 number comes from is in models/README.md (thesis section references).
 """
 
 import argparse
+import json
 import math
 import os
 import sys
@@ -939,6 +942,394 @@ def testing_split():
                custom, world, actuators)
 
 
+# ---------------------------------------------------------------------------------------------
+# Any scene from the command line: `generate.py scene --robots N --beacons K ...` writes one
+# thesis-style scene (SimBots, BeaconBots, red pucks) from the builders above. Nothing here is
+# committed; `--check` and the plain run never call it.
+# ---------------------------------------------------------------------------------------------
+
+# Beacon colours, in the order a scene takes them, with their material (HSV hue in degrees).
+# Green and cyan are the thesis'; pink and orange lie in the widest hue gaps the vision
+# profiles leave between the puck (red, 0), the nest (yellow, 60), the source (purple, 280),
+# the bodies and bars (blue, 240) and the other beacons; measured through the renderer and the
+# vision in models/README.md ("Beacon colours of generated scenes").
+BEACON_COLOURS = {
+    'green': (0, 1, 0, 1),       # 120
+    'cyan': (0, 1, 1, 1),        # 180
+    'pink': (1, 0, 0.6, 1),      # 324
+    'orange': (1, 0.5, 0, 1),    # 30
+}
+
+# What a SimBot covers seen from above: its chassis (+-5 cm) and gripper (to 12 cm ahead,
+# +-3.2 cm) lie within a circle of this radius about a point this far ahead of the body origin.
+SB_REACH_AHEAD = 0.035
+SB_REACH_R = 0.1
+BEACON_REACH_R = 0.075       # the BeaconBot's 10 x 10 cm chassis
+PLACE_CLEARANCE = 0.03       # free space between any two robots' circles at the start (ours)
+WALL_CLEARANCE = 0.05        # and between a circle and the blue bar
+FIRST_RING = 0.3             # the thesis' robots stand 0.3 m from the nest (thesis_scene)
+BEACON_FROM_NEST = 0.7       # the thesis' beacons stand 0.7 m from the nest towards the source
+BEACON_SPACING = 0.9         # and 0.9 m apart (thesis_scene: y = +-0.45)
+
+
+class SceneError(Exception):
+  """A refused option: the message names the option and its value."""
+
+
+def parse_point(option, text):
+  try:
+    x, y = (float(v) for v in text.split(','))
+  except ValueError:
+    raise SceneError('%s %s: expected X,Y in metres' % (option, text))
+  if not all(math.isfinite(v) for v in (x, y)):
+    raise SceneError('%s %s: expected finite numbers' % (option, text))
+  return x, y
+
+
+class Placer:
+  """Circles already taken on the floor; a new one must keep clear of them and of the walls."""
+
+  def __init__(self, half):
+    self.half = half
+    self.taken = []
+
+  def fits(self, cx, cy, r):
+    limit = self.half - THESIS_BAR_T - WALL_CLEARANCE - r
+    if abs(cx) > limit or abs(cy) > limit:
+      return False
+    return all(math.hypot(cx - x, cy - y) >= r + q + PLACE_CLEARANCE for x, y, q in self.taken)
+
+  def take(self, cx, cy, r):
+    self.taken.append((cx, cy, r))
+
+
+def place_robots(n, nest, toward, placer):
+  """Poses of n SimBots on rings round the nest, facing away from it, none overlapping.
+
+  Ring k lies FIRST_RING + k x ring step from the nest; on each ring the places nearest the
+  direction `toward` (the source) are taken first, so a partial ring faces the arena."""
+  step = 2 * SB_REACH_R + PLACE_CLEARANCE
+  ring_step = SB_REACH_AHEAD + 2 * SB_REACH_R + PLACE_CLEARANCE
+  poses = []
+  radius = FIRST_RING
+  limit = 2 * math.sqrt(2) * placer.half
+  while len(poses) < n and radius < limit:
+    count = max(1, int(2 * math.pi * radius / step))
+    d_theta = 2 * math.pi / count
+    # Nearest `toward` first, alternating sides: j = 0, 1, count - 1, 2, count - 2, ...
+    for j in sorted(range(count), key=lambda j: (min(j, count - j), j)):
+      a = toward + j * d_theta
+      x, y = nest[0] + radius * math.cos(a), nest[1] + radius * math.sin(a)
+      cx, cy = x + SB_REACH_AHEAD * math.cos(a), y + SB_REACH_AHEAD * math.sin(a)
+      if placer.fits(cx, cy, SB_REACH_R):
+        placer.take(cx, cy, SB_REACH_R)
+        poses.append((x, y, a))
+        if len(poses) == n:
+          break
+    radius += ring_step
+  return poses
+
+
+def place_beacons(k, nest, toward, placer):
+  """Beacon poses on a line across the nest-source direction, beyond the robots, facing it."""
+  u = (math.cos(toward), math.sin(toward))
+  v = (-u[1], u[0])
+  reach = max([math.hypot(x - nest[0], y - nest[1]) + r for x, y, r in placer.taken
+               if r == SB_REACH_R] + [0])
+  dist = max(BEACON_FROM_NEST, reach + BEACON_REACH_R + 2 * PLACE_CLEARANCE)
+  poses = []
+  for i in range(k):
+    # The thesis' order: beacon 0 on the -v side (north in the thesis arena), beacon 1 on +v.
+    offset = i - (k - 1) / 2
+    x = nest[0] + dist * u[0] + offset * BEACON_SPACING * v[0]
+    y = nest[1] + dist * u[1] + offset * BEACON_SPACING * v[1]
+    if not placer.fits(x, y, BEACON_REACH_R):
+      return None
+    placer.take(x, y, BEACON_REACH_R)
+    poses.append((x, y, toward))
+  return poses
+
+
+def supply_places(count, source, toward, radius, placer):
+  """Places of the pucks in play at the start: the thesis' three next to the source on the
+  arena side (SUPPLY_OFFSETS, turned to face `toward`), then more on a 10 cm grid round them."""
+  c, s = math.cos(toward), math.sin(toward)
+  offsets = list(SUPPLY_OFFSETS)
+  grid = [(0.1 * a, 0.1 * b) for a in range(1, 8) for b in range(-7, 8)]
+  grid.sort(key=lambda p: (math.hypot(p[0] - 0.25, p[1]), p))
+  offsets += [p for p in grid if p not in offsets]
+  places = []
+  for dx, dy in offsets:
+    if len(places) == count:
+      break
+    x, y = source[0] + c * dx - s * dy, source[1] + s * dx + c * dy
+    if math.hypot(dx, dy) <= radius - PUCK_R and placer.fits(x, y, PUCK_R):
+      placer.take(x, y, PUCK_R)
+      places.append((x, y))
+  return places
+
+
+def priority_lists(mode, robots, colours):
+  """Each robot's priority list: `split` (the thesis': the swarm in K equal blocks, block k
+  ranking colour k first), `round-robin` (robot i ranks colour i mod K first), or a JSON file
+  {"simbot_0": ["green", "cyan"], ...} naming every robot."""
+  k = len(colours)
+
+  def rotated(first):
+    return colours[first:] + colours[:first]
+
+  if mode == 'split':
+    return {r: rotated(i * k // len(robots)) for i, r in enumerate(robots)}
+  if mode == 'round-robin':
+    return {r: rotated(i % k) for i, r in enumerate(robots)}
+  try:
+    with open(mode, encoding='utf-8') as f:
+      doc = json.load(f)
+  except OSError as e:
+    raise SceneError('--priorities %s: not split, round-robin or a readable file (%s)'
+                     % (mode, e.strerror))
+  except ValueError as e:
+    raise SceneError('--priorities %s: not JSON (%s)' % (mode, e))
+  if not isinstance(doc, dict):
+    raise SceneError('--priorities %s: expected an object {"simbot_0": ["green", ...], ...}'
+                     % mode)
+  lists = {}
+  for robot, value in doc.items():
+    if robot not in robots:
+      raise SceneError('--priorities %s: %s is no robot of the scene (simbot_0..simbot_%d)'
+                       % (mode, robot, len(robots) - 1))
+    if isinstance(value, str):
+      value = [c for c in value.split(',') if c]
+    if not isinstance(value, list) or not value or not all(isinstance(c, str) for c in value):
+      raise SceneError('--priorities %s: %s: expected a non-empty list of colours' % (mode, robot))
+    if len(set(value)) != len(value):
+      raise SceneError('--priorities %s: %s names a colour twice' % (mode, robot))
+    lists[robot] = value
+  missing = [r for r in robots if r not in lists]
+  if missing:
+    raise SceneError('--priorities %s: no list for %s' % (mode, ', '.join(missing)))
+  return lists
+
+
+def scene_parser():
+  p = argparse.ArgumentParser(
+      prog='generate.py scene',
+      description='Writes one thesis-style scene (5.3.1): SimBots round the nest, BeaconBots, '
+      'red pucks. Exit 2, naming the option, when a combination cannot be built.')
+  p.add_argument('--robots', type=int, required=True, help='number of SimBots (>= 1)')
+  p.add_argument('--beacons', type=int, default=0,
+                 help='number of BeaconBots, one colour each (0: no HSI)')
+  size = p.add_mutually_exclusive_group()
+  size.add_argument('--arena', type=float, help='inner floor side in m (default 5, the thesis\')')
+  size.add_argument('--density', type=float, metavar='ROBOTS_PER_M2',
+                    help='scale the arena with the swarm: side = sqrt(robots / density)')
+  p.add_argument('--pucks', type=int, default=30, help='pucks in all (forager_pucks_total)')
+  p.add_argument('--forage', type=int, help='the run ends at this many deposits (default: --pucks)')
+  p.add_argument('--at-source', type=int, default=3,
+                 help='supply rule: at most this many pucks lie at the source (default 3)')
+  p.add_argument('--source-radius', type=float, default=0.75,
+                 help='supply rule: the supply zone\'s radius in m (default 0.75)')
+  p.add_argument('--refill-ring', metavar='INNER,OUTER',
+                 help='supply rule: refills at random this far from the source (default: the '
+                 'first pucks\' places)')
+  p.add_argument('--nest', metavar='X,Y', help='nest marker (default: 25 cm from the east wall)')
+  p.add_argument('--source', metavar='X,Y',
+                 help='source marker (default: 50 cm from the west wall)')
+  p.add_argument('--colours', metavar='C0,C1,...',
+                 help='each beacon\'s colour (default the first K of %s)'
+                 % ','.join(BEACON_COLOURS))
+  p.add_argument('--priorities', metavar='split|round-robin|FILE',
+                 help='each robot\'s priority list (default split, as the thesis)')
+  p.add_argument('--operator', default=None, help='forager_operator (default scripted with '
+                 'beacons, none without)')
+  p.add_argument('--out', required=True, help='the scene file to write')
+  return p
+
+
+def build_scene(args, command):
+  """The text of the scene `args` asks for; raises SceneError naming the option."""
+  n, k = args.robots, args.beacons
+  if n < 1:
+    raise SceneError('--robots %d: at least 1' % n)
+  if k < 0:
+    raise SceneError('--beacons %d: at least 0' % k)
+  if k > len(BEACON_COLOURS):
+    raise SceneError('--beacons %d: at most %d, one per colour (%s)'
+                     % (k, len(BEACON_COLOURS), ', '.join(BEACON_COLOURS)))
+  if args.density is not None:
+    if not (math.isfinite(args.density) and args.density > 0):
+      raise SceneError('--density %g: expected robots per m^2 > 0' % args.density)
+    side = math.sqrt(n / args.density)
+    size_option = '--density %g' % args.density
+  else:
+    side = THESIS_ARENA if args.arena is None else args.arena
+    size_option = '--arena %g' % side
+  if not (math.isfinite(side) and 1.0 <= side <= 50.0):
+    raise SceneError('%s: the arena side must be 1 to 50 m, got %g m' % (size_option, side))
+  half = side / 2
+  if args.pucks < 1:
+    raise SceneError('--pucks %d: at least 1' % args.pucks)
+  forage = args.pucks if args.forage is None else args.forage
+  if not 1 <= forage <= args.pucks:
+    raise SceneError('--forage %d: 1 to --pucks (%d)' % (forage, args.pucks))
+  if not 1 <= args.at_source <= args.pucks:
+    raise SceneError('--at-source %d: 1 to --pucks (%d)' % (args.at_source, args.pucks))
+  if not (math.isfinite(args.source_radius) and 0.1 <= args.source_radius <= half):
+    raise SceneError('--source-radius %g: 0.1 m to half the arena (%g m)'
+                     % (args.source_radius, half))
+  ring = (0.0, 0.0)
+  if args.refill_ring is not None:
+    ring = parse_point('--refill-ring', args.refill_ring)
+    if not 0 <= ring[0] < ring[1] <= args.source_radius:
+      raise SceneError('--refill-ring %s: expected 0 <= INNER < OUTER <= --source-radius (%g)'
+                       % (args.refill_ring, args.source_radius))
+  nest, source = thesis_positions(side)
+  inside = half - THESIS_BAR_T - FLAT_MARKER
+  for option, text in (('--nest', args.nest), ('--source', args.source)):
+    if text is None:
+      continue
+    point = parse_point(option, text)
+    if abs(point[0]) > inside or abs(point[1]) > inside:
+      raise SceneError('%s %s: outside the %g m arena (|x|, |y| <= %g)' % (option, text, side,
+                                                                          inside))
+    if option == '--nest':
+      nest = point
+    else:
+      source = point
+  nest_radius = 0.35
+  gap = math.hypot(source[0] - nest[0], source[1] - nest[1])
+  if gap < nest_radius + args.source_radius:
+    raise SceneError('--nest/--source: nest (%g, %g) and source (%g, %g) are %.2f m apart; '
+                     'their zones (%g + %g m) would overlap'
+                     % (nest + source + (gap, nest_radius, args.source_radius)))
+
+  # Colours and priorities.
+  colours = list(BEACON_COLOURS)[:k]
+  if args.colours is not None:
+    colours = [c for c in args.colours.split(',') if c]
+    for c in colours:
+      if c not in BEACON_COLOURS:
+        raise SceneError('--colours %s: %s is not a beacon colour (%s)'
+                         % (args.colours, c, ', '.join(BEACON_COLOURS)))
+    if len(set(colours)) != len(colours):
+      raise SceneError('--colours %s: two beacons of one colour' % args.colours)
+    if len(colours) != k:
+      raise SceneError('--colours %s: %d colours for --beacons %d' % (args.colours,
+                                                                      len(colours), k))
+  robots = ['simbot_%d' % i for i in range(n)]
+  priorities = {}
+  if k == 0:
+    if args.priorities is not None:
+      raise SceneError('--priorities %s: the scene has no beacons (--beacons 0)'
+                       % args.priorities)
+  else:
+    priorities = priority_lists(args.priorities or 'split', robots, colours)
+    for robot, lst in priorities.items():
+      for c in lst:
+        if c not in colours:
+          raise SceneError('--priorities %s: %s ranks %s, which no beacon carries (%s)'
+                           % (args.priorities, robot, c, ', '.join(colours)))
+
+  # Places: robots round the nest, beacons beyond them, the pucks in play by the source.
+  toward = math.atan2(source[1] - nest[1], source[0] - nest[0])
+  placer = Placer(half)
+  placer.take(source[0], source[1], FLAT_MARKER)  # nobody starts on the source marker
+  poses = place_robots(n, nest, toward, placer)
+  if len(poses) < n:
+    raise SceneError('--robots %d: only %d fit round the nest at (%g, %g) in a %g m arena '
+                     '(%s); give a larger arena or a smaller swarm'
+                     % (n, len(poses), nest[0], nest[1], side, size_option))
+  beacon_poses = place_beacons(k, nest, toward, placer)
+  if beacon_poses is None:
+    raise SceneError('--beacons %d: no room for them %.2f m apart beyond the robots in a %g m '
+                     'arena (%s)' % (k, BEACON_SPACING, side, size_option))
+  at_source = supply_places(args.at_source, source, math.atan2(-source[1], -source[0])
+                            if math.hypot(*source) > 1e-9 else toward + math.pi,
+                            args.source_radius, placer)
+  if len(at_source) < args.at_source:
+    raise SceneError('--at-source %d: only %d pucks fit within --source-radius %g of the source'
+                     % (args.at_source, len(at_source), args.source_radius))
+
+  actuators = []
+  world = thesis_arena(side)
+  world.append('Nest and source: yellow and purple %g cm markers flat on the floor.'
+               % (FLAT_MARKER * 100))
+  world.append(flat_marker('nest_marker', 'nest_yellow', *nest))
+  world.append(flat_marker('source_marker', 'source_purple', *source))
+  world.append('%d SimBots on rings round the nest, facing away from it.' % n)
+  for i, (x, y, a) in enumerate(poses):
+    world.append(simbot_body(i, x, y, a, actuators))
+  if k:
+    world.append('%d BeaconBots beyond the robots, facing the source: %s.'
+                 % (k, ', '.join('beacon_%d %s' % (i, c) for i, c in enumerate(colours))))
+    for i, (x, y, a) in enumerate(beacon_poses):
+      world.append(beaconbot_body(i, colours[i], x, y, a, actuators))
+  parked = args.pucks - args.at_source
+  world.append('Pucks: %d in play next to the source; %d parked in rows 3.25 m and more south '
+               'of the south wall, beyond every camera\'s far distance.'
+               % (args.at_source, parked))
+  for j, (x, y) in enumerate(at_source):
+    world.append(puck(j, x, y, 'puck_red'))
+  per_row = 30
+  for row in range((parked + per_row - 1) // per_row):
+    count = min(per_row, parked - row * per_row)
+    world += parked_row(args.at_source + row * per_row, count, -half - 3.25 - 0.1 * row, -1.45,
+                        'puck_red')
+
+  # Paths to models/ relative to the scene inside the repository (so a checkout may move),
+  # absolute outside it.
+  out_dir = os.path.dirname(os.path.abspath(args.out))
+  repo = os.path.dirname(MODELS_DIR)
+  inside_repo = os.path.commonpath([out_dir, repo]) == repo
+  models = os.path.relpath(MODELS_DIR, out_dir) if inside_repo else MODELS_DIR
+  texts = [('forager_profile', 'simbot'),
+           ('forager_params', os.path.join(models, 'params', 'simbot.json')),
+           ('forager_operator', args.operator or ('scripted' if k else 'none')),
+           ('forager_camera_sighting', thesis_sighting(k > 0))]
+  texts += [('forager_priority_' + r, ','.join(priorities[r])) for r in robots if r in priorities]
+  numerics = [('forager_pucks_to_forage', forage), ('forager_pucks_total', args.pucks),
+              ('forager_pucks_at_source', args.at_source),
+              ('forager_source_radius', args.source_radius),
+              ('forager_nest_radius', nest_radius), ('forager_control_hz', 10),
+              ('forager_camera', (512, 256, 360, 60, 128)), ('forager_camera_far', CAMERA_FAR)]
+  if args.refill_ring is not None:
+    numerics.append(('forager_refill_ring', ring))
+  asset = None
+  extra = [c for c in colours if 'beacon_' + c not in COLOURS]
+  if extra:
+    # Materials the classes file does not hold (it stays as the committed scenes read it).
+    asset = E('asset', children=[material('beacon_' + c, BEACON_COLOURS[c]) for c in extra])
+  # The thesis' extent per metre of arena; znear stays 1.65 cm (README, "Rendering settings").
+  extent = max(1.5, 0.72 * side)
+  model = os.path.splitext(os.path.basename(args.out))[0] or 'scene'
+  header = [
+      'Generated scene: %g m x %g m arena, %d SimBots, %d BeaconBots (%s), %d red pucks.'
+      % (side, side, n, k, ', '.join(colours) or 'none', args.pucks),
+      'World frame: x east, y north; nest at (%g, %g), source at (%g, %g).' % (nest + source),
+      'Command: ' + command,
+  ]
+  return scene(model, header, scene_settings(extent, 0.01656 / extent, max(400, 40 * (n + k))),
+               os.path.join(models, 'simbot', 'simbot_classes.xml'), custom_block(numerics, texts),
+               world, actuators, asset=asset)
+
+
+def scene_main(argv):
+  args = scene_parser().parse_args(argv)
+  command = 'python3 models/generate.py scene ' + ' '.join(argv)
+  try:
+    text = build_scene(args, command)
+  except SceneError as e:
+    print('generate.py scene: %s' % e, file=sys.stderr)
+    return 2
+  try:
+    with open(args.out, 'w', encoding='utf-8') as f:
+      f.write(text)
+  except OSError as e:
+    print('generate.py scene: --out %s: %s' % (args.out, e.strerror), file=sys.stderr)
+    return 2
+  return 0
+
+
 def outputs():
   """Every file this script owns, relative to models/, and its content."""
   return {
@@ -955,6 +1346,8 @@ def outputs():
 
 
 def main():
+  if sys.argv[1:2] == ['scene']:
+    return scene_main(sys.argv[2:])
   parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
   parser.add_argument('--check', action='store_true',
                       help='compare the committed files with the output; exit 1 if stale')
