@@ -235,6 +235,13 @@ VisionParams::VisionParams(ProfileKind kind) : geometry(Geometry::Default(kind))
         Colour("green", {45, 120, 40}, {75, 255, 255}),     // beacon (hue 60)
         Colour("cyan", {82, 120, 40}, {98, 255, 255}),      // beacon (hue 90)
         Colour("obstacle", {105, 120, 40}, {128, 255, 255}, false),  // blue (hue 120)
+        // Beacons of generated scenes (models/generate.py scene), in the hue gaps the colours
+        // above leave: pink (1, 0, 0.6) hue 162, 7 from the source and 8 from the puck range;
+        // orange (1, 0.5, 0) hue 15, 5 from the puck and the nest. Rendered materials keep
+        // their hue within 1 under the headlight (models/README.md, "Colours"). Orange needs
+        // saturation 200: the Bupimo blocks' wood has hue 16 at saturation 131.
+        Colour("pink", {157, 120, 40}, {168, 255, 255}),
+        Colour("orange", {12, 200, 50}, {18, 255, 255}),
     };
     // Close to the robot = low in the image (thesis Figure 4.12). The image is mirrored: the
     // robot's right is left of the centre column x = 0.5. The SimBot's own gripper covers
@@ -263,6 +270,7 @@ VisionParams::VisionParams(ProfileKind kind) : geometry(Geometry::Default(kind))
         Colour("cyan", {82, 120, 40}, {98, 255, 255}, true, {3}),      // beacon + tag 3
         Colour("pink", {160, 80, 60}, {169, 255, 255}, true, {4}),     // hand-held beacon + tag 4
         Colour("obstacle", {0, 0, 0}, {179, 255, 50}, false),          // black walls and robots
+        Colour("orange", {12, 200, 60}, {18, 255, 255}, true, {5}),    // beacon + tag 5 (not wood)
     };
     // Doughnut centred in the image, x axis forwards: ahead is right of the centre, the
     // robot's left above it (not mirrored), just outside the inner radius (thesis Figure 4.13).

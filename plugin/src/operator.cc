@@ -45,6 +45,8 @@ class TimelineOperator : public BeaconOperator {
 // Each tick every beacon's phase is advanced (a wait ends, a leg begins); then the beacons
 // that need driving (a leg, or a follower to herd) are driven: all of them, or with
 // one_beacon_at_a_time the one that has needed it longest, the others standing still.
+// Any number of beacons: the thesis' alternation of two subswarms at the source becomes
+// turns that go round, the beacon that set out least recently (or never) going next.
 class ScriptedOperator : public BeaconOperator {
  public:
   explicit ScriptedOperator(const ScriptedOperatorParams& p) : p_(p) {}
@@ -54,6 +56,7 @@ class ScriptedOperator : public BeaconOperator {
     dt_ = last_time_ < 0 ? 0 : std::max(0.0, view.time - last_time_);
     last_time_ = view.time;
     for (size_t b = 0; b < beacons_.size(); ++b) AdvanceWait(view, b);
+    SetOut(view);
     for (size_t b = 0; b < beacons_.size(); ++b) {
       BeaconState& s = beacons_[b];
       bool needs = NeedsDriving(view, b);
@@ -98,6 +101,8 @@ class ScriptedOperator : public BeaconOperator {
     std::vector<int> left_behind;  // given up for this leg (herd_max)
     BeaconMove last_move = BeaconMove::kStop;
     std::vector<int> followers;  // robots ranking this beacon's colour first
+    bool ready = false;          // ready to set out for the source this tick (AdvanceWait)
+    double set_out = -INFINITY;  // when it last set out for the source
   };
 
   void Init(const WorldView& view) {
@@ -125,18 +130,22 @@ class ScriptedOperator : public BeaconOperator {
   std::vector<Vec> Path(size_t b, Phase phase) const {
     double lane = p_.lane_offset;
     double side = (b % 2 == 0 ? 1.0 : -1.0) * p_.wait_offset;
+    // Beacons 2 and 3 wait wait_offset farther from the marker than 0 and 1, 4 and 5 twice as
+    // far, ...: every beacon has a post of its own, none in a lane.
+    const double behind = static_cast<double>(b / 2) * p_.wait_offset;
     const double ns = p_.nest_stand_off, ss = p_.source_stand_off;
     if (phase == Phase::kToSource) {
       return {nest_ + ns * u_ + lane * v_, source_ - ss * u_ + lane * v_,
-              source_ - ss * u_ + side * v_};
+              source_ - (ss + behind) * u_ + side * v_};
     }
     return {source_ - ss * u_ - lane * v_, nest_ + ns * u_ - lane * v_,
-            nest_ + ns * u_ + side * v_};
+            nest_ + (ns + behind) * u_ + side * v_};
   }
 
   void StartLeg(size_t b, Phase phase, double now) {
     BeaconState& s = beacons_[b];
     s.phase = phase;
+    if (phase == Phase::kToSource) s.set_out = now;
     s.path = Path(b, phase);
     s.waypoint = 0;
     s.phase_since = now;
@@ -237,7 +246,11 @@ class ScriptedOperator : public BeaconOperator {
         // share_source, no other beacon is on its way to or at the source).
         if ((beacons_[0].phase == Phase::kToNest || beacons_[0].phase == Phase::kAtNest) &&
             (p_.share_source || !view.source_present || !other_at_source())) {
-          StartLeg(b, view.source_present ? Phase::kToSource : Phase::kHold, view.time);
+          if (view.source_present) {
+            s.ready = true;
+          } else {
+            StartLeg(b, Phase::kHold, view.time);
+          }
         }
         break;
       case Phase::kAtSource: {
@@ -251,12 +264,29 @@ class ScriptedOperator : public BeaconOperator {
       case Phase::kAtNest:
         if (view.source_present && (holders == 0 || waited > p_.nest_wait_max) &&
             (p_.share_source || !other_at_source())) {
-          StartLeg(b, Phase::kToSource, view.time);
+          s.ready = true;
         }
         break;
       default:
         break;
     }
+  }
+
+  // Sends the beacons that AdvanceWait found ready to the source: with share_source all of
+  // them, otherwise the one whose turn it is, the one that set out least recently (never
+  // before: the lowest index first). With two beacons this is the thesis' alternation.
+  void SetOut(const WorldView& view) {
+    int next = -1;
+    for (size_t b = 0; b < beacons_.size(); ++b) {
+      if (!beacons_[b].ready) continue;
+      beacons_[b].ready = false;
+      if (p_.share_source) {
+        StartLeg(b, Phase::kToSource, view.time);
+      } else if (next < 0 || beacons_[b].set_out < beacons_[static_cast<size_t>(next)].set_out) {
+        next = static_cast<int>(b);
+      }
+    }
+    if (next >= 0) StartLeg(static_cast<size_t>(next), Phase::kToSource, view.time);
   }
 
   // Whether a follower without a puck is within source_reach of a puck still at the source.

@@ -443,6 +443,21 @@ bool ReadSceneConfig(const mjModel* m, const std::string& scene_path, SceneConfi
       return fail("custom field 'forager_priority_" + robot + "' names no camera robot");
     }
     it->priorities = SplitList(text);
+    // A colour no beacon carries would leave the robot following nothing there: most likely a
+    // misspelt colour or a beacon left out of the scene.
+    for (const std::string& colour : it->priorities) {
+      const bool carried = std::any_of(c.beacons.begin(), c.beacons.end(),
+                                       [&](const RobotSpec& b) { return b.marker_colour == colour; });
+      if (!carried) {
+        std::string carried_by;
+        for (const RobotSpec& b : c.beacons) {
+          carried_by += (carried_by.empty() ? "" : ", ") + b.marker_colour;
+        }
+        return fail("custom field 'forager_priority_" + robot + "' names colour '" + colour +
+                    "', which no beacon carries (beacons: " +
+                    (carried_by.empty() ? "none" : carried_by) + ")");
+      }
+    }
   }
 
   // Markers.

@@ -253,9 +253,9 @@ TEST(VisionTest, ShadedColoursStillMatch) {
   EXPECT_EQ(BlobsOf(PerceiveImage(img), "puck").size(), 5u);
 }
 
-// The scenes' material colours (models/simbot/simbot_classes.xml, models/bupimo/) under their
-// headlight (ambient 0.75, diffuse 0.25: each channel times 0.75 .. 1.0) fall in exactly the
-// default range meant for them.
+// The scenes' material colours (models/simbot/simbot_classes.xml, models/bupimo/, the beacons
+// of generated scenes) under their headlight (ambient 0.75, diffuse 0.25: each channel times
+// 0.75 .. 1.0) fall in exactly the default range meant for them.
 TEST(VisionTest, SceneMaterialsUnderTheHeadlightMatchTheirColour) {
   struct Material {
     const char* what;
@@ -269,6 +269,9 @@ TEST(VisionTest, SceneMaterialsUnderTheHeadlightMatchTheirColour) {
       {"source_purple", 0.6, 0, 0.9, "source", "source"},
       {"beacon_green", 0, 1, 0, "green", "green"},
       {"beacon_cyan", 0, 1, 1, "cyan", "cyan"},
+      // Generated scenes' beacons (models/generate.py BEACON_COLOURS).
+      {"beacon_pink", 1, 0, 0.6, "pink", "pink"},
+      {"beacon_orange", 1, 0.5, 0, "orange", "orange"},
       {"simbot_blue / wall_blue_bar", 0, 0, 1, "obstacle", ""},
       {"puck_green (bupimo)", 0.1, 0.7, 0.1, "green", "puck"},
       {"wall_black (bupimo)", 0.05, 0.05, 0.05, "", "obstacle"},

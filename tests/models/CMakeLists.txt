@@ -19,6 +19,15 @@ if(Python3_Interpreter_FOUND)
                        WILL_FAIL TRUE)
   set_tests_properties(models_generate_check models_generate_check_names_stale_files
                        PROPERTIES LABELS models)
+  # Scenes from the command line (generate.py scene) load and run in the real forager, robots
+  # apart and priorities as asked; bad combinations are refused by name.
+  if(TARGET forager)
+    add_test(NAME models_scene_cli_test
+             COMMAND ${Python3_EXECUTABLE} tests/models/scene_cli_test.py $<TARGET_FILE:forager>
+             WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+    set_tests_properties(models_scene_cli_test PROPERTIES LABELS "models;egl" TIMEOUT 600
+                         ENVIRONMENT "EGL_PLATFORM=surfaceless")
+  endif()
 else()
   message(WARNING "python3 not found: the models generator check is not registered")
 endif()

@@ -97,6 +97,65 @@ TEST(ClosedLoopTest, ReversedPrioritiesSplitTheSwarmBetweenTwoBeacons) {
   EXPECT_FALSE(sim->Events("", "follow_beacon").empty()) << sim->Report();
 }
 
+// The same split with the beacon colours beyond the thesis' (models/README.md, "Beacon
+// colours of generated scenes"), on a scene made by `generate.py scene`: rendered by the
+// cameras and classified by the vision, pink and orange lead the robots that rank them first.
+TEST(ClosedLoopTest, NewBeaconColoursSplitTheSwarmToo) {
+  const std::string dir = testing::MakeTempDir("new_colours");
+  const std::string scene = dir + "/four_beacons.xml";
+  const auto g = testing::RunProcess({"/usr/bin/env", "python3",
+                                      std::string(FORAGER_SOURCE_DIR) + "/models/generate.py",
+                                      "scene", "--robots", "2", "--beacons", "4", "--pucks", "3",
+                                      "--operator", "none", "--out", scene});
+  ASSERT_EQ(g.exit_code, 0) << g.err;
+  SimOptions o;
+  o.scene = scene;
+  o.priorities = {{"simbot_0", {"pink", "orange"}}, {"simbot_1", {"orange", "pink"}}};
+  std::string error;
+  auto sim = Sim::Open(o, &error);
+  ASSERT_NE(sim, nullptr) << error;
+  ASSERT_EQ(sim->View().beacon_colours,
+            std::vector<std::string>({"green", "cyan", "pink", "orange"}));
+  // testing/split's layout: simbot_0 ranks pink (north) first and starts nearer orange
+  // (south), simbot_1 the reverse; green and cyan stand out of sight (3.2 m away).
+  ASSERT_TRUE(sim->Place("simbot_0", {-0.15, -0.15, M_PI / 2}));
+  ASSERT_TRUE(sim->Place("simbot_1", {0.15, 0.15, -M_PI / 2}));
+  ASSERT_TRUE(sim->Place("beacon_2", {0.0, 0.9, 0.0}));
+  ASSERT_TRUE(sim->Place("beacon_3", {0.0, -0.9, 0.0}));
+  ASSERT_TRUE(sim->Place("beacon_0", {-2.2, 2.2, 0.0}));
+  ASSERT_TRUE(sim->Place("beacon_1", {-2.2, -2.2, 0.0}));
+  double own[2] = {0, 0}, other[2] = {0, 0}, farthest[2] = {0, 0};
+  int samples = 0;
+  ASSERT_TRUE(sim->RunTo(60.0, [&] {
+    if (sim->time() < 20.0) return;
+    const WorldView v = sim->View();
+    for (int r = 0; r < 2; ++r) {
+      const auto& bot = v.robots[r];
+      const auto& mine_b = v.beacons[2 + r];
+      const auto& other_b = v.beacons[3 - r];
+      const double mine = Dist(bot.x, bot.y, mine_b.x, mine_b.y);
+      own[r] += mine;
+      other[r] += Dist(bot.x, bot.y, other_b.x, other_b.y);
+      farthest[r] = std::max(farthest[r], mine);
+    }
+    ++samples;
+  }));
+  ASSERT_GT(samples, 0);
+  const char* colour[2] = {"pink", "orange"};
+  for (int r = 0; r < 2; ++r) {
+    SCOPED_TRACE("simbot_" + std::to_string(r) + " and its " + colour[r] + " beacon");
+    EXPECT_LT(own[r], other[r]) << "closer to the other beacon on average\n" << sim->Report();
+    EXPECT_LT(own[r] / samples, 0.6) << "mean distance to its beacon, m\n" << sim->Report();
+    EXPECT_LT(farthest[r], 1.0) << "strayed from its beacon, m\n" << sim->Report();
+    int followed = 0;
+    for (const auto& e : sim->Events("simbot_" + std::to_string(r), "follow_beacon")) {
+      followed += e.detail == colour[r];
+      EXPECT_TRUE(e.detail == "pink" || e.detail == "orange") << e.detail << " at " << e.time;
+    }
+    EXPECT_GT(followed, 0) << sim->Report();
+  }
+}
+
 // The thesis scenes run to completion with a small puck target, and no robot ever picks up away
 // from a source or deposits away from the nest.
 void ExpectRulesHeld(const Sim& sim) {

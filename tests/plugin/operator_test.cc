@@ -181,19 +181,51 @@ TEST(ScriptedOperatorTest, PatientWaitsForALaggingFollowerAndHerdsALostOne) {
 // takes it after 5 s there; one holding a puck within 1 m of the nest drives to it and
 // deposits it 0.3 m from its centre; otherwise a robot within 1.5 m of its beacon drives
 // toward it until 0.25 m away. Robots listed in `frozen` never move. Ticks of 0.1 s, as the
-// control rate.
+// control rate. ScriptedView's two beacons, or `beacons` of them with two followers each.
 struct ToyArena {
   WorldView v = ScriptedView();
-  std::vector<BeaconMove> moves = {BeaconMove::kStop, BeaconMove::kStop};
-  std::vector<double> near_puck_since = std::vector<double>(4, -1);
+  std::vector<BeaconMove> moves;
+  std::vector<double> near_puck_since;
   std::vector<int> frozen;
   int deposits = 0;
-  int both_moving_ticks = 0;     // ticks with both beacons commanded to move
-  int both_at_source_ticks = 0;  // ticks with both beacons within 1 m of the source
+  int both_moving_ticks = 0;     // ticks with two or more beacons commanded to move
+  int both_at_source_ticks = 0;  // ticks with two or more beacons within 1 m of the source
   // When beacon 0 first arrived within 1 m of the source, and when it first left it again.
   double b0_at_source = -1, b0_left_source = -1;
+  std::vector<int> source_visits;   // the beacons in the order they came within 1 m of it
+  std::vector<int> deposits_by;     // deposits per beacon's subswarm
+  std::vector<bool> was_at_source;
+  // The least distance between two beacons standing still (above 0.15 m two 10 cm chassis never
+  // touch; both on one post: 0).
+  double closest_waiting = INFINITY;
 
-  explicit ToyArena(int supply) {
+  explicit ToyArena(int supply, int beacons = 2) {
+    if (beacons != 2) {
+      const char* colours[] = {"green", "cyan", "pink", "orange"};
+      v.beacons.clear();
+      v.beacon_colours.clear();
+      v.robots.clear();
+      v.robot_priorities.clear();
+      for (int b = 0; b < beacons; ++b) {
+        // Beacon b by the nest on its own side, 2 and 3 behind 0 and 1; its followers behind it.
+        const double x = -1.5 + 0.3 * (b / 2), y = b % 2 == 0 ? 0.3 : -0.3;
+        v.beacons.push_back({x, y, 0});
+        v.beacon_colours.push_back(colours[b]);
+        for (double dy : {0.0, 0.1}) {
+          v.robots.push_back({x - 0.2, y + (y > 0 ? dy : -dy), 0});
+          std::vector<std::string> list = {colours[b]};
+          for (int o = 0; o < beacons; ++o) {
+            if (o != b) list.push_back(colours[o]);
+          }
+          v.robot_priorities.push_back(list);
+        }
+      }
+      v.robot_has_puck.assign(v.robots.size(), false);
+    }
+    moves.assign(v.beacons.size(), BeaconMove::kStop);
+    near_puck_since.assign(v.robots.size(), -1);
+    deposits_by.assign(v.beacons.size(), 0);
+    was_at_source.assign(v.beacons.size(), false);
     for (int k = 0; k < supply; ++k) {
       // A 0.25 m square of pucks on the source's nest side, 5 across.
       v.pucks.push_back({1.8 + 0.05 * (k % 5), -0.1 + 0.05 * ((k / 5) % 5), 0});
@@ -210,8 +242,15 @@ struct ToyArena {
       keys.clear();
       op->Update(v, &keys);
       for (const auto& k : keys) moves[static_cast<size_t>(k.beacon)] = k.move;
-      both_moving_ticks += Moving(moves[0]) && Moving(moves[1]);
-      for (size_t b = 0; b < 2; ++b) {
+      both_moving_ticks += std::count_if(moves.begin(), moves.end(), Moving) >= 2;
+      for (size_t a = 0; a < v.beacons.size(); ++a) {
+        for (size_t b = a + 1; b < v.beacons.size(); ++b) {
+          if (Moving(moves[a]) || Moving(moves[b]) || v.time < 1) continue;
+          closest_waiting = std::min(closest_waiting, std::hypot(v.beacons[a].x - v.beacons[b].x,
+                                                                 v.beacons[a].y - v.beacons[b].y));
+        }
+      }
+      for (size_t b = 0; b < v.beacons.size(); ++b) {
         Pose2& p = v.beacons[b];
         if (moves[b] == BeaconMove::kForwards) {
           p.x += 0.15 * dt * std::cos(p.heading);
@@ -221,7 +260,14 @@ struct ToyArena {
         if (moves[b] == BeaconMove::kRight) p.heading -= 1.0 * dt;
       }
       auto to_source = [&](const Pose2& p) { return std::hypot(p.x - 2, p.y); };
-      both_at_source_ticks += to_source(v.beacons[0]) < 1.0 && to_source(v.beacons[1]) < 1.0;
+      int at_source = 0;
+      for (size_t b = 0; b < v.beacons.size(); ++b) {
+        const bool there = to_source(v.beacons[b]) < 1.0;
+        at_source += there;
+        if (there && !was_at_source[b]) source_visits.push_back(static_cast<int>(b));
+        was_at_source[b] = there;
+      }
+      both_at_source_ticks += at_source >= 2;
       if (b0_at_source < 0 && to_source(v.beacons[0]) < 1.0) b0_at_source = v.time;
       if (b0_at_source >= 0 && b0_left_source < 0 && to_source(v.beacons[0]) > 1.0) {
         b0_left_source = v.time;
@@ -245,6 +291,7 @@ struct ToyArena {
       if (to_nest < 0.3) {
         v.robot_has_puck[r] = false;
         ++deposits;
+        ++deposits_by[BeaconOf(r)];
       } else if (to_nest < 1.0) {
         drive_to(-2, 0, 0);
         return;
@@ -267,8 +314,14 @@ struct ToyArena {
       }
       near_puck_since[r] = -1;
     }
-    const Pose2& b = v.beacons[r < 2 ? 0 : 1];
+    const Pose2& b = v.beacons[BeaconOf(r)];
     if (std::hypot(b.x - me.x, b.y - me.y) <= 1.5) drive_to(b.x, b.y, 0.25);
+  }
+
+  // The beacon robot r ranks first (the toy robots follow only it).
+  size_t BeaconOf(size_t r) const {
+    const auto& c = v.beacon_colours;
+    return static_cast<size_t>(std::find(c.begin(), c.end(), v.robot_priorities[r][0]) - c.begin());
   }
 
   void Pick(size_t r, int puck) {
@@ -295,6 +348,26 @@ TEST(ScriptedOperatorTest, DrivesOneBeaconAtATimeAndOneSubswarmUsesTheSource) {
   patient.Run(op2.get(), 1200);
   EXPECT_GT(patient.both_moving_ticks, 0);
   EXPECT_GE(patient.deposits, 12);
+}
+
+// The thesis' alternation with 3 and 4 beacons: one subswarm per beacon, turns at the source
+// go round (0, 1, 2, [3,] 0, ...), one beacon driven and one at the source at a time, every
+// subswarm deposits, and each beacon waits at a post of its own (never two on one spot).
+TEST(ScriptedOperatorTest, ThreeOrFourBeaconsTakeTheirTurnsAtTheSourceInOrder) {
+  for (int beacons : {3, 4}) {
+    SCOPED_TRACE(std::to_string(beacons) + " beacons");
+    ToyArena arena(100, beacons);
+    auto op = MakeScriptedOperator(ScriptedOperatorParams());
+    arena.Run(op.get(), 600.0 * beacons);
+    EXPECT_EQ(arena.both_moving_ticks, 0);
+    EXPECT_EQ(arena.both_at_source_ticks, 0);
+    ASSERT_GE(arena.source_visits.size(), static_cast<size_t>(2 * beacons));
+    for (size_t i = 0; i < arena.source_visits.size(); ++i) {
+      EXPECT_EQ(arena.source_visits[i], static_cast<int>(i % beacons)) << "visit " << i;
+    }
+    for (int b = 0; b < beacons; ++b) EXPECT_GE(arena.deposits_by[b], 2) << "beacon " << b;
+    EXPECT_GT(arena.closest_waiting, 0.15) << "two beacons waited on one spot";
+  }
 }
 
 TEST(ScriptedOperatorTest, AFollowerThatNeverComesStallsOnlyThePatientOperator) {

@@ -109,10 +109,12 @@ struct VisionParams {
 
 // Built-in defaults, tuned to pure rendered colours under uniform lighting (simbot) and to
 // the thesis' real arena (bupimo):
-//  simbot: puck red, nest yellow, source purple, beacons green and cyan, obstacle blue
-//          (walls' bars and other robots); tags off (the simulation uses colour markers only).
+//  simbot: puck red, nest yellow, source purple, beacons green, cyan, pink and orange,
+//          obstacle blue (walls' bars and other robots); tags off (the simulation uses colour
+//          markers only).
 //  bupimo: puck green (0.1, 0.7, 0.1), obstacle black, nest yellow (tag 0), source purple
-//          (tag 1), beacons green (tag 2), cyan (tag 3) and pink (tag 4); doughnut geometry;
+//          (tag 1), beacons green (tag 2), cyan (tag 3), pink (tag 4) and orange (tag 5);
+//          doughnut geometry;
 //          tags on. Matches the project's Bupimo scene; a real camera needs calibration.
 VisionParams DefaultVisionParams(ProfileKind kind);
 

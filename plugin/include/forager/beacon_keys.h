@@ -15,7 +15,7 @@ namespace forager {
 enum class BeaconMove { kStop = 0, kForwards, kLeft, kBackwards, kRight };
 
 struct BeaconKey {
-  int beacon;  // 0 or 1
+  int beacon;  // 0 .. the number of beacons - 1 (keys exist for 0 and 1 only)
   BeaconMove move;
 };
 

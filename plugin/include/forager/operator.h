@@ -51,7 +51,9 @@ struct ScriptedOperatorParams {
   double sight = 1.5;            // a follower farther than this has lost its beacon
   double keep_within = 1.0;      // while leading, a follower farther than this lags behind
   double herd_until = 0.8;       // herding a follower ends this close to it
-  double wait_offset = 0.3;      // beacon 0 waits this far to the +v side of the line, 1 to -v
+  double wait_offset = 0.3;      // beacon 0 waits this far to the +v side of the line, 1 to -v;
+                                 // 2 and 3 as 0 and 1 but this much farther from the marker,
+                                 // 4 and 5 twice as far, ...
   bool herd_lagging = true;      // herd a lagging follower (true) or stand and wait for it
   double lag_wait_max = 20;      // waiting for laggers ends after this long in one leg
   double herd_max = 30;          // herding one follower ends after this long in one leg: it is left

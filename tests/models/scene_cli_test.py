@@ -1,0 +1,183 @@
+#!/usr/bin/env python3
+"""`models/generate.py scene` end to end: scenes made from the command line load and run in the
+real forager with the robots apart at the start and the priority lists asked for; bad
+combinations are refused with exit 2, naming the option (the generator) or the field (the
+scene reader).
+
+Usage: scene_cli_test.py FORAGER_BINARY   (from the source tree; ctest: models_scene_cli_test)
+"""
+
+import csv
+import json
+import math
+import os
+import subprocess
+import sys
+import tempfile
+import xml.etree.ElementTree as ET
+
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+GENERATE = os.path.join(ROOT, 'models', 'generate.py')
+FAILURES = []
+
+# A SimBot seen from above (models/README.md, SimBot): chassis +-5 cm, gripper cuboids from 5
+# to 12 cm ahead whose outer faces lie 3.2 cm out; a BeaconBot is the chassis alone.
+SIMBOT_PARTS = [(-0.05, 0.05, -0.05, 0.05), (0.05, 0.12, -0.032, 0.032)]
+BEACON_PARTS = [(-0.05, 0.05, -0.05, 0.05)]
+
+
+def check(ok, what):
+  print(('ok    ' if ok else 'FAIL  ') + what)
+  if not ok:
+    FAILURES.append(what)
+
+
+def generate(*args):
+  return subprocess.run([sys.executable, GENERATE, 'scene'] + list(args), capture_output=True,
+                        text=True)
+
+
+def corners(x, y, heading, part):
+  x0, x1, y0, y1 = part
+  c, s = math.cos(heading), math.sin(heading)
+  return [(x + c * px - s * py, y + s * px + c * py) for px, py in
+          ((x0, y0), (x1, y0), (x1, y1), (x0, y1))]
+
+
+def rectangles_overlap(a, b):
+  """Separating axis test of two convex quadrilaterals (lists of 4 corners)."""
+  for poly in (a, b):
+    for i in range(4):
+      (x0, y0), (x1, y1) = poly[i], poly[(i + 1) % 4]
+      nx, ny = y1 - y0, x0 - x1
+      pa = [nx * x + ny * y for x, y in a]
+      pb = [nx * x + ny * y for x, y in b]
+      if max(pa) <= min(pb) or max(pb) <= min(pa):
+        return False
+  return True
+
+
+def overlapping(poses):
+  """Pairs of robots (name, x, y, heading) whose footprints overlap."""
+  shapes = [(name, [corners(x, y, h, p) for p in
+                    (BEACON_PARTS if name.startswith('beacon') else SIMBOT_PARTS)])
+            for name, x, y, h in poses]
+  pairs = []
+  for i in range(len(shapes)):
+    for j in range(i + 1, len(shapes)):
+      if any(rectangles_overlap(a, b) for a in shapes[i][1] for b in shapes[j][1]):
+        pairs.append((shapes[i][0], shapes[j][0]))
+  return pairs
+
+
+def scene_priorities(path):
+  root = ET.parse(path).getroot()
+  return {t.get('name')[len('forager_priority_'):]: t.get('data').split(',')
+          for t in root.iter('text') if t.get('name').startswith('forager_priority_')}
+
+
+def run_scene(forager, scene, out):
+  env = dict(os.environ, EGL_PLATFORM='surfaceless')
+  return subprocess.run([forager, 'run', scene, '--max-time', '20', '--trajectory', '1', '--out',
+                         out], capture_output=True, text=True, env=env, cwd=ROOT)
+
+
+def start_poses(trajectory):
+  with open(trajectory, newline='') as f:
+    rows = [r for r in csv.DictReader(f) if r['kind'] in ('robot', 'beacon')]
+  t0 = min(float(r['time_s']) for r in rows)
+  return [(r['name'], float(r['x']), float(r['y']), float(r['heading_rad'])) for r in rows
+          if float(r['time_s']) == t0]
+
+
+def rotated(colours, k):
+  return colours[k:] + colours[:k]
+
+
+def main():
+  forager = os.path.abspath(sys.argv[1])
+  four = ['green', 'cyan', 'pink', 'orange']
+  tmp = tempfile.mkdtemp(prefix='forager_scene_cli_')
+  priorities_file = os.path.join(tmp, 'priorities.json')
+  own = {'simbot_%d' % i: (['pink', 'green', 'cyan'] if i % 3 else ['cyan', 'pink'])
+         for i in range(9)}
+  with open(priorities_file, 'w') as f:
+    json.dump(own, f)
+  cases = [
+      # name, arguments, the robots' expected lists, robots, beacons
+      ('split20', ['--robots', '20', '--beacons', '4', '--density', '0.8', '--pucks', '10'],
+       {'simbot_%d' % i: rotated(four, i // 5) for i in range(20)}, 20, 4),
+      ('roundrobin20', ['--robots', '20', '--beacons', '4', '--arena', '4',
+                        '--priorities', 'round-robin', '--pucks', '10'],
+       {'simbot_%d' % i: rotated(four, i % 4) for i in range(20)}, 20, 4),
+      ('file9', ['--robots', '9', '--beacons', '3', '--colours', 'pink,green,cyan', '--priorities',
+                 priorities_file, '--nest', '0,1.5', '--source', '0,-1.5', '--at-source', '5',
+                 '--pucks', '12'], own, 9, 3),
+      ('dense40', ['--robots', '40', '--density', '2', '--pucks', '5'], {}, 40, 0),
+  ]
+  for name, args, expected, n_robots, n_beacons in cases:
+    scene = os.path.join(tmp, name + '.xml')
+    g = generate(*(args + ['--out', scene]))
+    check(g.returncode == 0, '%s: generated (%s)' % (name, g.stderr.strip()))
+    if g.returncode != 0:
+      continue
+    check(scene_priorities(scene) == expected, '%s: the scene holds the priorities asked for'
+          % name)
+    out = os.path.join(tmp, name)
+    r = run_scene(forager, scene, out)
+    check(r.returncode == 3, '%s: forager run --max-time 20 stops as incomplete (rc %d: %s)'
+          % (name, r.returncode, r.stderr.strip()[-400:]))
+    if r.returncode != 3:
+      continue
+    with open(os.path.join(out, 'run.json')) as f:
+      settings = json.load(f)['settings']
+    check({x['name']: x['priorities'] for x in settings['robots'] if x['priorities']} == expected,
+          '%s: run.json: the world runs those priorities' % name)
+    check(len(settings['robots']) == n_robots and len(settings['beacons']) == n_beacons,
+          '%s: run.json: %d robots, %d beacons' % (name, n_robots, n_beacons))
+    poses = start_poses(os.path.join(out, 'trajectory.csv'))
+    check(len(poses) == n_robots + n_beacons, '%s: trajectory: every robot and beacon' % name)
+    pairs = overlapping(poses)
+    check(not pairs, '%s: no two footprints overlap at the start %s' % (name, pairs[:3]))
+
+  # Refusals: exit 2 and the option with its value named.
+  scene = os.path.join(tmp, 'refused.xml')
+  bad_colour = os.path.join(tmp, 'bad_colour.json')
+  with open(bad_colour, 'w') as f:
+    json.dump({'simbot_0': ['green', 'pink'], 'simbot_1': ['cyan']}, f)
+  refusals = [
+      (['--robots', '200', '--arena', '2'], '--robots 200: only'),
+      (['--robots', '50', '--density', '12'], '--robots 50: only'),
+      (['--robots', '4', '--beacons', '5'], '--beacons 5: at most 4'),
+      (['--robots', '2', '--beacons', '2', '--priorities', bad_colour],
+       'simbot_0 ranks pink, which no beacon carries'),
+      (['--robots', '2', '--beacons', '2', '--colours', 'green,purple'],
+       '--colours green,purple: purple is not a beacon colour'),
+      (['--robots', '2', '--priorities', 'split'], '--priorities split: the scene has no beacons'),
+      (['--robots', '2', '--pucks', '2', '--at-source', '3'], '--at-source 3'),
+      (['--robots', '2', '--nest', '9,0'], '--nest 9,0: outside'),
+  ]
+  for args, message in refusals:
+    g = generate(*(args + ['--out', scene]))
+    check(g.returncode == 2 and message in g.stderr and not os.path.exists(scene),
+          'refused: %s -> %r (rc %d: %s)' % (' '.join(args), message, g.returncode,
+                                             g.stderr.strip()))
+  # The scene reader refuses a priority naming a colour that no beacon carries, by field.
+  two = os.path.join(tmp, 'two.xml')
+  generate('--robots', '2', '--beacons', '2', '--out', two)
+  env = dict(os.environ, EGL_PLATFORM='surfaceless')
+  r = subprocess.run([forager, 'run', two, '--max-time', '1', '--set',
+                      'forager_priority_simbot_1=cyan,orange', '--out', os.path.join(tmp, 'x')],
+                     capture_output=True, text=True, env=env, cwd=ROOT)
+  check(r.returncode == 2 and "forager_priority_simbot_1' names colour 'orange', which no beacon "
+        "carries (beacons: green, cyan)" in r.stderr,
+        'forager run refuses a priority colour no beacon carries (rc %d: %s)'
+        % (r.returncode, r.stderr.strip()))
+  if FAILURES:
+    print('%d failed' % len(FAILURES))
+    return 1
+  return 0
+
+
+if __name__ == '__main__':
+  sys.exit(main())
