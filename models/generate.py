@@ -1276,12 +1276,9 @@ def build_scene(args, command):
     world += parked_row(args.at_source + row * per_row, count, -half - 3.25 - 0.1 * row, -1.45,
                         'puck_red')
 
-  # Paths to models/ relative to the scene inside the repository (so a checkout may move),
-  # absolute outside it.
-  out_dir = os.path.dirname(os.path.abspath(args.out))
-  repo = os.path.dirname(MODELS_DIR)
-  inside_repo = os.path.commonpath([out_dir, repo]) == repo
-  models = os.path.relpath(MODELS_DIR, out_dir) if inside_repo else MODELS_DIR
+  # Paths to models/ relative to the scene: MuJoCo 2.2.2 reads an <include> file relative to
+  # the model's folder only (an absolute path is appended to it too).
+  models = os.path.relpath(MODELS_DIR, os.path.dirname(os.path.abspath(args.out)))
   texts = [('forager_profile', 'simbot'),
            ('forager_params', os.path.join(models, 'params', 'simbot.json')),
            ('forager_operator', args.operator or ('scripted' if k else 'none')),
@@ -1306,7 +1303,8 @@ def build_scene(args, command):
       'Generated scene: %g m x %g m arena, %d SimBots, %d BeaconBots (%s), %d red pucks.'
       % (side, side, n, k, ', '.join(colours) or 'none', args.pucks),
       'World frame: x east, y north; nest at (%g, %g), source at (%g, %g).' % (nest + source),
-      'Command: ' + command,
+      'Made by generate.py scene with the options (their leading dashes left out: an XML '
+      'comment cannot hold two): ' + command,
   ]
   return scene(model, header, scene_settings(extent, 0.01656 / extent, max(400, 40 * (n + k))),
                os.path.join(models, 'simbot', 'simbot_classes.xml'), custom_block(numerics, texts),
@@ -1315,7 +1313,7 @@ def build_scene(args, command):
 
 def scene_main(argv):
   args = scene_parser().parse_args(argv)
-  command = 'python3 models/generate.py scene ' + ' '.join(argv)
+  command = ' '.join(a[2:] if a.startswith('--') else a for a in argv).replace('--', '-')
   try:
     text = build_scene(args, command)
   except SceneError as e:

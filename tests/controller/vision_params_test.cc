@@ -55,7 +55,7 @@ TEST(VisionParamsTest, OverridesAndMergesColoursByName) {
         "puck": {"lower": [0, 100, 100], "upper": [8, 255, 255]},
         "nest": {"blobs": false},
         "cyan": null,
-        "orange": {"lower": [10, 100, 100], "upper": [20, 255, 255], "tags": [3, 4]}
+        "violet": {"lower": [10, 100, 100], "upper": [20, 255, 255], "tags": [3, 4]}
       },
       "obstacle": {"ahead": [0.4, 0.8, 0.2, 0.2]},
       "gripper": {"fill": 0.75},
@@ -72,8 +72,8 @@ TEST(VisionParamsTest, OverridesAndMergesColoursByName) {
   EXPECT_FALSE(p.FindColour("nest")->blobs);
   EXPECT_EQ(p.FindColour("nest")->lower.h, VisionParams().FindColour("nest")->lower.h);
   EXPECT_EQ(p.FindColour("cyan"), nullptr);
-  ASSERT_NE(p.FindColour("orange"), nullptr);
-  EXPECT_EQ(p.FindColour("orange")->tag_ids, (std::vector<int>{3, 4}));
+  ASSERT_NE(p.FindColour("violet"), nullptr);
+  EXPECT_EQ(p.FindColour("violet")->tag_ids, (std::vector<int>{3, 4}));
   EXPECT_DOUBLE_EQ(p.obstacle.ahead.x, 0.4);
   EXPECT_DOUBLE_EQ(p.obstacle.left.x, VisionParams().obstacle.left.x);
   EXPECT_DOUBLE_EQ(p.gripper.fill, 0.75);
@@ -146,8 +146,8 @@ TEST(VisionParamsTest, BadInputNamesTheKey) {
       {R"({"colours": {"puck": {"upper": [10.5, 255, 255]}}})", "vision.colours.puck.upper"},
       {R"({"colours": {"puck": {"lower": [0, 0, 0], "uper": [1, 1, 1]}}})",
        "vision.colours.puck.uper: unknown key"},
-      {R"({"colours": {"pink": {"lower": [150, 50, 50]}}})",
-       "vision.colours.pink: a new colour needs \"lower\" and \"upper\""},
+      {R"({"colours": {"violet": {"lower": [150, 50, 50]}}})",
+       "vision.colours.violet: a new colour needs \"lower\" and \"upper\""},
       {R"({"colours": {"Pink!": {"lower": [1, 1, 1], "upper": [2, 2, 2]}}})",
        "vision.colours.Pink!: colour names"},
       {R"({"colours": {"puck": {"lower": [0, 200, 0], "upper": [10, 100, 255]}}})",

@@ -11,6 +11,7 @@ import csv
 import json
 import math
 import os
+import shutil
 import subprocess
 import sys
 import tempfile
@@ -96,6 +97,12 @@ def rotated(colours, k):
 
 def main():
   forager = os.path.abspath(sys.argv[1])
+  # The overlap check itself: 10 cm apart side by side is clear, 5 cm or a gripper into a
+  # neighbour's side is not.
+  check(not overlapping([('simbot_0', 0, 0, 0), ('simbot_1', 0, 0.101, 0)]) and
+        overlapping([('simbot_0', 0, 0, 0), ('simbot_1', 0, 0.05, 0)]) and
+        overlapping([('simbot_0', 0, 0, 0), ('beacon_0', 0.16, 0, math.pi / 2)]),
+        'the footprint check tells touching from clear')
   four = ['green', 'cyan', 'pink', 'orange']
   tmp = tempfile.mkdtemp(prefix='forager_scene_cli_')
   priorities_file = os.path.join(tmp, 'priorities.json')
@@ -174,8 +181,9 @@ def main():
         'forager run refuses a priority colour no beacon carries (rc %d: %s)'
         % (r.returncode, r.stderr.strip()))
   if FAILURES:
-    print('%d failed' % len(FAILURES))
+    print('%d failed; files in %s' % (len(FAILURES), tmp))
     return 1
+  shutil.rmtree(tmp)
   return 0
 
 
