@@ -1256,11 +1256,11 @@ def build_scene(args, command):
                % (FLAT_MARKER * 100))
   world.append(flat_marker('nest_marker', 'nest_yellow', *nest))
   world.append(flat_marker('source_marker', 'source_purple', *source))
-  world.append('%d SimBots on rings round the nest, facing away from it.' % n)
+  world.append('%d SimBot(s) on rings round the nest, facing away from it.' % n)
   for i, (x, y, a) in enumerate(poses):
     world.append(simbot_body(i, x, y, a, actuators))
   if k:
-    world.append('%d BeaconBots beyond the robots, facing the source: %s.'
+    world.append('%d BeaconBot(s) beyond the robots, facing the source: %s.'
                  % (k, ', '.join('beacon_%d %s' % (i, c) for i, c in enumerate(colours))))
     for i, (x, y, a) in enumerate(beacon_poses):
       world.append(beaconbot_body(i, colours[i], x, y, a, actuators))
@@ -1300,7 +1300,7 @@ def build_scene(args, command):
   extent = max(1.5, 0.72 * side)
   model = os.path.splitext(os.path.basename(args.out))[0] or 'scene'
   header = [
-      'Generated scene: %g m x %g m arena, %d SimBots, %d BeaconBots (%s), %d red pucks.'
+      'Generated scene: %g m x %g m arena, %d SimBot(s), %d BeaconBot(s) (%s), %d red puck(s).'
       % (side, side, n, k, ', '.join(colours) or 'none', args.pucks),
       'World frame: x east, y north; nest at (%g, %g), source at (%g, %g).' % (nest + source),
       'Made by generate.py scene with the options (their leading dashes left out: an XML '

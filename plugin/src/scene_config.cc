@@ -446,8 +446,9 @@ bool ReadSceneConfig(const mjModel* m, const std::string& scene_path, SceneConfi
     // A colour no beacon carries would leave the robot following nothing there: most likely a
     // misspelt colour or a beacon left out of the scene.
     for (const std::string& colour : it->priorities) {
-      const bool carried = std::any_of(c.beacons.begin(), c.beacons.end(),
-                                       [&](const RobotSpec& b) { return b.marker_colour == colour; });
+      const bool carried = std::any_of(c.beacons.begin(), c.beacons.end(), [&](const RobotSpec& b) {
+        return b.marker_colour == colour;
+      });
       if (!carried) {
         std::string carried_by;
         for (const RobotSpec& b : c.beacons) {

@@ -103,10 +103,9 @@ TEST(ClosedLoopTest, ReversedPrioritiesSplitTheSwarmBetweenTwoBeacons) {
 TEST(ClosedLoopTest, NewBeaconColoursSplitTheSwarmToo) {
   const std::string dir = testing::MakeTempDir("new_colours");
   const std::string scene = dir + "/four_beacons.xml";
-  const auto g = testing::RunProcess({"/usr/bin/env", "python3",
-                                      std::string(FORAGER_SOURCE_DIR) + "/models/generate.py",
-                                      "scene", "--robots", "2", "--beacons", "4", "--pucks", "3",
-                                      "--operator", "none", "--out", scene});
+  const auto g = testing::RunProcess(
+      {"/usr/bin/env", "python3", std::string(FORAGER_SOURCE_DIR) + "/models/generate.py", "scene",
+       "--robots", "2", "--beacons", "4", "--pucks", "3", "--operator", "none", "--out", scene});
   ASSERT_EQ(g.exit_code, 0) << g.err;
   SimOptions o;
   o.scene = scene;

@@ -192,8 +192,8 @@ struct ToyArena {
   int both_at_source_ticks = 0;  // ticks with two or more beacons within 1 m of the source
   // When beacon 0 first arrived within 1 m of the source, and when it first left it again.
   double b0_at_source = -1, b0_left_source = -1;
-  std::vector<int> source_visits;   // the beacons in the order they came within 1 m of it
-  std::vector<int> deposits_by;     // deposits per beacon's subswarm
+  std::vector<int> source_visits;  // the beacons in the order they came within 1 m of it
+  std::vector<int> deposits_by;    // deposits per beacon's subswarm
   std::vector<bool> was_at_source;
   // The least distance between two beacons standing still (above 0.15 m two 10 cm chassis never
   // touch; both on one post: 0).
