@@ -1306,7 +1306,10 @@ def build_scene(args, command):
       'Made by generate.py scene with the options (their leading dashes left out: an XML '
       'comment cannot hold two): ' + command,
   ]
-  return scene(model, header, scene_settings(extent, 0.01656 / extent, max(400, 40 * (n + k))),
+  # Contacts: the thesis scenes' 400, more for large swarms, at most 1000 (MuJoCo 2.2.2 allocates
+  # njmax = 4 nconmax squared doubles: 128 MB at 1000).
+  nconmax = min(1000, max(400, 10 * (n + k)))
+  return scene(model, header, scene_settings(extent, 0.01656 / extent, nconmax),
                os.path.join(models, 'simbot', 'simbot_classes.xml'), custom_block(numerics, texts),
                world, actuators, asset=asset)
 
