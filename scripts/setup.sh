@@ -4,10 +4,12 @@
 # The list is complete for a minimal Debian bookworm (debootstrap --variant=minbase):
 # scripts/fresh_machine_check.sh proves it by running the README's two commands in one.
 # libopengl-dev: GLVND's libOpenGL.so, which CMake's FindOpenGL needs for OpenGL::OpenGL.
+# file: CPack's DEB generator runs it on every installed file to find the binaries whose
+# libraries dpkg-shlibdeps turns into Depends (the forager-sim and forager-bupimo packages).
 set -euo pipefail
 
 PACKAGES=(
-  build-essential cmake pkg-config git ca-certificates
+  build-essential cmake pkg-config git ca-certificates file
   libmujoco-dev libqhull-dev
   libegl-dev libgl-dev libopengl-dev libgl1-mesa-dri libegl1 libegl-mesa0 libglfw3-dev
   libopencv-dev libapriltag-dev libeigen3-dev
