@@ -247,12 +247,12 @@ TEST(WorldRulesRingTest, RingRefillsLandInTheRingOnEverySide) {
   EXPECT_FALSE(Sim::Open(o, &error));
   EXPECT_NE(error.find("--set forager_refill_ring: expected 2 numbers"), std::string::npos)
       << error;
-  // A field that passes the reader but fails a later check (the controller's parameters: no
-  // such colour) still says that --set gave it.
-  o.scene_set = {{"forager_priority_simbot_0", "magenta"}};
+  // A field that passes the reader but fails a later check (the world's: more pucks to forage
+  // than the source holds) still says that --set gave it.
+  o.scene_set = {{"forager_pucks_to_forage", "99"}};
   EXPECT_FALSE(Sim::Open(o, &error));
-  EXPECT_NE(error.find("\"magenta\""), std::string::npos) << error;
-  EXPECT_NE(error.find("--set: forager_priority_simbot_0=magenta"), std::string::npos) << error;
+  EXPECT_NE(error.find("99 pucks to forage"), std::string::npos) << error;
+  EXPECT_NE(error.find("--set: forager_pucks_to_forage=99"), std::string::npos) << error;
 }
 
 // A puck that comes to rest in the nest is logged by the world as puck_deposited, credited to
