@@ -104,7 +104,7 @@ void CollectMjcf(const std::string& path, const std::string& model_dir,
       continue;
     }
     const std::string& sub = name == "texture" ? *texturedir : *meshdir;
-    std::string asset = Join(Join(model_dir, sub), file);
+    std::string asset = Join(sub.empty() ? model_dir : Join(model_dir, sub), file);
     if (seen->insert(asset).second) out->push_back({"asset", asset});
   }
 }

@@ -6,14 +6,44 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <filesystem>
+#include <fstream>
 #include <map>
 #include <string>
+#include <vector>
 
 #include "../common/mini_scene.h"
 #include "forager/mujoco_util.h"
+#include "forager/run_record.h"
 
 namespace forager {
 namespace {
+
+// The provenance's file list (run.json provenance.files) names every file the scene reads at
+// the path MuJoCo reads it from: assets against the scene's folder, or its texturedir.
+TEST(SceneFilesTest, AssetsAreFoundWhereMuJoCoReadsThem) {
+  std::vector<SceneFile> files = SceneFiles("models/bupimo_si.xml");
+  int assets = 0;
+  for (const SceneFile& f : files) {
+    EXPECT_TRUE(std::filesystem::exists(f.path)) << f.role << " " << f.path;
+    assets += f.role == "asset";
+  }
+  EXPECT_EQ(assets, 2) << "the nest and source marker textures";
+  EXPECT_TRUE(std::any_of(files.begin(), files.end(), [](const SceneFile& f) {
+    return f.path == "models/textures/nest_marker.png";
+  }));
+
+  const std::string dir = ::testing::TempDir() + "/scene_files_texturedir";
+  std::filesystem::create_directories(dir + "/tex");
+  std::ofstream(dir + "/tex/a.png") << "not a png";
+  std::ofstream(dir + "/s.xml")
+      << "<mujoco><compiler texturedir=\"tex\"/><asset>"
+         "<texture name=\"a\" type=\"2d\" file=\"a.png\"/></asset></mujoco>";
+  files = SceneFiles(dir + "/s.xml");
+  ASSERT_EQ(files.size(), 2u);
+  EXPECT_EQ(files[1].role, "asset");
+  EXPECT_EQ(files[1].path, (std::filesystem::path(dir) / "tex/a.png").lexically_normal().string());
+}
 
 // One SimBot, one puck, the markers; `custom` goes into <custom>.
 std::string Scene(const std::string& custom) { return testing::MiniScene(custom); }
