@@ -114,7 +114,9 @@ TEST(EventsTest, NamesRoundTripAndMirrorTheAbi) {
   EXPECT_STREQ(EventName(Event::kExperimentEnd), "experiment_end");
   int n = 0;
   for (Event e : kAllEvents) {
-    if (IsBehaviour(e)) EXPECT_EQ(static_cast<int>(e), n++) << "mirrors forager_event_kind";
+    if (IsBehaviour(e)) {
+      EXPECT_EQ(static_cast<int>(e), n++) << "mirrors forager_event_kind";
+    }
     EXPECT_EQ(ParseEventName(EventName(e)), e);
   }
   EXPECT_EQ(n, FORAGER_EVENT_EXPERIMENT_END + 1);
