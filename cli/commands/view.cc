@@ -136,7 +136,8 @@ Registrar reg(
       sub.add_option("--controller", a->controller,
                      "Controller library (default: build/lib/libforager_priority.so)");
       sub.add_flag("--trace", a->trace,
-                   "Print every control tick's beacon and robot poses and every applied key to stdout");
+                   "Print every control tick's beacon and robot poses and every applied key to "
+                   "stdout");
       sub.add_option("--width", a->width, "Window width, pixels")
           ->check(CLI::Range(64, 8192))
           ->capture_default_str();
