@@ -651,8 +651,6 @@ TEST_F(SphericalRendererTest, AShinyGroundIsDrawnNotFilledIn) {
   EXPECT_TRUE(std::equal(image.begin(), image.end(), other->Image(0)));
 }
 
-// Faces drawn into layers of a texture array (CameraConfig::layered) give exactly the images of
-// faces drawn into one framebuffer, frame after frame as things move.
 // draw_geoms = false (the benchmark's fixed cost of a pass) draws nothing: without a ground
 // plane every pixel is the clear colour, where the normal render shows the target.
 TEST_F(SphericalRendererTest, WithoutGeomsEveryFaceIsEmpty) {
@@ -677,6 +675,8 @@ TEST_F(SphericalRendererTest, WithoutGeomsEveryFaceIsEmpty) {
   EXPECT_GT(full_colours.size(), 1u) << "the normal render shows the target";
 }
 
+// Faces drawn into layers of a texture array (CameraConfig::layered) give exactly the images of
+// faces drawn into one framebuffer, frame after frame as things move.
 TEST_F(SphericalRendererTest, LayeredFacesGiveTheImagesOfOneFramebuffer) {
   const std::string extra = R"(
     <geom name="floor" type="plane" size="3 3 0.1" rgba="0.5 0.5 0.5 1"/>
