@@ -40,6 +40,38 @@ std::unique_ptr<Sim> Open(const std::string& scene, uint64_t seed = 1, int pucks
 
 double Dist(double x0, double y0, double x1, double y1) { return std::hypot(x1 - x0, y1 - y0); }
 
+// Two robots split between two beacons: runs to 60 s and, from 20 s on, sums each robot's
+// distance to its own beacon (index mine[r]) and to the other's (index theirs[r]), and keeps
+// the farthest it strayed from its own. Judged over the orbit, not at one instant of it.
+struct SplitDistances {
+  double own[2] = {0, 0}, other[2] = {0, 0}, farthest[2] = {0, 0};
+  int samples = 0;
+};
+bool MeasureSplit(Sim* sim, const int mine[2], const int theirs[2], SplitDistances* d) {
+  return sim->RunTo(60.0, [&] {
+    if (sim->time() < 20.0) return;
+    const WorldView v = sim->View();
+    for (int r = 0; r < 2; ++r) {
+      const auto& bot = v.robots[r];
+      const auto& own_b = v.beacons[mine[r]];
+      const auto& other_b = v.beacons[theirs[r]];
+      const double own = Dist(bot.x, bot.y, own_b.x, own_b.y);
+      d->own[r] += own;
+      d->other[r] += Dist(bot.x, bot.y, other_b.x, other_b.y);
+      d->farthest[r] = std::max(d->farthest[r], own);
+    }
+    ++d->samples;
+  });
+}
+
+// Robot r stayed with its own beacon: nearer it than the other on average, within 0.6 m on
+// average, never farther than 1 m.
+void ExpectWithItsBeacon(const SplitDistances& d, int r, const Sim& sim) {
+  EXPECT_LT(d.own[r], d.other[r]) << "closer to the other beacon on average\n" << sim.Report();
+  EXPECT_LT(d.own[r] / d.samples, 0.6) << "mean distance to its beacon, m\n" << sim.Report();
+  EXPECT_LT(d.farthest[r], 1.0) << "strayed from its beacon, m\n" << sim.Report();
+}
+
 TEST(ClosedLoopTest, TheDefaultControllerIsTheBuildsOwn) {
   if (std::getenv("FORAGER_CONTROLLER") != nullptr) GTEST_SKIP() << "FORAGER_CONTROLLER is set";
   EXPECT_EQ(testing::DefaultController(), kController);
@@ -70,29 +102,16 @@ TEST(ClosedLoopTest, ReversedPrioritiesSplitTheSwarmBetweenTwoBeacons) {
   // instant of that orbit.
   auto sim = Open("testing/split.xml");
   ASSERT_NE(sim, nullptr);
-  double own[2] = {0, 0}, other[2] = {0, 0}, farthest[2] = {0, 0};
-  int samples = 0;
-  ASSERT_TRUE(sim->RunTo(60.0, [&] {
-    if (sim->time() < 20.0) return;
-    const WorldView v = sim->View();
-    for (int r = 0; r < 2; ++r) {
-      const auto& bot = v.robots[r];
-      const double mine = Dist(bot.x, bot.y, v.beacons[r].x, v.beacons[r].y);
-      own[r] += mine;
-      other[r] += Dist(bot.x, bot.y, v.beacons[1 - r].x, v.beacons[1 - r].y);
-      farthest[r] = std::max(farthest[r], mine);
-    }
-    ++samples;
-  }));
+  SplitDistances d;
+  const int mine[2] = {0, 1}, theirs[2] = {1, 0};
+  ASSERT_TRUE(MeasureSplit(sim.get(), mine, theirs, &d));
   const WorldView v = sim->View();
   ASSERT_EQ(v.beacons.size(), 2u);
   ASSERT_EQ(v.beacon_colours[0], "green");
-  ASSERT_GT(samples, 0);
+  ASSERT_GT(d.samples, 0);
   for (int r = 0; r < 2; ++r) {
     SCOPED_TRACE("simbot_" + std::to_string(r) + " and beacon_" + std::to_string(r));
-    EXPECT_LT(own[r], other[r]) << "closer to the other beacon on average\n" << sim->Report();
-    EXPECT_LT(own[r] / samples, 0.6) << "mean distance to its beacon, m\n" << sim->Report();
-    EXPECT_LT(farthest[r], 1.0) << "strayed from its beacon, m\n" << sim->Report();
+    ExpectWithItsBeacon(d, r, *sim);
   }
   EXPECT_FALSE(sim->Events("", "follow_beacon").empty()) << sim->Report();
 }
@@ -123,29 +142,14 @@ TEST(ClosedLoopTest, NewBeaconColoursSplitTheSwarmToo) {
   ASSERT_TRUE(sim->Place("beacon_3", {0.0, -0.9, 0.0}));
   ASSERT_TRUE(sim->Place("beacon_0", {-2.2, 2.2, 0.0}));
   ASSERT_TRUE(sim->Place("beacon_1", {-2.2, -2.2, 0.0}));
-  double own[2] = {0, 0}, other[2] = {0, 0}, farthest[2] = {0, 0};
-  int samples = 0;
-  ASSERT_TRUE(sim->RunTo(60.0, [&] {
-    if (sim->time() < 20.0) return;
-    const WorldView v = sim->View();
-    for (int r = 0; r < 2; ++r) {
-      const auto& bot = v.robots[r];
-      const auto& mine_b = v.beacons[2 + r];
-      const auto& other_b = v.beacons[3 - r];
-      const double mine = Dist(bot.x, bot.y, mine_b.x, mine_b.y);
-      own[r] += mine;
-      other[r] += Dist(bot.x, bot.y, other_b.x, other_b.y);
-      farthest[r] = std::max(farthest[r], mine);
-    }
-    ++samples;
-  }));
-  ASSERT_GT(samples, 0);
+  SplitDistances d;
+  const int mine[2] = {2, 3}, theirs[2] = {3, 2};
+  ASSERT_TRUE(MeasureSplit(sim.get(), mine, theirs, &d));
+  ASSERT_GT(d.samples, 0);
   const char* colour[2] = {"pink", "orange"};
   for (int r = 0; r < 2; ++r) {
     SCOPED_TRACE("simbot_" + std::to_string(r) + " and its " + colour[r] + " beacon");
-    EXPECT_LT(own[r], other[r]) << "closer to the other beacon on average\n" << sim->Report();
-    EXPECT_LT(own[r] / samples, 0.6) << "mean distance to its beacon, m\n" << sim->Report();
-    EXPECT_LT(farthest[r], 1.0) << "strayed from its beacon, m\n" << sim->Report();
+    ExpectWithItsBeacon(d, r, *sim);
     int followed = 0;
     for (const auto& e : sim->Events("simbot_" + std::to_string(r), "follow_beacon")) {
       followed += e.detail == colour[r];
