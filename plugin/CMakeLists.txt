@@ -10,6 +10,7 @@ add_library(forager_plugin SHARED
   src/marker_sweep.cc
   src/scene_config.cc
   src/world.cc
+  src/geometric_sensor.cc
   src/operator.cc
   src/plugin_abi.cc
   src/run_record.cc

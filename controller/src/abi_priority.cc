@@ -156,7 +156,15 @@ FORAGER_EXPORT int32_t forager_controller_step(forager_controller* c,
       return 1;
     }
     std::string message;
-    if (!c->vision.Perceive(obs->image, &c->percept, &message)) {
+    if (obs->percept != nullptr) {
+      // The host sensed without pixels (geometric perception): its detections replace the
+      // vision stage; the behaviours are the same.
+      if (!c->vision.FromDetections(*obs->percept, obs->image.width, obs->image.height,
+                                    &c->percept, &message)) {
+        c->last_error = "observation: " + message;
+        return 1;
+      }
+    } else if (!c->vision.Perceive(obs->image, &c->percept, &message)) {
       c->last_error = "observation: image refused: " + message;
       return 1;
     }

@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <opencv2/imgproc.hpp>
 
@@ -78,6 +79,60 @@ bool Vision::Perceive(const forager_image& image, Percept* out, std::string* err
     return false;
   }
   return Perceive(view, order, out, error);
+}
+
+bool Vision::FromDetections(const forager_percept& in, int width, int height, Percept* out,
+                            std::string* error) const {
+  *out = BlockedPercept();
+  if (width <= 0 || height <= 0) {
+    *error = "percept: the image size must be positive, got " + std::to_string(width) + "x" +
+             std::to_string(height);
+    return false;
+  }
+  if (in.num_blobs < 0 || in.num_blobs > FORAGER_MAX_BLOBS) {
+    *error = "percept: num_blobs must be in [0, " + std::to_string(FORAGER_MAX_BLOBS) +
+             "], got " + std::to_string(in.num_blobs);
+    return false;
+  }
+  Percept p;
+  for (const ColourRange& c : params_.colours) {
+    if (c.blobs) p.blobs[c.name];
+  }
+  const Geometry geometry = params_.geometry.Scaled(width, height);
+  for (int i = 0; i < in.num_blobs; ++i) {
+    const forager_blob& b = in.blobs[i];
+    const size_t len = strnlen(b.colour, sizeof(b.colour));
+    const std::string where = "percept: blob " + std::to_string(i) + ": ";
+    if (len == sizeof(b.colour)) {
+      *error = where + "colour name is not NUL-terminated";
+      return false;
+    }
+    const std::string colour(b.colour, len);
+    const ColourRange* range = params_.FindColour(colour);
+    if (range == nullptr) {
+      *error = where + "'" + colour + "' is not a colour of the vision parameters";
+      return false;
+    }
+    if (!std::isfinite(b.x) || !std::isfinite(b.y) || !std::isfinite(b.area)) {
+      *error = where + "x, y and area must be finite numbers";
+      return false;
+    }
+    if (!range->blobs || b.area < params_.min_blob_area || !geometry.Usable(b.x, b.y)) continue;
+    Blob blob;
+    blob.x = b.x;
+    blob.y = b.y;
+    blob.area = b.area;
+    blob.tag_id = b.tag_id;
+    geometry.BearingDistance(b.x, b.y, &blob.bearing, &blob.distance);
+    p.blobs[colour].push_back(blob);
+  }
+  for (auto& [name, blobs] : p.blobs) SortBlobs(&blobs);
+  p.can_move_forwards = in.can_move_forwards != 0;
+  p.can_turn_left = in.can_turn_left != 0;
+  p.can_turn_right = in.can_turn_right != 0;
+  p.gripper_filled = in.gripper_filled != 0;
+  *out = std::move(p);
+  return true;
 }
 
 bool Vision::Perceive(const cv::Mat& image, PixelOrder order, Percept* out, std::string* error) {

@@ -109,7 +109,7 @@ const std::vector<std::string>& KnownSceneKeys() {
                                   "forager_camera_far",      "forager_profile",
                                   "forager_params",          "forager_operator",
                                   "forager_camera_doughnut", "forager_camera_tessellation",
-                                  "forager_camera_sighting"};
+                                  "forager_camera_sighting", "forager_perception"};
     int n = 0;
     const char* const* rules = RuleKeys(&n);
     k.insert(k.end(), rules, rules + n);
@@ -120,7 +120,8 @@ const std::vector<std::string>& KnownSceneKeys() {
 
 bool IsTextSceneKey(const std::string& key) {
   return key == "forager_profile" || key == "forager_params" || key == "forager_operator" ||
-         key == "forager_camera_sighting" || key.rfind(kPriorityPrefix, 0) == 0;
+         key == "forager_camera_sighting" || key == "forager_perception" ||
+         key.rfind(kPriorityPrefix, 0) == 0;
 }
 
 namespace {
@@ -307,6 +308,11 @@ bool ReadSceneConfig(const mjModel* m, const std::string& scene_path, SceneConfi
       params_rel = value;
     } else if (key == "forager_operator") {
       c.operator_spec = value;
+    } else if (key == "forager_perception") {
+      if (value != "rendered" && value != "geometric") {
+        return fail(key + ": expected 'rendered' or 'geometric', found '" + value + "'");
+      }
+      c.perception = value;
     } else if (key == "forager_camera_sighting") {
       // "NAME RANGE NAME RANGE ...": geoms whose name matches NAME (one '*' stands for any
       // text) are drawn by the robots' cameras only within RANGE m of the eye.

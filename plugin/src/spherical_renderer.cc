@@ -106,10 +106,7 @@ const std::string& SphericalRenderer::context_description() const {
   return egl_->description();
 }
 
-std::unique_ptr<SphericalRenderer> SphericalRenderer::Create(
-    const mjModel* m, const std::vector<std::string>& robots, const CameraConfig& config,
-    std::string* error) {
-  // Configuration.
+SphericalMapConfig MapConfigOf(const CameraConfig& config) {
   SphericalMapConfig mc;
   mc.width = config.width;
   mc.height = config.height;
@@ -121,6 +118,56 @@ std::unique_ptr<SphericalRenderer> SphericalRenderer::Create(
   mc.crop = config.crop;
   mc.projection = config.projection;
   mc.doughnut = config.doughnut;
+  return mc;
+}
+
+std::vector<int> CameraHiddenFor(const mjModel* m, const std::vector<std::string>& robots,
+                                 const std::vector<std::string>& own_visible, int type) {
+  std::vector<int> body_owner(m->nbody, -1);
+  for (size_t k = 0; k < robots.size(); ++k) {
+    const int body = mj_name2id(m, mjOBJ_BODY, robots[k].c_str());
+    if (body > 0) body_owner[body] = static_cast<int>(k);
+  }
+  // Children inherit their parent's owner (bodies are ordered parents first).
+  for (int b = 1; b < m->nbody; ++b) {
+    if (body_owner[b] < 0 && m->body_parentid[b] > 0) body_owner[b] = body_owner[m->body_parentid[b]];
+  }
+  const int count = type == mjOBJ_SITE ? m->nsite : m->ngeom;
+  std::vector<int> hidden(count, -1);
+  for (int id = 0; id < count; ++id) {
+    const int body = type == mjOBJ_SITE ? m->site_bodyid[id] : m->geom_bodyid[id];
+    const std::string name = NameOf(m, type, id);
+    int owner = body >= 0 ? body_owner[body] : -1;
+    // A robot-named object outside the robot's body tree is its own too.
+    for (size_t k = 0; owner < 0 && k < robots.size(); ++k) {
+      if (name.rfind(robots[k] + "_", 0) == 0) owner = static_cast<int>(k);
+    }
+    for (const std::string& suffix : own_visible) {
+      if (owner >= 0 && EndsWith(name, suffix)) owner = -1;
+    }
+    hidden[id] = owner;
+  }
+  return hidden;
+}
+
+std::vector<double> CameraGeomRanges(const mjModel* m, const CameraConfig& config) {
+  std::vector<double> ranges(m->ngeom, config.far);
+  for (int g = 0; g < m->ngeom; ++g) {
+    const std::string name = NameOf(m, mjOBJ_GEOM, g);
+    for (const SightingRange& s : config.sighting) {
+      if (!NameMatchesPattern(name, s.pattern)) continue;
+      ranges[g] = std::min(s.range, config.far);
+      break;
+    }
+  }
+  return ranges;
+}
+
+std::unique_ptr<SphericalRenderer> SphericalRenderer::Create(
+    const mjModel* m, const std::vector<std::string>& robots, const CameraConfig& config,
+    std::string* error) {
+  // Configuration.
+  SphericalMapConfig mc = MapConfigOf(config);
   std::string problem;
   auto map = SphericalMap::Create(mc, &problem);
   if (!map) {
@@ -154,7 +201,6 @@ std::unique_ptr<SphericalRenderer> SphericalRenderer::Create(
   std::unique_ptr<SphericalRenderer> r(new SphericalRenderer(config, std::move(*map)));
 
   // Robots: each needs its eye site; its body tree decides which geoms are its own.
-  std::vector<int> body_owner(m->nbody, -1);
   for (size_t k = 0; k < robots.size(); ++k) {
     Robot robot;
     robot.name = robots[k];
@@ -164,40 +210,12 @@ std::unique_ptr<SphericalRenderer> SphericalRenderer::Create(
       *error = "robot '" + robots[k] + "' has no eye site '" + eye + "'";
       return nullptr;
     }
-    const int body = mj_name2id(m, mjOBJ_BODY, robots[k].c_str());
-    if (body > 0) body_owner[body] = static_cast<int>(k);
     r->robots_.push_back(robot);
   }
-  // Children inherit their parent's owner (bodies are ordered parents first).
-  for (int b = 1; b < m->nbody; ++b) {
-    if (body_owner[b] < 0 && m->body_parentid[b] > 0) body_owner[b] = body_owner[m->body_parentid[b]];
-  }
-  const auto owner_of = [&](int type, int id, int body) {
-    const std::string name = NameOf(m, type, id);
-    int owner = body >= 0 ? body_owner[body] : -1;
-    // A robot-named object outside the robot's body tree is its own too.
-    for (size_t k = 0; owner < 0 && k < robots.size(); ++k) {
-      if (name.rfind(robots[k] + "_", 0) == 0) owner = static_cast<int>(k);
-    }
-    if (owner < 0) return -1;
-    for (const std::string& suffix : config.own_visible) {
-      if (EndsWith(name, suffix)) return -1;
-    }
-    return owner;
-  };
-  r->geom_hidden_for_.resize(m->ngeom);
-  for (int g = 0; g < m->ngeom; ++g) r->geom_hidden_for_[g] = owner_of(mjOBJ_GEOM, g, m->geom_bodyid[g]);
-  r->geom_far_.assign(m->ngeom, static_cast<float>(config.far));
-  for (int g = 0; g < m->ngeom; ++g) {
-    const std::string name = NameOf(m, mjOBJ_GEOM, g);
-    for (const SightingRange& s : config.sighting) {
-      if (!NameMatchesPattern(name, s.pattern)) continue;
-      r->geom_far_[g] = static_cast<float>(std::min(s.range, config.far));
-      break;
-    }
-  }
-  r->site_hidden_for_.resize(m->nsite);
-  for (int s = 0; s < m->nsite; ++s) r->site_hidden_for_[s] = owner_of(mjOBJ_SITE, s, m->site_bodyid[s]);
+  r->geom_hidden_for_ = CameraHiddenFor(m, robots, config.own_visible, mjOBJ_GEOM);
+  r->site_hidden_for_ = CameraHiddenFor(m, robots, config.own_visible, mjOBJ_SITE);
+  const std::vector<double> ranges = CameraGeomRanges(m, config);
+  r->geom_far_.assign(ranges.begin(), ranges.end());
 
   // Mesa frees and reallocates a large block at the top of the heap on every mjr_render; with
   // glibc's default trim threshold that block goes back to the kernel each time and comes back

@@ -74,6 +74,7 @@ std::unique_ptr<Sim> Sim::Open(const SimOptions& options, std::string* error) {
   w.scene_set = o.scene_set;
   w.events_path = o.events_path;
   w.render = o.render;
+  w.perception = o.perception;
   sim->world_ = World::Create(sim->m_.get(), sim->d_.get(), w, error);
   if (!sim->world_) return nullptr;
 

@@ -11,7 +11,9 @@
 
 #include "forager/csv.h"
 #include "forager/drive.h"
+#include "forager/geometric_sensor.h"
 #include "forager/install_paths.h"
+#include "forager/params.h"
 #include "forager/spherical_renderer.h"
 #include "forager/text_file.h"
 
@@ -43,19 +45,29 @@ class SimRobotIo : public RobotIo {
  public:
   // `wheels` (left, right, m/s) is where the World keeps this robot's command for the drive,
   // which follows it every physics step (World::ApplyDrives).
+  // `percept`, when set, gives the geometric sensor's detections instead of an image.
   SimRobotIo(const mjModel* m, mjData* d, const RobotSpec& spec, double proximity_reach,
-             std::function<forager_image()> image, std::array<double, 2>* wheels)
+             std::function<forager_image()> image, std::array<double, 2>* wheels,
+             std::function<const forager_percept*()> percept = nullptr)
       : m_(m),
         d_(d),
         spec_(spec),
         reach_(proximity_reach),
         image_(std::move(image)),
+        percept_(std::move(percept)),
         wheels_(wheels) {}
 
   IoStatus Read(forager_observation* obs) override {
     *obs = forager_observation{};
     obs->time_s = d_->time;
     obs->image = image_();
+    if (percept_) {
+      // No pixels: the image keeps only the size the detections refer to (controller_abi.h).
+      obs->percept = percept_();
+      obs->image.data = nullptr;
+      obs->image.stride = 0;
+      obs->image.format = 0;
+    }
     obs->num_proximity = static_cast<int32_t>(
         std::min<size_t>(spec_.proximity_sensors.size(), FORAGER_MAX_PROXIMITY));
     for (int k = 0; k < obs->num_proximity; ++k) {
@@ -87,6 +99,7 @@ class SimRobotIo : public RobotIo {
   RobotSpec spec_;
   double reach_;
   std::function<forager_image()> image_;
+  std::function<const forager_percept*()> percept_;
   std::array<double, 2>* wheels_;
 };
 
@@ -109,6 +122,7 @@ TickTiming& TickTiming::operator-=(const TickTiming& o) {
   render_ms -= o.render_ms;
   readback_ms -= o.readback_ms;
   resample_ms -= o.resample_ms;
+  sense_ms -= o.sense_ms;
   controller_ms -= o.controller_ms;
   rules_ms -= o.rules_ms;
   logging_ms -= o.logging_ms;
@@ -255,8 +269,37 @@ std::unique_ptr<World> World::CreateUnchecked(mjModel* m, mjData* d, const World
     w->controllers_.push_back(std::move(ctrl));
   }
 
+  // Perception: the rendered camera (the thesis) or the geometric sensor.
+  w->perception_ = options.perception.empty() ? c.perception : options.perception;
+  if (w->perception_ != "rendered" && w->perception_ != "geometric") {
+    *error = "--perception: expected 'rendered' or 'geometric', found '" + w->perception_ + "'";
+    return nullptr;
+  }
+  const bool geometric = w->perception_ == "geometric";
+  if (geometric) {
+    // The sensor sees with the controllers' own vision parameters (colours, regions): the
+    // parameter file's profile and vision section, as the first robot's controller got them.
+    nlohmann::ordered_json p = params;
+    nlohmann::ordered_json vision_only = nlohmann::ordered_json::object();
+    if (p.contains("profile")) vision_only["profile"] = p["profile"];
+    if (p.contains("vision")) vision_only["vision"] = p["vision"];
+    ControllerParams cp;
+    std::string why;
+    if (!ParseControllerParams(vision_only.dump(), &cp, &why)) {
+      *error = c.params_path + ": geometric perception reads its vision section: " + why;
+      return nullptr;
+    }
+    std::vector<std::string> names;
+    for (const auto& r : c.robots) names.push_back(r.name);
+    w->sensor_ = GeometricSensor::Create(m, names, SceneCameraConfig(c), cp.vision, error);
+    if (!w->sensor_) {
+      *error = options.scene_path + ": forager_perception geometric: " + *error;
+      return nullptr;
+    }
+  }
+
   // Cameras.
-  if (options.render) {
+  if (options.render && !geometric) {
     std::vector<std::string> names;
     for (const auto& r : c.robots) names.push_back(r.name);
     CameraConfig cam = SceneCameraConfig(c);
@@ -272,9 +315,11 @@ std::unique_ptr<World> World::CreateUnchecked(mjModel* m, mjData* d, const World
   w->beacon_wheels_.assign(c.beacons.size(), {0.0, 0.0});
   for (size_t i = 0; i < c.robots.size(); ++i) {
     World* self = w.get();
+    std::function<const forager_percept*()> percept;
+    if (geometric) percept = [self, i]() { return self->GeometricPercept(static_cast<int>(i)); };
     w->ios_.push_back(std::make_unique<SimRobotIo>(
         m, d, c.robots[i], c.rules.proximity_reach, [self, i]() { return self->Image(i); },
-        &w->wheels_[i]));
+        &w->wheels_[i], std::move(percept)));
   }
 
   // Markers and the puck supply.
@@ -370,6 +415,10 @@ forager_image World::Image(int i) const {
   img.format = FORAGER_PIXEL_RGB8;
   img.data = renderer_ ? renderer_->Image(i) : blank_image_.data();
   return img;
+}
+
+const forager_percept* World::GeometricPercept(int i) const {
+  return sensor_ ? &sensor_->percept(i) : nullptr;
 }
 
 void World::CommandBeacon(int beacon, BeaconMove move) {
@@ -718,6 +767,10 @@ bool World::ControlTick(std::string* error) {
     timing_.readback_ms += rt.readback_ms;
     timing_.resample_ms += rt.resample_ms;
   }
+  if (sensor_) {
+    sensor_->Sense(m_, d_);
+    timing_.sense_ms += sensor_->last_ms();
+  }
 
   // Sense, control, act, per robot.
   for (size_t i = 0; i < controllers_.size(); ++i) {
@@ -753,6 +806,7 @@ bool World::CheckLog(std::string* error) {
 }
 
 std::string World::renderer_description() const {
+  if (sensor_) return "none (geometric perception)";
   return renderer_ ? renderer_->context_description() : "none";
 }
 

@@ -59,7 +59,7 @@ TEST(UntrustedControllerTest, AnotherAbiVersionIsBadInputNamingBothVersions) {
   const auto r = RunWith(Hostile("next_abi"), MakeTempDir("hostile_abi"));
   EXPECT_EQ(r.exit_code, 2) << r.err;
   EXPECT_NE(r.err.find("controller library " + Hostile("next_abi") +
-                       ": built for controller ABI version 2, this host speaks version 1"),
+                       ": built for controller ABI version 3, this host speaks version 2"),
             std::string::npos)
       << r.err;
 }

@@ -46,3 +46,8 @@ forager_add_test(NAME plugin_scene_config_test SOURCES scene_config_test.cc LIBS
 # The thesis' sighting ranges through the renderer and the vision (forager bench --mode markers).
 forager_add_test(NAME plugin_marker_sweep_test SOURCES marker_sweep_test.cc LIBS forager_plugin
                  LABELS plugin egl)
+
+# Geometric perception against the rendered camera on states of real thesis runs.
+forager_add_test(NAME plugin_geometric_sensor_test SOURCES geometric_sensor_test.cc
+                 LIBS forager_testing TIMEOUT 900)
+add_dependencies(plugin_geometric_sensor_test forager_priority)

@@ -9,7 +9,7 @@
  *  - No C++ types cross it; all structs are plain C with fixed-width fields.
  *  - A host calls forager_controller_abi_version() first and refuses a library whose value is
  *    not FORAGER_CONTROLLER_ABI_VERSION (forager's hosts: "controller library PATH: built for
- *    controller ABI version N, this host speaks version 1"), before it looks up any other
+ *    controller ABI version N, this host speaks version 2"), before it looks up any other
  *    function.
  *  - One handle per robot. Handles are independent: a host may step different handles from
  *    different threads, but never one handle from two threads at once.
@@ -30,9 +30,9 @@ extern "C" {
 /* Versioning. FORAGER_CONTROLLER_ABI_VERSION is bumped on any change of a struct layout, a
  * function signature, an enum value or a documented meaning below; a host loads only a library
  * built for its own version, so there is no partial compatibility to reason about. What a
- * controller built against version 1 of this header can rely on, with every host that accepts
+ * controller built against version 2 of this header can rely on, with every host that accepts
  * it (the MuJoCo simulation, forager-bupimo on the robot, any later release that still speaks
- * version 1):
+ * version 2):
  *  - the nine functions below are looked up by these names and called with these signatures;
  *    the structs keep their layout, the enums their values, the macros their values;
  *  - the calling order, per handle: create, step zero or more times (once per control tick,
@@ -40,6 +40,11 @@ extern "C" {
  *    time between create and destroy; abi_version, name and event_name at any time;
  *  - observation images are FORAGER_PIXEL_RGB8 (simulation) or FORAGER_PIXEL_BGR8 (robot), one
  *    size for the whole run; proximity and Pixy counts within the FORAGER_MAX_* bounds;
+ *  - observation.percept is NULL unless the host senses without pixels (the simulation's
+ *    geometric perception, scene key forager_perception); then it points at the vision stage's
+ *    output for this tick, the image has data NULL and format 0 but keeps the width and height
+ *    the percept's pixel coordinates refer to, and a controller that needs pixels fails its
+ *    step saying so (the host stops the run naming the library);
  *  - params_json is one JSON object: the experiment's parameter file (or {}) with what the
  *    host sets per robot. The simulation sets "behaviour.priorities" (an array of colour
  *    names, highest first; [] when the scene gives none), "behaviour.approach" ("si" or
@@ -51,7 +56,7 @@ extern "C" {
  *    FORAGER_MAX_EVENTS_PER_STEP events, NUL-terminated details) and treats a violation like a
  *    failed step: a stopped robot and an error naming the library.
  * Anything a later version adds comes with a new version number. */
-#define FORAGER_CONTROLLER_ABI_VERSION 1
+#define FORAGER_CONTROLLER_ABI_VERSION 2
 
 /* Pixel formats of forager_image. */
 typedef enum forager_pixel_format {
@@ -81,6 +86,33 @@ typedef struct forager_pixy_block {
 #define FORAGER_MAX_PROXIMITY 8
 #define FORAGER_MAX_PIXY_BLOCKS 16
 
+#define FORAGER_COLOUR_NAME_SIZE 16
+#define FORAGER_MAX_BLOBS 64
+
+/* One connected region of one colour of the controller's vision parameters, in pixels of the
+ * observation's image (width x height), with the controller's pixel convention: the centre of
+ * pixel (i, j) is at (i, j), row 0 at the top (forager/profile.h). */
+typedef struct forager_blob {
+  char colour[FORAGER_COLOUR_NAME_SIZE]; /* NUL-terminated colour name, e.g. "puck", "green" */
+  double x;                              /* centre column */
+  double y;                              /* centre row */
+  double area;                           /* as the vision measures it: contour area, pixels */
+  int32_t tag_id;                        /* AprilTag id confirming a marker, -1 when none */
+} forager_blob;
+
+/* What a host's own sensor found in place of the controller's vision stage: the detections and
+ * flags of forager::Percept (forager/percept.h) without distance and bearing, which the
+ * controller derives from x and y with its own image geometry. At most FORAGER_MAX_BLOBS blobs,
+ * in any order; a host with more keeps the largest of each colour. */
+typedef struct forager_percept {
+  int32_t num_blobs;
+  forager_blob blobs[FORAGER_MAX_BLOBS];
+  int32_t can_move_forwards; /* obstacle regions (thesis 4.5.2): 1 free, 0 blocked */
+  int32_t can_turn_left;
+  int32_t can_turn_right;
+  int32_t gripper_filled; /* 1: the gripper region is filled with puck colour */
+} forager_percept;
+
 /* What the robot senses at one control tick. */
 typedef struct forager_observation {
   double time_s;       /* time since the experiment started, seconds */
@@ -91,6 +123,7 @@ typedef struct forager_observation {
                                                  right (bridge/include/forager/zumo_protocol.h) */
   int32_t num_pixy_blocks;                    /* 0 when the robot has no Pixy */
   forager_pixy_block pixy_blocks[FORAGER_MAX_PIXY_BLOCKS];
+  const forager_percept* percept; /* NULL: perceive `image`; else the host's detections (above) */
 } forager_observation;
 
 /* Gripper request. The SimBot's gripper is passive and ignores it. */

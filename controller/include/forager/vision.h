@@ -74,6 +74,16 @@ class Vision {
   // The same for a host's image (see WrapImage).
   bool Perceive(const forager_image& image, Percept* out, std::string* error);
 
+  // The vision stage's output from detections a host made without pixels (forager_percept,
+  // controller_abi.h) in an image of width x height: every blob of a colour with blobs = true
+  // and an area >= min_blob_area, in the usable image, gets distance and bearing from the
+  // geometry scaled to that size (as Perceive does), sorted by area; flags copied. Returns false
+  // and sets *error (and *out to the "everything blocked, nothing seen" Percept) for a count out
+  // of range, a colour name that is not NUL-terminated or not a colour of the parameters, a
+  // non-finite number or a size <= 0.
+  bool FromDetections(const forager_percept& in, int width, int height, Percept* out,
+                      std::string* error) const;
+
   const VisionParams& params() const { return params_; }
 
  private:

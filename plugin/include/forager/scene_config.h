@@ -69,6 +69,10 @@ struct SceneConfig {
   std::string profile = "simbot";
   std::string params_path;  // absolute, resolved against the scene's folder
   std::string operator_spec = "scripted";
+  // `forager_perception`: "rendered" (the thesis' camera: images rendered and perceived by the
+  // controller's vision) or "geometric" (forager/geometric_sensor.h: the same detections
+  // computed from the geoms, no pixels).
+  std::string perception = "rendered";
 
   // Layout.
   std::vector<RobotSpec> robots;   // camera robots (SimBots, Bupimos), by index
@@ -87,7 +91,8 @@ bool ReadSceneConfig(const mjModel* m, const std::string& scene_path, SceneConfi
                      std::string* error, const std::map<std::string, std::string>& set = {});
 
 // Whether `key` is a text <custom> field (forager_profile, forager_params, forager_operator,
-// forager_camera_sighting, forager_priority_<robot>); the other keys are numeric.
+// forager_camera_sighting, forager_perception, forager_priority_<robot>); the other keys are
+// numeric.
 bool IsTextSceneKey(const std::string& key);
 
 // The camera of every camera robot as the scene's `forager_camera`, `forager_camera_far` and

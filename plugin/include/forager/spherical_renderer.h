@@ -107,6 +107,21 @@ struct CameraConfig {
   bool single_thread_raster = true;
 };
 
+// The cube-to-sphere map of a camera (its image size, fields of view, face size, mirror,
+// interpolation, crop, projection).
+SphericalMapConfig MapConfigOf(const CameraConfig& config);
+
+// What a robot's camera sees of the model, the one rule for the rendered camera and the
+// geometric sensor (forager/geometric_sensor.h). For every object of `type` (mjOBJ_GEOM or
+// mjOBJ_SITE): the index in `robots` (body names) of the robot whose own camera leaves it out,
+// or -1. A robot's own objects are those on its body tree and those named "<robot>_..."
+// elsewhere, except the ones whose names end in one of `own_visible`.
+std::vector<int> CameraHiddenFor(const mjModel* m, const std::vector<std::string>& robots,
+                                 const std::vector<std::string>& own_visible, int type);
+// For every geom: how far from the eye (nearest point of the geom) a camera draws it, m: the
+// first sighting range whose pattern matches its name, at most `far`.
+std::vector<double> CameraGeomRanges(const mjModel* m, const CameraConfig& config);
+
 // Wall-clock cost of the last Render(), milliseconds, for the whole swarm.
 struct RenderTiming {
   double scene_update_ms = 0;  // mjv_updateScene

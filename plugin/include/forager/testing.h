@@ -74,6 +74,8 @@ struct SimOptions {
   // "scripted:PARAMS.json", "timeline:FILE"). Keys pressed with PressKey replace it.
   std::string operator_spec = "none";
   bool render = true;       // false: no cameras (robots see a black image); for world rules
+  // "" = the scene's forager_perception; "rendered" or "geometric" (forager/geometric_sensor.h).
+  std::string perception;
   std::string events_path;  // when not empty, events.csv is written there too
 };
 

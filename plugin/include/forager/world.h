@@ -29,6 +29,7 @@
 
 namespace forager {
 
+class GeometricSensor;
 class SphericalRenderer;
 
 // How a run is set up beyond what the scene says.
@@ -47,6 +48,8 @@ struct WorldOptions {
   std::map<std::string, std::string> scene_set;
   std::string events_path;      // "" = no event log
   bool render = true;           // false: no camera (robots see a blank image); for tests
+  // "" = the scene's forager_perception; "rendered" or "geometric" overrides it (--perception).
+  std::string perception;
 };
 
 // A pose on the floor plane.
@@ -92,6 +95,7 @@ struct TickTiming {
   double render_ms = 0;
   double readback_ms = 0;
   double resample_ms = 0;
+  double sense_ms = 0;       // geometric perception (forager/geometric_sensor.h)
   double controller_ms = 0;  // vision + behaviour, through the ABI
   double rules_ms = 0;       // puck supply, deposits, operator
   double logging_ms = 0;
@@ -170,8 +174,13 @@ class World {
   void PlacePuck(int p, double x, double y);
   // Puts camera robot `i` (or beacon `i` when `beacon`) at `pose`, at rest.
   void PlaceRobot(int i, const Pose2& pose, bool beacon = false);
-  // The latest image of camera robot `i` (RGB8), and what its controller last described.
+  // The latest image of camera robot `i` (RGB8; black under geometric perception), and what
+  // its controller last described.
   forager_image Image(int i) const;
+  // "rendered" or "geometric": how the robots sense (WorldOptions::perception, else the scene).
+  const std::string& perception() const { return perception_; }
+  // Robot i's detections of the last tick under geometric perception; nullptr when rendered.
+  const forager_percept* GeometricPercept(int i) const;
   std::string Describe(int i) const { return controllers_[i]->Describe(); }
   // Rows written to the event log so far.
   int events_written() const { return events_written_; }
@@ -210,6 +219,8 @@ class World {
   std::vector<std::unique_ptr<ControllerInstance>> controllers_;
   std::vector<std::unique_ptr<RobotIo>> ios_;
   std::unique_ptr<SphericalRenderer> renderer_;
+  std::unique_ptr<GeometricSensor> sensor_;  // geometric perception, instead of renderer_
+  std::string perception_ = "rendered";
   std::vector<uint8_t> blank_image_;
   std::unique_ptr<BeaconOperator> operator_;
   EventObserver observer_;

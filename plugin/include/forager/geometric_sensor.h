@@ -1,0 +1,162 @@
+// Perception without rendering: what every camera robot's vision would report (colour blobs
+// with image x, y and area, the three obstacle regions, the gripper region) computed from the
+// scene's geoms, with no pixel drawn. The scene key `forager_perception` = "geometric" (or
+// `--perception geometric`) puts it in place of the spherical renderer and the controller's
+// vision stage: the controller gets these detections through forager_observation::percept
+// (controller_abi.h) and runs the same behaviours on them.
+//
+// The model of the camera is the rendered one's (forager/spherical_renderer.h), term by term:
+//  - the same image: the mirrored 360 x vfov degree equirectangular projection of the scene's
+//    `forager_camera` (forager/spherical_map.h), each pixel looking where the rendered image's
+//    nearest sample looks: through the centre of the cube-face pixel its ray falls in (a face
+//    pixel spans about three image rows at the SimBot's 128-pixel faces and 256 rows);
+//  - the same geoms: those the renderer draws (groups 0 to 2, not transparent, not planes),
+//    less the robot's own body (CameraHiddenFor), each only within its sighting range of the
+//    eye, nearest point of its bounding box (CameraGeomRanges);
+//  - the same colours: a geom belongs to the colours of the vision parameters whose HSV box
+//    holds its colour as the headlight lights a face turned halfway to the camera (ambient plus
+//    half the diffuse), so the same parameter file decides what is a puck, a beacon, an
+//    obstacle;
+//  - occlusion: per image column, the geoms that the column's ray meets are taken nearest
+//    first; a geom hides the rows below its top edge from everything behind it (the arena's
+//    objects stand on the floor, so a nearer one covers the image from its top down to its
+//    base, and a farther one's base lies above it);
+//  - the vision's measures: connected regions of one colour (8-connected, across the 360-degree
+//    seam) are one blob; its area is the contour area the vision's moments give (the polygon
+//    through the region's edge pixel centres: a w x h rectangle has (w-1)(h-1)); blobs below
+//    min_blob_area are dropped; a region is blocked when any obstacle-colour pixel lies in it;
+//    the gripper is filled when puck colour covers its fraction of the gripper region.
+// Every geom is taken as a vertical prism: a box or a cylinder standing on one of its axes, a
+// sphere as its bounding upright cylinder, anything tilted as its upright bounding box (in the
+// planar scenes nothing tilts). Equirectangular cameras only (the SimBot's); AprilTags are not
+// modelled, so a profile with tags on is refused.
+//
+// Cost: a uniform grid over the floor gives each robot the geoms within its farthest sighting
+// range; per geom only the image columns it spans are visited. No allocation after the first
+// Sense of a scene. Thread-compatible.
+#ifndef FORAGER_GEOMETRIC_SENSOR_H_
+#define FORAGER_GEOMETRIC_SENSOR_H_
+
+#include <mujoco/mujoco.h>
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "forager/controller_abi.h"
+#include "forager/spherical_renderer.h"
+#include "forager/vision_params.h"
+
+namespace forager {
+
+class GeometricSensor {
+ public:
+  // For the camera robots named `robots` (bodies with a `<robot>_eye` site), with the scene's
+  // camera and the vision parameters the robots' controllers perceive with. nullptr with a
+  // message naming what is not supported or missing.
+  static std::unique_ptr<GeometricSensor> Create(const mjModel* m,
+                                                 const std::vector<std::string>& robots,
+                                                 const CameraConfig& camera,
+                                                 const VisionParams& vision, std::string* error);
+  ~GeometricSensor();
+  GeometricSensor(const GeometricSensor&) = delete;
+  GeometricSensor& operator=(const GeometricSensor&) = delete;
+
+  // Every robot's detections from the geoms' current poses in `d` (after mj_forward or
+  // mj_step).
+  void Sense(const mjModel* m, const mjData* d);
+
+  int num_robots() const { return static_cast<int>(robots_.size()); }
+  // Robot i's detections of the last Sense, in pixels of a width() x height() image.
+  const forager_percept& percept(int i) const { return percepts_[i]; }
+  int width() const { return camera_.width; }
+  int height() const { return camera_.height; }
+  // The colours of the vision parameters (bit k: colour k) geom g belongs to; 0 for none.
+  uint32_t geom_colours(int g) const { return geoms_[g].colours; }
+  // Wall time of the last Sense, milliseconds, and the geoms it looked at summed over robots.
+  double last_ms() const { return last_ms_; }
+  int last_geoms_considered() const { return last_considered_; }
+
+ private:
+  GeometricSensor() = default;
+
+  struct GeomInfo {
+    bool drawn = false;
+    int hidden_for = -1;
+    double range = 0;
+    uint32_t colours = 0;
+  };
+  // One geom's upright prism for this Sense: a circle or a rectangle on the floor, z extent.
+  struct Prism {
+    double cx = 0, cy = 0;
+    bool circle = true;
+    double radius = 0;                // circle radius; rectangle: its bounding radius
+    double ux = 1, uy = 0, hu = 0;    // rectangle: unit axis and half length along it
+    double vx = 0, vy = 1, hv = 0;    // the other axis
+    double z0 = 0, z1 = 0;            // bottom and top, m
+    double half[3] = {0, 0, 0};       // the bounding box, for the sighting distance
+    double axis[3][3] = {};
+    double bz = 0;                    // centre height
+  };
+  // One visible vertical run of pixels of one geom in one column.
+  struct Run {
+    int col = 0;
+    int top = 0, bottom = 0;  // rows, inclusive
+    int geom = 0;
+  };
+  // One geom met by one column's ray: entry and exit depth along it, the rows it may cover.
+  struct Hit {
+    int col = 0;
+    double depth = 0, depth_far = 0;
+    int top = 0, bottom = 0;
+    int geom = 0;
+  };
+
+  void UpdatePrisms(const mjModel* m, const mjData* d);
+  void SenseRobot(int robot, const mjData* d);
+  void AddHits(int robot, int g, const double eye[3], double heading);
+  void Detect(int robot);
+
+  CameraConfig camera_;
+  VisionParams vision_;
+  int obstacle_colour_ = -1;
+  int gripper_colour_ = -1;
+  struct RobotInfo {
+    std::string name;
+    int eye_site = -1;
+  };
+  std::vector<RobotInfo> robots_;
+  std::vector<GeomInfo> geoms_;
+  std::vector<int> drawn_;  // geoms drawn, in id order
+  std::vector<Prism> prisms_;
+  double max_range_ = 0;
+
+  // The floor grid: cells of cell_ m from (grid_x0_, grid_y0_), each listing the geoms whose
+  // bounding circle overlaps it.
+  double cell_ = 1.0;
+  double grid_x0_ = 0, grid_y0_ = 0;
+  int grid_nx_ = 0, grid_ny_ = 0;
+  std::vector<std::vector<int>> cells_;
+  std::vector<int> seen_stamp_;
+  int stamp_ = 0;
+
+  std::vector<Hit> hits_;
+  double eye_z_ = 0;             // the robot being sensed
+  // Where each image pixel looks: the centre of the cube-face pixel its ray falls in, which is
+  // the sample the rendered image takes (nearest). Per column its azimuth (camera frame; on a
+  // side face constant down a column) and its direction; per column and row tan(elevation),
+  // decreasing down the column.
+  std::vector<double> col_az_, col_dx_, col_dy_;
+  std::vector<double> tan_el_;  // [col * height + row]
+  std::vector<double> row_depth_;  // one column's nearest entry depth per row
+  std::vector<int> row_geom_;      // ... and its geom, -1 for none
+  std::vector<Run> runs_;
+  std::vector<forager_percept> percepts_;
+  double last_ms_ = 0;
+  int last_considered_ = 0;
+};
+
+}  // namespace forager
+
+#endif  // FORAGER_GEOMETRIC_SENSOR_H_

@@ -1,0 +1,619 @@
+#include "forager/geometric_sensor.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <functional>
+#include <numeric>
+#include <opencv2/imgproc.hpp>
+
+#include "forager/vision_colour.h"
+
+namespace forager {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kDegToRad = kPi / 180.0;
+
+// mjv_defaultOption shows geom groups 0, 1 and 2, which is what the renderer draws.
+constexpr int kDrawnGroups = 3;
+
+// The headlight of the thesis scenes lights a face by ambient + diffuse * cos(angle to the
+// camera); a face turned halfway (cos 0.5) sits between the brightest and darkest shade.
+double LightFactor(const mjModel* m) {
+  const double ambient = m->vis.headlight.ambient[0];
+  const double diffuse = m->vis.headlight.diffuse[0];
+  return std::min(1.0, ambient + 0.5 * diffuse);
+}
+
+// A geom's colour as the renderer takes it: the material's unless the geom's own rgba was set.
+void GeomRgba(const mjModel* m, int g, float rgba[4]) {
+  const float* own = m->geom_rgba + 4 * g;
+  const bool own_default = own[0] == 0.5f && own[1] == 0.5f && own[2] == 0.5f && own[3] == 1.0f;
+  const int mat = m->geom_matid[g];
+  const float* src = (mat >= 0 && own_default) ? m->mat_rgba + 4 * mat : own;
+  std::copy(src, src + 4, rgba);
+}
+
+double WrapPi(double a) {
+  while (a > kPi) a -= 2 * kPi;
+  while (a <= -kPi) a += 2 * kPi;
+  return a;
+}
+
+}  // namespace
+
+GeometricSensor::~GeometricSensor() = default;
+
+std::unique_ptr<GeometricSensor> GeometricSensor::Create(const mjModel* m,
+                                                         const std::vector<std::string>& robots,
+                                                         const CameraConfig& camera,
+                                                         const VisionParams& vision,
+                                                         std::string* error) {
+  if (camera.projection != Projection::kEquirectangular) {
+    *error = "geometric perception models the SimBot's equirectangular camera only; this scene's "
+             "camera is a doughnut (forager_camera_doughnut)";
+    return nullptr;
+  }
+  if (vision.tags.enabled) {
+    *error = "geometric perception does not model AprilTags; the vision parameters have "
+             "vision.tags.enabled";
+    return nullptr;
+  }
+  if (vision.geometry.projection != Projection::kEquirectangular) {
+    *error = "geometric perception needs the vision parameters' equirectangular geometry";
+    return nullptr;
+  }
+  if (camera.width <= 0 || camera.height <= 0 || !(camera.hfov_deg > 0 && camera.hfov_deg <= 360) ||
+      !(camera.vfov_deg > 0 && camera.vfov_deg < 180)) {
+    *error = "geometric perception: bad camera size or field of view";
+    return nullptr;
+  }
+  std::unique_ptr<GeometricSensor> s(new GeometricSensor());
+  s->camera_ = camera;
+  s->vision_ = vision;
+  for (size_t k = 0; k < vision.colours.size(); ++k) {
+    if (vision.colours[k].name == vision.obstacle.colour) s->obstacle_colour_ = static_cast<int>(k);
+    if (vision.gripper.enabled && vision.colours[k].name == vision.gripper.colour) {
+      s->gripper_colour_ = static_cast<int>(k);
+    }
+  }
+  for (const std::string& name : robots) {
+    RobotInfo r;
+    r.name = name;
+    const std::string eye = name + "_eye";
+    r.eye_site = mj_name2id(m, mjOBJ_SITE, eye.c_str());
+    if (r.eye_site < 0) {
+      *error = "robot '" + name + "' has no eye site '" + eye + "'";
+      return nullptr;
+    }
+    s->robots_.push_back(r);
+  }
+  if (s->robots_.empty()) {
+    *error = "no camera robots to sense for";
+    return nullptr;
+  }
+
+  const std::vector<int> hidden = CameraHiddenFor(m, robots, camera.own_visible, mjOBJ_GEOM);
+  const std::vector<double> ranges = CameraGeomRanges(m, camera);
+  const double light = LightFactor(m);
+  s->geoms_.resize(m->ngeom);
+  for (int g = 0; g < m->ngeom; ++g) {
+    GeomInfo& gi = s->geoms_[g];
+    const int type = m->geom_type[g];
+    float rgba[4];
+    GeomRgba(m, g, rgba);
+    gi.drawn = (type == mjGEOM_BOX || type == mjGEOM_CYLINDER || type == mjGEOM_SPHERE ||
+                type == mjGEOM_CAPSULE || type == mjGEOM_ELLIPSOID) &&
+               m->geom_group[g] >= 0 && m->geom_group[g] < kDrawnGroups && rgba[3] > 0;
+    if (!gi.drawn) continue;
+    gi.hidden_for = hidden[g];
+    gi.range = ranges[g];
+    // Its colour as lit, in OpenCV's 8-bit HSV, through the vision's own colour boxes.
+    cv::Mat rgb(1, 1, CV_8UC3), hsv;
+    for (int c = 0; c < 3; ++c) {
+      rgb.at<cv::Vec3b>(0, 0)[c] =
+          static_cast<uint8_t>(std::lround(std::clamp(rgba[c] * light, 0.0, 1.0) * 255));
+    }
+    cv::cvtColor(rgb, hsv, cv::COLOR_RGB2HSV);
+    const cv::Vec3b px = hsv.at<cv::Vec3b>(0, 0);
+    for (size_t k = 0; k < vision.colours.size() && k < 32; ++k) {
+      if (vision.colours[k].Contains(px[0], px[1], px[2])) gi.colours |= 1u << k;
+    }
+    s->drawn_.push_back(g);
+    s->max_range_ = std::max(s->max_range_, gi.range);
+  }
+  s->prisms_.resize(m->ngeom);
+  s->seen_stamp_.assign(m->ngeom, 0);
+  s->percepts_.resize(s->robots_.size());
+  s->cell_ = std::max(0.25, s->max_range_ / 3);
+  // Where each pixel's sample looks (forager/spherical_map.h: output pixel centres at +0.5,
+  // face pixels' centres in tan units).
+  const SphericalMapConfig mc = MapConfigOf(camera);
+  const int n = camera.face_size;
+  const auto face_centre = [n](double t) {
+    const int i = std::clamp(static_cast<int>(std::floor((t + 1) / 2 * n)), 0, n - 1);
+    return -1 + (2.0 * i + 1) / n;
+  };
+  s->col_az_.resize(camera.width);
+  s->col_dx_.resize(camera.width);
+  s->col_dy_.resize(camera.width);
+  s->tan_el_.resize(static_cast<size_t>(camera.width) * camera.height);
+  for (int col = 0; col < camera.width; ++col) {
+    for (int row = 0; row < camera.height; ++row) {
+      const Eigen::Vector3d ray = OutputPixelDirection(mc, col + 0.5, row + 0.5);
+      const FacePoint fp = DirectionToFace(ray);
+      // Face x grows to the face image's right, y upwards (rows count downwards).
+      const double xc = face_centre(fp.x), yc = -face_centre(-fp.y);
+      const Eigen::Vector3d seen = FaceToDirection(fp.face, xc, yc);
+      const double horizontal = std::hypot(seen.x(), seen.y());
+      s->tan_el_[static_cast<size_t>(col) * camera.height + row] = seen.z() / horizontal;
+      if (row == camera.height / 2) {
+        s->col_az_[col] = std::atan2(seen.y(), seen.x());
+        s->col_dx_[col] = seen.x() / horizontal;
+        s->col_dy_[col] = seen.y() / horizontal;
+      }
+    }
+  }
+  return s;
+}
+
+void GeometricSensor::UpdatePrisms(const mjModel* m, const mjData* d) {
+  for (int g : drawn_) {
+    Prism& p = prisms_[g];
+    const mjtNum* pos = d->geom_xpos + 3 * g;
+    const mjtNum* mat = d->geom_xmat + 9 * g;  // row-major: column k is local axis k
+    const mjtNum* size = m->geom_size + 3 * g;
+    double half[3] = {size[0], size[1], size[2]};
+    const int type = m->geom_type[g];
+    switch (type) {
+      case mjGEOM_CYLINDER:
+        half[0] = half[1] = size[0];
+        half[2] = size[1];
+        break;
+      case mjGEOM_CAPSULE:
+        half[0] = half[1] = size[0];
+        half[2] = size[1] + size[0];
+        break;
+      case mjGEOM_SPHERE:
+        half[0] = half[1] = half[2] = size[0];
+        break;
+      default:
+        break;
+    }
+    for (int k = 0; k < 3; ++k) {
+      p.half[k] = std::abs(half[k]);
+      for (int i = 0; i < 3; ++i) p.axis[k][i] = mat[3 * i + k];
+    }
+    p.cx = pos[0];
+    p.cy = pos[1];
+    p.bz = pos[2];
+    int vertical = -1;
+    for (int k = 0; k < 3; ++k) {
+      if (std::abs(mat[6 + k]) > 0.999) vertical = k;
+    }
+    if (vertical >= 0) {
+      p.z0 = pos[2] - p.half[vertical];
+      p.z1 = pos[2] + p.half[vertical];
+      const int a = (vertical + 1) % 3, b = (vertical + 2) % 3;
+      const bool round_about_vertical =
+          type == mjGEOM_SPHERE ||
+          ((type == mjGEOM_CYLINDER || type == mjGEOM_CAPSULE) && vertical == 2) ||
+          (type == mjGEOM_ELLIPSOID && p.half[a] == p.half[b]);
+      if (round_about_vertical) {
+        p.circle = true;
+        p.radius = p.half[a];
+      } else {
+        p.circle = false;
+        const double un = std::hypot(mat[a], mat[3 + a]), vn = std::hypot(mat[b], mat[3 + b]);
+        p.ux = mat[a] / un;
+        p.uy = mat[3 + a] / un;
+        p.hu = p.half[a];
+        p.vx = mat[b] / vn;
+        p.vy = mat[3 + b] / vn;
+        p.hv = p.half[b];
+        p.radius = std::hypot(p.hu, p.hv);
+      }
+    } else {
+      // Tilted: its upright bounding box.
+      double ext[3] = {0, 0, 0};
+      for (int i = 0; i < 3; ++i) {
+        for (int k = 0; k < 3; ++k) ext[i] += std::abs(mat[3 * i + k]) * p.half[k];
+      }
+      p.circle = false;
+      p.ux = 1;
+      p.uy = 0;
+      p.hu = ext[0];
+      p.vx = 0;
+      p.vy = 1;
+      p.hv = ext[1];
+      p.z0 = pos[2] - ext[2];
+      p.z1 = pos[2] + ext[2];
+      p.radius = std::hypot(ext[0], ext[1]);
+    }
+  }
+}
+
+void GeometricSensor::Sense(const mjModel* m, const mjData* d) {
+  const auto t0 = std::chrono::steady_clock::now();
+  UpdatePrisms(m, d);
+
+  // The grid covers the eyes' reach only: parked pucks far outside the arena stay out of it.
+  double x0 = 1e300, y0 = 1e300, x1 = -1e300, y1 = -1e300;
+  for (const RobotInfo& r : robots_) {
+    const mjtNum* e = d->site_xpos + 3 * r.eye_site;
+    x0 = std::min(x0, e[0]);
+    y0 = std::min(y0, e[1]);
+    x1 = std::max(x1, e[0]);
+    y1 = std::max(y1, e[1]);
+  }
+  const double reach = max_range_ + 1e-6;
+  grid_x0_ = x0 - reach;
+  grid_y0_ = y0 - reach;
+  grid_nx_ = std::max(1, static_cast<int>(std::ceil((x1 - x0 + 2 * reach) / cell_)));
+  grid_ny_ = std::max(1, static_cast<int>(std::ceil((y1 - y0 + 2 * reach) / cell_)));
+  const size_t ncells = static_cast<size_t>(grid_nx_) * grid_ny_;
+  if (cells_.size() < ncells) cells_.resize(ncells);
+  for (size_t c = 0; c < ncells; ++c) cells_[c].clear();
+  for (int g : drawn_) {
+    const Prism& p = prisms_[g];
+    const int cx0 = static_cast<int>(std::floor((p.cx - p.radius - grid_x0_) / cell_));
+    const int cx1 = static_cast<int>(std::floor((p.cx + p.radius - grid_x0_) / cell_));
+    const int cy0 = static_cast<int>(std::floor((p.cy - p.radius - grid_y0_) / cell_));
+    const int cy1 = static_cast<int>(std::floor((p.cy + p.radius - grid_y0_) / cell_));
+    if (cx1 < 0 || cy1 < 0 || cx0 >= grid_nx_ || cy0 >= grid_ny_) continue;
+    for (int cy = std::max(0, cy0); cy <= std::min(grid_ny_ - 1, cy1); ++cy) {
+      for (int cx = std::max(0, cx0); cx <= std::min(grid_nx_ - 1, cx1); ++cx) {
+        cells_[static_cast<size_t>(cy) * grid_nx_ + cx].push_back(g);
+      }
+    }
+  }
+
+  last_considered_ = 0;
+  for (size_t i = 0; i < robots_.size(); ++i) SenseRobot(static_cast<int>(i), d);
+  last_ms_ = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0)
+                 .count();
+}
+
+void GeometricSensor::SenseRobot(int robot, const mjData* d) {
+  const RobotInfo& r = robots_[robot];
+  const mjtNum* e = d->site_xpos + 3 * r.eye_site;
+  const mjtNum* em = d->site_xmat + 9 * r.eye_site;
+  const double eye[3] = {e[0], e[1], e[2]};
+  const double heading = std::atan2(em[3], em[0]);
+  eye_z_ = eye[2];
+  hits_.clear();
+  if (++stamp_ == 0) {
+    std::fill(seen_stamp_.begin(), seen_stamp_.end(), 0);
+    stamp_ = 1;
+  }
+  const int cx0 = std::max(0, static_cast<int>(std::floor((eye[0] - max_range_ - grid_x0_) / cell_)));
+  const int cx1 = std::min(grid_nx_ - 1, static_cast<int>(std::floor((eye[0] + max_range_ - grid_x0_) / cell_)));
+  const int cy0 = std::max(0, static_cast<int>(std::floor((eye[1] - max_range_ - grid_y0_) / cell_)));
+  const int cy1 = std::min(grid_ny_ - 1, static_cast<int>(std::floor((eye[1] + max_range_ - grid_y0_) / cell_)));
+  for (int cy = cy0; cy <= cy1; ++cy) {
+    for (int cx = cx0; cx <= cx1; ++cx) {
+      for (int g : cells_[static_cast<size_t>(cy) * grid_nx_ + cx]) {
+        if (seen_stamp_[g] == stamp_) continue;
+        seen_stamp_[g] = stamp_;
+        if (geoms_[g].hidden_for == robot) continue;
+        ++last_considered_;
+        AddHits(robot, g, eye, heading);
+      }
+    }
+  }
+  Detect(robot);
+}
+
+void GeometricSensor::AddHits(int /*robot*/, int g, const double eye[3], double heading) {
+  const Prism& p = prisms_[g];
+  // Sighting: the nearest point of its bounding box, as the renderer culls.
+  const double v[3] = {p.cx - eye[0], p.cy - eye[1], p.bz - eye[2]};
+  double d2 = 0;
+  for (int k = 0; k < 3; ++k) {
+    const double a = v[0] * p.axis[k][0] + v[1] * p.axis[k][1] + v[2] * p.axis[k][2];
+    const double out = std::max(std::abs(a) - p.half[k], 0.0);
+    d2 += out * out;
+  }
+  if (d2 > geoms_[g].range * geoms_[g].range) return;
+
+  // The prism in the camera frame (x forwards, y to the left).
+  const double c = std::cos(heading), s = std::sin(heading);
+  const double px = c * v[0] + s * v[1], py = -s * v[0] + c * v[1];
+  const double ux = c * p.ux + s * p.uy, uy = -s * p.ux + c * p.uy;
+  const double vx = c * p.vx + s * p.vy, vy = -s * p.vx + c * p.vy;
+
+  // Its azimuth interval.
+  const double az_c = std::atan2(py, px);
+  double a0, a1;
+  if (p.circle) {
+    const double dist = std::hypot(px, py);
+    if (dist <= p.radius * (1 + 1e-9)) return;  // the eye is above or inside it
+    const double half = std::asin(p.radius / dist);
+    a0 = az_c - half;
+    a1 = az_c + half;
+  } else {
+    const double eu = -(px * ux + py * uy), ev = -(px * vx + py * vy);
+    if (std::abs(eu) <= p.hu && std::abs(ev) <= p.hv) return;
+    a0 = 1e9;
+    a1 = -1e9;
+    for (int corner = 0; corner < 4; ++corner) {
+      const double su = (corner & 1) ? 1 : -1, sv = (corner & 2) ? 1 : -1;
+      const double qx = px + su * p.hu * ux + sv * p.hv * vx;
+      const double qy = py + su * p.hu * uy + sv * p.hv * vy;
+      const double rel = WrapPi(std::atan2(qy, qx) - az_c);
+      a0 = std::min(a0, az_c + rel);
+      a1 = std::max(a1, az_c + rel);
+    }
+  }
+
+  // Columns whose centre azimuth lies in it. Mirrored: the column grows with azimuth.
+  const int width = camera_.width, height = camera_.height;
+  const double hfov = camera_.hfov_deg * kDegToRad;
+  const double sign = camera_.mirror ? 1.0 : -1.0;
+  double u0 = (sign * a0 / hfov + 0.5) * width, u1 = (sign * a1 / hfov + 0.5) * width;
+  if (u0 > u1) std::swap(u0, u1);
+  // One column more on each side: a column's sample looks a little off its centre.
+  int k0 = static_cast<int>(std::ceil(u0 - 0.5)) - 1, k1 = static_cast<int>(std::floor(u1 - 0.5)) + 1;
+  const bool wraps = camera_.hfov_deg >= 360;
+  if (!wraps) {
+    k0 = std::max(k0, 0);
+    k1 = std::min(k1, width - 1);
+  }
+  const double zt = p.z1 - eye[2], zb = p.z0 - eye[2];
+  for (int k = k0; k <= k1; ++k) {
+    const int col = ((k % width) + width) % width;
+    const double dx = col_dx_[col], dy = col_dy_[col];
+    double t0, t1;
+    if (p.circle) {
+      const double b = px * dx + py * dy;
+      const double disc = b * b - (px * px + py * py - p.radius * p.radius);
+      if (disc < 0) continue;
+      const double sq = std::sqrt(disc);
+      t0 = b - sq;
+      t1 = b + sq;
+    } else {
+      // Slabs in the rectangle's frame, the eye at (eu, ev).
+      const double eu = -(px * ux + py * uy), ev = -(px * vx + py * vy);
+      const double du = dx * ux + dy * uy, dv = dx * vx + dy * vy;
+      t0 = -1e300;
+      t1 = 1e300;
+      const double o[2] = {eu, ev}, dd[2] = {du, dv}, h[2] = {p.hu, p.hv};
+      bool miss = false;
+      for (int a = 0; a < 2 && !miss; ++a) {
+        if (std::abs(dd[a]) < 1e-12) {
+          miss = std::abs(o[a]) > h[a];
+          continue;
+        }
+        double ta = (-h[a] - o[a]) / dd[a], tb = (h[a] - o[a]) / dd[a];
+        if (ta > tb) std::swap(ta, tb);
+        t0 = std::max(t0, ta);
+        t1 = std::min(t1, tb);
+      }
+      if (miss || t0 > t1) continue;
+    }
+    if (t0 <= 0) continue;  // behind the eye, or the eye inside it
+    // The rows whose samples' elevation lies between the geom's lowest and highest point in
+    // this column's plane (tan(elevation) decreases down the column).
+    const double tan_top = zt / (zt > 0 ? t0 : t1), tan_bot = zb / (zb < 0 ? t0 : t1);
+    const double* te = tan_el_.data() + static_cast<size_t>(col) * height;
+    const int top = static_cast<int>(
+        std::lower_bound(te, te + height, tan_top, std::greater<double>()) - te);
+    const int bottom = static_cast<int>(
+        std::upper_bound(te, te + height, tan_bot, std::greater<double>()) - te) - 1;
+    if (top > bottom) continue;
+    hits_.push_back(Hit{col, t0, t1, top, bottom, g});
+  }
+}
+
+void GeometricSensor::Detect(int robot) {
+  const int width = camera_.width, height = camera_.height;
+  std::sort(hits_.begin(), hits_.end(), [](const Hit& a, const Hit& b) {
+    return a.col != b.col ? a.col < b.col : a.depth < b.depth;
+  });
+  // Occlusion, per column: each row shows the geom its ray enters first. In the column's
+  // vertical plane every hit is a rectangle (depth t0..t1, height z0..z1); the ray of a row at
+  // elevation e runs at height eye + t tan(e) and enters the rectangle at the first depth >= t0
+  // where its height lies in z0..z1.
+  runs_.clear();
+  if (static_cast<int>(row_depth_.size()) != height) {
+    row_depth_.assign(height, 0);
+    row_geom_.assign(height, -1);
+  }
+  for (size_t i = 0; i < hits_.size();) {
+    const int col = hits_[i].col;
+    size_t end_hit = i;
+    int lo = height, hi = -1;
+    for (; end_hit < hits_.size() && hits_[end_hit].col == col; ++end_hit) {
+      lo = std::min(lo, hits_[end_hit].top);
+      hi = std::max(hi, hits_[end_hit].bottom);
+    }
+    std::fill(row_geom_.begin() + lo, row_geom_.begin() + hi + 1, -1);
+    for (; i < end_hit; ++i) {
+      const Hit& h = hits_[i];
+      const Prism& p = prisms_[h.geom];
+      const double zb = p.z0 - eye_z_, zt = p.z1 - eye_z_;
+      const double* tan_el = tan_el_.data() + static_cast<size_t>(col) * height;
+      for (int row = h.top; row <= h.bottom; ++row) {
+        const double k = tan_el[row];
+        double enter = h.depth;
+        if (k > 1e-12) {
+          enter = std::max(enter, zb / k);
+          if (enter > std::min(h.depth_far, zt / k)) continue;
+        } else if (k < -1e-12) {
+          enter = std::max(enter, zt / k);
+          if (enter > std::min(h.depth_far, zb / k)) continue;
+        } else if (zb > 0 || zt < 0) {
+          continue;
+        }
+        if (row_geom_[row] < 0 || enter < row_depth_[row]) {
+          row_depth_[row] = enter;
+          row_geom_[row] = h.geom;
+        }
+      }
+    }
+    for (int row = lo; row <= hi;) {
+      const int g = row_geom_[row];
+      int end = row;
+      while (end + 1 <= hi && row_geom_[end + 1] == g) ++end;
+      if (g >= 0) runs_.push_back(Run{col, row, end, g});
+      row = end + 1;
+    }
+  }
+
+  forager_percept& out = percepts_[robot];
+  std::memset(&out, 0, sizeof(out));
+  out.can_move_forwards = out.can_turn_left = out.can_turn_right = 1;
+
+  // Obstacle regions: any obstacle-colour pixel blocks; the gripper: puck colour's share.
+  const cv::Rect regions[3] = {RegionToPixels(vision_.obstacle.ahead, width, height),
+                               RegionToPixels(vision_.obstacle.left, width, height),
+                               RegionToPixels(vision_.obstacle.right, width, height)};
+  int32_t* const flags[3] = {&out.can_move_forwards, &out.can_turn_left, &out.can_turn_right};
+  const cv::Rect grip = RegionToPixels(vision_.gripper.region, width, height);
+  int grip_pixels = 0;
+  const auto overlap = [](const Run& run, const cv::Rect& r) {
+    if (run.col < r.x || run.col >= r.x + r.width) return 0;
+    return std::max(0, std::min(run.bottom, r.y + r.height - 1) - std::max(run.top, r.y) + 1);
+  };
+  for (const Run& run : runs_) {
+    const uint32_t bits = geoms_[run.geom].colours;
+    if (obstacle_colour_ >= 0 && (bits >> obstacle_colour_ & 1u)) {
+      for (int k = 0; k < 3; ++k) {
+        if (regions[k].area() > 0 && overlap(run, regions[k]) > 0) *flags[k] = 0;
+      }
+    }
+    if (gripper_colour_ >= 0 && (bits >> gripper_colour_ & 1u)) grip_pixels += overlap(run, grip);
+  }
+  out.gripper_filled = gripper_colour_ >= 0 && grip.area() > 0 &&
+                       grip_pixels >= vision_.gripper.fill * grip.area();
+
+  // Blobs: per colour, the runs' 8-connected regions.
+  struct Found {
+    int colour;
+    double x, y, area;
+  };
+  std::vector<Found> found;
+  std::vector<int> idx, parent;
+  const bool wraps = camera_.hfov_deg >= 360;
+  for (size_t k = 0; k < vision_.colours.size() && k < 32; ++k) {
+    if (!vision_.colours[k].blobs) continue;
+    idx.clear();
+    for (size_t i = 0; i < runs_.size(); ++i) {
+      if (geoms_[runs_[i].geom].colours >> k & 1u) idx.push_back(static_cast<int>(i));
+    }
+    if (idx.empty()) continue;
+    std::sort(idx.begin(), idx.end(), [&](int a, int b) {
+      return runs_[a].col != runs_[b].col ? runs_[a].col < runs_[b].col : runs_[a].top < runs_[b].top;
+    });
+    parent.resize(idx.size());
+    std::iota(parent.begin(), parent.end(), 0);
+    const auto root = [&](int i) {
+      while (parent[i] != i) i = parent[i] = parent[parent[i]];
+      return i;
+    };
+    const auto touch = [&](const Run& a, const Run& b) {
+      return b.top <= a.bottom + 1 && a.top <= b.bottom + 1;
+    };
+    // Same column or the next one (and across the seam).
+    for (size_t a = 0; a < idx.size(); ++a) {
+      const Run& ra = runs_[idx[a]];
+      for (size_t b = a + 1; b < idx.size(); ++b) {
+        const Run& rb = runs_[idx[b]];
+        if (rb.col > ra.col + 1) break;
+        if (touch(ra, rb)) parent[root(static_cast<int>(a))] = root(static_cast<int>(b));
+      }
+    }
+    if (wraps && runs_[idx.front()].col == 0 && runs_[idx.back()].col == width - 1) {
+      for (size_t a = 0; a < idx.size() && runs_[idx[a]].col == 0; ++a) {
+        for (size_t b = idx.size(); b-- > 0 && runs_[idx[b]].col == width - 1;) {
+          if (touch(runs_[idx[a]], runs_[idx[b]])) {
+            parent[root(static_cast<int>(a))] = root(static_cast<int>(b));
+          }
+        }
+      }
+    }
+    // Per region: its top and bottom row per column (columns in order, the seam unwrapped),
+    // then the contour polygon through the edge pixel centres, strip by strip.
+    std::vector<int> members;
+    for (size_t a = 0; a < idx.size(); ++a) {
+      if (root(static_cast<int>(a)) != static_cast<int>(a)) continue;
+      members.clear();
+      bool at_first = false, at_last = false;
+      for (size_t b = 0; b < idx.size(); ++b) {
+        if (root(static_cast<int>(b)) != static_cast<int>(a)) continue;
+        members.push_back(idx[b]);
+        at_first |= runs_[idx[b]].col == 0;
+        at_last |= runs_[idx[b]].col == width - 1;
+      }
+      const bool unwrap = wraps && at_first && at_last;
+      struct Column {
+        int col, top, bottom;
+      };
+      std::vector<Column> cols;
+      for (int i : members) {
+        const Run& r = runs_[i];
+        const int col = (unwrap && r.col < width / 2) ? r.col + width : r.col;
+        cols.push_back(Column{col, r.top, r.bottom});
+      }
+      std::sort(cols.begin(), cols.end(), [](const Column& p, const Column& q) { return p.col < q.col; });
+      size_t n = 0;
+      for (size_t i = 0; i < cols.size(); ++i) {
+        if (n > 0 && cols[n - 1].col == cols[i].col) {
+          cols[n - 1].top = std::min(cols[n - 1].top, cols[i].top);
+          cols[n - 1].bottom = std::max(cols[n - 1].bottom, cols[i].bottom);
+        } else {
+          cols[n++] = cols[i];
+        }
+      }
+      cols.resize(n);
+      double area = 0, sx = 0, sy = 0;
+      for (size_t i = 0; i + 1 < cols.size(); ++i) {
+        if (cols[i + 1].col != cols[i].col + 1) continue;
+        const double strip =
+            0.5 * ((cols[i].bottom - cols[i].top) + (cols[i + 1].bottom - cols[i + 1].top));
+        area += strip;
+        sx += strip * (cols[i].col + 0.5);
+        sy += strip * 0.25 * (cols[i].top + cols[i].bottom + cols[i + 1].top + cols[i + 1].bottom);
+      }
+      double x, y;
+      if (area > 0) {
+        x = sx / area;
+        y = sy / area;
+      } else {
+        x = y = 0;
+        for (const Column& q : cols) {
+          x += q.col;
+          y += 0.5 * (q.top + q.bottom);
+        }
+        x /= static_cast<double>(cols.size());
+        y /= static_cast<double>(cols.size());
+      }
+      if (area < vision_.min_blob_area) continue;
+      if (x >= width - 0.5) x -= width;
+      found.push_back(Found{static_cast<int>(k), x, y, area});
+    }
+  }
+
+  // At most FORAGER_MAX_BLOBS: the largest of every colour first, then the next largest, ...
+  std::stable_sort(found.begin(), found.end(),
+                   [](const Found& a, const Found& b) { return a.area > b.area; });
+  std::vector<int> rank(vision_.colours.size(), 0);
+  std::vector<std::pair<int, int>> order;  // (rank within its colour, index in found)
+  for (size_t i = 0; i < found.size(); ++i) order.push_back({rank[found[i].colour]++, static_cast<int>(i)});
+  std::stable_sort(order.begin(), order.end(),
+                   [](const auto& a, const auto& b) { return a.first < b.first; });
+  for (const auto& [r, i] : order) {
+    if (out.num_blobs >= FORAGER_MAX_BLOBS) break;
+    forager_blob& b = out.blobs[out.num_blobs++];
+    std::snprintf(b.colour, sizeof(b.colour), "%s", vision_.colours[found[i].colour].name.c_str());
+    b.x = found[i].x;
+    b.y = found[i].y;
+    b.area = found[i].area;
+    b.tag_id = -1;
+  }
+}
+
+}  // namespace forager

@@ -1,0 +1,191 @@
+// Geometric perception (forager/geometric_sensor.h) against the rendered camera and the
+// controller's vision, on states of real runs of the thesis scenes: the same robot poses seen
+// both ways, detection by detection and region by region.
+#include "forager/geometric_sensor.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "forager/params.h"
+#include "forager/scene_config.h"
+#include "forager/spherical_renderer.h"
+#include "forager/testing.h"
+#include "forager/text_file.h"
+#include "forager/vision.h"
+
+namespace forager {
+namespace {
+
+using testing::Sim;
+using testing::SimOptions;
+
+const std::string kController = std::string(FORAGER_BINARY_DIR) + "/lib/libforager_priority.so";
+
+ControllerParams SceneParams(const SceneConfig& c) {
+  std::string text, why;
+  EXPECT_TRUE(ReadTextFile(c.params_path, &text, &why)) << why;
+  ControllerParams p;
+  EXPECT_TRUE(ParseControllerParams(text, &p, &why)) << why;
+  return p;
+}
+
+// Agreement figures over many poses.
+struct Agreement {
+  int poses = 0;
+  int rendered_blobs = 0;     // detections of the rendered path
+  int rendered_matched = 0;   // ... with a geometric partner of the same colour within 2 px
+  int geometric_blobs = 0;
+  int geometric_matched = 0;  // ... the other way round
+  int regions_agree = 0;      // poses whose three obstacle flags agree
+  int gripper_agree = 0;      // poses whose gripper flag agrees
+  std::map<std::string, std::pair<int, int>> by_colour;  // colour: rendered, matched
+  std::string misses;         // the first few unmatched detections, for the message
+
+  double Rate(int part, int whole) const { return whole == 0 ? 1.0 : double(part) / whole; }
+  std::string Summary() const {
+    char s[512];
+    std::snprintf(s, sizeof(s),
+                  "%d poses: rendered detections with a geometric partner %d/%d (%.1f %%), "
+                  "geometric with a rendered partner %d/%d (%.1f %%), obstacle regions agree "
+                  "%d/%d (%.1f %%), gripper agrees %d/%d (%.1f %%)",
+                  poses, rendered_matched, rendered_blobs,
+                  100 * Rate(rendered_matched, rendered_blobs), geometric_matched,
+                  geometric_blobs, 100 * Rate(geometric_matched, geometric_blobs), regions_agree,
+                  poses, 100 * Rate(regions_agree, poses), gripper_agree, poses,
+                  100 * Rate(gripper_agree, poses));
+    std::string out = s;
+    for (const auto& [colour, n] : by_colour) {
+      out += "; " + colour + " " + std::to_string(n.second) + "/" + std::to_string(n.first);
+    }
+    return out;
+  }
+};
+
+// Whether `b` has a partner in `others` within 2 columns (round the seam) and 2 rows.
+bool HasPartner(const Blob& b, const std::vector<Blob>& others, int width) {
+  for (const Blob& o : others) {
+    double dx = std::abs(o.x - b.x);
+    dx = std::min(dx, width - dx);
+    if (dx <= 2.0 && std::abs(o.y - b.y) <= 2.0) return true;
+  }
+  return false;
+}
+
+void Compare(const Percept& rendered, const Percept& geometric, int width, const std::string& who,
+             Agreement* a) {
+  ++a->poses;
+  for (const auto& [colour, blobs] : rendered.blobs) {
+    auto it = geometric.blobs.find(colour);
+    const std::vector<Blob> none;
+    const std::vector<Blob>& other = it == geometric.blobs.end() ? none : it->second;
+    for (const Blob& b : blobs) {
+      ++a->rendered_blobs;
+      ++a->by_colour[colour].first;
+      if (HasPartner(b, other, width)) {
+        ++a->rendered_matched;
+        ++a->by_colour[colour].second;
+      } else if (a->misses.size() < 1500) {
+        char s[160];
+        std::snprintf(s, sizeof(s), "\n  %s: rendered %s at (%.1f, %.1f) area %.1f unmatched", who.c_str(),
+                      colour.c_str(), b.x, b.y, b.area);
+        a->misses += s;
+        for (const Blob& o : other) {
+          std::snprintf(s, sizeof(s), " [geometric (%.1f, %.1f) area %.1f]", o.x, o.y, o.area);
+          a->misses += s;
+        }
+      }
+    }
+  }
+  for (const auto& [colour, blobs] : geometric.blobs) {
+    auto it = rendered.blobs.find(colour);
+    const std::vector<Blob> none;
+    const std::vector<Blob>& other = it == rendered.blobs.end() ? none : it->second;
+    for (const Blob& b : blobs) {
+      ++a->geometric_blobs;
+      if (HasPartner(b, other, width)) {
+        ++a->geometric_matched;
+      } else if (a->misses.size() < 3000) {
+        char s[160];
+        std::snprintf(s, sizeof(s), "\n  %s: geometric %s at (%.1f, %.1f) area %.1f unmatched",
+                      who.c_str(), colour.c_str(), b.x, b.y, b.area);
+        a->misses += s;
+      }
+    }
+  }
+  const bool regions = rendered.can_move_forwards == geometric.can_move_forwards &&
+                       rendered.can_turn_left == geometric.can_turn_left &&
+                       rendered.can_turn_right == geometric.can_turn_right;
+  a->regions_agree += regions;
+  a->gripper_agree += rendered.gripper_filled == geometric.gripper_filled;
+}
+
+// Runs `scene` with the rendered camera (the thesis' path) for `seconds`, and every `every_s`
+// renders every robot's image with a renderer of its own, perceives it with the controller's
+// vision, senses the same state geometrically and compares.
+void MeasureAgreement(const std::string& scene, double seconds, double every_s, Agreement* a) {
+  SimOptions o;
+  o.scene = scene;
+  o.controller = kController;
+  o.operator_spec = "scene";
+  std::string error;
+  auto sim = Sim::Open(o, &error);
+  ASSERT_TRUE(sim) << error;
+  const SceneConfig& c = sim->world().config();
+  const ControllerParams params = SceneParams(c);
+  std::vector<std::string> names;
+  for (const auto& r : c.robots) names.push_back(r.name);
+  const CameraConfig cam = SceneCameraConfig(c);
+  auto renderer = SphericalRenderer::Create(sim->model(), names, cam, &error);
+  ASSERT_TRUE(renderer) << error;
+  auto sensor = GeometricSensor::Create(sim->model(), names, cam, params.vision, &error);
+  ASSERT_TRUE(sensor) << error;
+  Vision vision(params.vision);
+  double next = every_s;
+  std::string failure;
+  ASSERT_TRUE(sim->RunTo(seconds, [&] {
+    if (sim->data()->time < next || !failure.empty()) return;
+    next += every_s;
+    mj_forward(sim->model(), sim->data());
+    if (!renderer->Render(sim->model(), sim->data(), &error)) {
+      failure = error;
+      return;
+    }
+    sensor->Sense(sim->model(), sim->data());
+    for (size_t i = 0; i < names.size(); ++i) {
+      forager_image img{renderer->Image(static_cast<int>(i)), cam.width, cam.height,
+                        cam.width * 3, FORAGER_PIXEL_RGB8};
+      Percept rendered, geometric;
+      if (!vision.Perceive(img, &rendered, &error) ||
+          !vision.FromDetections(sensor->percept(static_cast<int>(i)), cam.width, cam.height,
+                                 &geometric, &error)) {
+        failure = error;
+        return;
+      }
+      char who[64];
+      std::snprintf(who, sizeof(who), "%s t=%.1f", names[i].c_str(), sim->data()->time);
+      Compare(rendered, geometric, cam.width, who, a);
+    }
+  }));
+  ASSERT_TRUE(failure.empty()) << failure;
+}
+
+TEST(GeometricSensorTest, AgreesWithTheRenderedCameraOnTheThesisScenes) {
+  Agreement a;
+  MeasureAgreement("models/thesis_hsi.xml", 120, 2.0, &a);
+  MeasureAgreement("models/thesis_si.xml", 120, 2.0, &a);
+  std::printf("geometric against rendered: %s\n", a.Summary().c_str());
+  EXPECT_GE(a.poses, 600);
+  EXPECT_GE(a.Rate(a.rendered_matched, a.rendered_blobs), 0.95) << a.Summary() << a.misses;
+  EXPECT_GE(a.Rate(a.geometric_matched, a.geometric_blobs), 0.95) << a.Summary() << a.misses;
+  EXPECT_GE(a.Rate(a.regions_agree, a.poses), 0.95) << a.Summary();
+  EXPECT_GE(a.Rate(a.gripper_agree, a.poses), 0.95) << a.Summary();
+}
+
+}  // namespace
+}  // namespace forager
