@@ -71,6 +71,25 @@ std::map<std::string, std::string> ParseSceneSet(const std::string& flag,
   return set;
 }
 
+void AddPerceptionOption(CLI::App& sub, std::string* perception) {
+  sub.add_option("--perception", *perception,
+                 "rendered (the thesis' camera, default: the scene's forager_perception) or "
+                 "geometric (the same detections from the geoms, no pixels); the same as --set "
+                 "forager_perception=VALUE")
+      ->check(CLI::IsMember({"rendered", "geometric"}));
+}
+
+void ApplyPerception(const std::string& perception, std::vector<std::string>* set) {
+  if (perception.empty()) return;
+  for (const std::string& w : *set) {
+    if (w.rfind("forager_perception=", 0) == 0) {
+      throw BadInput("--perception " + perception + " and --set " + w +
+                     ": give the perception once");
+    }
+  }
+  set->push_back("forager_perception=" + perception);
+}
+
 void CheckOutDir(const std::string& flag, const std::string& dir) {
   std::string error;
   if (!CheckOutputDir(flag, dir, &error)) throw BadInput(error);

@@ -35,6 +35,14 @@ void CheckOutFile(const std::string& flag, const std::string& path);
 std::map<std::string, std::string> ParseSceneSet(const std::string& flag,
                                                  const std::vector<std::string>& words);
 
+// `--perception rendered|geometric` (run, batch, view, bench): the scene's forager_perception
+// for this run, i.e. `--set forager_perception=VALUE`, so that run.json, batch resume and
+// `run --from` carry it like any --set. Adds the option to `sub`, writing into *perception.
+void AddPerceptionOption(CLI::App& sub, std::string* perception);
+// Appends "forager_perception=VALUE" to *set when `perception` is given; throws BadInput when
+// --set names forager_perception too.
+void ApplyPerception(const std::string& perception, std::vector<std::string>* set);
+
 }  // namespace forager::cli
 
 #endif  // FORAGER_CLI_OPTIONS_H_

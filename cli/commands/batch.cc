@@ -94,6 +94,7 @@ struct BatchArgs {
   std::optional<std::string> op;
   std::optional<double> trajectory;
   std::vector<std::string> set;  // --set KEY=VALUE, passed to every run
+  std::string perception;        // --perception: a --set of forager_perception
   std::optional<double> timeout;
   std::string shard;
   std::vector<std::string> argv;  // for batch.json
@@ -901,6 +902,7 @@ Registrar reg(
                      "or added; repeat for several")
           ->take_all()
           ->allow_extra_args(false);
+      AddPerceptionOption(sub, &a->perception);
       sub.add_option("--timeout", a->timeout,
                      "Kill a run (recorded as failed: timeout) after this many wall seconds")
           ->check(FiniteNumber());
@@ -908,6 +910,7 @@ Registrar reg(
                      "K/N: do only the K-th (from 0) of N equal slices of the (scene, run) "
                      "list, e.g. K=$SLURM_ARRAY_TASK_ID");
       return [a]() {
+        ApplyPerception(a->perception, &a->set);
         a->argv.clear();
         std::string cmdline;
         if (ReadWholeFile("/proc/self/cmdline", &cmdline)) {

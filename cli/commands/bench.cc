@@ -35,6 +35,7 @@
 
 #include "command.h"
 #include "files.h"
+#include "options.h"
 #include "forager/install_paths.h"
 #include "forager/marker_sweep.h"
 #include "forager/mujoco_util.h"
@@ -78,6 +79,9 @@ struct BenchArgs {
   // --deposited (loop mode): pucks lying in a pile at the nest before measuring; several, e.g.
   // 0,10,30: each in turn, then a table of physics per tick against the pile.
   std::vector<int> deposited;
+  // --perception (loop mode): "geometric" measures the loop with geometric perception and,
+  // unless --no-baseline, the rendered loop on the same scene in the same run.
+  std::string perception;
 };
 
 // A scene ready to bench: the model (possibly with extra robots), its settings, the names of
@@ -498,14 +502,19 @@ struct LoopResult {
   int deposited = 0;
 };
 
-LoopResult MeasureLoop(const BenchArgs& a, BenchScene& b, int deposited) {
+LoopResult MeasureLoop(const BenchArgs& a, BenchScene& b, int deposited,
+                       const std::string& perception) {
   std::string error;
-  DataPtr d(mj_makeData(b.m.get()));
+  // A copy: the world changes the model it runs (parked pucks lose their contacts), and every
+  // measurement starts from the scene as it was.
+  ModelPtr m(mj_copyModel(nullptr, b.m.get()));
+  DataPtr d(mj_makeData(m.get()));
   WorldOptions o;
   o.scene_path = a.scene;
   o.seed = 1;
   o.events_path = "/dev/null";
-  auto world = World::Create(b.m.get(), d.get(), o, &error);
+  o.perception = perception;
+  auto world = World::Create(m.get(), d.get(), o, &error);
   if (!world) throw BadInput(error);
   auto op = MakeOperator(world->config().beacons.empty() ? "none" : "scripted", *world, &error);
   world->SetOperator(std::move(op));
@@ -515,7 +524,7 @@ LoopResult MeasureLoop(const BenchArgs& a, BenchScene& b, int deposited) {
                    " deposits, after which the controllers stand still; use at most " +
                    std::to_string(world->target() - 1));
   }
-  PileAtTheNest(world.get(), b.m.get(), deposited);
+  PileAtTheNest(world.get(), m.get(), deposited);
   // Warm up one simulated second, then measure.
   while (world->time() < 1.0) {
     if (!world->Step(&error)) throw std::runtime_error(error);
@@ -537,7 +546,7 @@ LoopResult MeasureLoop(const BenchArgs& a, BenchScene& b, int deposited) {
   ControllerParams params;
   std::string text;
   ReadWholeFile(world->config().params_path, &text);
-  if (ParseControllerParams(text, &params, &error)) {
+  if (world->perception() == "rendered" && ParseControllerParams(text, &params, &error)) {
     Vision vision(params.vision);
     const auto v0 = Clock::now();
     const int reps = 20;
@@ -552,39 +561,68 @@ LoopResult MeasureLoop(const BenchArgs& a, BenchScene& b, int deposited) {
   return r;
 }
 
-int BenchLoop(const BenchArgs& a, BenchScene& b) {
-  const std::vector<int> piles = a.deposited.empty() ? std::vector<int>{0} : a.deposited;
-  std::vector<LoopResult> results;
-  for (int pile : piles) {
-    if (pile < 0) throw BadInput("--deposited: counts must be >= 0");
-    const LoopResult r = MeasureLoop(a, b, pile);
-    results.push_back(r);
-    const TickTiming& t = r.timing;
-    const double n = std::max(1, t.ticks);
-    const double render = (t.scene_update_ms + t.render_ms + t.readback_ms + t.resample_ms) / n;
-    const double controllers = t.controller_ms / n;
-    const double rest = t.physics_ms / n + controllers + (t.rules_ms + t.logging_ms) / n;
+void PrintLoop(const BenchScene& b, const BenchArgs& a, int pile, const std::string& perception,
+               const LoopResult& r) {
+  const TickTiming& t = r.timing;
+  const double n = std::max(1, t.ticks);
+  const double render = (t.scene_update_ms + t.render_ms + t.readback_ms + t.resample_ms) / n;
+  const double controllers = t.controller_ms / n;
+  const double rest =
+      t.physics_ms / n + t.sense_ms / n + controllers + (t.rules_ms + t.logging_ms) / n;
+  std::printf(
+      "full loop (%s perception), %zu camera robots, %zu beacons, %d pucks in a pile at the "
+      "nest (%d counted deposited), %.0f s simulated at %.0f Hz (%d physics steps per tick)\n",
+      perception.c_str(), b.config.robots.size(), b.config.beacons.size(), pile, r.deposited,
+      a.seconds, b.config.control_hz, t.physics_steps / std::max(1, t.ticks));
+  if (perception == "geometric") {
     std::printf(
-        "full loop, %zu camera robots, %zu beacons, %d pucks in a pile at the nest "
-        "(%d counted deposited), %.0f s simulated at %.0f Hz (%d physics steps per "
-        "tick)\n",
-        b.config.robots.size(), b.config.beacons.size(), pile, r.deposited, a.seconds,
-        b.config.control_hz, t.physics_steps / std::max(1, t.ticks));
+        "  ms per tick: physics %.2f | geometric sensing %.2f | controllers %.2f | rules %.3f | "
+        "logging %.3f\n",
+        t.physics_ms / n, t.sense_ms / n, controllers, t.rules_ms / n, t.logging_ms / n);
+  } else {
     std::printf(
         "  ms per tick: physics %.2f | scene update %.3f | renders %.2f | readback %.2f | "
         "resample %.2f | vision %.2f | behaviour %.2f | rules %.3f | logging %.3f\n",
         t.physics_ms / n, t.scene_update_ms / n, t.render_ms / n, t.readback_ms / n,
         t.resample_ms / n, r.vision_ms, std::max(0.0, controllers - r.vision_ms), t.rules_ms / n,
         t.logging_ms / n);
-    const double total = rest + render;
-    std::printf(
-        "  physics: %.1f %% of the tick; everything but rendering / rendering: %.2f (%.0f "
-        "%% of the tick is not rendering)\n",
-        100 * t.physics_ms / n / std::max(total, 1e-9), rest / std::max(render, 1e-9),
-        100 * rest / std::max(total, 1e-9));
-    std::printf("  real-time factor %.1fx wall, %.1fx CPU (%.2f ms wall, %.2f ms CPU per tick)\n",
-                a.seconds * 1e3 / r.wall_ms, a.seconds * 1e3 / r.cpu_ms, r.wall_ms / n,
-                r.cpu_ms / n);
+  }
+  const double total = rest + render;
+  std::printf("  physics: %.1f %% of the tick", 100 * t.physics_ms / n / std::max(total, 1e-9));
+  if (perception == "rendered") {
+    std::printf("; everything but rendering / rendering: %.2f (%.0f %% of the tick is not "
+                "rendering)",
+                rest / std::max(render, 1e-9), 100 * rest / std::max(total, 1e-9));
+  }
+  std::printf("\n  real-time factor %.1fx wall, %.1fx CPU (%.2f ms wall, %.2f ms CPU per tick, "
+              "%.3f ms wall per robot)\n",
+              a.seconds * 1e3 / r.wall_ms, a.seconds * 1e3 / r.cpu_ms, r.wall_ms / n, r.cpu_ms / n,
+              r.wall_ms / n / std::max<size_t>(1, b.config.robots.size()));
+}
+
+int BenchLoop(const BenchArgs& a, BenchScene& b) {
+  const std::vector<int> piles = a.deposited.empty() ? std::vector<int>{0} : a.deposited;
+  const std::string perception = a.perception.empty() ? b.config.perception : a.perception;
+  std::vector<LoopResult> results;
+  for (int pile : piles) {
+    if (pile < 0) throw BadInput("--deposited: counts must be >= 0");
+    if (perception == "geometric" && !a.no_baseline) {
+      // The rendered loop first, as the baseline of the same run.
+      const LoopResult rendered = MeasureLoop(a, b, pile, "rendered");
+      PrintLoop(b, a, pile, "rendered", rendered);
+      const LoopResult geometric = MeasureLoop(a, b, pile, "geometric");
+      PrintLoop(b, a, pile, "geometric", geometric);
+      const double rn = std::max(1, rendered.timing.ticks), gn = std::max(1, geometric.timing.ticks);
+      std::printf("  geometric against rendered, same scene and run: %.1fx the loop's speed (wall "
+                  "per tick %.2f ms against %.2f ms)\n",
+                  (rendered.wall_ms / rn) / std::max(1e-9, geometric.wall_ms / gn),
+                  geometric.wall_ms / gn, rendered.wall_ms / rn);
+      results.push_back(geometric);
+      continue;
+    }
+    const LoopResult r = MeasureLoop(a, b, pile, perception);
+    PrintLoop(b, a, pile, perception, r);
+    results.push_back(r);
   }
   if (results.size() > 1) {
     std::printf("\nphysics against the pile at the nest (ms per tick, same run):\n");
@@ -619,6 +657,9 @@ int Bench(const BenchArgs& a) {
     throw BadInput("--mode: unknown mode '" + a.mode + "' (known: " + known + ")");
   }
   if (!(a.seconds > 0)) throw BadInput("--seconds must be > 0");
+  if (!a.perception.empty() && a.mode != "loop") {
+    throw BadInput("--perception: for --mode loop only (the other modes measure the camera)");
+  }
   for (int n : a.robot_counts) {
     if (n <= 0) throw BadInput("--robots: counts must be positive, got " + std::to_string(n));
   }
@@ -685,6 +726,7 @@ Registrar reg("bench", "Measure the cost of a control tick (spherical cameras, .
                                "several, e.g. 0,10,30: each in turn and a table of physics "
                                "against the pile")
                     ->delimiter(',');
+                AddPerceptionOption(sub, &a->perception);
                 sub.add_option("--without", a->without,
                                "optimisations to turn off: cull, crop, fast, keep_freed_memory, "
                                "single_thread_raster, ground_as_background, layered")

@@ -52,6 +52,7 @@ struct RunArgs {
   std::string params;
   std::string op;
   std::vector<std::string> set;  // --set KEY=VALUE: scene <custom> fields replaced or added
+  std::string perception;        // --perception: a --set of forager_perception
   bool quiet = false;
   double trajectory_s = 0;  // > 0: write DIR/trajectory.csv every this many simulated seconds
   std::string from;         // a run.json to re-run
@@ -304,7 +305,7 @@ int Run(RunArgs a) {
 constexpr const char* kExperimentOptions[] = {
     "scene",      "--seed",       "--max-time", "--pucks",    "--nest-clear-after",
     "--approach", "--controller", "--params",   "--operator", "--trajectory",
-    "--set"};
+    "--set",      "--perception"};
 
 Registrar reg("run", "Run one headless experiment on a scene and write its results",
               [](CLI::App& sub) -> Action {
@@ -351,6 +352,7 @@ Registrar reg("run", "Run one headless experiment on a scene and write its resul
                                "repeat for several")
                     ->take_all()
                     ->allow_extra_args(false);
+                AddPerceptionOption(sub, &a->perception);
                 sub.add_option("--from", a->from,
                                "Re-run the run recorded in this run.json (scene, seed, every "
                                "setting); refused when it is from another commit or its files "
@@ -372,6 +374,7 @@ Registrar reg("run", "Run one headless experiment on a scene and write its resul
                   } else if (a->ignore_provenance) {
                     throw BadInput("--ignore-provenance goes with --from");
                   }
+                  ApplyPerception(a->perception, &a->set);
                   a->scene = FindScene(a->scene);  // an installed scene from any folder
                   return Run(*a);
                 };

@@ -32,6 +32,7 @@ struct ViewArgs {
   double nest_clear_after = -1;
   std::string approach;
   std::string controller;
+  std::string perception;
   bool paused = false;
   bool exit_at_end = false;
   bool trace = false;
@@ -59,6 +60,7 @@ int View(const ViewArgs& a) {
   o.nest_clear_after = a.nest_clear_after;
   o.approach = a.approach;
   o.controller = a.controller;
+  o.perception = a.perception;
   o.paused = a.paused;
   o.exit_at_end = a.exit_at_end;
   o.trace = a.trace;
@@ -145,6 +147,7 @@ Registrar reg(
           ->check(CLI::Range(64, 8192))
           ->capture_default_str();
       sub.add_option("--title", a->title, "Window title (default: forager view: SCENE)");
+      AddPerceptionOption(sub, &a->perception);
       return [a]() {
         a->scene = FindScene(a->scene);  // an installed scene from any folder
         return View(*a);

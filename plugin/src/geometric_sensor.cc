@@ -125,6 +125,24 @@ std::unique_ptr<GeometricSensor> GeometricSensor::Create(const mjModel* m,
     s->drawn_.push_back(g);
     s->max_range_ = std::max(s->max_range_, gi.range);
   }
+  for (size_t k = 0; k < vision.colours.size() && k < 32; ++k) {
+    if (vision.colours[k].blobs) s->blob_colours_ |= 1u << k;
+  }
+  if (s->obstacle_colour_ >= 0) s->region_colours_ |= 1u << s->obstacle_colour_;
+  if (s->gripper_colour_ >= 0) s->region_colours_ |= 1u << s->gripper_colour_;
+  // The highest top row of the obstacle and gripper regions, as tan(elevation) of its centre.
+  int region_top = camera.height;
+  for (const RegionRect* r : {&vision.obstacle.ahead, &vision.obstacle.left, &vision.obstacle.right,
+                              &vision.gripper.region}) {
+    if (r->width > 0 && r->height > 0) {
+      region_top = std::min(region_top, RegionToPixels(*r, camera.width, camera.height).y);
+    }
+  }
+  region_top = std::max(0, region_top - 3);  // a face pixel's worth of rows above it
+  s->region_tan_ = std::tan((0.5 - (region_top + 0.5) / camera.height) * camera.vfov_deg * kDegToRad);
+  s->col_lo_.assign(camera.width, camera.height);
+  s->col_hi_.assign(camera.width, -1);
+  s->col_far_.assign(camera.width, 0.0);
   s->prisms_.resize(m->ngeom);
   s->seen_stamp_.assign(m->ngeom, 0);
   s->percepts_.resize(s->robots_.size());
@@ -141,6 +159,8 @@ std::unique_ptr<GeometricSensor> GeometricSensor::Create(const mjModel* m,
   s->col_dx_.resize(camera.width);
   s->col_dy_.resize(camera.width);
   s->tan_el_.resize(static_cast<size_t>(camera.width) * camera.height);
+  s->inv_tan_el_.resize(s->tan_el_.size());
+  s->same_until_.resize(s->tan_el_.size());
   for (int col = 0; col < camera.width; ++col) {
     for (int row = 0; row < camera.height; ++row) {
       const Eigen::Vector3d ray = OutputPixelDirection(mc, col + 0.5, row + 0.5);
@@ -149,12 +169,20 @@ std::unique_ptr<GeometricSensor> GeometricSensor::Create(const mjModel* m,
       const double xc = face_centre(fp.x), yc = -face_centre(-fp.y);
       const Eigen::Vector3d seen = FaceToDirection(fp.face, xc, yc);
       const double horizontal = std::hypot(seen.x(), seen.y());
-      s->tan_el_[static_cast<size_t>(col) * camera.height + row] = seen.z() / horizontal;
+      const size_t at = static_cast<size_t>(col) * camera.height + row;
+      s->tan_el_[at] = seen.z() / horizontal;
+      s->inv_tan_el_[at] = seen.z() != 0 ? horizontal / seen.z() : 0;
       if (row == camera.height / 2) {
         s->col_az_[col] = std::atan2(seen.y(), seen.x());
         s->col_dx_[col] = seen.x() / horizontal;
         s->col_dy_[col] = seen.y() / horizontal;
       }
+    }
+    int* same = s->same_until_.data() + static_cast<size_t>(col) * camera.height;
+    const double* te = s->tan_el_.data() + static_cast<size_t>(col) * camera.height;
+    same[camera.height - 1] = camera.height - 1;
+    for (int row = camera.height - 2; row >= 0; --row) {
+      same[row] = te[row] == te[row + 1] ? same[row + 1] : row;
     }
   }
   return s;
@@ -293,21 +321,30 @@ void GeometricSensor::SenseRobot(int robot, const mjData* d) {
   const int cx1 = std::min(grid_nx_ - 1, static_cast<int>(std::floor((eye[0] + max_range_ - grid_x0_) / cell_)));
   const int cy0 = std::max(0, static_cast<int>(std::floor((eye[1] - max_range_ - grid_y0_) / cell_)));
   const int cy1 = std::min(grid_ny_ - 1, static_cast<int>(std::floor((eye[1] + max_range_ - grid_y0_) / cell_)));
+  candidates_.clear();
   for (int cy = cy0; cy <= cy1; ++cy) {
     for (int cx = cx0; cx <= cx1; ++cx) {
       for (int g : cells_[static_cast<size_t>(cy) * grid_nx_ + cx]) {
         if (seen_stamp_[g] == stamp_) continue;
         seen_stamp_[g] = stamp_;
         if (geoms_[g].hidden_for == robot) continue;
-        ++last_considered_;
-        AddHits(robot, g, eye, heading);
+        candidates_.push_back(g);
       }
     }
   }
+  last_considered_ += static_cast<int>(candidates_.size());
+  // What the vision reports first (blob colours; obstacle and gripper colours near enough to
+  // reach their regions), then everything else only where it can hide one of those: a far wall
+  // matters only in the columns where something stands before it.
+  std::fill(col_lo_.begin(), col_lo_.end(), camera_.height);
+  std::fill(col_hi_.begin(), col_hi_.end(), -1);
+  std::fill(col_far_.begin(), col_far_.end(), 0.0);
+  for (int g : candidates_) AddHits(g, eye, heading, /*targets=*/true);
+  for (int g : candidates_) AddHits(g, eye, heading, /*targets=*/false);
   Detect(robot);
 }
 
-void GeometricSensor::AddHits(int /*robot*/, int g, const double eye[3], double heading) {
+void GeometricSensor::AddHits(int g, const double eye[3], double heading, bool targets) {
   const Prism& p = prisms_[g];
   // Sighting: the nearest point of its bounding box, as the renderer culls.
   const double v[3] = {p.cx - eye[0], p.cy - eye[1], p.bz - eye[2]};
@@ -324,6 +361,22 @@ void GeometricSensor::AddHits(int /*robot*/, int g, const double eye[3], double 
   const double px = c * v[0] + s * v[1], py = -s * v[0] + c * v[1];
   const double ux = c * p.ux + s * p.uy, uy = -s * p.ux + c * p.uy;
   const double vx = c * p.vx + s * p.vy, vy = -s * p.vx + c * p.vy;
+
+  // A target: a blob colour, or an obstacle or gripper colour low enough in the image to reach
+  // the lowest region's top row from its nearest point.
+  const uint32_t bits = geoms_[g].colours;
+  bool target = (bits & blob_colours_) != 0;
+  if (!target && (bits & region_colours_) != 0) {
+    double near_h;
+    if (p.circle) {
+      near_h = std::max(0.0, std::hypot(px, py) - p.radius);
+    } else {
+      const double eu = -(px * ux + py * uy), ev = -(px * vx + py * vy);
+      near_h = std::hypot(std::max(0.0, std::abs(eu) - p.hu), std::max(0.0, std::abs(ev) - p.hv));
+    }
+    target = p.z0 - eye[2] <= region_tan_ * near_h;
+  }
+  if (target != targets) return;
 
   // Its azimuth interval.
   const double az_c = std::atan2(py, px);
@@ -349,6 +402,7 @@ void GeometricSensor::AddHits(int /*robot*/, int g, const double eye[3], double 
     }
   }
 
+
   // Columns whose centre azimuth lies in it. Mirrored: the column grows with azimuth.
   const int width = camera_.width, height = camera_.height;
   const double hfov = camera_.hfov_deg * kDegToRad;
@@ -365,6 +419,7 @@ void GeometricSensor::AddHits(int /*robot*/, int g, const double eye[3], double 
   const double zt = p.z1 - eye[2], zb = p.z0 - eye[2];
   for (int k = k0; k <= k1; ++k) {
     const int col = ((k % width) + width) % width;
+    if (!targets && col_hi_[col] < 0) continue;
     const double dx = col_dx_[col], dy = col_dy_[col];
     double t0, t1;
     if (p.circle) {
@@ -395,6 +450,7 @@ void GeometricSensor::AddHits(int /*robot*/, int g, const double eye[3], double 
       if (miss || t0 > t1) continue;
     }
     if (t0 <= 0) continue;  // behind the eye, or the eye inside it
+    if (!targets && t0 >= col_far_[col]) continue;  // behind every target of the column
     // The rows whose samples' elevation lies between the geom's lowest and highest point in
     // this column's plane (tan(elevation) decreases down the column).
     const double tan_top = zt / (zt > 0 ? t0 : t1), tan_bot = zb / (zb < 0 ? t0 : t1);
@@ -404,7 +460,15 @@ void GeometricSensor::AddHits(int /*robot*/, int g, const double eye[3], double 
     const int bottom = static_cast<int>(
         std::upper_bound(te, te + height, tan_bot, std::greater<double>()) - te) - 1;
     if (top > bottom) continue;
-    hits_.push_back(Hit{col, t0, t1, top, bottom, g});
+    if (targets) {
+      col_lo_[col] = std::min(col_lo_[col], top);
+      col_hi_[col] = std::max(col_hi_[col], bottom);
+      col_far_[col] = std::max(col_far_[col], t1);
+      hits_.push_back(Hit{col, t0, t1, top, bottom, g});
+    } else if (bottom >= col_lo_[col] && top <= col_hi_[col]) {
+      // Only the rows where it may hide a target matter.
+      hits_.push_back(Hit{col, t0, t1, std::max(top, col_lo_[col]), std::min(bottom, col_hi_[col]), g});
+    }
   }
 }
 
@@ -435,23 +499,34 @@ void GeometricSensor::Detect(int robot) {
       const Hit& h = hits_[i];
       const Prism& p = prisms_[h.geom];
       const double zb = p.z0 - eye_z_, zt = p.z1 - eye_z_;
-      const double* tan_el = tan_el_.data() + static_cast<size_t>(col) * height;
-      for (int row = h.top; row <= h.bottom; ++row) {
+      const size_t base = static_cast<size_t>(col) * height;
+      const double* tan_el = tan_el_.data() + base;
+      const double* inv_tan = inv_tan_el_.data() + base;
+      const int* same_until = same_until_.data() + base;
+      // Rows sampling one face pixel look the same way: one entry depth for each such group.
+      for (int row = h.top; row <= h.bottom;) {
+        const int last = std::min(h.bottom, same_until[row]);
         const double k = tan_el[row];
         double enter = h.depth;
+        bool covered = true;
         if (k > 1e-12) {
-          enter = std::max(enter, zb / k);
-          if (enter > std::min(h.depth_far, zt / k)) continue;
+          enter = std::max(enter, zb * inv_tan[row]);
+          covered = enter <= std::min(h.depth_far, zt * inv_tan[row]);
         } else if (k < -1e-12) {
-          enter = std::max(enter, zt / k);
-          if (enter > std::min(h.depth_far, zb / k)) continue;
-        } else if (zb > 0 || zt < 0) {
-          continue;
+          enter = std::max(enter, zt * inv_tan[row]);
+          covered = enter <= std::min(h.depth_far, zb * inv_tan[row]);
+        } else {
+          covered = zb <= 0 && zt >= 0;
         }
-        if (row_geom_[row] < 0 || enter < row_depth_[row]) {
-          row_depth_[row] = enter;
-          row_geom_[row] = h.geom;
+        if (covered) {
+          for (int r = row; r <= last; ++r) {
+            if (row_geom_[r] < 0 || enter < row_depth_[r]) {
+              row_depth_[r] = enter;
+              row_geom_[r] = h.geom;
+            }
+          }
         }
+        row = last + 1;
       }
     }
     for (int row = lo; row <= hi;) {
@@ -491,12 +566,10 @@ void GeometricSensor::Detect(int robot) {
                        grip_pixels >= vision_.gripper.fill * grip.area();
 
   // Blobs: per colour, the runs' 8-connected regions.
-  struct Found {
-    int colour;
-    double x, y, area;
-  };
-  std::vector<Found> found;
-  std::vector<int> idx, parent;
+  std::vector<Found>& found = found_;
+  std::vector<int>& idx = idx_;
+  std::vector<int>& parent = parent_;
+  found.clear();
   const bool wraps = camera_.hfov_deg >= 360;
   for (size_t k = 0; k < vision_.colours.size() && k < 32; ++k) {
     if (!vision_.colours[k].blobs) continue;
@@ -537,7 +610,7 @@ void GeometricSensor::Detect(int robot) {
     }
     // Per region: its top and bottom row per column (columns in order, the seam unwrapped),
     // then the contour polygon through the edge pixel centres, strip by strip.
-    std::vector<int> members;
+    std::vector<int>& members = members_;
     for (size_t a = 0; a < idx.size(); ++a) {
       if (root(static_cast<int>(a)) != static_cast<int>(a)) continue;
       members.clear();
@@ -549,10 +622,8 @@ void GeometricSensor::Detect(int robot) {
         at_last |= runs_[idx[b]].col == width - 1;
       }
       const bool unwrap = wraps && at_first && at_last;
-      struct Column {
-        int col, top, bottom;
-      };
-      std::vector<Column> cols;
+      std::vector<Column>& cols = cols_;
+      cols.clear();
       for (int i : members) {
         const Run& r = runs_[i];
         const int col = (unwrap && r.col < width / 2) ? r.col + width : r.col;
@@ -600,8 +671,10 @@ void GeometricSensor::Detect(int robot) {
   // At most FORAGER_MAX_BLOBS: the largest of every colour first, then the next largest, ...
   std::stable_sort(found.begin(), found.end(),
                    [](const Found& a, const Found& b) { return a.area > b.area; });
-  std::vector<int> rank(vision_.colours.size(), 0);
-  std::vector<std::pair<int, int>> order;  // (rank within its colour, index in found)
+  std::vector<int>& rank = rank_;
+  rank.assign(vision_.colours.size(), 0);
+  std::vector<std::pair<int, int>>& order = order_;  // (rank within its colour, index in found)
+  order.clear();
   for (size_t i = 0; i < found.size(); ++i) order.push_back({rank[found[i].colour]++, static_cast<int>(i)});
   std::stable_sort(order.begin(), order.end(),
                    [](const auto& a, const auto& b) { return a.first < b.first; });

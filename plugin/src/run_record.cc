@@ -324,6 +324,7 @@ ordered_json RunJson(const World& w, const mjModel* m, const RunSpec& spec) {
   ordered_json run;
   run["scene"] = spec.scene;
   run["approach"] = w.options().approach;
+  run["perception"] = w.perception();
   run["seed"] = spec.seed;
   run["operator"] = spec.op;
   run["max_time_s"] = spec.max_time_s;

@@ -115,7 +115,9 @@ class GeometricSensor {
 
   void UpdatePrisms(const mjModel* m, const mjData* d);
   void SenseRobot(int robot, const mjData* d);
-  void AddHits(int robot, int g, const double eye[3], double heading);
+  // The hits of geom g: of the targets (targets = true), or of the rest only where they overlap
+  // the rows a target was hit in, in that column, and begin before the farthest target ends.
+  void AddHits(int g, const double eye[3], double heading, bool targets);
   void Detect(int robot);
 
   CameraConfig camera_;
@@ -142,16 +144,37 @@ class GeometricSensor {
   int stamp_ = 0;
 
   std::vector<Hit> hits_;
+  std::vector<int> candidates_;     // geoms near the robot being sensed
+  std::vector<int> col_lo_, col_hi_;  // per column: the rows targets were hit in (hi < 0: none)
+  std::vector<double> col_far_;       // ... and the depth the farthest target ends at
+  uint32_t blob_colours_ = 0;        // colour bits reported as blobs
+  uint32_t region_colours_ = 0;      // obstacle and gripper colour bits
+  double region_tan_ = 0;  // tan(elevation) of the highest region row (a margin of a face pixel)
   double eye_z_ = 0;             // the robot being sensed
   // Where each image pixel looks: the centre of the cube-face pixel its ray falls in, which is
   // the sample the rendered image takes (nearest). Per column its azimuth (camera frame; on a
   // side face constant down a column) and its direction; per column and row tan(elevation),
   // decreasing down the column.
   std::vector<double> col_az_, col_dx_, col_dy_;
-  std::vector<double> tan_el_;  // [col * height + row]
+  std::vector<double> tan_el_;      // [col * height + row]
+  std::vector<double> inv_tan_el_;  // 1 / tan_el_ (0 at the horizon)
+  std::vector<int> same_until_;     // the last row of the column sampling the same face pixel row
   std::vector<double> row_depth_;  // one column's nearest entry depth per row
   std::vector<int> row_geom_;      // ... and its geom, -1 for none
   std::vector<Run> runs_;
+  // Detect's work buffers.
+  struct Found {
+    int colour;
+    double x, y, area;
+  };
+  struct Column {
+    int col, top, bottom;
+  };
+  std::vector<Found> found_;
+  std::vector<int> idx_, parent_, members_, rank_;
+  std::vector<Column> cols_;
+  std::vector<std::pair<int, int>> order_;
+
   std::vector<forager_percept> percepts_;
   double last_ms_ = 0;
   int last_considered_ = 0;

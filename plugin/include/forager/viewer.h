@@ -29,6 +29,7 @@ struct ViewerOptions {
   int pucks = 0;                 // > 0 overrides the scene's forager_pucks_to_forage
   double nest_clear_after = -1;  // >= 0 overrides the scene's forager_nest_clear_after
   std::string approach;          // "", "si" or "hsi"
+  std::string perception;        // "", "rendered" or "geometric" (WorldOptions::perception)
   std::string controller;        // "" = default controller library
   std::string out = "out/view";  // events.csv, metrics.json, run.json (as forager run's)
   double max_time = 0;           // > 0: the experiment ends at this sim time, as run's --max-time
