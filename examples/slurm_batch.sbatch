@@ -17,11 +17,20 @@
 # Resume: submit the same command again (same --array range). Complete runs are skipped;
 # incomplete, failed, timed-out and killed ones are redone. When Slurm stops a task at its
 # time limit it sends SIGTERM first: the batch stops its runs (recorded as interrupted) and
-# exits; the next submission redoes only those.
+# exits; the next submission redoes only those. To redo only some shards, name the shard count:
+#
+#   SHARDS=10 sbatch --array=3,7 examples/slurm_batch.sbatch   # shards 3 and 7 of 10
+#
+# (Without SHARDS the shard count is the array's highest index + 1, so an array that does not
+# hold every index from 0 up, such as 3,7 or 0-9:2, is refused rather than mis-split.)
 #
 # Merge and report (from any node that sees OUT):
 #
+#   squeue --me                    # the tasks still pending or running
 #   build/bin/forager report out/thesis_sweep --out out/thesis_report
+#
+# Each task's output goes to slurm-<job>_<task>.out in the directory sbatch ran in (sbatch
+# --output=DIR/slurm-%A_%a.out puts it elsewhere).
 #
 # (`forager report DIR1 DIR2 ...` also merges shards that were written to different
 # directories or copied from different clusters; a run found twice is counted once.)
@@ -49,11 +58,25 @@ JOBS=${JOBS:-${SLURM_CPUS_PER_TASK:-1}}
 export EGL_PLATFORM=${EGL_PLATFORM:-surfaceless}
 
 K=${SLURM_ARRAY_TASK_ID:?submit with sbatch --array=0-N-1 (this is not an array task)}
-if [[ "${SLURM_ARRAY_TASK_MIN:-0}" != 0 ]]; then
-  echo "slurm_batch.sbatch: the array must start at 0 (got --array=${SLURM_ARRAY_TASK_MIN}-...)" >&2
-  exit 2
+if [[ -n "${SHARDS:-}" ]]; then
+  N=$SHARDS  # some shards of an N-shard sweep (--array=3,7); forager batch checks K < N
+else
+  # The array is the shard list: every index from 0 to its maximum. Anything else (an array
+  # from 3, a list such as 0,7 or a step such as 0-9:2) would leave shards out unnoticed.
+  if [[ "${SLURM_ARRAY_TASK_MIN:-0}" != 0 ]]; then
+    echo "slurm_batch.sbatch: the array must start at 0" \
+      "(got --array=${SLURM_ARRAY_TASK_MIN}-...);" \
+      "to redo some shards of an N-shard sweep, set SHARDS=N" >&2
+    exit 2
+  fi
+  N=$((SLURM_ARRAY_TASK_MAX + 1))
+  if [[ "${SLURM_ARRAY_TASK_COUNT:-$N}" != "$N" ]]; then
+    echo "slurm_batch.sbatch: the array must be every index 0-$((N - 1)) (got" \
+      "${SLURM_ARRAY_TASK_COUNT} tasks up to ${SLURM_ARRAY_TASK_MAX});" \
+      "to redo some shards of an N-shard sweep, set SHARDS=N" >&2
+    exit 2
+  fi
 fi
-N=$((SLURM_ARRAY_TASK_MAX + 1))
 
 args=()
 for s in $SCENES; do args+=(--scene "$s"); done
