@@ -6,6 +6,11 @@
 # libopengl-dev: GLVND's libOpenGL.so, which CMake's FindOpenGL needs for OpenGL::OpenGL.
 # file: CPack's DEB generator runs it on every installed file to find the binaries whose
 # libraries dpkg-shlibdeps turns into Depends (the forager-sim and forager-bupimo packages).
+# slurm-wlm, munge: ctest's slurm_test runs examples/slurm_batch.sbatch on a private single-node
+# Slurm (slurmctld, slurmd, sbatch, squeue; munged and mungekey for its authentication), with
+# its own config, key, folders and ports; it touches nothing in /etc. Where systemd runs, the
+# install also starts the system's munged (munge makes /etc/munge/munge.key), which the test
+# leaves alone; slurmd and slurmctld start only once an /etc/slurm/slurm.conf exists.
 set -euo pipefail
 
 PACKAGES=(
@@ -17,6 +22,7 @@ PACKAGES=(
   gnuplot-nox xvfb xdotool xauth python3
   gcc-avr avr-libc
   clang libclang-rt-14-dev
+  slurm-wlm munge
 )
 
 missing=()
