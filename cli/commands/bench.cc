@@ -72,6 +72,7 @@ struct BenchArgs {
   // the cost grows with the swarm.
   std::vector<int> robot_counts;
   double seconds = 3;
+  double warmup = 1;  // loop mode: simulated seconds run before measuring
   int face_size = 0;
   std::vector<int> tessellation;  // slices, stacks: overrides the scene's
   bool no_baseline = false;
@@ -525,8 +526,8 @@ LoopResult MeasureLoop(const BenchArgs& a, BenchScene& b, int deposited,
                    std::to_string(world->target() - 1));
   }
   PileAtTheNest(world.get(), m.get(), deposited);
-  // Warm up one simulated second, then measure.
-  while (world->time() < 1.0) {
+  // Warm up (--warmup simulated seconds), then measure.
+  while (world->time() < a.warmup) {
     if (!world->Step(&error)) throw std::runtime_error(error);
   }
   world->ResetTiming();
@@ -713,6 +714,12 @@ Registrar reg("bench", "Measure the cost of a control tick (spherical cameras, .
                                "added); several, e.g. 6,20,60: each in turn and how cost grows")
                     ->delimiter(',');
                 sub.add_option("--seconds", a->seconds, "simulated seconds to measure")
+                    ->capture_default_str();
+                sub.add_option("--warmup", a->warmup,
+                               "loop mode: simulated seconds run before measuring (the robots "
+                               "start round the nest and spread out)")
+                    ->check(FiniteNumber())
+                    ->check(CLI::NonNegativeNumber)
                     ->capture_default_str();
                 sub.add_option("--face-size", a->face_size,
                                "override the scene's cube-face size, pixels")

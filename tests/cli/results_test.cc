@@ -283,6 +283,36 @@ TEST(ResultsTest, BatchPassesEveryExperimentOptionAndRecordsIt) {
   EXPECT_EQ(settings["scenes"][0]["sha256"], Sha("models/thesis_hsi.xml"));
 }
 
+// --perception is the scene's forager_perception for the run: recorded in run.json (and so
+// carried by resume and --from as the --set it is), given once.
+TEST(ResultsTest, PerceptionIsRecordedAndGivenOnce) {
+  const std::string dir = MakeTempDir("results_perception") + "/b";
+  ProcessResult r = Forager({"batch", "--scene", kScene, "--runs", "1", "--out", dir,
+                             "--perception", "geometric"});
+  ASSERT_EQ(r.exit_code, 0) << Describe(r);
+  json run = ReadJsonFile(dir + "/single_forager/run_0/run.json");
+  EXPECT_EQ(run["perception"], "geometric");
+  EXPECT_EQ(run["settings"]["scene_set"]["forager_perception"], "geometric");
+  EXPECT_EQ(run["provenance"]["gl_renderer"], "none (geometric perception)");
+  EXPECT_EQ(ReadJsonFile(dir + "/single_forager/run_0/metrics.json")["swarm"]["deposits_total"],
+            1);
+  const std::string again = MakeTempDir("results_perception_from") + "/r";
+  r = Forager({"run", "--from", dir + "/single_forager/run_0/run.json", "--out", again});
+  ASSERT_EQ(r.exit_code, 0) << Describe(r);
+  EXPECT_EQ(ReadJsonFile(again + "/run.json")["perception"], "geometric");
+  EXPECT_EQ(ReadFile(again + "/events.csv"), ReadFile(dir + "/single_forager/run_0/events.csv"));
+
+  r = Forager({"run", kScene, "--perception", "geometric", "--set",
+               "forager_perception=rendered", "--out", again});
+  EXPECT_EQ(r.exit_code, 2) << Describe(r);
+  EXPECT_NE(r.err.find("give the perception once"), std::string::npos) << Describe(r);
+  r = Forager({"run", kScene, "--perception", "pixels", "--out", again});
+  EXPECT_EQ(r.exit_code, 2) << Describe(r);
+  r = Forager({"bench", "--mode", "camera", "--perception", "geometric"});
+  EXPECT_EQ(r.exit_code, 2) << Describe(r);
+  EXPECT_NE(r.err.find("--perception: for --mode loop only"), std::string::npos) << Describe(r);
+}
+
 TEST(ResultsTest, BatchResumeWithOtherSettingsOrAnotherSceneIsRefusedNamingTheDifference) {
   const std::string root = MakeTempDir("results_batch_resume");
   const std::string dir = root + "/b";

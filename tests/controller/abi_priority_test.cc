@@ -2,6 +2,8 @@
 // host does: no header of the controller's internals is included here.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <string>
 #include <vector>
@@ -152,6 +154,92 @@ TEST(AbiTest, BadImagesAreRefusedWithAMessage) {
   ASSERT_GE(cmd.num_events, 1);
   EXPECT_EQ(cmd.events[0].kind, FORAGER_EVENT_EXPERIMENT_START);
   EXPECT_EQ(cmd.events[0].time_s, 1.0);
+}
+
+// Geometric perception (controller_abi.h, observation.percept): the host's detections replace
+// the vision stage, there are no pixels, and the behaviours act on them as on a seen image.
+forager_blob Blob(const char* colour, double x, double y, double area) {
+  forager_blob b;
+  std::memset(&b, 0, sizeof(b));
+  std::snprintf(b.colour, sizeof(b.colour), "%s", colour);
+  b.x = x;
+  b.y = y;
+  b.area = area;
+  b.tag_id = -1;
+  return b;
+}
+
+forager_observation PerceptObservation(double t, const forager_percept* p) {
+  forager_observation obs;
+  std::memset(&obs, 0, sizeof(obs));
+  obs.time_s = t;
+  obs.image.width = 512;  // the size the detections refer to; no data
+  obs.image.height = 256;
+  obs.percept = p;
+  return obs;
+}
+
+TEST(AbiTest, HostDetectionsReplaceTheImage) {
+  auto lib = Open();
+  ASSERT_NE(lib, nullptr);
+  std::string error;
+  auto ctrl = lib->Create(R"({"profile": "simbot", "behaviour": {"approach": "hsi",
+                              "priorities": ["cyan"]}})", 7, &error);
+  ASSERT_NE(ctrl, nullptr) << error;
+  forager_percept p;
+  std::memset(&p, 0, sizeof(p));
+  p.can_move_forwards = p.can_turn_left = p.can_turn_right = 1;
+  // A cyan beacon far to the robot's left (mirrored image: right of the centre column).
+  p.blobs[p.num_blobs++] = Blob("cyan", 383.5, 132, 300);
+  // A puck, but no source in view: no pick-up licence, so it follows the beacon.
+  p.blobs[p.num_blobs++] = Blob("puck", 255.5, 200, 120);
+  forager_observation obs = PerceptObservation(0, &p);
+  forager_command cmd;
+  ASSERT_TRUE(ctrl->Step(obs, &cmd, &error)) << error;
+  ASSERT_GE(cmd.num_events, 2);
+  EXPECT_EQ(cmd.events[1].kind, FORAGER_EVENT_FOLLOW_BEACON);
+  EXPECT_STREQ(cmd.events[1].detail, "cyan");
+  // Turning towards its left: the right wheel faster.
+  EXPECT_GT(cmd.right_mps, cmd.left_mps);
+  const std::string d = ctrl->Describe();
+  // The percept got bearings from the controller's own geometry: x 383.5 is +90 degrees.
+  EXPECT_NE(d.find("\"bearing\":1.57"), std::string::npos) << d;
+
+  // Blocked regions reach the behaviours too: everything blocked, it backs off or turns hard.
+  p.num_blobs = 0;
+  p.can_move_forwards = p.can_turn_left = p.can_turn_right = 0;
+  obs.time_s = 0.1;
+  ASSERT_TRUE(ctrl->Step(obs, &cmd, &error)) << error;
+  EXPECT_FALSE(cmd.left_mps > 0 && cmd.right_mps > 0) << cmd.left_mps << " " << cmd.right_mps;
+}
+
+TEST(AbiTest, BadHostDetectionsAreRefusedNamingTheBlob) {
+  auto lib = Open();
+  ASSERT_NE(lib, nullptr);
+  std::string error;
+  auto ctrl = lib->Create("{}", 1, &error);
+  ASSERT_NE(ctrl, nullptr) << error;
+  forager_percept p;
+  std::memset(&p, 0, sizeof(p));
+  forager_command cmd;
+  p.num_blobs = 1;
+  p.blobs[0] = Blob("magenta", 10, 10, 5);
+  forager_observation obs = PerceptObservation(0, &p);
+  EXPECT_FALSE(ctrl->Step(obs, &cmd, &error));
+  EXPECT_NE(error.find("blob 0: 'magenta' is not a colour of the vision parameters"),
+            std::string::npos)
+      << error;
+  EXPECT_EQ(cmd.left_mps, 0);
+  p.blobs[0] = Blob("puck", std::nan(""), 10, 5);
+  EXPECT_FALSE(ctrl->Step(obs, &cmd, &error));
+  EXPECT_NE(error.find("finite"), std::string::npos) << error;
+  p.num_blobs = FORAGER_MAX_BLOBS + 1;
+  EXPECT_FALSE(ctrl->Step(obs, &cmd, &error));
+  EXPECT_NE(error.find("num_blobs"), std::string::npos) << error;
+  p.num_blobs = 1;
+  std::memset(p.blobs[0].colour, 'x', sizeof(p.blobs[0].colour));
+  EXPECT_FALSE(ctrl->Step(obs, &cmd, &error));
+  EXPECT_NE(error.find("not NUL-terminated"), std::string::npos) << error;
 }
 
 TEST(AbiTest, SameSeedSameCommands) {

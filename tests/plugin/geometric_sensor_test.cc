@@ -187,5 +187,116 @@ TEST(GeometricSensorTest, AgreesWithTheRenderedCameraOnTheThesisScenes) {
   EXPECT_GE(a.Rate(a.gripper_agree, a.poses), 0.95) << a.Summary();
 }
 
+// The vision's colour boxes decide what each geom is, as they decide what each pixel is.
+TEST(GeometricSensorTest, GeomsTakeTheVisionsColours) {
+  SimOptions o;
+  o.scene = "models/thesis_hsi.xml";
+  o.controller = kController;
+  o.render = false;
+  std::string error;
+  auto sim = Sim::Open(o, &error);
+  ASSERT_TRUE(sim) << error;
+  const SceneConfig& c = sim->world().config();
+  const ControllerParams params = SceneParams(c);
+  std::vector<std::string> names;
+  for (const auto& r : c.robots) names.push_back(r.name);
+  auto sensor =
+      GeometricSensor::Create(sim->model(), names, SceneCameraConfig(c), params.vision, &error);
+  ASSERT_TRUE(sensor) << error;
+  const auto colours_of = [&](const char* geom) {
+    const int g = mj_name2id(sim->model(), mjOBJ_GEOM, geom);
+    EXPECT_GE(g, 0) << geom;
+    std::vector<std::string> names_of;
+    for (size_t k = 0; k < params.vision.colours.size(); ++k) {
+      if (g >= 0 && (sensor->geom_colours(g) >> k & 1u)) {
+        names_of.push_back(params.vision.colours[k].name);
+      }
+    }
+    return names_of;
+  };
+  using V = std::vector<std::string>;
+  EXPECT_EQ(colours_of("puck_00"), V({"puck"}));
+  EXPECT_EQ(colours_of("nest_marker"), V({"nest"}));
+  EXPECT_EQ(colours_of("source_marker"), V({"source"}));
+  EXPECT_EQ(colours_of("beacon_0_marker"), V({"green"}));
+  EXPECT_EQ(colours_of("beacon_1_marker"), V({"cyan"}));
+  EXPECT_EQ(colours_of("simbot_0_chassis"), V({"obstacle"}));
+  EXPECT_EQ(colours_of("bar_east"), V({"obstacle"}));
+  EXPECT_EQ(colours_of("wall_east"), V());
+  EXPECT_EQ(colours_of("simbot_0_prop"), V());
+  EXPECT_EQ(colours_of("floor"), V());
+}
+
+// Under geometric perception the whole loop still forages: the same events in the same order
+// as the rendered camera's single-forager test (closed_loop_test.cc).
+TEST(GeometricSensorTest, SingleForagerForagesWithoutPixels) {
+  SimOptions o;
+  o.scene = "models/testing/single_forager.xml";
+  o.controller = kController;
+  o.perception = "geometric";
+  std::string error;
+  auto sim = Sim::Open(o, &error);
+  ASSERT_TRUE(sim) << error;
+  EXPECT_EQ(sim->world().perception(), "geometric");
+  EXPECT_EQ(sim->world().renderer_description(), "none (geometric perception)");
+  ASSERT_TRUE(sim->RunUntil([&] { return sim->world().Done(); }, 300.0, "one puck deposited"));
+  sim->Finish();
+  EXPECT_TRUE(sim->EventsInOrder(
+      "simbot_0", {"experiment_start", "pick_up", "approach_nest", "deposit", "experiment_end"}));
+  EXPECT_EQ(sim->deposited(), 1);
+}
+
+// Priority beacons work without pixels: testing/split.xml's two robots each stay with the
+// beacon it ranks first (thesis Figure 5.2), judged over 20-60 s as closed_loop_test.cc does.
+TEST(GeometricSensorTest, BeaconsSplitTheSwarmWithoutPixels) {
+  SimOptions o;
+  o.scene = "models/testing/split.xml";
+  o.controller = kController;
+  o.perception = "geometric";
+  std::string error;
+  auto sim = Sim::Open(o, &error);
+  ASSERT_TRUE(sim) << error;
+  double own[2] = {0, 0}, other[2] = {0, 0};
+  int samples = 0;
+  ASSERT_TRUE(sim->RunTo(60.0, [&] {
+    if (sim->data()->time < 20.0) return;
+    const WorldView v = sim->View();
+    for (int r = 0; r < 2; ++r) {
+      own[r] += std::hypot(v.robots[r].x - v.beacons[r].x, v.robots[r].y - v.beacons[r].y);
+      other[r] += std::hypot(v.robots[r].x - v.beacons[1 - r].x,
+                             v.robots[r].y - v.beacons[1 - r].y);
+    }
+    ++samples;
+  }));
+  ASSERT_GT(samples, 0);
+  for (int r = 0; r < 2; ++r) {
+    EXPECT_LT(own[r], other[r]) << "simbot_" << r << "\n" << sim->Report();
+    EXPECT_LT(own[r] / samples, 0.6) << "simbot_" << r << "\n" << sim->Report();
+  }
+  EXPECT_FALSE(sim->Events("", "follow_beacon").empty()) << sim->Report();
+}
+
+// What it does not model is refused by name: the Bupimo's doughnut camera (and its tags), and
+// a perception that does not exist.
+TEST(GeometricSensorTest, WhatItDoesNotModelIsRefused) {
+  SimOptions o;
+  o.scene = "models/bupimo_si.xml";
+  o.controller = kController;
+  o.perception = "geometric";
+  std::string error;
+  EXPECT_FALSE(Sim::Open(o, &error));
+  EXPECT_NE(error.find("forager_perception geometric"), std::string::npos) << error;
+  EXPECT_NE(error.find("doughnut"), std::string::npos) << error;
+
+  o.scene = "models/thesis_si.xml";
+  o.perception = "";
+  o.scene_set = {{"forager_perception", "sonar"}};
+  error.clear();
+  EXPECT_FALSE(Sim::Open(o, &error));
+  EXPECT_NE(error.find("forager_perception: expected 'rendered' or 'geometric', found 'sonar'"),
+            std::string::npos)
+      << error;
+}
+
 }  // namespace
 }  // namespace forager
