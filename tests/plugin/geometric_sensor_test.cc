@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <cstring>
 #include <map>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -227,16 +228,23 @@ TEST(GeometricSensorTest, GeomsTakeTheVisionsColours) {
   EXPECT_EQ(colours_of("floor"), V());
 }
 
-// Under geometric perception the whole loop still forages: the same events in the same order
-// as the rendered camera's single-forager test (closed_loop_test.cc).
-TEST(GeometricSensorTest, SingleForagerForagesWithoutPixels) {
+// A Sim of `scene` with geometric perception.
+std::unique_ptr<Sim> OpenGeometric(const std::string& scene) {
   SimOptions o;
-  o.scene = "models/testing/single_forager.xml";
+  o.scene = scene;
   o.controller = kController;
   o.perception = "geometric";
   std::string error;
   auto sim = Sim::Open(o, &error);
-  ASSERT_TRUE(sim) << error;
+  EXPECT_TRUE(sim) << error;
+  return sim;
+}
+
+// Under geometric perception the whole loop still forages: the same events in the same order
+// as the rendered camera's single-forager test (closed_loop_test.cc).
+TEST(GeometricSensorTest, SingleForagerForagesWithoutPixels) {
+  auto sim = OpenGeometric("models/testing/single_forager.xml");
+  ASSERT_TRUE(sim);
   EXPECT_EQ(sim->world().perception(), "geometric");
   EXPECT_EQ(sim->world().renderer_description(), "none (geometric perception)");
   ASSERT_TRUE(sim->RunUntil([&] { return sim->world().Done(); }, 300.0, "one puck deposited"));
@@ -249,13 +257,8 @@ TEST(GeometricSensorTest, SingleForagerForagesWithoutPixels) {
 // Priority beacons work without pixels: testing/split.xml's two robots each stay with the
 // beacon it ranks first (thesis Figure 5.2), judged over 20-60 s as closed_loop_test.cc does.
 TEST(GeometricSensorTest, BeaconsSplitTheSwarmWithoutPixels) {
-  SimOptions o;
-  o.scene = "models/testing/split.xml";
-  o.controller = kController;
-  o.perception = "geometric";
-  std::string error;
-  auto sim = Sim::Open(o, &error);
-  ASSERT_TRUE(sim) << error;
+  auto sim = OpenGeometric("models/testing/split.xml");
+  ASSERT_TRUE(sim);
   double own[2] = {0, 0}, other[2] = {0, 0};
   int samples = 0;
   ASSERT_TRUE(sim->RunTo(60.0, [&] {

@@ -1,0 +1,61 @@
+#!/usr/bin/env bash
+# Priority-based HSI against the swarm alone as the swarm grows (issue 18, docs/scale.md): for
+# each robot count N, a scene made by `generate.py scene --robots N --beacons 2 --density D`
+# with the thesis' proportions (10 pucks to forage per 6 robots, N / 2 pucks at the source),
+# RUNS runs with HSI and RUNS with SI (`--approach si`, same scene and seeds), geometric
+# perception. Writes OUT/scenes/, OUT/N<N>/{hsi,si}/ (forager batches), OUT/N<N>/report/ (both
+# approaches in one forager report) and OUT/table.md.
+#
+#   scripts/scale_study.sh [OUT] [COUNTS] [RUNS] [JOBS] [DENSITY]
+#       (defaults: results/scale 6,12,24 3 2 0.24)
+#
+# FORAGER (default build/bin/forager) is the binary; finished runs are resumed, not re-run.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+OUT=${1:-results/scale}
+COUNTS=${2:-6,12,24}
+RUNS=${3:-3}
+JOBS=${4:-2}
+DENSITY=${5:-0.24}
+FORAGER=${FORAGER:-build/bin/forager}
+export EGL_PLATFORM=${EGL_PLATFORM:-surfaceless}
+mkdir -p "$OUT/scenes"
+cp -r models/simbot models/params "$OUT/scenes/"
+
+for n in ${COUNTS//,/ }; do
+  scene="$OUT/scenes/scale_$n.xml"
+  pucks=$(((10 * n + 5) / 6))
+  at_source=$(((n + 1) / 2))
+  [ "$at_source" -lt 3 ] && at_source=3
+  python3 models/generate.py scene --robots "$n" --beacons 2 --density "$DENSITY" \
+    --pucks "$pucks" --at-source "$at_source" --out "$scene" > /dev/null
+  # The scene's includes and parameter file, next to it, so that the set is self-contained.
+  sed -i -e "s|file=\"[^\"]*simbot/simbot_classes.xml\"|file=\"simbot/simbot_classes.xml\"|" \
+    -e "s|data=\"[^\"]*params/simbot.json\"|data=\"params/simbot.json\"|" "$scene"
+  for approach in hsi si; do
+    echo "== $n robots, $approach"
+    "$FORAGER" batch --scene "$scene" --runs "$RUNS" --jobs "$JOBS" --seed 1 --approach "$approach" \
+      --perception geometric --max-time 14400 --timeout 7200 --out "$OUT/N$n/$approach" ||
+      [ $? -le 3 ]
+  done
+  "$FORAGER" report "$OUT/N$n/hsi" "$OUT/N$n/si" --out "$OUT/N$n/report" > /dev/null
+done
+
+python3 - "$OUT" "$COUNTS" <<'EOF'
+import csv, os, sys
+out, counts = sys.argv[1], [int(c) for c in sys.argv[2].split(",")]
+lines = ["| robots | pucks | HSI total time, min | SI total time, min | HSI / SI | "
+         "HSI time per deposit, min | SI time per deposit, min |", "|---|---|---|---|---|---|---|"]
+for n in counts:
+    with open(os.path.join(out, f"N{n}", "report", "summary.csv")) as f:
+        rows = {r["metric"]: r for r in csv.DictReader(f)}
+    t, d = rows["total_time_min"], rows["avg_time_per_deposit_min"]
+    def cell(r, a):
+        return f"{float(r[a + '_mean']):.1f} ± {float(r[a + '_sd']):.1f} ({r[a + '_n']})"
+    ratio = float(t["hsi_mean"]) / float(t["si_mean"]) if float(t["si_mean"]) else float("nan")
+    lines.append(f"| {n} | {(10 * n + 5) // 6} | {cell(t, 'hsi')} | {cell(t, 'si')} | "
+                 f"{ratio:.2f} | {cell(d, 'hsi')} | {cell(d, 'si')} |")
+text = "\n".join(lines) + "\n"
+open(os.path.join(out, "table.md"), "w").write(text)
+print(text, end="")
+EOF
