@@ -279,10 +279,9 @@ std::unique_ptr<World> World::CreateUnchecked(mjModel* m, mjData* d, const World
   if (geometric) {
     // The sensor sees with the controllers' own vision parameters (colours, regions): the
     // parameter file's profile and vision section, as the first robot's controller got them.
-    nlohmann::ordered_json p = params;
     nlohmann::ordered_json vision_only = nlohmann::ordered_json::object();
-    if (p.contains("profile")) vision_only["profile"] = p["profile"];
-    if (p.contains("vision")) vision_only["vision"] = p["vision"];
+    if (params.contains("profile")) vision_only["profile"] = params["profile"];
+    if (params.contains("vision")) vision_only["vision"] = params["vision"];
     ControllerParams cp;
     std::string why;
     if (!ParseControllerParams(vision_only.dump(), &cp, &why)) {

@@ -32,8 +32,11 @@
 // modelled, so a profile with tags on is refused.
 //
 // Cost: a uniform grid over the floor gives each robot the geoms within its farthest sighting
-// range; per geom only the image columns it spans are visited. No allocation after the first
-// Sense of a scene. Thread-compatible.
+// range; per geom only the image columns it spans are visited; the geoms the vision reports
+// (blob colours, and obstacle or gripper colours near enough to reach their regions) are traced
+// first, the others only where they may hide one of those (the rows and depths of that column's
+// targets); rows that sample one cube-face pixel share one depth test. Work buffers are kept
+// between calls. Thread-compatible.
 #ifndef FORAGER_GEOMETRIC_SENSOR_H_
 #define FORAGER_GEOMETRIC_SENSOR_H_
 
