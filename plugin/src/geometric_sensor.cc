@@ -143,6 +143,7 @@ std::unique_ptr<GeometricSensor> GeometricSensor::Create(const mjModel* m,
   s->col_lo_.assign(camera.width, camera.height);
   s->col_hi_.assign(camera.width, -1);
   s->col_far_.assign(camera.width, 0.0);
+  s->target_cols_.assign(camera.width + 1, 0);
   s->prisms_.resize(m->ngeom);
   s->seen_stamp_.assign(m->ngeom, 0);
   s->percepts_.resize(s->robots_.size());
@@ -340,8 +341,28 @@ void GeometricSensor::SenseRobot(int robot, const mjData* d) {
   std::fill(col_hi_.begin(), col_hi_.end(), -1);
   std::fill(col_far_.begin(), col_far_.end(), 0.0);
   for (int g : candidates_) AddHits(g, eye, heading, /*targets=*/true);
+  // Which columns hold a target (a prefix count), and how far the farthest one reaches.
+  targets_far_ = 0;
+  target_cols_[0] = 0;
+  for (int col = 0; col < camera_.width; ++col) {
+    target_cols_[col + 1] = target_cols_[col] + (col_hi_[col] >= 0);
+    targets_far_ = std::max(targets_far_, col_far_[col]);
+  }
   for (int g : candidates_) AddHits(g, eye, heading, /*targets=*/false);
   Detect(robot);
+}
+
+bool GeometricSensor::AnyTargetColumn(int k0, int k1, bool wraps) const {
+  const int width = camera_.width;
+  if (k1 - k0 + 1 >= width) return target_cols_[width] > 0;
+  if (!wraps) {
+    k0 = std::max(k0, 0);
+    k1 = std::min(k1, width - 1);
+    return k0 <= k1 && target_cols_[k1 + 1] - target_cols_[k0] > 0;
+  }
+  const int a = ((k0 % width) + width) % width, b = ((k1 % width) + width) % width;
+  if (a <= b) return target_cols_[b + 1] - target_cols_[a] > 0;
+  return target_cols_[width] - target_cols_[a] + target_cols_[b + 1] > 0;  // across the seam
 }
 
 void GeometricSensor::AddHits(int g, const double eye[3], double heading, bool targets) {
@@ -378,8 +399,28 @@ void GeometricSensor::AddHits(int g, const double eye[3], double heading, bool t
   }
   if (target != targets) return;
 
+  const int width = camera_.width;
+  const double hfov = camera_.hfov_deg * kDegToRad;
+  const double sign = camera_.mirror ? 1.0 : -1.0;
+  const bool wraps = camera_.hfov_deg >= 360;
   // Its azimuth interval.
   const double az_c = std::atan2(py, px);
+  if (!targets) {
+    // Cheap tests first: an occluder beyond every target, or whose bounding circle's columns
+    // hold no target, hides nothing.
+    const double dist = std::hypot(px, py);
+    if (dist - p.radius >= targets_far_) return;
+    if (dist > p.radius) {
+      const double half = std::asin(p.radius / dist) + 2 * hfov / width;  // two columns' margin
+      double u0 = (sign * (az_c - half) / hfov + 0.5) * width;
+      double u1 = (sign * (az_c + half) / hfov + 0.5) * width;
+      if (u0 > u1) std::swap(u0, u1);
+      if (!AnyTargetColumn(static_cast<int>(std::floor(u0)), static_cast<int>(std::ceil(u1)),
+                           wraps)) {
+        return;
+      }
+    }
+  }
   double a0, a1;
   if (p.circle) {
     const double dist = std::hypot(px, py);
@@ -404,14 +445,11 @@ void GeometricSensor::AddHits(int g, const double eye[3], double heading, bool t
 
 
   // Columns whose centre azimuth lies in it. Mirrored: the column grows with azimuth.
-  const int width = camera_.width, height = camera_.height;
-  const double hfov = camera_.hfov_deg * kDegToRad;
-  const double sign = camera_.mirror ? 1.0 : -1.0;
+  const int height = camera_.height;
   double u0 = (sign * a0 / hfov + 0.5) * width, u1 = (sign * a1 / hfov + 0.5) * width;
   if (u0 > u1) std::swap(u0, u1);
   // One column more on each side: a column's sample looks a little off its centre.
   int k0 = static_cast<int>(std::ceil(u0 - 0.5)) - 1, k1 = static_cast<int>(std::floor(u1 - 0.5)) + 1;
-  const bool wraps = camera_.hfov_deg >= 360;
   if (!wraps) {
     k0 = std::max(k0, 0);
     k1 = std::min(k1, width - 1);
@@ -474,9 +512,14 @@ void GeometricSensor::AddHits(int g, const double eye[3], double heading, bool t
 
 void GeometricSensor::Detect(int robot) {
   const int width = camera_.width, height = camera_.height;
-  std::sort(hits_.begin(), hits_.end(), [](const Hit& a, const Hit& b) {
-    return a.col != b.col ? a.col < b.col : a.depth < b.depth;
-  });
+  // Grouped by column (a counting sort: the depth test below keeps the nearest per row, so the
+  // order within a column does not matter).
+  col_start_.assign(width + 1, 0);
+  for (const Hit& h : hits_) ++col_start_[h.col + 1];
+  for (int col = 0; col < width; ++col) col_start_[col + 1] += col_start_[col];
+  sorted_hits_.resize(hits_.size());
+  for (const Hit& h : hits_) sorted_hits_[col_start_[h.col]++] = h;
+  hits_.swap(sorted_hits_);
   // Occlusion, per column: each row shows the geom its ray enters first. In the column's
   // vertical plane every hit is a rectangle (depth t0..t1, height z0..z1); the ray of a row at
   // elevation e runs at height eye + t tan(e) and enters the rectangle at the first depth >= t0

@@ -146,10 +146,15 @@ class GeometricSensor {
   std::vector<int> seen_stamp_;
   int stamp_ = 0;
 
-  std::vector<Hit> hits_;
+  std::vector<Hit> hits_, sorted_hits_;
+  std::vector<int> col_start_;
   std::vector<int> candidates_;     // geoms near the robot being sensed
   std::vector<int> col_lo_, col_hi_;  // per column: the rows targets were hit in (hi < 0: none)
   std::vector<double> col_far_;       // ... and the depth the farthest target ends at
+  std::vector<int> target_cols_;      // columns [0, c) holding a target, for c = 0 .. width
+  double targets_far_ = 0;            // the largest col_far_
+  // Whether columns k0 .. k1 (unwrapped, as AddHits counts them) hold a target.
+  bool AnyTargetColumn(int k0, int k1, bool wraps) const;
   uint32_t blob_colours_ = 0;        // colour bits reported as blobs
   uint32_t region_colours_ = 0;      // obstacle and gripper colour bits
   double region_tan_ = 0;  // tan(elevation) of the highest region row (a margin of a face pixel)
