@@ -340,7 +340,8 @@ void GeometricSensor::SenseRobot(int robot, const mjData* d) {
   std::fill(col_lo_.begin(), col_lo_.end(), camera_.height);
   std::fill(col_hi_.begin(), col_hi_.end(), -1);
   std::fill(col_far_.begin(), col_far_.end(), 0.0);
-  for (int g : candidates_) AddHits(g, eye, heading, /*targets=*/true);
+  const double heading_cs[2] = {std::cos(heading), std::sin(heading)};
+  for (int g : candidates_) AddHits(g, eye, heading_cs, /*targets=*/true);
   // Which columns hold a target (a prefix count), and how far the farthest one reaches.
   targets_far_ = 0;
   target_cols_[0] = 0;
@@ -348,7 +349,7 @@ void GeometricSensor::SenseRobot(int robot, const mjData* d) {
     target_cols_[col + 1] = target_cols_[col] + (col_hi_[col] >= 0);
     targets_far_ = std::max(targets_far_, col_far_[col]);
   }
-  for (int g : candidates_) AddHits(g, eye, heading, /*targets=*/false);
+  for (int g : candidates_) AddHits(g, eye, heading_cs, /*targets=*/false);
   Detect(robot);
 }
 
@@ -365,7 +366,8 @@ bool GeometricSensor::AnyTargetColumn(int k0, int k1, bool wraps) const {
   return target_cols_[width] - target_cols_[a] + target_cols_[b + 1] > 0;  // across the seam
 }
 
-void GeometricSensor::AddHits(int g, const double eye[3], double heading, bool targets) {
+void GeometricSensor::AddHits(int g, const double eye[3], const double heading_cs[2],
+                              bool targets) {
   const Prism& p = prisms_[g];
   // Sighting: the nearest point of its bounding box, as the renderer culls.
   const double v[3] = {p.cx - eye[0], p.cy - eye[1], p.bz - eye[2]};
@@ -378,10 +380,13 @@ void GeometricSensor::AddHits(int g, const double eye[3], double heading, bool t
   if (d2 > geoms_[g].range * geoms_[g].range) return;
 
   // The prism in the camera frame (x forwards, y to the left).
-  const double c = std::cos(heading), s = std::sin(heading);
+  const double c = heading_cs[0], s = heading_cs[1];
   const double px = c * v[0] + s * v[1], py = -s * v[0] + c * v[1];
   const double ux = c * p.ux + s * p.uy, uy = -s * p.ux + c * p.uy;
   const double vx = c * p.vx + s * p.vy, vy = -s * p.vx + c * p.vy;
+  // Its distance on the floor, and the eye in a rectangle's own frame.
+  const double dist = std::hypot(px, py);
+  const double eu = -(px * ux + py * uy), ev = -(px * vx + py * vy);
 
   // A target: a blob colour, or an obstacle or gripper colour low enough in the image to reach
   // the lowest region's top row from its nearest point.
@@ -390,9 +395,8 @@ void GeometricSensor::AddHits(int g, const double eye[3], double heading, bool t
   if (!target && (bits & region_colours_) != 0) {
     double near_h;
     if (p.circle) {
-      near_h = std::max(0.0, std::hypot(px, py) - p.radius);
+      near_h = std::max(0.0, dist - p.radius);
     } else {
-      const double eu = -(px * ux + py * uy), ev = -(px * vx + py * vy);
       near_h = std::hypot(std::max(0.0, std::abs(eu) - p.hu), std::max(0.0, std::abs(ev) - p.hv));
     }
     target = p.z0 - eye[2] <= region_tan_ * near_h;
@@ -408,7 +412,6 @@ void GeometricSensor::AddHits(int g, const double eye[3], double heading, bool t
   if (!targets) {
     // Cheap tests first: an occluder beyond every target, or whose bounding circle's columns
     // hold no target, hides nothing.
-    const double dist = std::hypot(px, py);
     if (dist - p.radius >= targets_far_) return;
     if (dist > p.radius) {
       const double half = std::asin(p.radius / dist) + 2 * hfov / width;  // two columns' margin
@@ -423,13 +426,11 @@ void GeometricSensor::AddHits(int g, const double eye[3], double heading, bool t
   }
   double a0, a1;
   if (p.circle) {
-    const double dist = std::hypot(px, py);
     if (dist <= p.radius * (1 + 1e-9)) return;  // the eye is above or inside it
     const double half = std::asin(p.radius / dist);
     a0 = az_c - half;
     a1 = az_c + half;
   } else {
-    const double eu = -(px * ux + py * uy), ev = -(px * vx + py * vy);
     if (std::abs(eu) <= p.hu && std::abs(ev) <= p.hv) return;
     a0 = 1e9;
     a1 = -1e9;
@@ -442,7 +443,6 @@ void GeometricSensor::AddHits(int g, const double eye[3], double heading, bool t
       a1 = std::max(a1, az_c + rel);
     }
   }
-
 
   // Columns whose centre azimuth lies in it. Mirrored: the column grows with azimuth.
   const int height = camera_.height;
@@ -469,7 +469,6 @@ void GeometricSensor::AddHits(int g, const double eye[3], double heading, bool t
       t1 = b + sq;
     } else {
       // Slabs in the rectangle's frame, the eye at (eu, ev).
-      const double eu = -(px * ux + py * uy), ev = -(px * vx + py * vy);
       const double du = dx * ux + dy * uy, dv = dx * vx + dy * vy;
       t0 = -1e300;
       t1 = 1e300;

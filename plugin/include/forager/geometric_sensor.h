@@ -120,7 +120,8 @@ class GeometricSensor {
   void SenseRobot(int robot, const mjData* d);
   // The hits of geom g: of the targets (targets = true), or of the rest only where they overlap
   // the rows a target was hit in, in that column, and begin before the farthest target ends.
-  void AddHits(int g, const double eye[3], double heading, bool targets);
+  // heading_cs: cos and sin of the robot's heading.
+  void AddHits(int g, const double eye[3], const double heading_cs[2], bool targets);
   void Detect(int robot);
 
   CameraConfig camera_;
