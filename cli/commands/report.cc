@@ -35,6 +35,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -72,6 +73,7 @@ struct ReportArgs {
   std::string reference = "auto";
   bool pool = false;
   std::string beacon_wandering = "wandering";  // or "active" (MetricsOptions)
+  std::string group_by;  // comma-separated facets (RunRecord::facets); empty: one report
 };
 
 struct RunRecord {
@@ -96,6 +98,9 @@ struct RunRecord {
   // -> "30"): runs of one approach are averaged only when these agree (or with --pool).
   std::map<std::string, std::string> config;
   std::string config_key;  // config, joined: equal keys, equal configurations
+  // What --group-by can split on besides config: "robots" and "beacons" (how many the run's
+  // settings list), "perception" (rendered when run.json predates the key), "scene" (file name).
+  std::map<std::string, std::string> facets;
 };
 
 // Flattens `j` into `out` as "a.b.c" -> JSON text of the leaf.
@@ -245,6 +250,14 @@ RunRecord ReadRunFields(const fs::path& run_json, RunRecord r, const MetricsOpti
   r.scene = run->value("scene", "");
   r.scene_name = fs::path(r.scene).filename().string();
   r.approach = run->value("approach", "");
+  r.facets["scene"] = r.scene_name;
+  r.facets["perception"] = run->value("perception", "rendered");
+  if (const auto st = run->find("settings"); st != run->end() && st->is_object()) {
+    for (const char* list : {"robots", "beacons"}) {
+      auto it = st->find(list);
+      if (it != st->end() && it->is_array()) r.facets[list] = std::to_string(it->size());
+    }
+  }
   auto seed = run->find("seed");
   if (seed != run->end() && seed->is_number_unsigned()) r.seed = seed->get<uint64_t>();
   if (seed != run->end() && seed->is_number_integer() && seed->get<int64_t>() >= 0) {
@@ -466,10 +479,15 @@ std::vector<std::string> ProvenanceRows(const std::map<std::string, Group>& grou
   return rows;
 }
 
-int Report(const ReportArgs& a) {
-  if (a.reference != "auto" && a.reference != "simulation" && a.reference != "bupimo") {
-    throw BadInput("--reference must be auto, simulation or bupimo, got '" + a.reference + "'");
-  }
+MetricsOptions MetricsOptionsOf(const ReportArgs& a) {
+  MetricsOptions o;
+  o.beacon_wandering_is_wandering = a.beacon_wandering == "wandering";
+  return o;
+}
+
+// Every run.json under the DIRs, read, in a stable order: approach, scene, then directory with
+// run_2 before run_10.
+std::vector<RunRecord> CollectRuns(const ReportArgs& a) {
   // Find every run.json.
   std::vector<fs::path> found;
   std::set<std::string> seen_paths;
@@ -501,15 +519,28 @@ int Report(const ReportArgs& a) {
     }
   }
   std::vector<RunRecord> all;
-  MetricsOptions metrics_options;
-  metrics_options.beacon_wandering_is_wandering = a.beacon_wandering == "wandering";
+  const MetricsOptions metrics_options = MetricsOptionsOf(a);
   for (const auto& p : found) all.push_back(ReadRun(p, metrics_options));
-  // Rows in a stable order: approach, scene, then directory with run_2 before run_10.
   std::sort(all.begin(), all.end(), [](const RunRecord& x, const RunRecord& y) {
     if (x.approach != y.approach) return x.approach < y.approach;
     if (x.scene_name != y.scene_name) return x.scene_name < y.scene_name;
     return NaturalLess(x.dir, y.dir);
   });
+  return all;
+}
+
+// What one report found, for the table and line plots of --group-by.
+struct ReportNumbers {
+  std::map<std::string, std::array<BoxStats, kMetricCount>> stats;  // by approach
+  std::map<std::string, int> found;                                 // runs by approach
+};
+
+// The report of `all` in `out` (report.md, summary.csv, boxstats.csv, runs.csv, plots/). `group`
+// names the --group-by group these runs are ("" for a plain report); `console`: print the
+// summary on stdout.
+ReportNumbers WriteReport(const ReportArgs& a, std::vector<RunRecord> all, const std::string& out,
+                          const std::string& group, bool console) {
+  const MetricsOptions metrics_options = MetricsOptionsOf(a);
 
   // Duplicates: same scene file name, approach and seed.
   std::vector<std::pair<const RunRecord*, const RunRecord*>> duplicates;  // (dropped, kept)
@@ -583,7 +614,7 @@ int Report(const ReportArgs& a) {
       std::string line = "the " + name + " runs differ in " + key + ": " + a_value + " in " +
                          first->dir + ", " + b_value + " in " + r->dir;
       if (!a.pool) {
-        throw BadInput(line +
+        throw BadInput((group.empty() ? "" : "in the group " + group + ", ") + line +
                        "; report them separately, or pass --pool to average them "
                        "together");
       }
@@ -622,7 +653,6 @@ int Report(const ReportArgs& a) {
   }
   const ThesisTables& thesis = reference == "bupimo" ? kThesisBupimo : kThesisSimulation;
 
-  std::string out = a.out.empty() ? (fs::path(a.dirs[0]) / "report").string() : a.out;
   std::string error;
   std::string plots = out + "/plots";
   if (!MakeDirs(plots, &error)) throw BadInput("--out: " + error);
@@ -729,6 +759,10 @@ int Report(const ReportArgs& a) {
      << (all.size() == 1 ? "y" : "ies") << " found under:";
   for (const auto& d : a.dirs) md << " `" << d << "`";
   md << ".\n\n";
+  if (!group.empty()) {
+    md << "The runs of the group **" << MdCell(group) << "** (`--group-by " << a.group_by
+       << "`); the other groups are in the folders beside this one (`../groups.md`).\n\n";
+  }
   md << "Each run's values are its swarm means (per robot) from metrics.json, in minutes except "
         "deposits. Only complete runs are averaged; sd is the sample standard deviation "
         "(n - 1) over runs.\n\n";
@@ -927,6 +961,13 @@ int Report(const ReportArgs& a) {
         "(every run found), plots/ (gnuplot scripts, PNG, SVG).\n";
   if (!WriteFileAtomic(out + "/report.md", md.str(), &error)) throw std::runtime_error(error);
 
+  ReportNumbers numbers;
+  for (const auto& [name, g] : groups) {
+    numbers.stats[name] = g.stats;
+    numbers.found[name] = static_cast<int>(g.runs.size());
+  }
+  if (!console) return numbers;
+
   // Console summary.
   std::printf("%zu runs found", all.size());
   for (const char* ap : kApproaches) {
@@ -963,6 +1004,385 @@ int Report(const ReportArgs& a) {
   for (const auto& p : plot_problems)
     std::fprintf(stderr, "forager report: plots: %s\n", p.c_str());
   std::printf("report in %s/report.md\n", out.c_str());
+  return numbers;
+}
+
+// ---- --group-by ----------------------------------------------------------------------------
+
+// The value of `key` for run `r`: one of its facets, else a key of its configuration (with or
+// without the "settings." prefix: pucks_total, camera.width), JSON strings without their quotes;
+// nullopt when the run has no such key.
+std::optional<std::string> FacetOf(const RunRecord& r, const std::string& key) {
+  auto f = r.facets.find(key);
+  if (f != r.facets.end()) return f->second;
+  for (const std::string& k : {key, "settings." + key}) {
+    auto c = r.config.find(k);
+    if (c == r.config.end()) continue;
+    std::string v = c->second;
+    if (v.size() >= 2 && v.front() == '"' && v.back() == '"') v = v.substr(1, v.size() - 2);
+    return v;
+  }
+  return std::nullopt;
+}
+
+std::optional<double> AsNumber(const std::string& s) {
+  if (s.empty()) return std::nullopt;
+  char* end = nullptr;
+  const double v = std::strtod(s.c_str(), &end);
+  if (end != s.c_str() + s.size() || !std::isfinite(v)) return std::nullopt;
+  return v;
+}
+
+// Group values in order: numbers by value before words, words alphabetically.
+bool ValueLess(const std::string& x, const std::string& y) {
+  auto a = AsNumber(x), b = AsNumber(y);
+  if (a && b) return *a < *b;
+  if (a || b) return a.has_value();
+  return x < y;
+}
+
+struct ValuesLess {
+  bool operator()(const std::vector<std::string>& x, const std::vector<std::string>& y) const {
+    return std::lexicographical_compare(x.begin(), x.end(), y.begin(), y.end(), ValueLess);
+  }
+};
+
+std::string Joined(const std::vector<std::string>& keys, const std::vector<std::string>& values,
+                   size_t from, const char* separator) {
+  std::string s;
+  for (size_t i = from; i < keys.size(); ++i) {
+    s += (s.empty() ? "" : separator) + keys[i] + "=" + values[i];
+  }
+  return s;
+}
+
+// A group's folder: "robots=6_beacons=2_perception=geometric", any character of a value but
+// letters, digits and ".-" (in a key too) replaced by '_'.
+std::string GroupFolder(const std::vector<std::string>& keys,
+                        const std::vector<std::string>& values) {
+  auto clean = [](std::string t) {
+    for (char& c : t) {
+      if (!std::isalnum(static_cast<unsigned char>(c)) && c != '.' && c != '-') c = '_';
+    }
+    return t;
+  };
+  std::string s;
+  for (size_t i = 0; i < keys.size(); ++i) {
+    s += (i ? "_" : "") + clean(keys[i]) + "=" + clean(values[i]);
+  }
+  return s;
+}
+
+std::vector<std::string> GroupKeys(const std::string& list) {
+  std::vector<std::string> keys;
+  std::stringstream ss(list);
+  std::string k;
+  while (std::getline(ss, k, ',')) {
+    k.erase(0, k.find_first_not_of(" \t"));
+    k.erase(k.find_last_not_of(" \t") + 1);
+    if (k.empty()) throw BadInput("--group-by: an empty name in '" + list + "'");
+    if (k == "approach") {
+      throw BadInput("--group-by: every group is split by approach already; name other keys");
+    }
+    if (std::find(keys.begin(), keys.end(), k) != keys.end()) {
+      throw BadInput("--group-by: '" + k + "' given twice in '" + list + "'");
+    }
+    keys.push_back(k);
+  }
+  if (keys.empty()) throw BadInput("--group-by: no key given");
+  return keys;
+}
+
+struct ReportGroup {
+  std::vector<std::string> values;  // one per key
+  std::string folder;               // relative to the report
+  ReportNumbers numbers;
+};
+
+// The line plot of metric `m` against the first key: one line per approach and combination of
+// the other keys, mean with the sample sd as error bars.
+std::string LinePlotScript(const MetricInfo& m, const std::vector<std::string>& keys,
+                           const std::vector<ReportGroup>& groups) {
+  // The x values: numbers when every group's first value is one, else categories 1..n.
+  bool numeric = true;
+  std::vector<std::string> xs;
+  for (const auto& g : groups) {
+    numeric = numeric && AsNumber(g.values[0]).has_value();
+    if (std::find(xs.begin(), xs.end(), g.values[0]) == xs.end()) xs.push_back(g.values[0]);
+  }
+  std::sort(xs.begin(), xs.end(), ValueLess);
+  auto x_of = [&](const std::string& v) {
+    return numeric ? *AsNumber(v)
+                   : static_cast<double>(std::find(xs.begin(), xs.end(), v) - xs.begin() + 1);
+  };
+  double lo = x_of(xs.front()), hi = x_of(xs.back());
+  const bool log_x = numeric && lo > 0 && hi / lo >= 4;
+
+  struct Series {
+    std::string approach, rest;
+    int colour;
+    std::ostringstream data;
+    int points = 0;
+  };
+  std::vector<std::string> rests;
+  for (const auto& g : groups) {
+    std::string rest = Joined(keys, g.values, 1, ", ");
+    if (std::find(rests.begin(), rests.end(), rest) == rests.end()) rests.push_back(rest);
+  }
+  std::vector<std::unique_ptr<Series>> series;
+  for (size_t c = 0; c < rests.size(); ++c) {
+    for (const char* ap : kApproaches) {
+      auto s = std::make_unique<Series>();
+      s->approach = ap;
+      s->rest = rests[c];
+      s->colour = static_cast<int>(c);
+      series.push_back(std::move(s));
+    }
+  }
+  for (const auto& g : groups) {  // groups are sorted, so each series' x ascend
+    const std::string rest = Joined(keys, g.values, 1, ", ");
+    for (auto& s : series) {
+      if (s->rest != rest) continue;
+      auto st = g.numbers.stats.find(s->approach);
+      if (st == g.numbers.stats.end()) continue;
+      const BoxStats& b = st->second[static_cast<int>(m.id)];
+      if (b.n == 0) continue;
+      s->data << Num(x_of(g.values[0])) << " " << Num(b.mean) << " " << (b.n >= 2 ? Num(b.sd) : "0")
+              << " " << b.n << "\n";
+      ++s->points;
+    }
+  }
+  static const char* kColours[] = {"#4477aa", "#ee6677", "#228833", "#ccbb44",
+                                   "#66ccee", "#aa3377", "#bbbbbb", "#000000"};
+  std::ostringstream s;
+  std::string key_list;
+  for (const auto& k : keys) key_list += (key_list.empty() ? "" : ",") + k;
+  s << "# forager report --group-by " << key_list << ": " << m.label << " (" << m.key
+    << ") against " << keys[0] << ".\n"
+    << "# Each line: one approach" << (keys.size() > 1 ? " and combination of the other keys" : "")
+    << "; points: the mean over the group's complete runs, error bars: the sample sd (none for\n"
+    << "# n = 1). Lines are shifted a little along x so that their error bars stay apart.\n"
+    << "# Data: x mean sd n. Rerun with: gnuplot " << m.key << ".gp\n";
+  int drawn = 0;
+  for (size_t i = 0; i < series.size(); ++i) {
+    if (series[i]->points == 0) continue;
+    s << "$s" << i << " << EOD\n" << series[i]->data.str() << "EOD\n";
+    ++drawn;
+  }
+  std::string unit = std::string(m.unit) == "min" ? "minutes" : "pucks per robot";
+  s << "set title \"" << m.label << " against " << keys[0] << " (mean and sd over runs)\"\n"
+    << "set xlabel \"" << keys[0] << "\"\n"
+    << "set ylabel \"" << unit << "\"\n"
+    << "set grid\n"
+    << "set key top left\n"
+    << "set bars 1.5\n";
+  std::ostringstream tics;
+  for (size_t i = 0; i < xs.size(); ++i) {
+    tics << (i ? ", " : "") << "\"" << xs[i] << "\" " << Num(x_of(xs[i]));
+  }
+  if (xs.size() <= 16) s << "set xtics (" << tics.str() << ")\n";
+  if (log_x) {
+    s << "set logscale x 2\n"
+      << "set xrange [" << Num(lo / 1.25) << ":" << Num(hi * 1.25) << "]\n";
+  } else {
+    const double pad = hi > lo ? (hi - lo) * 0.08 : 0.5;
+    s << "set xrange [" << Num(lo - pad) << ":" << Num(hi + pad) << "]\n";
+  }
+  s << "set offsets 0, 0, graph 0.05, graph 0.05\n";
+  std::ostringstream plot;
+  int k = 0;
+  for (size_t i = 0; i < series.size(); ++i) {
+    const Series& se = *series[i];
+    if (se.points == 0) continue;
+    const double shift = k - (drawn - 1) / 2.0;
+    std::string x = log_x ? "($1*" + Num(std::pow(1.03, shift)) + ")"
+                          : "($1+" + Num(shift * (hi > lo ? (hi - lo) * 0.01 : 0.04)) + ")";
+    std::string title = ApproachLabel(se.approach) + (se.rest.empty() ? "" : ", " + se.rest);
+    plot << (k ? ", \\\n     " : "plot ") << "$s" << i << " using " << x
+         << ":2:3 with yerrorlines lw 1.5 lc rgb \"" << kColours[se.colour % 8] << "\" dt "
+         << (se.approach == "hsi" ? 1 : 2) << " pt " << (se.approach == "hsi" ? 7 : 5)
+         << " title \"" << title << "\"";
+    ++k;
+  }
+  if (drawn == 0) plot << "plot NaN notitle";
+  s << "set terminal pngcairo size 800,600 enhanced font \",12\"\n"
+    << "set output \"" << m.key << ".png\"\n"
+    << plot.str() << "\n"
+    << "set terminal svg size 800,600 dynamic enhanced font \"Arial,12\"\n"
+    << "set output \"" << m.key << ".svg\"\n"
+    << "replot\n"
+    << "unset output\n";
+  return s.str();
+}
+
+// --group-by: one full report per group (every combination of the keys' values that a run has)
+// in OUT/<group>/, and over the groups OUT/groups.md, OUT/groups.csv and line plots of each
+// metric against the first key (OUT/plots/).
+void GroupedReport(const ReportArgs& a, std::vector<RunRecord> all, const std::string& out) {
+  const std::vector<std::string> keys = GroupKeys(a.group_by);
+  std::vector<std::string> corrupt;
+  for (const auto& k : keys) {
+    bool any = false;
+    for (const auto& r : all) any = any || (r.status != "corrupt" && FacetOf(r, k).has_value());
+    if (!any) {
+      throw BadInput("--group-by: no run has '" + k +
+                     "' (a run's robots, beacons, perception, scene, or a key of its run.json "
+                     "settings such as pucks_total or camera.width)");
+    }
+  }
+  std::map<std::vector<std::string>, std::vector<RunRecord>, ValuesLess> by_values;
+  for (auto& r : all) {
+    if (r.status == "corrupt") {
+      std::fprintf(stderr, "forager report: %s (left out)\n", r.error.c_str());
+      corrupt.push_back(r.error);
+      continue;
+    }
+    std::vector<std::string> values;
+    for (const auto& k : keys) values.push_back(FacetOf(r, k).value_or("absent"));
+    by_values[values].push_back(std::move(r));
+  }
+  std::string error;
+  const std::string plots = out + "/plots";
+  if (!MakeDirs(plots, &error)) throw BadInput("--out: " + error);
+
+  std::vector<ReportGroup> groups;
+  size_t runs_found = 0;
+  for (auto& [values, runs] : by_values) {
+    ReportGroup g;
+    g.values = values;
+    g.folder = GroupFolder(keys, values);
+    runs_found += runs.size();
+    g.numbers = WriteReport(a, std::move(runs), out + "/" + g.folder,
+                            Joined(keys, values, 0, ", "), false);
+    groups.push_back(std::move(g));
+  }
+
+  auto stats = [](const ReportGroup& g, const char* ap, int i) {
+    static const BoxStats kNone;
+    auto it = g.numbers.stats.find(ap);
+    return it == g.numbers.stats.end() ? kNone : it->second[i];
+  };
+  auto found = [](const ReportGroup& g, const char* ap) {
+    auto it = g.numbers.found.find(ap);
+    return it == g.numbers.found.end() ? 0 : it->second;
+  };
+
+  // groups.csv
+  {
+    std::ostringstream s;
+    for (const auto& k : keys) s << CsvField(k) << ",";
+    s << "metric,unit,hsi_n,hsi_mean,hsi_sd,si_n,si_mean,si_sd,ratio_hsi_si,report\n";
+    for (const auto& g : groups) {
+      for (int i = 0; i < kMetricCount; ++i) {
+        const BoxStats &h = stats(g, "hsi", i), &si = stats(g, "si", i);
+        for (const auto& v : g.values) s << CsvField(v) << ",";
+        s << kMetrics[i].key << "," << kMetrics[i].unit << "," << h.n << ","
+          << (h.n ? Num(h.mean) : "") << "," << (h.n >= 2 ? Num(h.sd) : "") << "," << si.n << ","
+          << (si.n ? Num(si.mean) : "") << "," << (si.n >= 2 ? Num(si.sd) : "") << ","
+          << Opt(RatioOf(h, si)) << "," << CsvField(g.folder) << "\n";
+      }
+    }
+    if (!WriteFileAtomic(out + "/groups.csv", s.str(), &error)) throw std::runtime_error(error);
+  }
+
+  // Line plots.
+  std::vector<std::string> plot_problems;
+  for (const MetricInfo& m : kMetrics) {
+    const std::string script = std::string(m.key) + ".gp";
+    if (!WriteFileAtomic(plots + "/" + script, LinePlotScript(m, keys, groups), &error)) {
+      throw std::runtime_error(error);
+    }
+    std::string why = RunGnuplot(plots, script);
+    if (!why.empty()) {
+      plot_problems.push_back(why);
+      if (why.rfind("cannot execute", 0) == 0) break;
+    }
+  }
+
+  // groups.md
+  auto f3 = [](double v) { return std::isfinite(v) ? Num(v, "%.3f") : std::string("–"); };
+  auto mean_sd = [&](const BoxStats& b) {
+    if (b.n == 0) return std::string("–");
+    return f3(b.mean) + " ± " + (b.n >= 2 ? f3(b.sd) : std::string("–")) +
+           " (n=" + std::to_string(b.n) + ")";
+  };
+  std::string key_list;
+  for (const auto& k : keys) key_list += (key_list.empty() ? "" : ",") + k;
+  std::ostringstream md;
+  md << "# Foraging report by " << key_list << "\n\n"
+     << "Made by `forager report --group-by " << key_list << "` from " << runs_found
+     << " run directories found under:";
+  for (const auto& d : a.dirs) md << " `" << d << "`";
+  md << ".\n\n"
+     << "The runs fall into " << groups.size() << " group" << (groups.size() == 1 ? "" : "s")
+     << " by their " << key_list
+     << "; each group has a full report of its own (provenance, runs, the thesis' tables, box "
+        "plots) in the folder named in the last column. Here: each metric's mean ± sample sd "
+        "(n = complete runs) per group and approach, and a line plot against "
+     << keys[0] << " (one line per approach"
+     << (keys.size() > 1 ? " and combination of the other keys" : "")
+     << "; error bars: the sample sd). Numbers: groups.csv.\n\n";
+  if (!corrupt.empty()) {
+    md << corrupt.size() << " corrupt run.json file" << (corrupt.size() == 1 ? "" : "s")
+       << " left out:\n\n";
+    for (const auto& c : corrupt) md << "- " << MdCell(c) << "\n";
+    md << "\n";
+  }
+  if (!plot_problems.empty()) {
+    md << "Plots not (all) drawn: " << MdCell(plot_problems.front())
+       << ". The gnuplot scripts are in plots/.\n\n";
+  }
+  for (int i = 0; i < kMetricCount; ++i) {
+    const MetricInfo& m = kMetrics[i];
+    md << "## " << m.label << " (" << m.unit << ")\n\n";
+    md << "|";
+    for (const auto& k : keys) md << " " << MdCell(k) << " |";
+    md << " with HSI | without HSI | HSI/SI | runs found (HSI, SI) | report |\n|";
+    for (size_t k = 0; k < keys.size() + 5; ++k) md << " --- |";
+    md << "\n";
+    for (const auto& g : groups) {
+      const BoxStats &h = stats(g, "hsi", i), &si = stats(g, "si", i);
+      auto r = RatioOf(h, si);
+      md << "|";
+      for (const auto& v : g.values) md << " " << MdCell(v) << " |";
+      md << " " << mean_sd(h) << " | " << mean_sd(si) << " | " << (r ? f3(*r) : "–") << " | "
+         << found(g, "hsi") << ", " << found(g, "si") << " | [" << MdCell(g.folder) << "]("
+         << g.folder << "/report.md) |\n";
+    }
+    md << "\n![" << m.label << " against " << keys[0] << "](plots/" << m.key << ".png)\n\n";
+  }
+  if (!WriteFileAtomic(out + "/groups.md", md.str(), &error)) throw std::runtime_error(error);
+
+  // Console: the total time of each group.
+  std::printf("%zu runs found in %zu groups by %s", runs_found, groups.size(), key_list.c_str());
+  if (!corrupt.empty()) std::printf("; %zu corrupt, left out", corrupt.size());
+  std::printf("\ntotal time (min), mean +- sd (n):\n");
+  for (const auto& g : groups) {
+    const BoxStats &h = stats(g, "hsi", 0), &si = stats(g, "si", 0);
+    auto ms = [&](const BoxStats& b) {
+      return b.n == 0 ? std::string("-")
+                      : f3(b.mean) + " +- " + (b.n > 1 ? f3(b.sd) : "-") + " (" +
+                            std::to_string(b.n) + ")";
+    };
+    auto r = RatioOf(h, si);
+    std::printf("  %-44s HSI %-24s SI %-24s HSI/SI %s\n", Joined(keys, g.values, 0, ", ").c_str(),
+                ms(h).c_str(), ms(si).c_str(), r ? f3(*r).c_str() : "-");
+  }
+  for (const auto& p : plot_problems) std::fprintf(stderr, "forager report: plots: %s\n", p.c_str());
+  std::printf("report in %s/groups.md\n", out.c_str());
+}
+
+int Report(const ReportArgs& a) {
+  if (a.reference != "auto" && a.reference != "simulation" && a.reference != "bupimo") {
+    throw BadInput("--reference must be auto, simulation or bupimo, got '" + a.reference + "'");
+  }
+  std::vector<RunRecord> all = CollectRuns(a);
+  const std::string out = a.out.empty() ? (fs::path(a.dirs[0]) / "report").string() : a.out;
+  if (a.group_by.empty()) {
+    WriteReport(a, std::move(all), out, "", true);
+  } else {
+    GroupedReport(a, std::move(all), out);
+  }
   return kExitOk;
 }
 
@@ -983,6 +1403,10 @@ Registrar reg(
                      "default) or active (following; computed again from events.csv)")
           ->check(CLI::IsMember({"wandering", "active"}))
           ->capture_default_str();
+      sub.add_option("--group-by", a->group_by,
+                     "Comma-separated keys (robots, beacons, perception, scene, or a run.json "
+                     "settings key such as pucks_total): one report per combination of their "
+                     "values in OUT/<group>/, and OUT/groups.md with line plots against the first");
       sub.add_flag("--pool", a->pool,
                    "Average runs of one approach even when their settings or provenance differ "
                    "(the report lists the differences); without it such a mix is refused");

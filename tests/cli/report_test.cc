@@ -78,7 +78,8 @@ struct Values {
 };
 
 void MakeRun(const std::string& dir, const std::string& approach, uint64_t seed,
-             const std::string& status, const Values* v, bool with_metrics = true) {
+             const std::string& status, const Values* v, bool with_metrics = true,
+             const json& extra = json::object()) {
   fs::create_directories(dir);
   json run = {{"scene", "models/thesis_" + approach + ".xml"},
               {"approach", approach},
@@ -92,6 +93,7 @@ void MakeRun(const std::string& dir, const std::string& approach, uint64_t seed,
               {"ms_per_tick", {{"physics", 1.0}, {"render", 3.0}}},
               {"settings", {{"profile", "simbot"}}}};
   if (status == "failed") run["error"] = "controller crashed at t=3.2";
+  run.merge_patch(extra);
   WriteFile(dir + "/run.json", run.dump(2));
   if (v && with_metrics) {
     json robots = json::array();
@@ -278,6 +280,128 @@ TEST(ReportBadInputTest, NoRunsOrNoDirectoryExitsTwoNamingIt) {
   EXPECT_NE(r.err.find(root + "/absent"), std::string::npos) << r.err;
   r = Forager({"report", root, "--reference", "vrep"});
   EXPECT_EQ(r.exit_code, 2) << Describe(r);
+}
+
+// ---- --group-by: one report per group, a table and line plots over the groups ----------------
+
+// A run of a swarm of `robots` robots and `beacons` beacons under `perception`, as run.json
+// writes them.
+json Swarm(int robots, int beacons, const std::string& perception, const std::string& commit) {
+  json r = json::array(), b = json::array();
+  for (int i = 0; i < robots; ++i) r.push_back({{"name", "simbot_" + std::to_string(i)}});
+  for (int i = 0; i < beacons; ++i) b.push_back({{"name", "beacon_" + std::to_string(i)}});
+  return {{"scene", "scale_" + std::to_string(robots) + ".xml"},
+          {"perception", perception},
+          {"settings", {{"profile", "simbot"}, {"robots", r}, {"beacons", b},
+                        {"pucks_total", robots * 2}}},
+          {"provenance", {{"git_commit", commit}, {"git_dirty", false}}}};
+}
+
+TEST(ReportGroupByTest, OneReportPerGroupAndLinePlotsAgainstTheFirstKey) {
+  const std::string root = MakeTempDir("report_group");
+  const json g2 = Swarm(2, 2, "geometric", "abc"), g4 = Swarm(4, 2, "geometric", "abc"),
+             r2 = Swarm(2, 2, "rendered", "abc");
+  Values h10{10, 5, 2, 1, 9}, h20{20, 5, 4, 2, 18}, s30{30, 5, 6, 3, 27}, s50{50, 5, 10, 5, 45},
+      h40{40, 5, 8, 4, 36}, s60{60, 5, 12, 6, 54}, s80{80, 5, 16, 8, 72}, h12{12, 5, 2, 1, 11};
+  MakeRun(root + "/a/hsi/run_0", "hsi", 1, "complete", &h10, true, g2);
+  MakeRun(root + "/a/hsi/run_1", "hsi", 2, "complete", &h20, true, g2);
+  MakeRun(root + "/a/si/run_0", "si", 1, "complete", &s30, true, g2);
+  MakeRun(root + "/a/si/run_1", "si", 2, "complete", &s50, true, g2);
+  MakeRun(root + "/b/hsi/run_0", "hsi", 1, "complete", &h40, true, g4);
+  MakeRun(root + "/b/si/run_0", "si", 1, "complete", &s60, true, g4);
+  MakeRun(root + "/b/si/run_1", "si", 2, "complete", &s80, true, g4);
+  MakeRun(root + "/c/hsi/run_0", "hsi", 1, "complete", &h12, true, r2);
+  fs::create_directories(root + "/c/broken");
+  WriteFile(root + "/c/broken/run.json", "{ not json");
+
+  ProcessResult r = Forager({"report", root + "/a", root + "/b", root + "/c", "--group-by",
+                             "robots,perception", "--out", root + "/rep"},
+                            {"FORAGER_GNUPLOT=/nonexistent/gnuplot"});
+  ASSERT_EQ(r.exit_code, 0) << Describe(r);
+  EXPECT_NE(r.out.find("8 runs found in 3 groups by robots,perception; 1 corrupt"),
+            std::string::npos)
+      << r.out;
+  EXPECT_NE(r.err.find("broken/run.json"), std::string::npos) << r.err;
+
+  // Each group is a full report of its own runs.
+  auto a = ReadSummary(root + "/rep/robots=2_perception=geometric/summary.csv");
+  EXPECT_EQ(a["total_time_min"]["hsi_n"], "2");
+  EXPECT_DOUBLE_EQ(D(a["total_time_min"]["hsi_mean"]), 15);
+  EXPECT_DOUBLE_EQ(D(a["total_time_min"]["si_mean"]), 40);
+  auto b = ReadSummary(root + "/rep/robots=4_perception=geometric/summary.csv");
+  EXPECT_EQ(b["total_time_min"]["hsi_n"], "1");
+  EXPECT_DOUBLE_EQ(D(b["total_time_min"]["si_mean"]), 70);
+  auto c = ReadSummary(root + "/rep/robots=2_perception=rendered/summary.csv");
+  EXPECT_EQ(c["total_time_min"]["si_n"], "0");
+  EXPECT_NE(ReadFile(root + "/rep/robots=4_perception=geometric/report.md")
+                .find("The runs of the group **robots=4, perception=geometric**"),
+            std::string::npos);
+
+  // The table over the groups, numbers before words, each value's group in order.
+  const std::string csv = ReadFile(root + "/rep/groups.csv");
+  EXPECT_EQ(csv.substr(0, csv.find('\n')),
+            "robots,perception,metric,unit,hsi_n,hsi_mean,hsi_sd,si_n,si_mean,si_sd,"
+            "ratio_hsi_si,report");
+  const size_t first = csv.find("2,geometric,total_time_min,min,2,15,7.07106781187,2,40,"
+                                "14.1421356237,0.375,robots=2_perception=geometric\n");
+  const size_t second = csv.find("2,rendered,total_time_min,min,1,12,,0,,,,");
+  const size_t third = csv.find("4,geometric,total_time_min,min,1,40,,2,70,14.1421356237,");
+  EXPECT_NE(first, std::string::npos) << csv;
+  EXPECT_NE(third, std::string::npos) << csv;
+  EXPECT_LT(first, second);
+  EXPECT_LT(second, third);
+  const std::string md = ReadFile(root + "/rep/groups.md");
+  EXPECT_NE(md.find("| 4 | geometric | 40.000 ± – (n=1) | 70.000 ± 14.142 (n=2) | 0.571 | 1, 2 |"),
+            std::string::npos)
+      << md;
+  EXPECT_NE(md.find("1 corrupt run.json file left out"), std::string::npos) << md;
+
+  // The line plot: one line per approach and perception, x the robots, error bars the sd.
+  const std::string gp = ReadFile(root + "/rep/plots/total_time_min.gp");
+  EXPECT_NE(gp.find("2 15 7.07106781187 2\n4 40 0 1\nEOD"), std::string::npos) << gp;
+  EXPECT_NE(gp.find("2 40 14.1421356237 2\n4 70 14.1421356237 2\nEOD"), std::string::npos)
+      << gp;
+  EXPECT_NE(gp.find("2 12 0 1\nEOD"), std::string::npos) << gp;
+  EXPECT_NE(gp.find("with yerrorlines"), std::string::npos);
+  EXPECT_NE(gp.find("title \"With HSI, perception=rendered\""), std::string::npos) << gp;
+  EXPECT_EQ(gp.find("Without HSI, perception=rendered"), std::string::npos)
+      << "no line for an approach without runs";
+  EXPECT_NE(gp.find("set xlabel \"robots\""), std::string::npos);
+
+  if (RunProcess({"/bin/sh", "-c", "command -v gnuplot"}, 10).exit_code == 0) {
+    r = Forager({"report", root + "/a", root + "/b", "--group-by", "robots", "--out",
+                 root + "/rep2"});
+    ASSERT_EQ(r.exit_code, 0) << Describe(r);
+    EXPECT_EQ(ReadFile(root + "/rep2/plots/total_time_min.png").substr(1, 3), "PNG")
+        << ReadFile(root + "/rep2/plots/gnuplot.log");
+    EXPECT_TRUE(fs::exists(root + "/rep2/robots=4/plots/total_time_min.png")) << "box plots too";
+  }
+}
+
+TEST(ReportGroupByTest, UnknownKeysAndMixedGroupsAreRefusedByName) {
+  const std::string root = MakeTempDir("report_group_bad");
+  Values v{10, 5, 2, 1, 9};
+  MakeRun(root + "/x/run_0", "hsi", 1, "complete", &v, true, Swarm(2, 2, "geometric", "abc"));
+  MakeRun(root + "/x/run_1", "hsi", 2, "complete", &v, true, Swarm(2, 2, "geometric", "def"));
+  MakeRun(root + "/x/run_2", "hsi", 3, "complete", &v, true, Swarm(4, 2, "geometric", "abc"));
+  ProcessResult r = Forager({"report", root + "/x", "--group-by", "robots,arena_side"});
+  EXPECT_EQ(r.exit_code, 2) << Describe(r);
+  EXPECT_NE(r.err.find("no run has 'arena_side'"), std::string::npos) << r.err;
+  r = Forager({"report", root + "/x", "--group-by", "approach"});
+  EXPECT_EQ(r.exit_code, 2) << Describe(r);
+  r = Forager({"report", root + "/x", "--group-by", "robots,,beacons"});
+  EXPECT_EQ(r.exit_code, 2) << Describe(r);
+  // Two commits among the 2-robot runs: refused naming the group, unless --pool.
+  r = Forager({"report", root + "/x", "--group-by", "robots", "--out", root + "/rep"});
+  EXPECT_EQ(r.exit_code, 2) << Describe(r);
+  EXPECT_NE(r.err.find("in the group robots=2, the hsi runs differ in provenance.git_commit"),
+            std::string::npos)
+      << r.err;
+  r = Forager({"report", root + "/x", "--group-by", "pucks_total", "--pool", "--out",
+               root + "/rep"});
+  EXPECT_EQ(r.exit_code, 0) << Describe(r);
+  EXPECT_TRUE(fs::exists(root + "/rep/pucks_total=4/summary.csv"));
+  EXPECT_TRUE(fs::exists(root + "/rep/pucks_total=8/summary.csv"));
 }
 
 }  // namespace
