@@ -87,9 +87,10 @@ struct RunRecord {
   std::string profile;
   double sim_time_s = 0;
   // From run.json: wall time, pucks the world put back at the source (all, dropped in the
-  // arena, stuck at a wall), physics and whole-tick ms (sum of ms_per_tick).
-  std::optional<double> wall_time_s, returned, returned_dropped, returned_wall, physics_ms,
-      tick_ms;
+  // arena, stuck at a wall; the dropped ones held by a gripper before or only pushed), physics
+  // and whole-tick ms (sum of ms_per_tick).
+  std::optional<double> wall_time_s, returned, returned_dropped, returned_wall, returned_held,
+      returned_pushed, physics_ms, tick_ms;
   std::array<std::optional<double>, kMetricCount> values;
   std::vector<double> robot_deposits;
   std::string note;  // why it was not averaged
@@ -270,6 +271,8 @@ RunRecord ReadRunFields(const fs::path& run_json, RunRecord r, const MetricsOpti
   r.returned = NumberAt(*run, "returned_to_source");
   r.returned_dropped = NumberAt(*run, "returned_dropped_in_arena");
   r.returned_wall = NumberAt(*run, "returned_stuck_at_wall");
+  r.returned_held = NumberAt(*run, "returned_dropped_held");
+  r.returned_pushed = NumberAt(*run, "returned_dropped_pushed");
   auto split = run->find("ms_per_tick");
   if (split != run->end() && split->is_object()) {
     r.physics_ms = NumberAt(*split, "physics");
@@ -713,14 +716,14 @@ ReportNumbers WriteReport(const ReportArgs& a, std::vector<RunRecord> all, const
     s << "dir,scene,approach,seed,status,averaged,note,sim_time_s";
     for (const MetricInfo& m : kMetrics) s << "," << m.key;
     s << ",wall_time_s,returned_to_source,returned_dropped_in_arena,returned_stuck_at_wall,"
-         "physics_ms_per_tick,ms_per_tick,error\n";
+         "returned_dropped_held,returned_dropped_pushed,physics_ms_per_tick,ms_per_tick,error\n";
     for (const auto& r : all) {
       s << CsvField(r.dir) << "," << CsvField(r.scene) << "," << CsvField(r.approach) << ","
         << (r.seed ? std::to_string(*r.seed) : "") << "," << r.status << ","
         << (r.used ? "yes" : "no") << "," << CsvField(r.note) << "," << Num(r.sim_time_s);
       for (int i = 0; i < kMetricCount; ++i) s << "," << Opt(r.values[i]);
       for (const auto& v : {r.wall_time_s, r.returned, r.returned_dropped, r.returned_wall,
-                            r.physics_ms, r.tick_ms}) {
+                            r.returned_held, r.returned_pushed, r.physics_ms, r.tick_ms}) {
         s << "," << Opt(v);
       }
       s << "," << CsvField(r.error) << "\n";
@@ -866,11 +869,13 @@ ReportNumbers WriteReport(const ReportArgs& a, std::vector<RunRecord> all, const
   // What the averaged runs cost and the pucks they lost (issue 14's figures), from run.json.
   md << "## Cost and lost pucks\n\n"
      << "Per averaged run, from its run.json: wall time, pucks the world put back at the source "
-        "(all; dropped in the arena; stuck at a wall) and physics' share of the tick "
-        "(ms_per_tick). min / mean / max over runs.\n\n"
-     << "| approach | n | wall time (min) | returned | dropped in the arena | stuck at a wall | "
-        "physics ms per tick | physics share |\n"
-     << "| --- | --- | --- | --- | --- | --- | --- | --- |\n";
+        "(all; dropped in the arena, and of those: held by a gripper before, or never held, "
+        "only pushed, e.g. ahead of the puck a robot holds; stuck at a wall) and physics' share "
+        "of the tick (ms_per_tick). min / mean / max over runs (– where run.json predates a "
+        "field).\n\n"
+     << "| approach | n | wall time (min) | returned | dropped in the arena | of them held | "
+        "of them pushed | stuck at a wall | physics ms per tick | physics share |\n"
+     << "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n";
   for (const char* ap : kApproaches) {
     std::vector<const RunRecord*> used;
     for (const auto& r : all) {
@@ -895,6 +900,8 @@ ReportNumbers WriteReport(const ReportArgs& a, std::vector<RunRecord> all, const
        << range([](const RunRecord& r) { return r.wall_time_s; }, 1.0 / 60) << " | "
        << range([](const RunRecord& r) { return r.returned; }, 1) << " | "
        << range([](const RunRecord& r) { return r.returned_dropped; }, 1) << " | "
+       << range([](const RunRecord& r) { return r.returned_held; }, 1) << " | "
+       << range([](const RunRecord& r) { return r.returned_pushed; }, 1) << " | "
        << range([](const RunRecord& r) { return r.returned_wall; }, 1) << " | "
        << range([](const RunRecord& r) { return r.physics_ms; }, 1) << " | "
        << range(

@@ -354,6 +354,8 @@ void FinishRunJson(const World& w, const std::string& status, const std::string&
   r["taken_from_source"] = w.taken_from_source();
   r["returned_to_source"] = w.returned_to_source();
   r["returned_dropped_in_arena"] = w.returned_dropped();
+  r["returned_dropped_held"] = w.returned_dropped_held();
+  r["returned_dropped_pushed"] = w.returned_dropped_pushed();
   r["returned_stuck_at_wall"] = w.returned_stuck();
   r["mujoco_warnings"] = MujocoWarnings().size();
   // Where the wall time went, per control tick: over the run, and over its late part (after

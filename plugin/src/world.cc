@@ -147,6 +147,7 @@ void World::PlacePuck(int p, double x, double y) {
   if (puck_state_[p] != PuckState::kTaken && puck_state_[p] != PuckState::kDeposited) ++taken_;
   if (puck_state_[p] == PuckState::kDeposited) --deposited_;
   puck_state_[p] = PuckState::kTaken;
+  puck_seated_[p] = 0;
   puck_rest_since_[p] = -1;
   puck_deposited_at_[p] = -1;
   puck_idle_since_[p] = -1;
@@ -352,6 +353,7 @@ std::unique_ptr<World> World::CreateUnchecked(mjModel* m, mjData* d, const World
   }
   w->puck_state_.assign(c.pucks.size(), PuckState::kParked);
   w->puck_holder_.assign(c.pucks.size(), -1);
+  w->puck_seated_.assign(c.pucks.size(), 0);
   w->puck_rest_since_.assign(c.pucks.size(), -1);
   w->puck_deposited_at_.assign(c.pucks.size(), -1);
   w->puck_idle_since_.assign(c.pucks.size(), -1);
@@ -486,6 +488,10 @@ WorldView World::View() const {
 }
 
 bool World::PuckInGripper(int puck, int robot) const {
+  return !std::isnan(GripperDepth(puck, robot));
+}
+
+double World::GripperDepth(int puck, int robot) const {
   // The puck's centre in the robot's frame lies between the gripper cuboids, in front of the
   // chassis.
   const RobotSpec& r = config_.robots[robot];
@@ -496,7 +502,9 @@ bool World::PuckInGripper(int puck, int robot) const {
   double fwd = dx * rm[0] + dy * rm[3];
   double side = dx * rm[1] + dy * rm[4];
   const ExperimentRules& z = config_.rules;
-  return fwd > z.gripper_from && fwd < z.gripper_to && std::fabs(side) < z.gripper_half_width;
+  const bool inside =
+      fwd > z.gripper_from && fwd < z.gripper_to && std::fabs(side) < z.gripper_half_width;
+  return inside ? fwd : std::nan("");
 }
 
 // forager_refill_ring: puck `p` at a random free spot of the ring round the source (uniform
@@ -535,6 +543,7 @@ void World::PlaceSupplyPuck(int next, double x, double y) {
   m_->geom_conaffinity[p.geom] = puck_contact_bits_[next][1];
   puck_state_[next] = PuckState::kSupply;
   puck_holder_[next] = -1;
+  puck_seated_[next] = 0;
   ++refills_;
   mj_kinematics(m_, d_);  // the next refill's check sees this puck where it now lies
 }
@@ -606,14 +615,23 @@ void World::RestoreSource() {
 
 void World::UpdatePucks() {
   const SceneConfig& c = config_;
+  // Who holds a puck: a deposit is credited to the robot whose gripper region it was in last
+  // (the highest-numbered one, when several); seated, for the returned pucks' why: the puck
+  // nearest the prop of those in a gripper region.
+  for (size_t r = 0; r < c.robots.size(); ++r) {
+    int nearest = -1;
+    double nearest_depth = 0;
+    for (size_t p = 0; p < c.pucks.size(); ++p) {
+      if (puck_state_[p] != PuckState::kSupply && puck_state_[p] != PuckState::kTaken) continue;
+      const double depth = GripperDepth(p, r);
+      if (std::isnan(depth)) continue;
+      puck_holder_[p] = static_cast<int>(r);
+      if (nearest < 0 || depth < nearest_depth) nearest = static_cast<int>(p), nearest_depth = depth;
+    }
+    if (nearest >= 0) puck_seated_[nearest] = 1;
+  }
   for (size_t p = 0; p < c.pucks.size(); ++p) {
     const mjtNum* pos = d_->xpos + 3 * c.pucks[p].body;
-    // Who holds it: a deposit is credited to the robot that brought the puck.
-    if (puck_state_[p] == PuckState::kSupply || puck_state_[p] == PuckState::kTaken) {
-      for (size_t r = 0; r < c.robots.size(); ++r) {
-        if (PuckInGripper(p, r)) puck_holder_[p] = static_cast<int>(r);
-      }
-    }
     if (puck_state_[p] == PuckState::kSupply) {
       // Taken once it has left the supply zone.
       if (std::hypot(pos[0] - source_x_, pos[1] - source_y_) > c.rules.source_radius) {
@@ -707,10 +725,12 @@ void World::ReturnIdlePucks() {
     if (state == PuckState::kTaken) {
       --taken_;
       ++returned_dropped_;
+      returned_dropped_held_ += puck_seated_[p] ? 1 : 0;
     } else {
       ++returned_stuck_;
     }
     puck_state_[p] = PuckState::kParked;
+    puck_seated_[p] = 0;
     puck_idle_since_[p] = -1;
     puck_rest_since_[p] = -1;
     const PuckSpec& ps = c.pucks[p];

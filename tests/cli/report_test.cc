@@ -90,6 +90,8 @@ void MakeRun(const std::string& dir, const std::string& approach, uint64_t seed,
               {"returned_to_source", seed},
               {"returned_dropped_in_arena", seed},
               {"returned_stuck_at_wall", 0},
+              {"returned_dropped_held", 0},
+              {"returned_dropped_pushed", seed},
               {"ms_per_tick", {{"physics", 1.0}, {"render", 3.0}}},
               {"settings", {{"profile", "simbot"}}}};
   if (status == "failed") run["error"] = "controller crashed at t=3.2";
@@ -213,8 +215,8 @@ TEST_F(ReportTest, MeanSdRatioAndThesisColumnsInSummaryCsv) {
   // What the averaged runs cost and lost (seeds 1, 2, 3: 1, 2, 3 min and pucks; physics 1 of 4
   // ms).
   EXPECT_NE(md.find("| With HSI | 3 | 1.000 / 2.000 / 3.000 | 1.000 / 2.000 / 3.000 | 1.000 / "
-                    "2.000 / 3.000 | 0.000 / 0.000 / 0.000 | 1.000 / 1.000 / 1.000 | 0.250 / "
-                    "0.250 / 0.250 |"),
+                    "2.000 / 3.000 | 0.000 / 0.000 / 0.000 | 1.000 / 2.000 / 3.000 | 0.000 / "
+                    "0.000 / 0.000 | 1.000 / 1.000 / 1.000 | 0.250 / 0.250 / 0.250 |"),
             std::string::npos)
       << md;
 

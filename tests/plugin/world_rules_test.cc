@@ -206,6 +206,51 @@ TEST_F(WorldRulesTest, APuckJustPickedAtTheSourceIsHeld) {
   EXPECT_FALSE(world_->View().robot_has_puck[0]);
 }
 
+// Why a dropped puck was returned: a gripper held it (the puck nearest the prop in a robot's
+// gripper region) and the robot lost it, or it was never held, only pushed: here ahead of the
+// puck the robot holds, in the same gripper region (what a robot carrying a puck does to a
+// second one at the source).
+TEST_F(WorldRulesTest, AReturnedPuckSaysWhetherAGripperHeldIt) {
+  StepTo(0.5);
+  const int held = First("supply");
+  ASSERT_GE(held, 0);
+  const std::string held_name = world_->config().pucks[held].name;
+  std::string ahead_name;
+  for (size_t p = 0; p < world_->config().pucks.size(); ++p) {
+    if (std::strcmp(world_->View().puck_states[p], "supply") == 0 && static_cast<int>(p) != held) {
+      ahead_name = world_->config().pucks[p].name;
+      break;
+    }
+  }
+  ASSERT_FALSE(ahead_name.empty());
+  const Pose2 at{0.0, -1.5, 0};  // facing +x, in the open
+  world_->PlaceRobot(0, at);
+  ASSERT_TRUE(sim_->MovePuck(held_name, at.x + 0.09, at.y));   // seated against the prop
+  ASSERT_TRUE(sim_->MovePuck(ahead_name, at.x + 0.131, at.y));  // touching it, in front
+  StepTo(d_->time + 0.25);
+  EXPECT_EQ(world_->taken_from_source(), 2) << "both left the supply zone";
+  // The robot goes; the seated puck is carried on to the nest, the one ahead is left lying.
+  world_->PlaceRobot(0, Pose2{1.5, 1.5, 0});
+  const WorldView v = world_->View();
+  ASSERT_TRUE(sim_->MovePuck(held_name, v.nest_x + 0.1, v.nest_y - 0.25));
+  StepTo(d_->time + 31.0);
+  EXPECT_EQ(world_->deposited(), 1);
+  EXPECT_EQ(world_->returned_dropped(), 1);
+  EXPECT_EQ(world_->returned_dropped_pushed(), 1) << "never held: pushed ahead of the held one";
+  EXPECT_EQ(world_->returned_dropped_held(), 0);
+  // A puck seated alone in a gripper and left in the arena: held, then lost.
+  const int alone = First("supply");
+  ASSERT_GE(alone, 0);
+  world_->PlaceRobot(0, at);
+  ASSERT_TRUE(sim_->MovePuck(world_->config().pucks[alone].name, at.x + 0.09, at.y));
+  StepTo(d_->time + 0.25);
+  world_->PlaceRobot(0, Pose2{1.5, 1.5, 0});
+  StepTo(d_->time + 31.0);
+  EXPECT_EQ(world_->returned_dropped(), 2);
+  EXPECT_EQ(world_->returned_dropped_held(), 1);
+  EXPECT_EQ(world_->returned_dropped_pushed(), 1);
+}
+
 // forager_refill_ring (set as `forager run --set` does): refills land at random free spots
 // between the two distances of the source marker, on every side of it, wall side included.
 TEST(WorldRulesRingTest, RingRefillsLandInTheRingOnEverySide) {

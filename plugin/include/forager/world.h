@@ -157,6 +157,12 @@ class World {
   int returned_to_source() const { return returned_dropped_ + returned_stuck_; }
   int returned_dropped() const { return returned_dropped_; }
   int returned_stuck() const { return returned_stuck_; }
+  // The dropped ones split by whether a gripper ever held the puck since it came into play:
+  // held (seated: the puck nearest the prop in some robot's gripper region, then lost by that
+  // robot) or pushed (never held: pushed out of the source and along, e.g. ahead of the puck a
+  // robot holds, which puts it in that robot's gripper region too, in front of the held one).
+  int returned_dropped_held() const { return returned_dropped_held_; }
+  int returned_dropped_pushed() const { return returned_dropped_ - returned_dropped_held_; }
   double time() const { return d_->time; }
   std::string controller_name() const { return library_->name(); }
   std::string controller_path() const { return library_->path(); }
@@ -210,6 +216,9 @@ class World {
   std::vector<std::array<double, 2>> beacon_wheels_;  // beacons' (left, right), m/s
   void WriteEvents(int robot, const forager_command& cmd);
   bool PuckInGripper(int puck, int robot) const;
+  // The puck's centre's distance ahead of the robot's centre when it lies in the gripper
+  // region, else NaN.
+  double GripperDepth(int puck, int robot) const;
 
   mjModel* m_;
   mjData* d_;
@@ -232,6 +241,7 @@ class World {
   enum class PuckState { kParked, kSupply, kTaken, kDeposited, kCleared };
   std::vector<PuckState> puck_state_;
   std::vector<int> puck_holder_;  // the robot whose gripper last held the puck, or -1
+  std::vector<char> puck_seated_;  // seated in a gripper since it came into play
   std::vector<std::array<double, 2>> supply_slots_;  // the scene's first supply pucks' places
   int refills_ = 0;
   // Logs one of the world's own events (puck_deposited) for robot `robot`.
@@ -252,6 +262,7 @@ class World {
   void ReturnIdlePucks();
   std::vector<double> puck_idle_since_;  // time the puck came to lie idle so, or -1
   int returned_dropped_ = 0;
+  int returned_dropped_held_ = 0;
   int returned_stuck_ = 0;
   int taken_ = 0;
   int deposited_ = 0;
