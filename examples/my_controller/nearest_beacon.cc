@@ -10,7 +10,9 @@
 //
 // Cameras: the SimBot's mirrored 360 x 60 degree equirectangular image ("profile": "simbot",
 // the default) or the Bupimo's Bubblescope doughnut ("profile": "bupimo", geometry from the
-// host's "vision.geometry", a puck held when the front proximity sensors read 6).
+// host's "vision.geometry", a puck held when the front proximity sensors read 6). Under the
+// simulation's geometric perception (no pixels) it takes the host's detections instead
+// (forager_observation.percept): the same colours, image positions, areas and flags.
 //
 // Parameters (params.json next to this file): its own section "nearest_beacon" (every key
 // optional, unknown keys refused) and the two keys every forager host sets per robot,
@@ -341,6 +343,26 @@ struct Controller {
     return true;
   }
 
+  // Under geometric perception (scene key forager_perception) the host gives its detections
+  // instead of pixels: the same blobs (image x, y, area) and flags the vision above computes.
+  void SeeDetections(const forager_percept& d, int w, int h, Seen* seen) const {
+    seen->can_forward = d.can_move_forwards != 0;
+    seen->can_left = d.can_turn_left != 0;
+    seen->can_right = d.can_turn_right != 0;
+    seen->gripper_filled = d.gripper_filled != 0;
+    for (int k = 0; k < d.num_blobs && k < FORAGER_MAX_BLOBS; ++k) {
+      const forager_blob& fb = d.blobs[k];
+      const std::string name(fb.colour, strnlen(fb.colour, sizeof(fb.colour)));
+      Blob b;
+      b.area = fb.area;
+      if (camera.Locate(fb.x, fb.y, w, h, &b)) seen->blobs[name].push_back(b);
+    }
+    for (auto& [name, blobs] : seen->blobs) {
+      std::sort(blobs.begin(), blobs.end(),
+                [](const Blob& a, const Blob& b) { return a.distance < b.distance; });
+    }
+  }
+
   // ---- Motions (thesis 5.1.3.1: turns stop one wheel, so a held puck stays). ----
   void Forwards(forager_command* c) const { c->left_mps = c->right_mps = p.forward_speed; }
   void Backwards(forager_command* c) const { c->left_mps = c->right_mps = -p.backward_speed; }
@@ -429,7 +451,11 @@ struct Controller {
       Label(FORAGER_EVENT_EXPERIMENT_START, "", t, c);
     }
     Seen s;
-    if (!See(obs.image, &s)) return false;
+    if (obs.percept != nullptr) {
+      SeeDetections(*obs.percept, obs.image.width, obs.image.height, &s);
+    } else if (!See(obs.image, &s)) {
+      return false;
+    }
     bool has_puck = HasPuck(obs, s);
     const Blob* nest = s.Nearest("nest");
     const Blob* source = s.Nearest("source");

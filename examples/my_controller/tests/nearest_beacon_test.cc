@@ -43,6 +43,22 @@ TEST(NearestBeaconTest, PicksUpAPuckAtTheSource) {
   EXPECT_TRUE(sim->NoEventIn("pick_up", sim->Beyond("source", 0.9)));
 }
 
+// Geometric perception: no pixels, the host's detections (forager_observation.percept).
+TEST(NearestBeaconTest, ForagesOnTheHostsDetectionsWithoutPixels) {
+  SimOptions o;
+  o.scene = ScenePath("testing/single_forager.xml");
+  o.controller = MY_CONTROLLER;
+  o.params = MY_PARAMS;
+  o.perception = "geometric";
+  std::string error;
+  auto sim = Sim::Open(o, &error);
+  ASSERT_NE(sim, nullptr) << error;
+  ASSERT_TRUE(sim->RunUntil([&] { return sim->deposited() >= 1; }, 240, "a puck deposited"));
+  EXPECT_TRUE(sim->EventsInOrder("simbot_0", {"pick_up", "approach_nest", "deposit"}));
+  EXPECT_TRUE(sim->NoEventIn("pick_up", sim->Beyond("source", 0.9)));
+  EXPECT_TRUE(sim->NoEventIn("deposit", sim->Beyond("nest", 0.5)));
+}
+
 TEST(NearestBeaconTest, DepositsAPuckAtTheNest) {
   auto sim = Open("testing/single_forager.xml");
   ASSERT_NE(sim, nullptr);
