@@ -344,6 +344,15 @@ struct Ratio {
   double thesis = 0;
 };
 
+// Three decimals, "–" for NaN; "mean ± sd (n=N)" of a report's cells, "–" without runs.
+std::string F3(double v) { return std::isfinite(v) ? Num(v, "%.3f") : std::string("–"); }
+
+std::string MeanSd(const BoxStats& b) {
+  if (b.n == 0) return "–";
+  return F3(b.mean) + " ± " + (b.n >= 2 ? F3(b.sd) : std::string("–")) + " (n=" +
+         std::to_string(b.n) + ")";
+}
+
 std::optional<double> RatioOf(const BoxStats& hsi, const BoxStats& si) {
   if (hsi.n == 0 || si.n == 0 || si.mean == 0) return std::nullopt;
   return hsi.mean / si.mean;
@@ -751,12 +760,8 @@ ReportNumbers WriteReport(const ReportArgs& a, std::vector<RunRecord> all, const
 
   // report.md
   std::ostringstream md;
-  auto f3 = [](double v) { return std::isfinite(v) ? Num(v, "%.3f") : std::string("–"); };
-  auto mean_sd = [&](const BoxStats& b) {
-    if (b.n == 0) return std::string("–");
-    return f3(b.mean) + " ± " + (b.n >= 2 ? f3(b.sd) : std::string("–")) +
-           " (n=" + std::to_string(b.n) + ")";
-  };
+  const auto f3 = F3;
+  const auto mean_sd = MeanSd;
   md << "# Foraging report: with and without HSI\n\n";
   md << "Made by `forager report` from " << all.size() << " run director"
      << (all.size() == 1 ? "y" : "ies") << " found under:";
@@ -1307,12 +1312,8 @@ void GroupedReport(const ReportArgs& a, std::vector<RunRecord> all, const std::s
   }
 
   // groups.md
-  auto f3 = [](double v) { return std::isfinite(v) ? Num(v, "%.3f") : std::string("–"); };
-  auto mean_sd = [&](const BoxStats& b) {
-    if (b.n == 0) return std::string("–");
-    return f3(b.mean) + " ± " + (b.n >= 2 ? f3(b.sd) : std::string("–")) +
-           " (n=" + std::to_string(b.n) + ")";
-  };
+  const auto f3 = F3;
+  const auto mean_sd = MeanSd;
   std::string key_list;
   for (const auto& k : keys) key_list += (key_list.empty() ? "" : ",") + k;
   std::ostringstream md;
