@@ -1,5 +1,6 @@
 // forager view SCENE: the live viewer (plugin/include/forager/viewer.h). Watch the swarm, steer
-// the beacons from the keyboard (w a s d q: beacon 1; i j k l o: beacon 2), record the
+// the beacons from the keyboard (w a s d q: beacon 1; i j k l o: beacon 2; keypad and arrow
+// keys: beacons 3 and 4, forager/beacon_keys.h), record the
 // operator's keys as a timeline that `forager run --operator timeline:FILE` replays headless.
 //
 // The viewer needs GLFW; with -DFORAGER_BUILD_VIEWER=OFF (or without the forager_viewer

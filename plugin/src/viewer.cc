@@ -61,9 +61,27 @@ std::string KeyList(int beacon) {
   std::string s;
   for (int mv = 0; mv < 5; ++mv) {
     auto k = KeyFor(beacon, static_cast<BeaconMove>(mv));
-    if (k) s += std::string(1, *k) + " ";
+    if (k) s += KeyLabel(*k) + " ";
   }
   return s;
+}
+
+// The timeline character of a GLFW key that may drive a beacon (beacon_keys.h), or 0.
+char BeaconKeyChar(int key) {
+  if (key >= GLFW_KEY_A && key <= GLFW_KEY_Z) return static_cast<char>('a' + (key - GLFW_KEY_A));
+  switch (key) {
+    case GLFW_KEY_KP_8: return '8';
+    case GLFW_KEY_KP_4: return '4';
+    case GLFW_KEY_KP_2: return '2';
+    case GLFW_KEY_KP_6: return '6';
+    case GLFW_KEY_KP_5: return '5';
+    case GLFW_KEY_UP: return '^';
+    case GLFW_KEY_LEFT: return '<';
+    case GLFW_KEY_DOWN: return '_';
+    case GLFW_KEY_RIGHT: return '>';
+    case GLFW_KEY_END: return '.';
+    default: return 0;
+  }
 }
 
 // Outline colours for the inset's detections, by colour name (RGB).
@@ -218,6 +236,12 @@ ViewerStatus Viewer::Setup(std::string* error) {
   }
   auto keyboard = std::make_unique<KeyboardOperator>(std::move(inner));
   keyboard_ = keyboard.get();
+  if (!o_.record.empty() && static_cast<int>(world_->config().beacons.size()) > kKeyedBeacons) {
+    *error = "--record: " + o_.scene + " has " + std::to_string(world_->config().beacons.size()) +
+             " beacons; keys (beacon_keys.h), and so timelines, exist for the first " +
+             std::to_string(kKeyedBeacons) + " only";
+    return ViewerStatus::kBadInput;
+  }
   if (!o_.record.empty()) {
     recorder_ = TimelineRecorder::Open(o_.record, error);
     if (!recorder_) {
@@ -338,8 +362,7 @@ void Viewer::ResetCamera() {
 
 void Viewer::OnKey(int key, int action, int mods) {
   if (action == GLFW_REPEAT) return;  // a held key is one press and one release
-  if (key >= GLFW_KEY_A && key <= GLFW_KEY_Z) {
-    char c = static_cast<char>('a' + (key - GLFW_KEY_A));
+  if (char c = BeaconKeyChar(key); c != 0) {
     if (ParseBeaconKey(c)) {
       if (action == GLFW_PRESS) {
         keyboard_->Press(c);
@@ -592,9 +615,9 @@ void Viewer::DrawOverlay(const mjrRect& viewport) {
 
   if (help_) {
     std::ostringstream ht, hv;
-    for (int b = 0; b < static_cast<int>(c.beacons.size()) && b < 2; ++b) {
+    for (int b = 0; b < static_cast<int>(c.beacons.size()) && b < kKeyedBeacons; ++b) {
       for (int mv = 0; mv < 5; ++mv) {
-        ht << *KeyFor(b, static_cast<BeaconMove>(mv)) << "\n";
+        ht << KeyLabel(*KeyFor(b, static_cast<BeaconMove>(mv))) << "\n";
         hv << BeaconLabel(b) << " " << BeaconMoveName(static_cast<BeaconMove>(mv)) << "\n";
       }
     }

@@ -21,6 +21,10 @@ add_dependencies(plugin_testing_api_test forager_priority)
 if(TARGET forager_viewer)
   forager_add_test(NAME plugin_keyboard_operator_test SOURCES keyboard_operator_test.cc
                    LIBS forager_viewer)
+  forager_add_test(NAME plugin_keyboard_operator_loop_test
+                   SOURCES keyboard_operator_loop_test.cc ../common/process.cc
+                   LIBS forager_viewer forager_testing)
+  add_dependencies(plugin_keyboard_operator_loop_test forager_priority)
 endif()
 
 # The Bupimo in the loop (issue 9): doughnut camera, AprilTag wall markers, one forager.

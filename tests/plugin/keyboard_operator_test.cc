@@ -16,8 +16,8 @@ namespace {
 WorldView ViewAt(double t) {
   WorldView v;
   v.time = t;
-  v.beacons.resize(2);
-  v.beacon_colours = {"green", "cyan"};
+  v.beacons.resize(4);
+  v.beacon_colours = {"green", "cyan", "pink", "orange"};
   return v;
 }
 
@@ -58,7 +58,7 @@ TEST(KeyboardOperatorTest, KeysTakeEffectAtTheNextTickOnly) {
 }
 
 TEST(KeyboardOperatorTest, EveryKeyGivesItsBeaconCommand) {
-  const char* keys = "wasdqijklo";
+  const char* keys = "wasdqijklo84265^<_>.";
   for (const char* k = keys; *k; ++k) {
     KeyboardOperator op;
     ASSERT_TRUE(op.Press(*k));
@@ -85,11 +85,11 @@ TEST(KeyboardOperatorTest, RecordingReplaysAtTheSameTicks) {
     if (step % 25 == 0) ticks.push_back(t);
     t += 0.004;
   }
-  const char* script = "wadsqijklo";
+  const char* script = "wadsqijklo84265^<_>.";
   std::vector<std::vector<BeaconKey>> live_out(ticks.size());
   for (size_t i = 0; i < ticks.size(); ++i) {
     if (i % 7 == 3) {
-      char k = script[(i / 7) % 10];
+      char k = script[(i / 7) % 20];
       live.Press(k);
       live.Release(k);
     }

@@ -16,24 +16,26 @@ namespace forager {
 namespace {
 
 TEST(BeaconKeysTest, ThesisKeysMapToBeaconsAndMoves) {
-  // Thesis 5.3.1.2: w a s d q and i j k l o.
-  const char* keys0 = "wasdq";
-  const char* keys1 = "ijklo";
+  // Thesis 5.3.1.2: w a s d q and i j k l o; beacons 2 and 3 (ours): the keypad's 8 4 2 6 5
+  // and the arrow keys with End, written ^ < _ > . in a timeline.
+  const char* keys[kKeyedBeacons] = {"wasdq", "ijklo", "84265", "^<_>."};
   const BeaconMove moves[] = {BeaconMove::kForwards, BeaconMove::kLeft, BeaconMove::kBackwards,
                               BeaconMove::kRight, BeaconMove::kStop};
-  for (int i = 0; i < 5; ++i) {
-    auto k0 = ParseBeaconKey(keys0[i]);
-    auto k1 = ParseBeaconKey(keys1[i]);
-    ASSERT_TRUE(k0 && k1);
-    EXPECT_EQ(k0->beacon, 0);
-    EXPECT_EQ(k1->beacon, 1);
-    EXPECT_EQ(k0->move, moves[i]);
-    EXPECT_EQ(k1->move, moves[i]);
-    EXPECT_EQ(KeyFor(0, moves[i]), keys0[i]);
-    EXPECT_EQ(KeyFor(1, moves[i]), keys1[i]);
+  for (int b = 0; b < kKeyedBeacons; ++b) {
+    for (int i = 0; i < 5; ++i) {
+      auto k = ParseBeaconKey(keys[b][i]);
+      ASSERT_TRUE(k) << keys[b][i];
+      EXPECT_EQ(k->beacon, b);
+      EXPECT_EQ(k->move, moves[i]);
+      EXPECT_EQ(KeyFor(b, moves[i]), keys[b][i]);
+    }
   }
   EXPECT_FALSE(ParseBeaconKey('x'));
-  EXPECT_FALSE(KeyFor(2, BeaconMove::kStop));
+  EXPECT_FALSE(ParseBeaconKey('1')) << "the top row's digits choose cameras";
+  EXPECT_FALSE(KeyFor(kKeyedBeacons, BeaconMove::kStop));
+  EXPECT_EQ(KeyLabel('8'), "Keypad 8");
+  EXPECT_EQ(KeyLabel('_'), "Down");
+  EXPECT_EQ(KeyLabel('w'), "w");
 }
 
 TEST(TimelineTest, ParsesPressAndRelease) {

@@ -57,7 +57,8 @@ int32_t forager_plugin_done(const forager_plugin* p);
 /* Pucks deposited so far. */
 int32_t forager_plugin_deposited(const forager_plugin* p);
 
-/* Latches a beacon command as a key press does ('w','a','s','d','q' / 'i','j','k','l','o').
+/* Latches a beacon command as a key press does ('w','a','s','d','q' / 'i','j','k','l','o' /
+ * '8','4','2','6','5' / '^','<','_','>','.': beacons 0 to 3, forager/beacon_keys.h).
  * Returns 0, or -1 for a key that moves no beacon. */
 int32_t forager_plugin_key(forager_plugin* p, char key);
 

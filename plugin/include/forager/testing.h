@@ -116,7 +116,7 @@ class Sim {
   // parked one parked and pinned): the world's rules judge it where it now lies.
   ::testing::AssertionResult MovePuck(const std::string& name, double x, double y);
   // Scripts the beacons: key `key` (beacon_keys.h: w a s d q for beacon 0, i j k l o for
-  // beacon 1) is pressed at simulated time `time_s`, as a timeline file would; the command
+  // beacon 1, 8 4 2 6 5 for beacon 2, ^ < _ > . for beacon 3) is pressed at simulated time `time_s`, as a timeline file would; the command
   // latches until the next key of that beacon. Replaces the operator of SimOptions.
   void PressKey(double time_s, char key);
   // The same for every row of a timeline file (`time_s,key,action`, operator.h).

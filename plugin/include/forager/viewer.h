@@ -1,6 +1,7 @@
 // The live viewer (`forager view`): a GLFW window that shows the arena while the experiment
 // runs, with a mouse-driven free camera, and lets a human steer the BeaconBots from the keyboard
-// (thesis 3.2 and 5.3.1.2: w a s d q beacon 1, i j k l o beacon 2).
+// (thesis 3.2 and 5.3.1.2: w a s d q beacon 1, i j k l o beacon 2; beyond the thesis the
+// keypad's 8 4 2 6 5 beacon 3, the arrow keys and End beacon 4: beacon_keys.h).
 //
 // The experiment is started exactly as `forager run` starts it (same WorldOptions, same seed);
 // the keyboard is a BeaconOperator (keyboard_operator.h) whose key presses take effect at the
