@@ -617,7 +617,8 @@ void World::UpdatePucks() {
   const SceneConfig& c = config_;
   // Who holds a puck: a deposit is credited to the robot whose gripper region it was in last
   // (the highest-numbered one, when several); seated, for the returned pucks' why: the puck
-  // nearest the prop of those in a gripper region.
+  // nearest the prop of those in a gripper region, if its disc lies wholly inside the region
+  // (not a free puck brushed by the gripper's tips).
   for (size_t r = 0; r < c.robots.size(); ++r) {
     int nearest = -1;
     double nearest_depth = 0;
@@ -628,7 +629,10 @@ void World::UpdatePucks() {
       puck_holder_[p] = static_cast<int>(r);
       if (nearest < 0 || depth < nearest_depth) nearest = static_cast<int>(p), nearest_depth = depth;
     }
-    if (nearest >= 0) puck_seated_[nearest] = 1;
+    if (nearest >= 0 &&
+        nearest_depth + m_->geom_size[3 * c.pucks[nearest].geom] < c.rules.gripper_to) {
+      puck_seated_[nearest] = 1;
+    }
   }
   for (size_t p = 0; p < c.pucks.size(); ++p) {
     const mjtNum* pos = d_->xpos + 3 * c.pucks[p].body;

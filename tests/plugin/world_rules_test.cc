@@ -249,6 +249,18 @@ TEST_F(WorldRulesTest, AReturnedPuckSaysWhetherAGripperHeldIt) {
   EXPECT_EQ(world_->returned_dropped(), 2);
   EXPECT_EQ(world_->returned_dropped_held(), 1);
   EXPECT_EQ(world_->returned_dropped_pushed(), 1);
+  // A free puck at the gripper's mouth, in its region but not wholly inside it (against the
+  // tips): brushed, not held.
+  const int brushed = First("supply");
+  ASSERT_GE(brushed, 0);
+  world_->PlaceRobot(0, at);
+  ASSERT_TRUE(sim_->MovePuck(world_->config().pucks[brushed].name, at.x + 0.131, at.y + 0.03));
+  StepTo(d_->time + 0.25);
+  world_->PlaceRobot(0, Pose2{1.5, 1.5, 0});
+  StepTo(d_->time + 31.0);
+  EXPECT_EQ(world_->returned_dropped(), 3);
+  EXPECT_EQ(world_->returned_dropped_held(), 1);
+  EXPECT_EQ(world_->returned_dropped_pushed(), 2);
 }
 
 // forager_refill_ring (set as `forager run --set` does): refills land at random free spots

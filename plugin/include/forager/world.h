@@ -158,8 +158,8 @@ class World {
   int returned_dropped() const { return returned_dropped_; }
   int returned_stuck() const { return returned_stuck_; }
   // The dropped ones split by whether a gripper ever held the puck since it came into play:
-  // held (seated: the puck nearest the prop in some robot's gripper region, then lost by that
-  // robot) or pushed (never held: pushed out of the source and along, e.g. ahead of the puck a
+  // held (seated: the puck nearest the prop in some robot's gripper region, its disc wholly
+  // inside the region, then lost by that robot) or pushed (never held: pushed out of the source and along, e.g. ahead of the puck a
   // robot holds, which puts it in that robot's gripper region too, in front of the held one).
   int returned_dropped_held() const { return returned_dropped_held_; }
   int returned_dropped_pushed() const { return returned_dropped_ - returned_dropped_held_; }
