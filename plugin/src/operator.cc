@@ -265,6 +265,16 @@ class ScriptedOperator : public BeaconOperator {
         if (view.source_present && (holders == 0 || waited > p_.nest_wait_max) &&
             (p_.share_source || !other_at_source())) {
           s.ready = true;
+        } else if (!view.source_present && holders > 0 && waited > p_.nest_wait_max) {
+          // The end game: the source is empty and followers still hold pucks that they have
+          // not delivered from round the post (they stay with their beacon, and its post may lie
+          // beyond their depositing distance of the nest). The operator moves the beacon up to
+          // the nest marker, so that they circle it there; otherwise they would circle the
+          // post for good.
+          StartLeg(b, Phase::kToNest, view.time);
+          Vec to_post = s.path.back() - nest_;
+          const double len = std::max(Norm(to_post), 1e-6);
+          s.path = {nest_ + (p_.end_game_stand_off / len) * to_post};
         }
         break;
       default:
@@ -447,6 +457,7 @@ bool ParseScriptedOperatorParams(const std::string& text, const std::string& nam
       {"source_wait_some", &p.source_wait_some, false},
       {"source_wait_max", &p.source_wait_max, false},
       {"nest_wait_max", &p.nest_wait_max, false},
+      {"end_game_stand_off", &p.end_game_stand_off, false},
   };
   for (const Field& f : fields) r.Number(f.key, f.value, 0, kInf, /*min_open=*/f.positive);
   r.Bool("herd_lagging", &p.herd_lagging);

@@ -197,6 +197,10 @@ struct ToyArena {
   std::vector<int> source_visits;  // the beacons in the order they came within 1 m of it
   std::vector<int> deposits_by;    // deposits per beacon's subswarm
   std::vector<bool> was_at_source;
+  bool holders_deposit = true;  // false: a robot holding a puck stays with its beacon (the
+                                // thesis scenes' holders round a post beyond their depositing
+                                // distance of the nest)
+  bool source_runs_out = false;  // true: the source is gone once its last puck is taken
   // The least distance between two beacons standing still (above 0.15 m two 10 cm chassis never
   // touch; both on one post: 0).
   double closest_waiting = INFINITY;
@@ -288,6 +292,11 @@ struct ToyArena {
       me.x += 0.15 * dt * (x - me.x) / d;
       me.y += 0.15 * dt * (y - me.y) / d;
     };
+    if (v.robot_has_puck[r] && !holders_deposit) {
+      const Pose2& b = v.beacons[BeaconOf(r)];
+      drive_to(b.x, b.y, 0.25);
+      return;
+    }
     if (v.robot_has_puck[r]) {
       const double to_nest = std::hypot(me.x + 2, me.y);
       if (to_nest < 0.3) {
@@ -331,6 +340,12 @@ struct ToyArena {
     if (v.time - near_puck_since[r] >= 5) {
       v.puck_states[static_cast<size_t>(puck)] = "taken";
       v.robot_has_puck[r] = true;
+      // With source_runs_out the source is gone once its last puck is taken
+      // (World::RemoveSource).
+      if (source_runs_out) {
+        v.source_present = std::any_of(v.puck_states.begin(), v.puck_states.end(),
+                                       [](const char* s) { return std::string(s) == "supply"; });
+      }
       near_puck_since[r] = -1;
     }
   }
@@ -416,13 +431,37 @@ std::string ReadFile(const std::string& path) {
   return ReadTextFile(path, &text, &error) ? text : "";
 }
 
+// The end game: the source's last pucks taken, followers holding them stay with their beacon
+// round its post at the nest (0.46 m from the marker) and never deposit from there. After
+// nest_wait_max the operator moves the beacon up to the marker (end_game_stand_off), where the
+// holders come within depositing distance; without it they circled the post for good (a
+// thesis HSI run ended at its 4 h limit so, with 29 of 30 pucks).
+TEST(ScriptedOperatorTest, WithTheSourceEmptyABeaconBringsItsHoldersToTheNest) {
+  // Beacon 0's distance from the nest after 400 s.
+  auto run = [](const ScriptedOperatorParams& p) {
+    ToyArena arena(2);
+    arena.holders_deposit = false;
+    arena.source_runs_out = true;
+    auto op = MakeScriptedOperator(p);
+    arena.Run(op.get(), 400);
+    EXPECT_FALSE(arena.v.source_present) << "beacon 0's followers took both pucks";
+    EXPECT_EQ(arena.v.robot_has_puck, std::vector<bool>({true, true, false, false}));
+    return std::hypot(arena.v.beacons[0].x + 2, arena.v.beacons[0].y);
+  };
+  ScriptedOperatorParams never;
+  never.nest_wait_max = 1e6;
+  EXPECT_NEAR(run(never), std::hypot(0.35, 0.3), 0.15) << "without the end game: at its post";
+  EXPECT_NEAR(run(ScriptedOperatorParams()), ScriptedOperatorParams().end_game_stand_off, 0.15)
+      << "beside the marker";
+}
+
 TEST(ScriptedOperatorParamsTest, TheShippedFileHoldsTheDefaults) {
   const std::string path = std::string(FORAGER_SOURCE_DIR) + "/models/operator/scripted.json";
   const std::string text = ReadFile(path);
   ASSERT_FALSE(text.empty()) << path;
   ScriptedOperatorParams p;
   p.lane_offset = p.source_stand_off = p.nest_stand_off = p.wait_offset = -1;
-  p.lag_wait_max = p.herd_max = p.source_reach = -1;
+  p.lag_wait_max = p.herd_max = p.source_reach = p.end_game_stand_off = -1;
   p.herd_lagging = !p.herd_lagging;  // the file must set every one of them
   p.herd_empty_to_nest = !p.herd_empty_to_nest;
   p.return_to_post = !p.return_to_post;
@@ -453,6 +492,7 @@ TEST(ScriptedOperatorParamsTest, TheShippedFileHoldsTheDefaults) {
   EXPECT_EQ(p.share_source, d.share_source);
   EXPECT_EQ(p.leave_source, d.leave_source);
   EXPECT_EQ(p.source_reach, d.source_reach);
+  EXPECT_EQ(p.end_game_stand_off, d.end_game_stand_off);
 }
 
 TEST(ScriptedOperatorParamsTest, AMissingKeyKeepsItsDefaultABadOneIsNamed) {

@@ -74,6 +74,9 @@ struct ScriptedOperatorParams {
   double source_wait_some = 60;  // leaves the source this long after arriving if some hold a puck
   double source_wait_max = 120;  // leaves the source after this long even if none holds a puck
   double nest_wait_max = 90;     // leaves the nest after this long even if some still hold one
+  double end_game_stand_off = 0.15;  // the source empty and followers still holding pucks
+                                     // after nest_wait_max at the nest: the beacon waits this
+                                     // close to the nest marker instead (on its post's side)
 };
 
 // Makes the operator named by `spec` for `world`. Returns nullptr and sets *error on a bad
