@@ -53,5 +53,5 @@ forager_add_test(NAME plugin_marker_sweep_test SOURCES marker_sweep_test.cc LIBS
 
 # Geometric perception against the rendered camera on states of real thesis runs.
 forager_add_test(NAME plugin_geometric_sensor_test SOURCES geometric_sensor_test.cc
-                 LIBS forager_testing TIMEOUT 900)
+                 ../common/process.cc LIBS forager_testing TIMEOUT 900)
 add_dependencies(plugin_geometric_sensor_test forager_priority)

@@ -16,6 +16,7 @@
 #include "forager/params.h"
 #include "forager/scene_config.h"
 #include "forager/spherical_renderer.h"
+#include "../common/process.h"
 #include "forager/testing.h"
 #include "forager/text_file.h"
 #include "forager/vision.h"
@@ -182,6 +183,26 @@ TEST(GeometricSensorTest, AgreesWithTheRenderedCameraOnTheThesisScenes) {
   MeasureAgreement("models/thesis_si.xml", 120, 2.0, &a);
   std::printf("geometric against rendered: %s\n", a.Summary().c_str());
   EXPECT_GE(a.poses, 600);
+  EXPECT_GE(a.Rate(a.rendered_matched, a.rendered_blobs), 0.95) << a.Summary() << a.misses;
+  EXPECT_GE(a.Rate(a.geometric_matched, a.geometric_blobs), 0.95) << a.Summary() << a.misses;
+  EXPECT_GE(a.Rate(a.regions_agree, a.poses), 0.95) << a.Summary();
+  EXPECT_GE(a.Rate(a.gripper_agree, a.poses), 0.95) << a.Summary();
+}
+
+// The same on a scale study scene (scripts/scale_study.sh's 12 robots: a 7.1 m arena at 0.24
+// robots per m^2, 20 pucks, 6 at the source): farther markers, more robots in view.
+TEST(GeometricSensorTest, AgreesWithTheRenderedCameraOnAScaleScene) {
+  const std::string dir = testing::MakeTempDir("agreement_scale");
+  const std::string scene = dir + "/scale_12.xml";
+  const auto g = testing::RunProcess(
+      {"/usr/bin/env", "python3", std::string(FORAGER_SOURCE_DIR) + "/models/generate.py", "scene",
+       "--robots", "12", "--beacons", "2", "--density", "0.24", "--pucks", "20", "--at-source",
+       "6", "--out", scene});
+  ASSERT_EQ(g.exit_code, 0) << g.err;
+  Agreement a;
+  MeasureAgreement(scene, 120, 2.0, &a);
+  std::printf("geometric against rendered, 12 robots: %s\n", a.Summary().c_str());
+  EXPECT_GE(a.poses, 700);
   EXPECT_GE(a.Rate(a.rendered_matched, a.rendered_blobs), 0.95) << a.Summary() << a.misses;
   EXPECT_GE(a.Rate(a.geometric_matched, a.geometric_blobs), 0.95) << a.Summary() << a.misses;
   EXPECT_GE(a.Rate(a.regions_agree, a.poses), 0.95) << a.Summary();
