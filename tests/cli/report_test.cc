@@ -370,6 +370,26 @@ TEST(ReportGroupByTest, OneReportPerGroupAndLinePlotsAgainstTheFirstKey) {
       << "no line for an approach without runs";
   EXPECT_NE(gp.find("set xlabel \"robots\""), std::string::npos);
 
+  // A first key of words: one category each along x, in order (perception alone would mix
+  // the 2- and 4-robot runs, refused as any mix is).
+  r = Forager({"report", root + "/a", root + "/b", root + "/c", "--group-by", "perception",
+               "--out", root + "/rep3"},
+              {"FORAGER_GNUPLOT=/nonexistent/gnuplot"});
+  EXPECT_EQ(r.exit_code, 2) << Describe(r);
+  EXPECT_NE(r.err.find("in the group perception=geometric, the hsi runs differ in "
+                       "settings.pucks_total"),
+            std::string::npos)
+      << r.err;
+  r = Forager({"report", root + "/a", root + "/b", root + "/c", "--group-by", "perception,robots",
+               "--out", root + "/rep3"},
+              {"FORAGER_GNUPLOT=/nonexistent/gnuplot"});
+  ASSERT_EQ(r.exit_code, 0) << Describe(r);
+  const std::string words = ReadFile(root + "/rep3/plots/total_time_min.gp");
+  EXPECT_NE(words.find("set xtics (\"geometric\" 1, \"rendered\" 2)"), std::string::npos) << words;
+  EXPECT_EQ(words.find("logscale"), std::string::npos) << words;
+  EXPECT_NE(words.find("1 15 7.07106781187 2\n2 12 0 1\nEOD"), std::string::npos) << words;
+  EXPECT_NE(words.find("title \"With HSI, robots=2\""), std::string::npos) << words;
+
   if (RunProcess({"/bin/sh", "-c", "command -v gnuplot"}, 10).exit_code == 0) {
     r = Forager({"report", root + "/a", root + "/b", "--group-by", "robots", "--out",
                  root + "/rep2"});
