@@ -1068,6 +1068,13 @@ std::string Joined(const std::vector<std::string>& keys, const std::vector<std::
   return s;
 }
 
+// "robots,beacons,perception".
+std::string CommaJoined(const std::vector<std::string>& keys) {
+  std::string s;
+  for (const auto& k : keys) s += (s.empty() ? "" : ",") + k;
+  return s;
+}
+
 // A group's folder: "robots=6_beacons=2_perception=geometric", any character of a value but
 // letters, digits and ".-" (in a key too) replaced by '_'.
 std::string GroupFolder(const std::vector<std::string>& keys,
@@ -1167,8 +1174,7 @@ std::string LinePlotScript(const MetricInfo& m, const std::vector<std::string>& 
   static const char* kColours[] = {"#4477aa", "#ee6677", "#228833", "#ccbb44",
                                    "#66ccee", "#aa3377", "#bbbbbb", "#000000"};
   std::ostringstream s;
-  std::string key_list;
-  for (const auto& k : keys) key_list += (key_list.empty() ? "" : ",") + k;
+  const std::string key_list = CommaJoined(keys);
   s << "# forager report --group-by " << key_list << ": " << m.label << " (" << m.key
     << ") against " << keys[0] << ".\n"
     << "# Each line: one approach" << (keys.size() > 1 ? " and combination of the other keys" : "")
@@ -1314,8 +1320,7 @@ void GroupedReport(const ReportArgs& a, std::vector<RunRecord> all, const std::s
   // groups.md
   const auto f3 = F3;
   const auto mean_sd = MeanSd;
-  std::string key_list;
-  for (const auto& k : keys) key_list += (key_list.empty() ? "" : ",") + k;
+  const std::string key_list = CommaJoined(keys);
   std::ostringstream md;
   md << "# Foraging report by " << key_list << "\n\n"
      << "Made by `forager report --group-by " << key_list << "` from " << runs_found

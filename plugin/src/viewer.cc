@@ -66,22 +66,20 @@ std::string KeyList(int beacon) {
   return s;
 }
 
-// The timeline character of a GLFW key that may drive a beacon (beacon_keys.h), or 0.
+// The timeline character of a GLFW key that may drive a beacon (beacon_keys.h), or 0: letters
+// as themselves; beacon 2 on the keypad and beacon 3 on the arrow keys and End, by move (stop,
+// forwards, left, backwards, right), their characters from KeyFor.
 char BeaconKeyChar(int key) {
   if (key >= GLFW_KEY_A && key <= GLFW_KEY_Z) return static_cast<char>('a' + (key - GLFW_KEY_A));
-  switch (key) {
-    case GLFW_KEY_KP_8: return '8';
-    case GLFW_KEY_KP_4: return '4';
-    case GLFW_KEY_KP_2: return '2';
-    case GLFW_KEY_KP_6: return '6';
-    case GLFW_KEY_KP_5: return '5';
-    case GLFW_KEY_UP: return '^';
-    case GLFW_KEY_LEFT: return '<';
-    case GLFW_KEY_DOWN: return '_';
-    case GLFW_KEY_RIGHT: return '>';
-    case GLFW_KEY_END: return '.';
-    default: return 0;
+  static const int kKeys[2][5] = {
+      {GLFW_KEY_KP_5, GLFW_KEY_KP_8, GLFW_KEY_KP_4, GLFW_KEY_KP_2, GLFW_KEY_KP_6},
+      {GLFW_KEY_END, GLFW_KEY_UP, GLFW_KEY_LEFT, GLFW_KEY_DOWN, GLFW_KEY_RIGHT}};
+  for (int b = 0; b < 2; ++b) {
+    for (int mv = 0; mv < 5; ++mv) {
+      if (kKeys[b][mv] == key) return *KeyFor(2 + b, static_cast<BeaconMove>(mv));
+    }
   }
+  return 0;
 }
 
 // Outline colours for the inset's detections, by colour name (RGB).

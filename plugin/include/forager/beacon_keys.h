@@ -54,22 +54,11 @@ inline std::optional<BeaconKey> ParseBeaconKey(char key) {
 
 // What the key of a timeline character is called on the keyboard: "w", "Keypad 8", "Up", ...
 inline std::string KeyLabel(char key) {
-  switch (key) {
-    case '5': case '8': case '4': case '2': case '6':
-      return std::string("Keypad ") + key;
-    case '^':
-      return "Up";
-    case '<':
-      return "Left";
-    case '_':
-      return "Down";
-    case '>':
-      return "Right";
-    case '.':
-      return "End";
-    default:
-      return std::string(1, key);
-  }
+  static const char* const kArrows[5] = {"End", "Up", "Left", "Down", "Right"};  // by move
+  const auto k = ParseBeaconKey(key);
+  if (k && k->beacon == 2) return std::string("Keypad ") + key;
+  if (k && k->beacon == 3) return kArrows[static_cast<int>(k->move)];
+  return std::string(1, key);
 }
 
 inline const char* BeaconMoveName(BeaconMove move) {
