@@ -336,10 +336,12 @@ int BenchCameraInto(const BenchArgs& a, BenchScene& b, CameraSummary* summary) {
       cam.ground_as_background = false;
     } else if (w == "layered") {
       cam.layered = false;
+    } else if (w == "batched") {
+      cam.batched = false;
     } else {
       throw BadInput("--without: unknown optimisation '" + w +
                      "' (known: cull, crop, fast, keep_freed_memory, single_thread_raster, "
-                     "ground_as_background, layered)");
+                     "ground_as_background, layered, batched)");
     }
   }
   std::string error;
@@ -504,7 +506,7 @@ struct LoopResult {
 };
 
 LoopResult MeasureLoop(const BenchArgs& a, BenchScene& b, int deposited,
-                       const std::string& perception) {
+                       const std::string& perception, bool batched = true) {
   std::string error;
   // A copy: the world changes the model it runs (parked pucks lose their contacts), and every
   // measurement starts from the scene as it was.
@@ -515,6 +517,7 @@ LoopResult MeasureLoop(const BenchArgs& a, BenchScene& b, int deposited,
   o.seed = 1;
   o.events_path = "/dev/null";
   o.perception = perception;
+  o.batched_faces = batched;
   auto world = World::Create(m.get(), d.get(), o, &error);
   if (!world) throw BadInput(error);
   auto op = MakeOperator(world->config().beacons.empty() ? "none" : "scripted", *world, &error);
@@ -619,6 +622,23 @@ int BenchLoop(const BenchArgs& a, BenchScene& b) {
                   (rendered.wall_ms / rn) / std::max(1e-9, geometric.wall_ms / gn),
                   geometric.wall_ms / gn, rendered.wall_ms / rn);
       results.push_back(geometric);
+      continue;
+    }
+    if (perception == "rendered" && !a.no_baseline) {
+      // The cameras drawing with mjr_render first, as the baseline of the same run.
+      const LoopResult plain = MeasureLoop(a, b, pile, perception, /*batched=*/false);
+      std::printf("baseline, faces drawn by mjr_render:\n");
+      PrintLoop(b, a, pile, perception, plain);
+      const LoopResult r = MeasureLoop(a, b, pile, perception);
+      std::printf("faces drawn by the batched renderer:\n");
+      PrintLoop(b, a, pile, perception, r);
+      const double pn = std::max(1, plain.timing.ticks), rn = std::max(1, r.timing.ticks);
+      std::printf("  batched against mjr_render, same scene and run: renders %.2fx faster, the "
+                  "loop %.2fx (wall per tick %.2f ms against %.2f ms)\n",
+                  (plain.timing.render_ms / pn) / std::max(1e-9, r.timing.render_ms / rn),
+                  (plain.wall_ms / pn) / std::max(1e-9, r.wall_ms / rn), r.wall_ms / rn,
+                  plain.wall_ms / pn);
+      results.push_back(r);
       continue;
     }
     const LoopResult r = MeasureLoop(a, b, pile, perception);

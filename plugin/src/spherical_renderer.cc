@@ -13,6 +13,7 @@
 #include <limits>
 #include <sstream>
 
+#include "batched_faces.h"
 #include "forager/egl_context.h"
 #include "forager/mujoco_util.h"
 
@@ -96,6 +97,7 @@ SphericalRenderer::SphericalRenderer(const CameraConfig& config, SphericalMap ma
 SphericalRenderer::~SphericalRenderer() {
   std::string ignored;
   if (egl_ && egl_->MakeCurrent(&ignored)) {
+    batch_.reset();
     FreeLayers();
     if (context_made_) mjr_freeContext(&con_);
   }
@@ -299,6 +301,14 @@ std::unique_ptr<SphericalRenderer> SphericalRenderer::Create(
     }
   }
   mjr_makeContext(copy, &r->con_, mjFONTSCALE_100);
+  if (config.batched && config.fast) {
+    // The batched renderer's meshes are MuJoCo's at the render context's tessellation.
+    r->batch_ = BatchedFaces::Create(copy->vis.quality.numslices, copy->vis.quality.numstacks,
+                                     &r->batched_note_);
+    if (!r->batch_) r->batched_note_ = "batched faces unavailable: " + r->batched_note_;
+  } else if (config.batched) {
+    r->batched_note_ = "batched faces need the camera's fast mode";
+  }
   mj_deleteModel(copy);
   r->context_made_ = true;
   mjr_setBuffer(mjFB_OFFSCREEN, &r->con_);
@@ -320,6 +330,7 @@ std::unique_ptr<SphericalRenderer> SphericalRenderer::Create(
   mjv_makeScene(m, &r->scn_, maxgeom);
   r->scene_made_ = true;
   r->face_geoms_.resize(maxgeom);
+  r->face_index_.resize(maxgeom);
   r->bounds_.resize(maxgeom);
   mjv_defaultFreeCamera(m, &r->cam_);
   if (config.fast) {
@@ -542,6 +553,7 @@ int SphericalRenderer::SelectGeoms(int robot, const float eye[3], const float ro
       *ground_z = g.c[2];
       continue;
     }
+    face_index_[count] = i;
     face_geoms_[count++] = scn_.geoms[i];
   }
   *frustum_far = std::max(max_extent, 2 * near);
@@ -681,6 +693,22 @@ bool SphericalRenderer::Render(const mjModel* m, mjData* d, std::string* error) 
     }
   }
   may_skip_ground = may_skip_ground && ground_calibrated_;
+  // The batched renderer draws the frame when it can draw everything in it.
+  batched_fallback_.clear();
+  bool batched = batch_ != nullptr;
+  if (batched) {
+    eyes_.resize(3 * robots_.size());
+    for (int k = 0; k < num_robots(); ++k) {
+      for (int i = 0; i < 3; ++i) {
+        eyes_[3 * k + i] = static_cast<float>(d->site_xpos[3 * robots_[k].eye_site + i]);
+      }
+    }
+    batched = BatchedFaces::Supported(scn_, eyes_.data(), num_robots(), &batched_fallback_);
+    if (batched) {
+      batch_->Begin(scn_);
+      batch_layers_.clear();
+    }
+  }
   for (int k = 0; k < num_robots(); ++k) {
     const Robot& robot = robots_[k];
     float eye[3], rot[9];
@@ -716,8 +744,12 @@ bool SphericalRenderer::Render(const mjModel* m, mjData* d, std::string* error) 
       if (layered_) {
         const int layer = layers_ - 1 - (k * static_cast<int>(map_.faces().size()) +
                                          static_cast<int>(&w - map_.faces().data()));
-        gl_->framebuffer_texture_layer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, layer_texture_, 0,
-                                       layer);
+        if (batched) {
+          batch_layers_.push_back(layer);
+        } else {
+          gl_->framebuffer_texture_layer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, layer_texture_,
+                                         0, layer);
+        }
         viewport.left = 0;
         viewport.bottom = 0;
         first_row = layer * slot_height_;
@@ -737,12 +769,33 @@ bool SphericalRenderer::Render(const mjModel* m, mjData* d, std::string* error) 
         ground_fills_.push_back({first_row, viewport.left, viewport.width, rows});
         ++timing_.faces_ground_filled;
       }
-      mjr_render(viewport, &scn_, &con_);
+      if (batched) {
+        const float towards_light[3] = {-cam.forward[0], -cam.forward[1], -cam.forward[2]};
+        batch_->AddFace(face_index_.data(), scn_.ngeom, cam, towards_light, viewport.width,
+                        viewport.height, viewport.left, viewport.bottom);
+      } else {
+        mjr_render(viewport, &scn_, &con_);
+      }
       ++timing_.faces;
     }
   }
   scn_.geoms = all_geoms;
   scn_.ngeom = all_ngeom;
+  if (batched) {
+    // Every face's draws at once: one upload of the instances, then per face its target, a
+    // clear and one draw per shape.
+    const bool drawn = batch_->Draw(
+        !layered_,
+        [&](int face) {
+          if (layered_) {
+            gl_->framebuffer_texture_layer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, layer_texture_,
+                                           0, batch_layers_[face]);
+          }
+        },
+        error);
+    if (!drawn) return false;
+    timing_.faces_batched = timing_.faces;
+  }
   mjr_finish();
   const auto t2 = Clock::now();
 

@@ -303,6 +303,7 @@ std::unique_ptr<World> World::CreateUnchecked(mjModel* m, mjData* d, const World
     std::vector<std::string> names;
     for (const auto& r : c.robots) names.push_back(r.name);
     CameraConfig cam = SceneCameraConfig(c);
+    cam.batched = options.batched_faces;
     w->renderer_ = SphericalRenderer::Create(m, names, cam, error);
     if (!w->renderer_) {
       *error = options.scene_path + ": camera: " + *error;
@@ -830,7 +831,16 @@ bool World::CheckLog(std::string* error) {
 
 std::string World::renderer_description() const {
   if (sensor_) return "none (geometric perception)";
-  return renderer_ ? renderer_->context_description() : "none";
+  if (!renderer_) return "none";
+  // Which renderer drew the faces: the batched one, or mjr_render and why.
+  std::string faces = "faces batched";
+  if (!renderer_->batched()) {
+    faces = "faces by mjr_render" +
+            (renderer_->batched_note().empty() ? "" : " (" + renderer_->batched_note() + ")");
+  } else if (!renderer_->batched_fallback().empty()) {
+    faces = "faces by mjr_render (" + renderer_->batched_fallback() + ")";
+  }
+  return renderer_->context_description() + "; " + faces;
 }
 
 bool World::ControlIfDue(std::string* error) {

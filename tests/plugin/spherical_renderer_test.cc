@@ -700,5 +700,115 @@ TEST_F(SphericalRendererTest, LayeredFacesGiveTheImagesOfOneFramebuffer) {
   }
 }
 
+
+// The batched renderer (CameraConfig::batched, plugin/src/batched_faces.h) draws the thesis
+// scenes as mjr_render does: over the start and many scattered poses of the swarm, the images
+// agree but for the odd pixel on a silhouette or a shading step of one level, and the percepts
+// (blobs, obstacle regions, gripper) are the same.
+class BatchedFacesTest : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(BatchedFacesTest, GiveMuJoCosImagesAndPercepts) {
+  mju_user_warning = FailOnWarning;
+  mju_user_error = AbortOnError;
+  const std::string scene = std::string(FORAGER_SOURCE_DIR) + "/models/" + GetParam();
+  std::string error;
+  ModelPtr m = LoadModel(scene, &error);
+  ASSERT_TRUE(m) << error;
+  SceneConfig sc;
+  ASSERT_TRUE(ReadSceneConfig(m.get(), scene, &sc, &error)) << error;
+  DataPtr d(mj_makeData(m.get()));
+  std::vector<std::string> names;
+  for (const RobotSpec& r : sc.robots) names.push_back(r.name);
+  CameraConfig batched = SceneCameraConfig(sc);
+  ASSERT_TRUE(batched.batched) << "the default";
+  CameraConfig mujoco = batched;
+  mujoco.batched = false;
+  auto a = SphericalRenderer::Create(m.get(), names, batched, &error);
+  ASSERT_TRUE(a) << error;
+  ASSERT_TRUE(a->batched()) << a->batched_note();
+  auto b = SphericalRenderer::Create(m.get(), names, mujoco, &error);
+  ASSERT_TRUE(b) << error;
+  EXPECT_FALSE(b->batched());
+  Vision vision{VisionParams(ProfileKind::kSimbot)};
+  uint64_t lcg = 11;
+  const auto uniform = [&](double lo, double hi) {
+    lcg = lcg * 6364136223846793005ull + 1442695040888963407ull;
+    return lo + (hi - lo) * static_cast<double>(lcg >> 11) / 9007199254740992.0;
+  };
+  int images = 0, differ = 0, far_off = 0, blobs = 0, max_level = 0;
+  double worst_shift = 0;
+  for (int pose = 0; pose < 12; ++pose) {
+    if (pose > 0) {
+      for (const RobotSpec& r : sc.robots) {
+        d->qpos[r.qpos_adr] = uniform(-2.3, 2.3);
+        d->qpos[r.qpos_adr + 1] = uniform(-2.3, 2.3);
+        d->qpos[r.qpos_adr + 2] = uniform(-kPi, kPi);
+      }
+    }
+    mj_forward(m.get(), d.get());
+    ASSERT_TRUE(a->Render(m.get(), d.get(), &error)) << error;
+    ASSERT_TRUE(b->Render(m.get(), d.get(), &error)) << error;
+    EXPECT_EQ(a->last_timing().faces_batched, a->last_timing().faces) << a->batched_fallback();
+    EXPECT_EQ(b->last_timing().faces_batched, 0);
+    EXPECT_EQ(a->last_timing().geoms_drawn, b->last_timing().geoms_drawn);
+    for (int i = 0; i < a->num_robots(); ++i, ++images) {
+      const uint8_t* ia = a->Image(i);
+      const uint8_t* ib = b->Image(i);
+      for (int k = 0; k < 512 * 256; ++k) {
+        if (std::memcmp(ia + 3 * k, ib + 3 * k, 3) == 0) continue;
+        ++differ;
+        int level = 0;
+        for (int c = 0; c < 3; ++c) level = std::max(level, std::abs(ia[3 * k + c] - ib[3 * k + c]));
+        if (level <= 2) {
+          max_level = std::max(max_level, level);
+          continue;
+        }
+        // Otherwise only on a silhouette: the colour is within 2 pixels in the other image.
+        const int row = k / 512, col = k % 512;
+        bool edge = false;
+        for (int dr = -2; dr <= 2 && !edge; ++dr) {
+          for (int dc = -2; dc <= 2 && !edge; ++dc) {
+            const int r = row + dr, c = (col + dc + 512) % 512;
+            if (r < 0 || r >= 256) continue;
+            edge = std::memcmp(ia + 3 * k, ib + 3 * (static_cast<size_t>(r) * 512 + c), 3) == 0;
+          }
+        }
+        if (!edge) ++far_off;
+      }
+      Percept pa, pb;
+      const cv::Mat ma(256, 512, CV_8UC3, const_cast<uint8_t*>(ia));
+      const cv::Mat mb(256, 512, CV_8UC3, const_cast<uint8_t*>(ib));
+      ASSERT_TRUE(vision.Perceive(ma, PixelOrder::kRgb, &pa, &error)) << error;
+      ASSERT_TRUE(vision.Perceive(mb, PixelOrder::kRgb, &pb, &error)) << error;
+      for (const auto& [colour, list] : pb.blobs) {
+        const auto it = pa.blobs.find(colour);
+        ASSERT_EQ(it == pa.blobs.end() ? 0u : it->second.size(), list.size()) << colour;
+        for (size_t k = 0; k < list.size(); ++k, ++blobs) {
+          worst_shift = std::max({worst_shift, std::abs(it->second[k].x - list[k].x),
+                                  std::abs(it->second[k].y - list[k].y)});
+        }
+      }
+      EXPECT_EQ(pa.can_move_forwards, pb.can_move_forwards);
+      EXPECT_EQ(pa.can_turn_left, pb.can_turn_left);
+      EXPECT_EQ(pa.can_turn_right, pb.can_turn_right);
+      EXPECT_EQ(pa.gripper_filled, pb.gripper_filled);
+    }
+  }
+  std::printf(
+      "%s: %d images, %d pixels differ (%.4f %%), by at most %d levels but %d off a "
+      "silhouette; %d blobs, largest centre shift %.3f px\n",
+      GetParam().c_str(), images, differ, 100.0 * differ / (images * 512.0 * 256.0), max_level,
+      far_off, blobs, worst_shift);
+  EXPECT_EQ(far_off, 0);
+  EXPECT_LT(differ, images * 512 * 0.5);
+  EXPECT_LE(worst_shift, 1.0);
+  EXPECT_GT(blobs, 20) << "the poses must show something";
+  mju_user_warning = nullptr;
+  mju_user_error = nullptr;
+}
+
+INSTANTIATE_TEST_SUITE_P(ThesisScenes, BatchedFacesTest,
+                         ::testing::Values("thesis_hsi.xml", "thesis_si.xml"));
+
 }  // namespace
 }  // namespace forager

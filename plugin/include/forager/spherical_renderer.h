@@ -29,6 +29,7 @@
 
 namespace forager {
 
+class BatchedFaces;
 class EglContext;
 
 // A sighting range: the cameras draw geoms named like `pattern` (NameMatchesPattern) only
@@ -84,6 +85,14 @@ struct CameraConfig {
   // fast tile clear (callgrind: a quarter of the instructions of a 128 x 104 face's clear).
   // Falls back to the single framebuffer when the context lacks texture arrays.
   bool layered = true;
+  // Each face's geoms are drawn by the renderer's own shader (plugin/src/batched_faces.h), one
+  // instanced draw per shape (box, cylinder, sphere, plane), instead of one mjr_render call a
+  // geom: the same meshes, lighting and projection as MuJoCo's, so the same image to a pixel
+  // (tests: BatchedFacesTest), at a fraction of the cost on llvmpipe, where a face's cost is its
+  // draws. Fast mode only. A frame with anything it does not draw (a texture, a mesh, a
+  // transparent geom, a spot light: BatchedFaces::Supported) is drawn by mjr_render instead;
+  // RenderTiming::faces_batched says which.
+  bool batched = true;
   // false (benchmarks only): every face is rendered with no geom in it, so that a render
   // measures the fixed cost of one pass (clear, camera, lights, flush) without any draw.
   bool draw_geoms = true;
@@ -130,6 +139,7 @@ struct RenderTiming {
   double resample_ms = 0;      // SphericalMap::Remap for every robot
   int faces = 0;               // faces drawn
   int faces_ground_filled = 0;  // of which the ground was filled in, not drawn
+  int faces_batched = 0;       // of which drawn by the batched renderer (CameraConfig::batched)
   int geoms_drawn = 0;         // geoms drawn, summed over faces
   int geoms_in_scene = 0;      // geoms in the mjvScene
   double total_ms() const { return scene_update_ms + render_ms + readback_ms + resample_ms; }
@@ -178,6 +188,12 @@ class SphericalRenderer {
   const std::string& context_description() const;
   // Whether faces are drawn into layers of a texture array (CameraConfig::layered).
   bool layered() const { return layered_; }
+  // Whether the batched renderer is available (CameraConfig::batched and an OpenGL 4.2
+  // context); when it was asked for and is not, batched_note() says why.
+  bool batched() const { return batch_ != nullptr; }
+  const std::string& batched_note() const { return batched_note_; }
+  // Why the last Render() drew with mjr_render although batched() (empty: it did not).
+  const std::string& batched_fallback() const { return batched_fallback_; }
 
  private:
   struct Robot {
@@ -242,6 +258,11 @@ class SphericalRenderer {
   std::vector<float> geom_far_;  // per model geom: its draw distance (far, or its sighting)
   std::vector<Bound> bounds_;
   std::vector<mjvGeom> face_geoms_;  // the geoms of the face being drawn
+  std::vector<int> face_index_;      // their indices in the whole scene's geoms
+  std::unique_ptr<BatchedFaces> batch_;
+  std::string batched_note_, batched_fallback_;
+  std::vector<int> batch_layers_;    // per face of the frame: its layer (layered faces)
+  std::vector<float> eyes_;          // every robot's eye this frame, xyz
   int atlas_width_ = 0;
   int atlas_height_ = 0;
   std::vector<uint8_t> atlas_;  // as read back: bottom row first, atlas_bpp_ bytes a pixel

@@ -48,6 +48,9 @@ struct WorldOptions {
   std::map<std::string, std::string> scene_set;
   std::string events_path;      // "" = no event log
   bool render = true;           // false: no camera (robots see a blank image); for tests
+  // false: the cameras draw every face with mjr_render (CameraConfig::batched), the
+  // benchmark's baseline for the batched renderer.
+  bool batched_faces = true;
   // "" = the scene's forager_perception; "rendered" or "geometric" overrides it (--perception).
   std::string perception;
 };

@@ -1,0 +1,120 @@
+// The spherical camera's own face renderer (CameraConfig::batched): draws the faces' geoms the
+// way MuJoCo 2.2.2's mjr_render draws them, but with one instanced draw per shape and face
+// instead of one call per geom, which is what a face costs on llvmpipe (about 10 us a geom in
+// mjr_render: its material, colour and matrix calls and the state validation they cause).
+//
+// What it reproduces of mjr_render (render_gl3.c, render_context.c), so that a face looks the
+// same to a pixel:
+//   - the built-in meshes of MuJoCo's render context at the camera's slices and stacks: box
+//     (numquads 1), closed cylinder (side of `stacks` rings, caps as fans of `stacks / 2`
+//     rings), sphere and ellipsoid (poles as fans), and a plane as one quad;
+//   - the fixed-function lighting of OpenGL's compatibility profile as MuJoCo sets it up: per
+//     vertex, the material's ambient and diffuse the geom's rgba (GL_COLOR_MATERIAL), emission
+//     rgba * emission, specular and shininess * 128 from the geom, normals renormalised, a
+//     local viewer, no two-sided lighting, global ambient 0.3 only without lights, the colour
+//     clamped per vertex and interpolated (smooth shading); directional lights only;
+//   - glFrustum's projection of the face camera (mjvGLCamera), gluLookAt's view, back faces
+//     culled, depth test LEQUAL (later geoms win ties, as in mjr_render's draw order within a
+//     shape), clear colour 0 0 0 0.
+// What it does not draw (Supported() says no, and the renderer uses mjr_render for that
+// frame): textures, meshes, height fields, capsules, decor (lines, arrows, labels),
+// transparency, spot and point lights, planes seen from behind or without a finite size.
+//
+// Internal to forager_plugin; needs the caller's OpenGL 4.2+ context current.
+#ifndef FORAGER_PLUGIN_SRC_BATCHED_FACES_H_
+#define FORAGER_PLUGIN_SRC_BATCHED_FACES_H_
+
+#include <mujoco/mujoco.h>
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace forager {
+
+class BatchedFaces {
+ public:
+  // Compiles the shaders and uploads the unit meshes; nullptr with *error naming the missing
+  // OpenGL entry point or the shader problem.
+  static std::unique_ptr<BatchedFaces> Create(int slices, int stacks, std::string* error);
+  ~BatchedFaces();
+  BatchedFaces(const BatchedFaces&) = delete;
+  BatchedFaces& operator=(const BatchedFaces&) = delete;
+
+  // Whether every geom and light of `scn` can be drawn by it, seen from each of the `neyes`
+  // eyes (xyz each); else false with *why naming the first geom or light that cannot.
+  static bool Supported(const mjvScene& scn, const float* eyes, int neyes, std::string* why);
+
+  // One frame: Begin(), then AddFace() for every face in order (`geoms`: indices into
+  // scn.geoms, in the order mjr_render would draw them), then Draw(), which draws face k after
+  // calling bind(k) to make its target current (framebuffer layer or viewport origin).
+  void Begin(const mjvScene& scn);
+  // `headlight_dir`: unit, towards the headlight (minus the face's forward axis); the
+  // viewport's size and its bottom left corner in the target.
+  void AddFace(const int* geoms, int count, const mjvGLCamera& camera,
+               const float* headlight_dir, int width, int height, int left, int bottom);
+  // `one_target`: all faces lie in the framebuffer bound now, which is cleared once, whole,
+  // and bind is not called (no flush between faces); otherwise each face's viewport is
+  // cleared after bind(k).
+  template <typename Bind>
+  bool Draw(bool one_target, Bind bind, std::string* error) {
+    if (!Prepare(one_target, error)) return false;
+    for (size_t k = 0; k < faces_.size(); ++k) {
+      if (!one_target) bind(static_cast<int>(k));
+      DrawFace(faces_[k], !one_target);
+    }
+    Finish();
+    return true;
+  }
+
+ private:
+  struct Gl;
+  enum Shape { kBox, kCylinder, kSphere, kPlane, kShapeCount, kUnsupported = kShapeCount };
+  struct Face {
+    float view_proj[16];  // column-major, glFrustum * gluLookAt
+    float eye[3];
+    float headlight[3];   // unit, towards the headlight
+    int width, height, left, bottom;
+    int first, count;     // its indices in the frame's index buffer
+  };
+
+  BatchedFaces() = default;
+  bool Prepare(bool clear_all, std::string* error);
+  void DrawFace(const Face& face, bool clear);
+  void Finish();
+  static Shape ShapeOf(int geom_type);
+  // The frame's vertices of scene geom i (world frame), made on its first use in a face.
+  int WorldVertices(int i);
+
+  std::unique_ptr<Gl> gl_;
+  // A vertex stage variant and its uniforms (-1: not in it).
+  struct Program {
+    unsigned id = 0;
+    int view_proj = -1, eye = -1, nlight = -1, light_dir = -1, light_ambient = -1,
+        light_diffuse = -1, light_specular = -1, global_ambient = -1, ambient = -1;
+  };
+  Program programs_[2];                // without, with specular terms
+  const Program* program_ = nullptr;   // this frame's
+  unsigned vao_ = 0, vbo_ = 0, ibo_ = 0;
+  // The unit meshes: 6 floats a vertex (position, normal); each shape's indices.
+  std::vector<float> mesh_vertices_;
+  std::vector<uint32_t> mesh_indices_[kShapeCount];
+  int mesh_first_vertex_[kShapeCount] = {}, mesh_vertex_count_[kShapeCount] = {};
+  // Per frame.
+  const mjvGeom* geoms_ = nullptr;  // the whole scene's, as at Begin()
+  std::vector<int> geom_base_;      // per scene geom: its first vertex in vertices_, or -1
+  std::vector<float> vertices_;     // kVertexFloats each: position, normal, rgba, material
+  std::vector<uint32_t> indices_;   // every face's, one after the other
+  std::vector<Face> faces_;
+  std::vector<uint8_t> outcodes_;   // scratch: per vertex of a geom, the frustum sides it is out of
+  int nlight_ = 0;
+  bool is_headlight_[8] = {};
+  float light_dir_[3 * 8] = {}, light_ambient_[3 * 8] = {}, light_diffuse_[3 * 8] = {},
+        light_specular_[3 * 8] = {};
+  float global_ambient_ = 0;
+};
+
+}  // namespace forager
+
+#endif  // FORAGER_PLUGIN_SRC_BATCHED_FACES_H_
