@@ -94,8 +94,8 @@ struct MeshBuilder {
   // A GL_QUADS quad in its vertex order (counter-clockwise seen from the front).
   void Quad(const float* v1, const float* n1, const float* v2, const float* n2, const float* v3,
             const float* n3, const float* v4, const float* n4) {
-    Triangle(v1, n1, v2, n2, v3, n3);
-    Triangle(v1, n1, v3, n3, v4, n4);
+    Triangle(v1, n1, v2, n2, v4, n4);
+    Triangle(v2, n2, v3, n3, v4, n4);
   }
 };
 
@@ -226,10 +226,17 @@ void Sphere(MeshBuilder* b, int slices, int stacks) {
   }
 }
 
-void Plane(MeshBuilder* b) {
+// A grid of quads in z = 0 facing +z, between consecutive lines of `x` and of `y`.
+void Grid(MeshBuilder* b, const std::vector<double>& x, const std::vector<double>& y) {
   const float n[3] = {0, 0, 1};
-  const float v[4][3] = {{-1, -1, 0}, {1, -1, 0}, {1, 1, 0}, {-1, 1, 0}};
-  b->Quad(v[0], n, v[1], n, v[2], n, v[3], n);
+  for (size_t i = 0; i + 1 < x.size(); ++i) {
+    for (size_t j = 0; j + 1 < y.size(); ++j) {
+      const float x0 = static_cast<float>(x[i]), x1 = static_cast<float>(x[i + 1]);
+      const float y0 = static_cast<float>(y[j]), y1 = static_cast<float>(y[j + 1]);
+      const float v[4][3] = {{x0, y0, 0}, {x1, y0, 0}, {x1, y1, 0}, {x0, y1, 0}};
+      b->Quad(v[0], n, v[1], n, v[2], n, v[3], n);
+    }
+  }
 }
 
 // Column-major 4x4 product a * b.
@@ -352,7 +359,46 @@ BatchedFaces::Shape BatchedFaces::ShapeOf(int geom_type) {
   }
 }
 
-std::unique_ptr<BatchedFaces> BatchedFaces::Create(int slices, int stacks, std::string* error) {
+std::vector<BatchedFaces::PlaneGrid> BatchedFaces::PlaneGridsOf(const mjModel* m) {
+  std::vector<PlaneGrid> grids;
+  for (int i = 0; i < m->ngeom; ++i) {
+    if (m->geom_type[i] != mjGEOM_PLANE) continue;
+    PlaneGrid grid;
+    std::vector<double>* lines[2] = {&grid.x, &grid.y};
+    for (int k = 0; k < 2; ++k) {
+      const double sz = m->geom_size[3 * i + k];
+      if (!(sz > 0)) {
+        grid = PlaneGrid{};  // an infinite side: not drawn here
+        break;
+      }
+      // Grid spacing at least sz / (mjMAXPLANEGRID - 2), an even number of cells, padding
+      // cells at both edges.
+      const double spacing = std::max(m->geom_size[3 * i + 2], sz / (mjMAXPLANEGRID - 2));
+      int cells = static_cast<int>(std::floor(sz / std::max(mjMINVAL, spacing)));
+      cells -= cells % 2;
+      const double pad = sz - cells * spacing;
+      cells += 2;
+      for (int x = 0; x < cells; ++x) {
+        double left, right;
+        if (x == 0) {
+          left = -sz;
+          right = left + pad;
+        } else {
+          left = -sz + pad + (x - 1) * spacing * 2;
+          right = left + (x == cells - 1 ? pad : spacing * 2);
+        }
+        if (x == 0) lines[k]->push_back(left);
+        lines[k]->push_back(std::max(left, right));
+      }
+    }
+    grids.push_back(grid);
+  }
+  return grids;
+}
+
+std::unique_ptr<BatchedFaces> BatchedFaces::Create(int slices, int stacks,
+                                                   const std::vector<PlaneGrid>& planes,
+                                                   std::string* error) {
   std::unique_ptr<BatchedFaces> b(new BatchedFaces());
   b->gl_ = std::make_unique<Gl>();
   Gl& gl = *b->gl_;
@@ -403,8 +449,10 @@ std::unique_ptr<BatchedFaces> BatchedFaces::Create(int slices, int stacks, std::
     p.ambient = uniform("ambient");
   }
 
-  // The unit meshes, each with its own vertices (indices from 0).
-  for (int s = 0; s < kShapeCount; ++s) {
+  // The meshes, each with its own vertices (indices from 0).
+  const int meshes = kShapeCount + static_cast<int>(planes.size());
+  b->mesh_indices_.resize(meshes);
+  for (int s = 0; s < meshes; ++s) {
     std::vector<float> vertices;
     MeshBuilder builder{&vertices, &b->mesh_indices_[s], {}};
     switch (s) {
@@ -417,12 +465,16 @@ std::unique_ptr<BatchedFaces> BatchedFaces::Create(int slices, int stacks, std::
       case kSphere:
         Sphere(&builder, slices, stacks);
         break;
-      case kPlane:
-        Plane(&builder);
+      case kPlane:  // a plane without a model grid: one quad, scaled by its size
+        Grid(&builder, {-1, 1}, {-1, 1});
+        break;
+      default:
+        Grid(&builder, planes[s - kShapeCount].x, planes[s - kShapeCount].y);
+        b->plane_finite_.push_back(!planes[s - kShapeCount].x.empty());
         break;
     }
-    b->mesh_first_vertex_[s] = static_cast<int>(b->mesh_vertices_.size() / 6);
-    b->mesh_vertex_count_[s] = static_cast<int>(vertices.size() / 6);
+    b->mesh_first_vertex_.push_back(static_cast<int>(b->mesh_vertices_.size() / 6));
+    b->mesh_vertex_count_.push_back(static_cast<int>(vertices.size() / 6));
     b->mesh_vertices_.insert(b->mesh_vertices_.end(), vertices.begin(), vertices.end());
   }
   gl.gen_vertex_arrays(1, &b->vao_);
@@ -460,8 +512,14 @@ BatchedFaces::~BatchedFaces() {
   }
 }
 
+int BatchedFaces::MeshOf(const mjvGeom& g) const {
+  const Shape shape = ShapeOf(g.type);
+  if (shape == kPlane && g.dataid >= 0) return kShapeCount + g.dataid;
+  return shape;
+}
+
 bool BatchedFaces::Supported(const mjvScene& scn, const float* eyes, int neyes,
-                             std::string* why) {
+                             std::string* why) const {
   std::ostringstream msg;
   const mjtByte* f = scn.flags;
   if (f[mjRND_SHADOW] || f[mjRND_WIREFRAME] || f[mjRND_REFLECTION] || f[mjRND_FOG] ||
@@ -491,7 +549,10 @@ bool BatchedFaces::Supported(const mjvScene& scn, const float* eyes, int neyes,
       problem = "is textured";
     } else if (g.rgba[3] < 0.995f) {
       problem = "is transparent";
-    } else if (g.type == mjGEOM_PLANE && !(g.size[0] > 0 && g.size[1] > 0)) {
+    } else if (g.type == mjGEOM_PLANE && g.dataid >= 0 &&
+               (g.dataid >= static_cast<int>(plane_finite_.size()) || !plane_finite_[g.dataid])) {
+      problem = "is an infinite plane (or one of another model)";
+    } else if (g.type == mjGEOM_PLANE && g.dataid < 0 && !(g.size[0] > 0 && g.size[1] > 0)) {
       problem = "is an infinite plane";
     }
     for (int e = 0; e < neyes && problem == nullptr && g.type == mjGEOM_PLANE; ++e) {
@@ -580,7 +641,8 @@ void BatchedFaces::AddFace(const int* geoms, int count, const mjvGLCamera& cam,
     // Only the triangles that face the eye and are not wholly outside one side of the
     // frustum: OpenGL would drop the others after shading, clipping and setting them up,
     // which is most of what a face costs llvmpipe.
-    const int nv = mesh_vertex_count_[shape];
+    const int mesh_id = MeshOf(geoms_[i]);
+    const int nv = mesh_vertex_count_[mesh_id];
     outcodes_.resize(nv);
     for (int v = 0; v < nv; ++v) {
       const float* p = vertices_.data() + kVertexFloats * (base + v);
@@ -591,7 +653,7 @@ void BatchedFaces::AddFace(const int* geoms, int count, const mjvGLCamera& cam,
       const float w = m[3] * p[0] + m[7] * p[1] + m[11] * p[2] + m[15];
       outcodes_[v] = (x < -w) | (x > w) << 1 | (y < -w) << 2 | (y > w) << 3 | (z < -w) << 4;
     }
-    const std::vector<uint32_t>& mesh = mesh_indices_[shape];
+    const std::vector<uint32_t>& mesh = mesh_indices_[mesh_id];
     for (size_t t = 0; t + 2 < mesh.size(); t += 3) {
       if (outcodes_[mesh[t]] & outcodes_[mesh[t + 1]] & outcodes_[mesh[t + 2]]) continue;
       const float* p0 = vertices_.data() + kVertexFloats * (base + mesh[t]);
@@ -618,9 +680,13 @@ int BatchedFaces::WorldVertices(int i) {
   geom_base_[i] = base;
   // As mjr_render's matrices: translate(pos) * rotate(mat) * scale(size), normals by the
   // inverse transpose, rotate(mat) * scale(1 / size).
-  const double scale[3] = {g.size[0], g.size[1], shape == kPlane ? 1.0 : g.size[2]};
-  const float* mesh = mesh_vertices_.data() + 6 * mesh_first_vertex_[shape];
-  for (int v = 0; v < mesh_vertex_count_[shape]; ++v, mesh += 6) {
+  const int mesh_id = MeshOf(g);
+  // A model plane's grid is in its own units (mjr_render calls its list unscaled).
+  const double scale[3] = {mesh_id >= kShapeCount ? 1.0 : g.size[0],
+                           mesh_id >= kShapeCount ? 1.0 : g.size[1],
+                           shape == kPlane ? 1.0 : g.size[2]};
+  const float* mesh = mesh_vertices_.data() + 6 * mesh_first_vertex_[mesh_id];
+  for (int v = 0; v < mesh_vertex_count_[mesh_id]; ++v, mesh += 6) {
     float out[kVertexFloats];
     for (int row = 0; row < 3; ++row) {
       double p = g.pos[row], n = 0;

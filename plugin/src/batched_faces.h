@@ -1,26 +1,30 @@
 // The spherical camera's own face renderer (CameraConfig::batched): draws the faces' geoms the
-// way MuJoCo 2.2.2's mjr_render draws them, but with one instanced draw per shape and face
-// instead of one call per geom, which is what a face costs on llvmpipe (about 10 us a geom in
-// mjr_render: its material, colour and matrix calls and the state validation they cause).
+// way MuJoCo 2.2.2's mjr_render draws them, but each face in one draw call of the frame's
+// transformed vertices, with only the triangles that face the eye and reach into the face's
+// frustum, and a vertex stage without the specular terms when no light has specular colour.
+// On llvmpipe a face's cost is its geometry (per triangle set up, per vertex lit) and its
+// pixels; mjr_render also lights, clips and sets up the back and out-of-view halves of every
+// geom before dropping them, one call and material a geom.
 //
 // What it reproduces of mjr_render (render_gl3.c, render_context.c), so that a face looks the
-// same to a pixel:
+// same to a pixel (BatchedFacesTest: the thesis scenes' images are identical):
 //   - the built-in meshes of MuJoCo's render context at the camera's slices and stacks: box
-//     (numquads 1), closed cylinder (side of `stacks` rings, caps as fans of `stacks / 2`
-//     rings), sphere and ellipsoid (poles as fans), and a plane as one quad;
+//     (numquads 1), closed cylinder (caps as fans of `stacks / 2` rings; the side as one ring
+//     of quads, the same surface and shading as MuJoCo's `stacks` rings), sphere and ellipsoid
+//     (poles as fans), and a plane as one quad;
 //   - the fixed-function lighting of OpenGL's compatibility profile as MuJoCo sets it up: per
 //     vertex, the material's ambient and diffuse the geom's rgba (GL_COLOR_MATERIAL), emission
 //     rgba * emission, specular and shininess * 128 from the geom, normals renormalised, a
 //     local viewer, no two-sided lighting, global ambient 0.3 only without lights, the colour
 //     clamped per vertex and interpolated (smooth shading); directional lights only;
 //   - glFrustum's projection of the face camera (mjvGLCamera), gluLookAt's view, back faces
-//     culled, depth test LEQUAL (later geoms win ties, as in mjr_render's draw order within a
-//     shape), clear colour 0 0 0 0.
+//     culled, depth test LEQUAL with the geoms in mjr_render's order (the later wins a tie),
+//     clear colour 0 0 0 0.
 // What it does not draw (Supported() says no, and the renderer uses mjr_render for that
 // frame): textures, meshes, height fields, capsules, decor (lines, arrows, labels),
 // transparency, spot and point lights, planes seen from behind or without a finite size.
 //
-// Internal to forager_plugin; needs the caller's OpenGL 4.2+ context current.
+// Internal to forager_plugin; needs the caller's OpenGL 3.3+ context current.
 #ifndef FORAGER_PLUGIN_SRC_BATCHED_FACES_H_
 #define FORAGER_PLUGIN_SRC_BATCHED_FACES_H_
 
@@ -35,20 +39,32 @@ namespace forager {
 
 class BatchedFaces {
  public:
-  // Compiles the shaders and uploads the unit meshes; nullptr with *error naming the missing
-  // OpenGL entry point or the shader problem.
-  static std::unique_ptr<BatchedFaces> Create(int slices, int stacks, std::string* error);
+  // The quads mjr_render draws a model's plane geom with (render_context.c, makePlane: a grid
+  // padded at the edges, in the plane's frame, not scaled): the grid lines along x and along y;
+  // empty for a plane with an infinite side. One per plane geom of `m`, in geom order (the
+  // plane's mjvGeom::dataid), from `m`'s sizes and vis.map.
+  struct PlaneGrid {
+    std::vector<double> x, y;
+  };
+  static std::vector<PlaneGrid> PlaneGridsOf(const mjModel* m);
+
+  // Compiles the shaders and builds the meshes (the built-in shapes at `slices` and `stacks`,
+  // the model's planes as `planes`); nullptr with *error naming the missing OpenGL entry point
+  // or the shader problem.
+  static std::unique_ptr<BatchedFaces> Create(int slices, int stacks,
+                                              const std::vector<PlaneGrid>& planes,
+                                              std::string* error);
   ~BatchedFaces();
   BatchedFaces(const BatchedFaces&) = delete;
   BatchedFaces& operator=(const BatchedFaces&) = delete;
 
   // Whether every geom and light of `scn` can be drawn by it, seen from each of the `neyes`
   // eyes (xyz each); else false with *why naming the first geom or light that cannot.
-  static bool Supported(const mjvScene& scn, const float* eyes, int neyes, std::string* why);
+  bool Supported(const mjvScene& scn, const float* eyes, int neyes, std::string* why) const;
 
   // One frame: Begin(), then AddFace() for every face in order (`geoms`: indices into
   // scn.geoms, in the order mjr_render would draw them), then Draw(), which draws face k after
-  // calling bind(k) to make its target current (framebuffer layer or viewport origin).
+  // calling bind(k) to make its target current (its framebuffer layer).
   void Begin(const mjvScene& scn);
   // `headlight_dir`: unit, towards the headlight (minus the face's forward axis); the
   // viewport's size and its bottom left corner in the target.
@@ -99,8 +115,12 @@ class BatchedFaces {
   unsigned vao_ = 0, vbo_ = 0, ibo_ = 0;
   // The unit meshes: 6 floats a vertex (position, normal); each shape's indices.
   std::vector<float> mesh_vertices_;
-  std::vector<uint32_t> mesh_indices_[kShapeCount];
-  int mesh_first_vertex_[kShapeCount] = {}, mesh_vertex_count_[kShapeCount] = {};
+  // Mesh k: the built-in shape k < kShapeCount (unit size, scaled by the geom's size), then
+  // plane p's grid as mesh kShapeCount + p (in the plane's units).
+  std::vector<std::vector<uint32_t>> mesh_indices_;
+  std::vector<int> mesh_first_vertex_, mesh_vertex_count_;
+  std::vector<bool> plane_finite_;   // per plane id: its grid exists
+  int MeshOf(const mjvGeom& g) const;
   // Per frame.
   const mjvGeom* geoms_ = nullptr;  // the whole scene's, as at Begin()
   std::vector<int> geom_base_;      // per scene geom: its first vertex in vertices_, or -1

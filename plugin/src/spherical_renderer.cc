@@ -304,7 +304,7 @@ std::unique_ptr<SphericalRenderer> SphericalRenderer::Create(
   if (config.batched && config.fast) {
     // The batched renderer's meshes are MuJoCo's at the render context's tessellation.
     r->batch_ = BatchedFaces::Create(copy->vis.quality.numslices, copy->vis.quality.numstacks,
-                                     &r->batched_note_);
+                                     BatchedFaces::PlaneGridsOf(copy), &r->batched_note_);
     if (!r->batch_) r->batched_note_ = "batched faces unavailable: " + r->batched_note_;
   } else if (config.batched) {
     r->batched_note_ = "batched faces need the camera's fast mode";
@@ -703,7 +703,7 @@ bool SphericalRenderer::Render(const mjModel* m, mjData* d, std::string* error) 
         eyes_[3 * k + i] = static_cast<float>(d->site_xpos[3 * robots_[k].eye_site + i]);
       }
     }
-    batched = BatchedFaces::Supported(scn_, eyes_.data(), num_robots(), &batched_fallback_);
+    batched = batch_->Supported(scn_, eyes_.data(), num_robots(), &batched_fallback_);
     if (batched) {
       batch_->Begin(scn_);
       batch_layers_.clear();
@@ -782,8 +782,8 @@ bool SphericalRenderer::Render(const mjModel* m, mjData* d, std::string* error) 
   scn_.geoms = all_geoms;
   scn_.ngeom = all_ngeom;
   if (batched) {
-    // Every face's draws at once: one upload of the instances, then per face its target, a
-    // clear and one draw per shape.
+    // Every face's draws at once: one upload of the frame's vertices and every face's
+    // triangles, then per face its target, a clear and one draw.
     const bool drawn = batch_->Draw(
         !layered_,
         [&](int face) {

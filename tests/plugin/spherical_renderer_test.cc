@@ -810,5 +810,75 @@ TEST_P(BatchedFacesTest, GiveMuJoCosImagesAndPercepts) {
 INSTANTIATE_TEST_SUITE_P(ThesisScenes, BatchedFacesTest,
                          ::testing::Values("thesis_hsi.xml", "thesis_si.xml"));
 
+// The batched renderer's whole lighting model (a directional light with specular colour beside
+// the headlight, MuJoCo's default materials' specular 0.5 and shininess 0.5) and every shape it
+// draws (box, cylinder, sphere, ellipsoid, a ground plane) against mjr_render, the target
+// moved round the robot: the same images but for a level of rounding in the highlights here
+// and there (pow on another path than Mesa's fixed function).
+TEST_F(SphericalRendererTest, BatchedFacesLightEveryShapeAsMjrRender) {
+  const std::string extra = R"(
+    <light name="sun" directional="true" pos="0 0 3" dir="0.3 0.2 -1" diffuse="0.6 0.6 0.6"
+           specular="0.5 0.5 0.5" ambient="0.1 0.1 0.1"/>
+    <geom name="floor" type="plane" size="3 3 0.1" rgba="0.5 0.5 0.5 1"/>
+    <geom name="post" type="cylinder" size="0.05 0.2" pos="-1 0.5 0.2" rgba="0 1 1 1"/>
+    <geom name="ball" type="sphere" size="0.08" pos="0.6 -0.9 0.15" rgba="1 1 0 1"/>
+    <geom name="egg" type="ellipsoid" size="0.05 0.12 0.07" pos="-0.4 -0.8 0.1"
+          euler="0.3 0.2 0.5" rgba="1 0.5 0 1"/>
+    <geom name="crate" type="box" size="0.1 0.06 0.08" pos="0.9 0.7 0.08" euler="0 0 0.6"
+          rgba="0.6 0.2 0.8 1"/>)";
+  CameraConfig batched;
+  ASSERT_NO_FATAL_FAILURE(Make(Scene(10, 0.05, extra), batched));
+  ASSERT_TRUE(renderer_->batched()) << renderer_->batched_note();
+  CameraConfig mujoco;
+  mujoco.batched = false;
+  std::string error;
+  auto other = SphericalRenderer::Create(m_.get(), {"bot_0"}, mujoco, &error);
+  ASSERT_TRUE(other) << error;
+  int differ = 0, beyond_two = 0, max_level = 0, lit = 0;
+  for (double az : {40.0, 120.0, -100.0, 175.0, -20.0}) {
+    ASSERT_NO_FATAL_FAILURE(PlaceAndRender(10, az, -5));
+    EXPECT_EQ(renderer_->last_timing().faces_batched, renderer_->last_timing().faces)
+        << renderer_->batched_fallback();
+    ASSERT_TRUE(other->Render(m_.get(), d_.get(), &error)) << error;
+    EXPECT_EQ(other->last_timing().faces_batched, 0);
+    const uint8_t* a = renderer_->Image(0);
+    const uint8_t* b = other->Image(0);
+    for (int k = 0; k < 512 * 256 * 3; ++k) {
+      const int level = std::abs(a[k] - b[k]);
+      differ += level > 0;
+      beyond_two += level > 2;
+      max_level = std::max(max_level, level);
+      lit += b[k] > 0;
+    }
+  }
+  std::printf("%d channel values differ, %d by more than 2 levels, at most %d\n", differ,
+              beyond_two, max_level);
+  EXPECT_GT(lit, 5 * 512 * 256) << "the scene must be lit";
+  EXPECT_EQ(beyond_two, 0);
+  EXPECT_LE(max_level, 2);
+  EXPECT_LT(differ, 5 * 512 * 256 * 3 / 5000) << "at most 0.02 % of channel values differ";
+}
+
+// A frame with something the batched renderer does not draw (here a capsule; the Bupimo scenes'
+// AprilTag textures likewise) is drawn by mjr_render, whose images it then is exactly; the
+// renderer says why.
+TEST_F(SphericalRendererTest, AFrameTheBatchedRendererCannotDrawIsDrawnByMjrRender) {
+  const std::string extra = R"(
+    <geom name="pill" type="capsule" size="0.04 0.1" pos="-1 0.5 0.2" rgba="0 1 1 1"/>)";
+  ASSERT_NO_FATAL_FAILURE(Make(Scene(10, 0.05, extra), CameraConfig{}));
+  ASSERT_TRUE(renderer_->batched());
+  CameraConfig mujoco;
+  mujoco.batched = false;
+  std::string error;
+  auto other = SphericalRenderer::Create(m_.get(), {"bot_0"}, mujoco, &error);
+  ASSERT_TRUE(other) << error;
+  ASSERT_NO_FATAL_FAILURE(PlaceAndRender(10, 40, -5));
+  ASSERT_TRUE(other->Render(m_.get(), d_.get(), &error)) << error;
+  EXPECT_EQ(renderer_->last_timing().faces_batched, 0);
+  EXPECT_NE(renderer_->batched_fallback().find("type 3"), std::string::npos)
+      << renderer_->batched_fallback();
+  EXPECT_TRUE(std::equal(renderer_->Image(0), renderer_->Image(0) + 512 * 256 * 3, other->Image(0)));
+}
+
 }  // namespace
 }  // namespace forager

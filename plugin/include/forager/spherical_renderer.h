@@ -85,13 +85,13 @@ struct CameraConfig {
   // fast tile clear (callgrind: a quarter of the instructions of a 128 x 104 face's clear).
   // Falls back to the single framebuffer when the context lacks texture arrays.
   bool layered = true;
-  // Each face's geoms are drawn by the renderer's own shader (plugin/src/batched_faces.h), one
-  // instanced draw per shape (box, cylinder, sphere, plane), instead of one mjr_render call a
-  // geom: the same meshes, lighting and projection as MuJoCo's, so the same image to a pixel
-  // (tests: BatchedFacesTest), at a fraction of the cost on llvmpipe, where a face's cost is its
-  // draws. Fast mode only. A frame with anything it does not draw (a texture, a mesh, a
-  // transparent geom, a spot light: BatchedFaces::Supported) is drawn by mjr_render instead;
-  // RenderTiming::faces_batched says which.
+  // Each face's geoms are drawn by the renderer's own shader (plugin/src/batched_faces.h) in
+  // one draw of only the triangles that face the eye and reach into the face, instead of one
+  // mjr_render call a geom: the same meshes, lighting and projection as MuJoCo's, so the same
+  // image (tests: BatchedFacesTest), 1.3 to 1.4x faster face renders on llvmpipe. Fast mode
+  // only. A frame with anything it does not draw (a texture, a mesh, a transparent geom, a spot
+  // light: BatchedFaces::Supported) is drawn by mjr_render instead; RenderTiming::faces_batched
+  // and batched_fallback() say so.
   bool batched = true;
   // false (benchmarks only): every face is rendered with no geom in it, so that a render
   // measures the fixed cost of one pass (clear, camera, lights, flush) without any draw.
@@ -188,7 +188,7 @@ class SphericalRenderer {
   const std::string& context_description() const;
   // Whether faces are drawn into layers of a texture array (CameraConfig::layered).
   bool layered() const { return layered_; }
-  // Whether the batched renderer is available (CameraConfig::batched and an OpenGL 4.2
+  // Whether the batched renderer is available (CameraConfig::batched and an OpenGL 3.3
   // context); when it was asked for and is not, batched_note() says why.
   bool batched() const { return batch_ != nullptr; }
   const std::string& batched_note() const { return batched_note_; }
