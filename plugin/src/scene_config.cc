@@ -96,6 +96,7 @@ CameraConfig SceneCameraConfig(const SceneConfig& c) {
   cam.mesh_slices = c.camera_mesh_slices;
   cam.mesh_stacks = c.camera_mesh_stacks;
   cam.sighting = c.camera_sighting;
+  cam.batched = c.camera_batched;
   if (c.camera_doughnut) {
     cam.projection = Projection::kDoughnut;
     cam.doughnut = c.doughnut;
@@ -109,7 +110,8 @@ const std::vector<std::string>& KnownSceneKeys() {
                                   "forager_camera_far",      "forager_profile",
                                   "forager_params",          "forager_operator",
                                   "forager_camera_doughnut", "forager_camera_tessellation",
-                                  "forager_camera_sighting", "forager_perception"};
+                                  "forager_camera_sighting", "forager_perception",
+                                  "forager_camera_renderer"};
     int n = 0;
     const char* const* rules = RuleKeys(&n);
     k.insert(k.end(), rules, rules + n);
@@ -121,7 +123,7 @@ const std::vector<std::string>& KnownSceneKeys() {
 bool IsTextSceneKey(const std::string& key) {
   return key == "forager_profile" || key == "forager_params" || key == "forager_operator" ||
          key == "forager_camera_sighting" || key == "forager_perception" ||
-         key.rfind(kPriorityPrefix, 0) == 0;
+         key == "forager_camera_renderer" || key.rfind(kPriorityPrefix, 0) == 0;
 }
 
 namespace {
@@ -308,6 +310,11 @@ bool ReadSceneConfig(const mjModel* m, const std::string& scene_path, SceneConfi
       params_rel = value;
     } else if (key == "forager_operator") {
       c.operator_spec = value;
+    } else if (key == "forager_camera_renderer") {
+      if (value != "batched" && value != "mujoco") {
+        return fail(key + ": expected 'batched' or 'mujoco', found '" + value + "'");
+      }
+      c.camera_batched = value == "batched";
     } else if (key == "forager_perception") {
       if (value != "rendered" && value != "geometric") {
         return fail(key + ": expected 'rendered' or 'geometric', found '" + value + "'");

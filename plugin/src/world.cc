@@ -303,7 +303,7 @@ std::unique_ptr<World> World::CreateUnchecked(mjModel* m, mjData* d, const World
     std::vector<std::string> names;
     for (const auto& r : c.robots) names.push_back(r.name);
     CameraConfig cam = SceneCameraConfig(c);
-    cam.batched = options.batched_faces;
+    cam.batched = cam.batched && options.batched_faces;
     w->renderer_ = SphericalRenderer::Create(m, names, cam, error);
     if (!w->renderer_) {
       *error = options.scene_path + ": camera: " + *error;

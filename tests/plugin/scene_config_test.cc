@@ -88,6 +88,23 @@ TEST(SceneConfigTest, TessellationPastIntIsRefused) {
             "stacks 2 to 1000)");
 }
 
+// `forager_camera_renderer`: who draws the cameras' faces, into CameraConfig::batched.
+TEST(SceneConfigTest, TheCameraRendererIsReadAndABadOneNamed) {
+  std::string error;
+  ModelPtr m = LoadModelFromString(Scene(kOneOfEach), "scene_config_test", &error);
+  ASSERT_TRUE(m) << error;
+  SceneConfig c;
+  ASSERT_TRUE(ReadSceneConfig(m.get(), "scene.xml", &c, &error)) << error;
+  EXPECT_TRUE(SceneCameraConfig(c).batched) << "the default";
+  ASSERT_TRUE(ReadSceneConfig(m.get(), "scene.xml", &c, &error,
+                              {{"forager_camera_renderer", "mujoco"}}))
+      << error;
+  EXPECT_FALSE(SceneCameraConfig(c).batched);
+  EXPECT_EQ(Read(std::string(kOneOfEach) +
+                 R"(<text name="forager_camera_renderer" data="vulkan"/>)"),
+            "scene.xml: forager_camera_renderer: expected 'batched' or 'mujoco', found 'vulkan'");
+}
+
 // `forager_camera_sighting`: NAME RANGE pairs; a name must match a geom, a range be > 0.
 TEST(SceneConfigTest, SightingRangesAreReadAndBadOnesNamed) {
   std::string error;

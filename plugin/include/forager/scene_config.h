@@ -61,6 +61,8 @@ struct SceneConfig {
   std::vector<SightingRange> camera_sighting;
   int camera_mesh_slices = 8;  // `forager_camera_tessellation`: see CameraConfig
   int camera_mesh_stacks = 2;
+  // `forager_camera_renderer`: "batched" (true) or "mujoco" (CameraConfig::batched).
+  bool camera_batched = true;
   // `forager_camera_doughnut` (cx cy inner_radius outer_radius elev_inner elev_outer): when
   // present the image is the Bupimo's doughnut instead of equirectangular (pixels in the
   // controller's convention, degrees); hfov and vfov of `forager_camera` are then unused.
