@@ -8,8 +8,8 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
-#include <map>
 #include <cstring>
+#include <map>
 #include <sstream>
 
 namespace forager {
