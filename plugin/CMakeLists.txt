@@ -11,6 +11,7 @@ add_library(forager_plugin SHARED
   src/scene_config.cc
   src/world.cc
   src/geometric_sensor.cc
+  src/perception_agreement.cc
   src/operator.cc
   src/plugin_abi.cc
   src/run_record.cc

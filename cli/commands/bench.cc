@@ -41,6 +41,7 @@
 #include "forager/mujoco_util.h"
 #include "forager/operator.h"
 #include "forager/params.h"
+#include "forager/perception_agreement.h"
 #include "forager/scene_config.h"
 #include "forager/spherical_renderer.h"
 #include "forager/vision.h"
@@ -83,6 +84,11 @@ struct BenchArgs {
   // --perception (loop mode): "geometric" measures the loop with geometric perception and,
   // unless --no-baseline, the rendered loop on the same scene in the same run.
   std::string perception;
+  // --every (agreement mode): simulated seconds between the states compared; --windows: how
+  // many equal spans of the run the figures are also given for.
+  double every = 5;
+  int windows = 4;
+  std::string approach;  // loop and agreement modes: "si" or "hsi" ("": the scene's)
 };
 
 // A scene ready to bench: the model (possibly with extra robots), its settings, the names of
@@ -517,6 +523,7 @@ LoopResult MeasureLoop(const BenchArgs& a, BenchScene& b, int deposited,
   o.seed = 1;
   o.events_path = "/dev/null";
   o.perception = perception;
+  o.approach = a.approach;
   o.batched_faces = batched;
   auto world = World::Create(m.get(), d.get(), o, &error);
   if (!world) throw BadInput(error);
@@ -662,10 +669,96 @@ int BenchLoop(const BenchArgs& a, BenchScene& b) {
   return kExitOk;
 }
 
+// Geometric perception against the rendered camera along a run (forager/
+// perception_agreement.h): the scene runs with the rendered camera and its operator for
+// --seconds; every --every seconds every robot's view is rendered and perceived, and sensed
+// geometrically, on the same state. Figures for the whole run, per colour, and per span of it.
+int BenchAgreement(const BenchArgs& a, BenchScene& b) {
+  if (!(a.every > 0) || a.windows < 1) {
+    throw BadInput("--every must be > 0 seconds and --windows >= 1");
+  }
+  std::string error;
+  ModelPtr m(mj_copyModel(nullptr, b.m.get()));
+  DataPtr d(mj_makeData(m.get()));
+  WorldOptions o;
+  o.scene_path = a.scene;
+  o.seed = 1;
+  o.events_path = "/dev/null";
+  o.perception = "rendered";
+  o.approach = a.approach;
+  auto world = World::Create(m.get(), d.get(), o, &error);
+  if (!world) throw BadInput(error);
+  auto op = MakeOperator(world->config().beacons.empty() ? "none" : "scripted", *world, &error);
+  world->SetOperator(std::move(op));
+  auto probe = AgreementProbe::Create(m.get(), world->config(), &error);
+  if (!probe) throw BadInput(a.scene + ": " + error);
+  std::vector<PerceptionAgreement> spans(a.windows);
+  PerceptionAgreement whole;
+  double next = a.every;
+  while (world->time() < a.seconds && !world->Done()) {
+    if (!world->Step(&error)) throw std::runtime_error(error);
+    if (world->time() + 1e-9 < next) continue;
+    next += a.every;
+    PerceptionAgreement one;
+    if (!probe->Measure(m.get(), d.get(), &one, &error)) throw std::runtime_error(error);
+    const int span = std::min(a.windows - 1, static_cast<int>(world->time() / a.seconds * a.windows));
+    for (PerceptionAgreement* sum : {&whole, &spans[span]}) {
+      sum->poses += one.poses;
+      sum->regions_agree += one.regions_agree;
+      sum->gripper_agree += one.gripper_agree;
+      for (const auto& [colour, c] : one.by_colour) {
+        for (PerceptionAgreement::Count* t : {&sum->all, &sum->by_colour[colour]}) {
+          t->rendered += c.rendered;
+          t->rendered_matched += c.rendered_matched;
+          t->geometric += c.geometric;
+          t->geometric_matched += c.geometric_matched;
+          t->matched_distance += c.matched_distance;
+          t->unmatched_distance += c.unmatched_distance;
+        }
+      }
+      if (sum == &whole && whole.misses.size() < 3000) whole.misses += one.misses;
+    }
+  }
+  std::printf("%s: geometric perception against the rendered camera, %zu robots, states every "
+              "%.1f s of %.0f s (%d deposited by then)\n",
+              a.scene.c_str(), world->config().robots.size(), a.every, world->time(),
+              world->deposited());
+  std::printf("  %s\n\n", whole.Summary().c_str());
+  const auto pct = [](int part, int all) { return 100 * PerceptionAgreement::Rate(part, all); };
+  std::printf("  %-8s %9s %9s %9s %9s %14s %14s\n", "colour", "rendered", "partner", "geometric",
+              "partner", "dist matched", "dist unmatched");
+  for (const auto& [colour, c] : whole.by_colour) {
+    if (c.rendered == 0 && c.geometric == 0) continue;
+    const int unmatched = c.rendered - c.rendered_matched;
+    std::printf("  %-8s %9d %8.1f%% %9d %8.1f%% %14.2f %14s\n", colour.c_str(), c.rendered,
+                pct(c.rendered_matched, c.rendered), c.geometric,
+                pct(c.geometric_matched, c.geometric),
+                c.matched_distance / std::max(1, c.rendered_matched),
+                unmatched ? std::to_string(c.unmatched_distance / unmatched).substr(0, 5).c_str()
+                          : "-");
+  }
+  std::printf("\n  %-13s %6s %9s %9s %9s %9s\n", "span, s", "poses", "rendered", "geometric",
+              "regions", "gripper");
+  for (int k = 0; k < a.windows; ++k) {
+    const PerceptionAgreement& w = spans[k];
+    char span[32];
+    std::snprintf(span, sizeof(span), "%.0f-%.0f", a.seconds * k / a.windows,
+                  a.seconds * (k + 1) / a.windows);
+    std::printf("  %-13s %6d %8.1f%% %8.1f%% %8.1f%% %8.1f%%\n", span, w.poses,
+                pct(w.all.rendered_matched, w.all.rendered),
+                pct(w.all.geometric_matched, w.all.geometric), pct(w.regions_agree, w.poses),
+                pct(w.gripper_agree, w.poses));
+  }
+  std::printf("\n  (partner: a blob of the same colour within 2 columns and 2 rows in the other "
+              "path; dist: the vision's distance estimate, profile units)\n");
+  return kExitOk;
+}
+
 using Mode = std::function<int(const BenchArgs&, BenchScene&)>;
 const std::map<std::string, Mode>& Modes() {
   static const std::map<std::string, Mode> modes = {
-      {"camera", BenchCamera}, {"markers", BenchMarkers}, {"loop", BenchLoop}};
+      {"camera", BenchCamera}, {"markers", BenchMarkers}, {"loop", BenchLoop},
+      {"agreement", BenchAgreement}};
   return modes;
 }
 
@@ -679,7 +772,9 @@ int Bench(const BenchArgs& a) {
   }
   if (!(a.seconds > 0)) throw BadInput("--seconds must be > 0");
   if (!a.perception.empty() && a.mode != "loop") {
-    throw BadInput("--perception: for --mode loop only (the other modes measure the camera)");
+    throw BadInput(
+        "--perception: for --mode loop only (camera and markers measure the camera; agreement "
+        "compares both perceptions itself)");
   }
   for (int n : a.robot_counts) {
     if (n <= 0) throw BadInput("--robots: counts must be positive, got " + std::to_string(n));
@@ -727,7 +822,8 @@ Registrar reg("bench", "Measure the cost of a control tick (spherical cameras, .
               [](CLI::App& sub) -> Action {
                 auto a = std::make_shared<BenchArgs>();
                 sub.add_option("scene", a->scene, "MJCF scene file")->capture_default_str();
-                sub.add_option("--mode", a->mode, "what to measure: camera, markers, loop")
+                sub.add_option("--mode", a->mode,
+                               "what to measure: camera, markers, loop, agreement")
                     ->capture_default_str();
                 sub.add_option("--robots", a->robot_counts,
                                "camera robots to render (more than the scene has: copies "
@@ -753,10 +849,23 @@ Registrar reg("bench", "Measure the cost of a control tick (spherical cameras, .
                                "several, e.g. 0,10,30: each in turn and a table of physics "
                                "against the pile")
                     ->delimiter(',');
+                sub.add_option("--every", a->every,
+                               "agreement mode: simulated seconds between the states compared")
+                    ->check(FiniteNumber())
+                    ->check(CLI::PositiveNumber)
+                    ->capture_default_str();
+                sub.add_option("--windows", a->windows,
+                               "agreement mode: equal spans of the run to give figures for")
+                    ->check(CLI::PositiveNumber)
+                    ->capture_default_str();
+                sub.add_option("--approach", a->approach,
+                               "loop and agreement modes: si (Algorithm 5.3) or hsi (5.4); "
+                               "default: hsi if the scene has beacons")
+                    ->check(CLI::IsMember({"si", "hsi"}));
                 AddPerceptionOption(sub, &a->perception);
                 sub.add_option("--without", a->without,
                                "optimisations to turn off: cull, crop, fast, keep_freed_memory, "
-                               "single_thread_raster, ground_as_background, layered")
+                               "single_thread_raster, ground_as_background, layered, batched")
                     ->delimiter(',');
                 return [a]() {
                   a->scene = FindScene(a->scene);  // an installed scene from any folder

@@ -107,5 +107,41 @@ TEST(BenchToolTest, BadModeAndValuesAreBadInput) {
   EXPECT_NE(r.err.find("--deposited 30: the run ends at 30 deposits"), std::string::npos) << r.err;
 }
 
+// --mode loop measures the loop with faces drawn by mjr_render first, in the same run, and
+// prints the ratio.
+TEST(BenchToolTest, TheLoopIsMeasuredAgainstMjrRenderInTheSameRun) {
+  auto r = Forager({"bench", "models/thesis_hsi.xml", "--mode", "loop", "--seconds", "0.5",
+                    "--warmup", "0.1"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const size_t base = r.out.find("baseline, faces drawn by mjr_render");
+  const size_t batched = r.out.find("faces drawn by the batched renderer");
+  ASSERT_NE(base, std::string::npos) << r.out;
+  ASSERT_NE(batched, std::string::npos) << r.out;
+  EXPECT_LT(base, batched);
+  EXPECT_NE(r.out.find("batched against mjr_render, same scene and run: renders"),
+            std::string::npos)
+      << r.out;
+}
+
+// --mode agreement: geometric perception against the rendered camera along a run, with its
+// figures per colour and per span; both perceptions are its own, so --perception is refused.
+TEST(BenchToolTest, AgreementModeComparesBothPerceptionsAlongARun) {
+  auto r = Forager({"bench", "models/thesis_hsi.xml", "--mode", "agreement", "--seconds", "6",
+                    "--every", "2", "--windows", "2"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  // 3 states of 6 robots.
+  EXPECT_NE(r.out.find("18 poses: rendered detections with a geometric partner"),
+            std::string::npos)
+      << r.out;
+  for (const char* want : {"colour", "nest", "0-3", "3-6", "regions", "gripper"}) {
+    EXPECT_NE(r.out.find(want), std::string::npos) << want << "\n" << r.out;
+  }
+  r = Forager({"bench", "models/thesis_hsi.xml", "--mode", "agreement", "--perception",
+               "geometric"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("agreement compares both perceptions itself"), std::string::npos)
+      << r.err;
+}
+
 }  // namespace
 }  // namespace forager

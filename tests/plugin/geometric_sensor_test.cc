@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "forager/params.h"
+#include "forager/perception_agreement.h"
 #include "forager/scene_config.h"
 #include "forager/spherical_renderer.h"
 #include "../common/process.h"
@@ -37,99 +38,11 @@ ControllerParams SceneParams(const SceneConfig& c) {
   return p;
 }
 
-// Agreement figures over many poses.
-struct Agreement {
-  int poses = 0;
-  int rendered_blobs = 0;     // detections of the rendered path
-  int rendered_matched = 0;   // ... with a geometric partner of the same colour within 2 px
-  int geometric_blobs = 0;
-  int geometric_matched = 0;  // ... the other way round
-  int regions_agree = 0;      // poses whose three obstacle flags agree
-  int gripper_agree = 0;      // poses whose gripper flag agrees
-  std::map<std::string, std::pair<int, int>> by_colour;  // colour: rendered, matched
-  std::string misses;         // the first few unmatched detections, for the message
-
-  double Rate(int part, int whole) const { return whole == 0 ? 1.0 : double(part) / whole; }
-  std::string Summary() const {
-    char s[512];
-    std::snprintf(s, sizeof(s),
-                  "%d poses: rendered detections with a geometric partner %d/%d (%.1f %%), "
-                  "geometric with a rendered partner %d/%d (%.1f %%), obstacle regions agree "
-                  "%d/%d (%.1f %%), gripper agrees %d/%d (%.1f %%)",
-                  poses, rendered_matched, rendered_blobs,
-                  100 * Rate(rendered_matched, rendered_blobs), geometric_matched,
-                  geometric_blobs, 100 * Rate(geometric_matched, geometric_blobs), regions_agree,
-                  poses, 100 * Rate(regions_agree, poses), gripper_agree, poses,
-                  100 * Rate(gripper_agree, poses));
-    std::string out = s;
-    for (const auto& [colour, n] : by_colour) {
-      out += "; " + colour + " " + std::to_string(n.second) + "/" + std::to_string(n.first);
-    }
-    return out;
-  }
-};
-
-// Whether `b` has a partner in `others` within 2 columns (round the seam) and 2 rows.
-bool HasPartner(const Blob& b, const std::vector<Blob>& others, int width) {
-  for (const Blob& o : others) {
-    double dx = std::abs(o.x - b.x);
-    dx = std::min(dx, width - dx);
-    if (dx <= 2.0 && std::abs(o.y - b.y) <= 2.0) return true;
-  }
-  return false;
-}
-
-void Compare(const Percept& rendered, const Percept& geometric, int width, const std::string& who,
-             Agreement* a) {
-  ++a->poses;
-  for (const auto& [colour, blobs] : rendered.blobs) {
-    auto it = geometric.blobs.find(colour);
-    const std::vector<Blob> none;
-    const std::vector<Blob>& other = it == geometric.blobs.end() ? none : it->second;
-    for (const Blob& b : blobs) {
-      ++a->rendered_blobs;
-      ++a->by_colour[colour].first;
-      if (HasPartner(b, other, width)) {
-        ++a->rendered_matched;
-        ++a->by_colour[colour].second;
-      } else if (a->misses.size() < 1500) {
-        char s[160];
-        std::snprintf(s, sizeof(s), "\n  %s: rendered %s at (%.1f, %.1f) area %.1f unmatched", who.c_str(),
-                      colour.c_str(), b.x, b.y, b.area);
-        a->misses += s;
-        for (const Blob& o : other) {
-          std::snprintf(s, sizeof(s), " [geometric (%.1f, %.1f) area %.1f]", o.x, o.y, o.area);
-          a->misses += s;
-        }
-      }
-    }
-  }
-  for (const auto& [colour, blobs] : geometric.blobs) {
-    auto it = rendered.blobs.find(colour);
-    const std::vector<Blob> none;
-    const std::vector<Blob>& other = it == rendered.blobs.end() ? none : it->second;
-    for (const Blob& b : blobs) {
-      ++a->geometric_blobs;
-      if (HasPartner(b, other, width)) {
-        ++a->geometric_matched;
-      } else if (a->misses.size() < 3000) {
-        char s[160];
-        std::snprintf(s, sizeof(s), "\n  %s: geometric %s at (%.1f, %.1f) area %.1f unmatched",
-                      who.c_str(), colour.c_str(), b.x, b.y, b.area);
-        a->misses += s;
-      }
-    }
-  }
-  const bool regions = rendered.can_move_forwards == geometric.can_move_forwards &&
-                       rendered.can_turn_left == geometric.can_turn_left &&
-                       rendered.can_turn_right == geometric.can_turn_right;
-  a->regions_agree += regions;
-  a->gripper_agree += rendered.gripper_filled == geometric.gripper_filled;
-}
+using Agreement = PerceptionAgreement;
 
 // Runs `scene` with the rendered camera (the thesis' path) for `seconds`, and every `every_s`
 // renders every robot's image with a renderer of its own, perceives it with the controller's
-// vision, senses the same state geometrically and compares.
+// vision, senses the same state geometrically and compares (forager/perception_agreement.h).
 void MeasureAgreement(const std::string& scene, double seconds, double every_s, Agreement* a) {
   SimOptions o;
   o.scene = scene;
@@ -138,41 +51,15 @@ void MeasureAgreement(const std::string& scene, double seconds, double every_s, 
   std::string error;
   auto sim = Sim::Open(o, &error);
   ASSERT_TRUE(sim) << error;
-  const SceneConfig& c = sim->world().config();
-  const ControllerParams params = SceneParams(c);
-  std::vector<std::string> names;
-  for (const auto& r : c.robots) names.push_back(r.name);
-  const CameraConfig cam = SceneCameraConfig(c);
-  auto renderer = SphericalRenderer::Create(sim->model(), names, cam, &error);
-  ASSERT_TRUE(renderer) << error;
-  auto sensor = GeometricSensor::Create(sim->model(), names, cam, params.vision, &error);
-  ASSERT_TRUE(sensor) << error;
-  Vision vision(params.vision);
+  auto probe = AgreementProbe::Create(sim->model(), sim->world().config(), &error);
+  ASSERT_TRUE(probe) << error;
   double next = every_s;
   std::string failure;
   ASSERT_TRUE(sim->RunTo(seconds, [&] {
     if (sim->data()->time < next || !failure.empty()) return;
     next += every_s;
     mj_forward(sim->model(), sim->data());
-    if (!renderer->Render(sim->model(), sim->data(), &error)) {
-      failure = error;
-      return;
-    }
-    sensor->Sense(sim->model(), sim->data());
-    for (size_t i = 0; i < names.size(); ++i) {
-      forager_image img{renderer->Image(static_cast<int>(i)), cam.width, cam.height,
-                        cam.width * 3, FORAGER_PIXEL_RGB8};
-      Percept rendered, geometric;
-      if (!vision.Perceive(img, &rendered, &error) ||
-          !vision.FromDetections(sensor->percept(static_cast<int>(i)), cam.width, cam.height,
-                                 &geometric, &error)) {
-        failure = error;
-        return;
-      }
-      char who[64];
-      std::snprintf(who, sizeof(who), "%s t=%.1f", names[i].c_str(), sim->data()->time);
-      Compare(rendered, geometric, cam.width, who, a);
-    }
+    if (!probe->Measure(sim->model(), sim->data(), a, &error)) failure = error;
   }));
   ASSERT_TRUE(failure.empty()) << failure;
 }
@@ -183,8 +70,8 @@ TEST(GeometricSensorTest, AgreesWithTheRenderedCameraOnTheThesisScenes) {
   MeasureAgreement("models/thesis_si.xml", 120, 2.0, &a);
   std::printf("geometric against rendered: %s\n", a.Summary().c_str());
   EXPECT_GE(a.poses, 600);
-  EXPECT_GE(a.Rate(a.rendered_matched, a.rendered_blobs), 0.95) << a.Summary() << a.misses;
-  EXPECT_GE(a.Rate(a.geometric_matched, a.geometric_blobs), 0.95) << a.Summary() << a.misses;
+  EXPECT_GE(a.Rate(a.all.rendered_matched, a.all.rendered), 0.95) << a.Summary() << a.misses;
+  EXPECT_GE(a.Rate(a.all.geometric_matched, a.all.geometric), 0.95) << a.Summary() << a.misses;
   EXPECT_GE(a.Rate(a.regions_agree, a.poses), 0.95) << a.Summary();
   EXPECT_GE(a.Rate(a.gripper_agree, a.poses), 0.95) << a.Summary();
 }
@@ -203,8 +90,8 @@ TEST(GeometricSensorTest, AgreesWithTheRenderedCameraOnAScaleScene) {
   MeasureAgreement(scene, 120, 2.0, &a);
   std::printf("geometric against rendered, 12 robots: %s\n", a.Summary().c_str());
   EXPECT_GE(a.poses, 700);
-  EXPECT_GE(a.Rate(a.rendered_matched, a.rendered_blobs), 0.95) << a.Summary() << a.misses;
-  EXPECT_GE(a.Rate(a.geometric_matched, a.geometric_blobs), 0.95) << a.Summary() << a.misses;
+  EXPECT_GE(a.Rate(a.all.rendered_matched, a.all.rendered), 0.95) << a.Summary() << a.misses;
+  EXPECT_GE(a.Rate(a.all.geometric_matched, a.all.geometric), 0.95) << a.Summary() << a.misses;
   EXPECT_GE(a.Rate(a.regions_agree, a.poses), 0.95) << a.Summary();
   EXPECT_GE(a.Rate(a.gripper_agree, a.poses), 0.95) << a.Summary();
 }
