@@ -89,6 +89,7 @@ struct BenchArgs {
   double every = 5;
   int windows = 4;
   std::string approach;  // loop and agreement modes: "si" or "hsi" ("": the scene's)
+  int misses = 0;        // agreement mode: unmatched detections to list per span
 };
 
 // A scene ready to bench: the model (possibly with extra robots), its settings, the names of
@@ -511,13 +512,20 @@ struct LoopResult {
   int deposited = 0;
 };
 
-LoopResult MeasureLoop(const BenchArgs& a, BenchScene& b, int deposited,
-                       const std::string& perception, bool batched = true) {
+// The bench's run of the scene: a copy of its model (the world changes the model it runs:
+// parked pucks lose their contacts; every measurement starts from the scene as it was), seed
+// 1, no event log, the scripted operator when there are beacons.
+struct BenchWorld {
+  ModelPtr m;
+  DataPtr d;
+  std::unique_ptr<World> world;
+};
+BenchWorld MakeBenchWorld(const BenchArgs& a, const BenchScene& b, const std::string& perception,
+                          bool batched = true) {
+  BenchWorld w;
   std::string error;
-  // A copy: the world changes the model it runs (parked pucks lose their contacts), and every
-  // measurement starts from the scene as it was.
-  ModelPtr m(mj_copyModel(nullptr, b.m.get()));
-  DataPtr d(mj_makeData(m.get()));
+  w.m.reset(mj_copyModel(nullptr, b.m.get()));
+  w.d.reset(mj_makeData(w.m.get()));
   WorldOptions o;
   o.scene_path = a.scene;
   o.seed = 1;
@@ -525,17 +533,26 @@ LoopResult MeasureLoop(const BenchArgs& a, BenchScene& b, int deposited,
   o.perception = perception;
   o.approach = a.approach;
   o.batched_faces = batched;
-  auto world = World::Create(m.get(), d.get(), o, &error);
-  if (!world) throw BadInput(error);
-  auto op = MakeOperator(world->config().beacons.empty() ? "none" : "scripted", *world, &error);
-  world->SetOperator(std::move(op));
+  w.world = World::Create(w.m.get(), w.d.get(), o, &error);
+  if (!w.world) throw BadInput(error);
+  w.world->SetOperator(
+      MakeOperator(w.world->config().beacons.empty() ? "none" : "scripted", *w.world, &error));
+  return w;
+}
+
+LoopResult MeasureLoop(const BenchArgs& a, BenchScene& b, int deposited,
+                       const std::string& perception, bool batched = true) {
+  std::string error;
+  BenchWorld bw = MakeBenchWorld(a, b, perception, batched);
+  World* world = bw.world.get();
+  mjModel* m = bw.m.get();
   if (deposited >= world->target()) {
     throw BadInput("--deposited " + std::to_string(deposited) + ": the run ends at " +
                    std::to_string(world->target()) +
                    " deposits, after which the controllers stand still; use at most " +
                    std::to_string(world->target() - 1));
   }
-  PileAtTheNest(world.get(), m.get(), deposited);
+  PileAtTheNest(world, m, deposited);
   // Warm up (--warmup simulated seconds), then measure.
   while (world->time() < a.warmup) {
     if (!world->Step(&error)) throw std::runtime_error(error);
@@ -678,19 +695,11 @@ int BenchAgreement(const BenchArgs& a, BenchScene& b) {
     throw BadInput("--every must be > 0 seconds and --windows >= 1");
   }
   std::string error;
-  ModelPtr m(mj_copyModel(nullptr, b.m.get()));
-  DataPtr d(mj_makeData(m.get()));
-  WorldOptions o;
-  o.scene_path = a.scene;
-  o.seed = 1;
-  o.events_path = "/dev/null";
-  o.perception = "rendered";
-  o.approach = a.approach;
-  auto world = World::Create(m.get(), d.get(), o, &error);
-  if (!world) throw BadInput(error);
-  auto op = MakeOperator(world->config().beacons.empty() ? "none" : "scripted", *world, &error);
-  world->SetOperator(std::move(op));
-  auto probe = AgreementProbe::Create(m.get(), world->config(), &error);
+  BenchWorld bw = MakeBenchWorld(a, b, "rendered");
+  World* world = bw.world.get();
+  mjModel* m = bw.m.get();
+  mjData* d = bw.d.get();
+  auto probe = AgreementProbe::Create(m, world->config(), &error);
   if (!probe) throw BadInput(a.scene + ": " + error);
   std::vector<PerceptionAgreement> spans(a.windows);
   PerceptionAgreement whole;
@@ -700,7 +709,7 @@ int BenchAgreement(const BenchArgs& a, BenchScene& b) {
     if (world->time() + 1e-9 < next) continue;
     next += a.every;
     PerceptionAgreement one;
-    if (!probe->Measure(m.get(), d.get(), &one, &error)) throw std::runtime_error(error);
+    if (!probe->Measure(m, d, &one, &error)) throw std::runtime_error(error);
     const int span = std::min(a.windows - 1, static_cast<int>(world->time() / a.seconds * a.windows));
     for (PerceptionAgreement* sum : {&whole, &spans[span]}) {
       sum->poses += one.poses;
@@ -716,7 +725,7 @@ int BenchAgreement(const BenchArgs& a, BenchScene& b) {
           t->unmatched_distance += c.unmatched_distance;
         }
       }
-      if (sum == &whole && whole.misses.size() < 3000) whole.misses += one.misses;
+      if (sum->misses.size() < 20000) sum->misses += one.misses;
     }
   }
   std::printf("%s: geometric perception against the rendered camera, %zu robots, states every "
@@ -751,6 +760,20 @@ int BenchAgreement(const BenchArgs& a, BenchScene& b) {
   }
   std::printf("\n  (partner: a blob of the same colour within 2 columns and 2 rows in the other "
               "path; dist: the vision's distance estimate, profile units)\n");
+  if (a.misses > 0) {
+    // The first unmatched detections of each span, with the other path's blobs of the colour.
+    for (int k = 0; k < a.windows; ++k) {
+      std::printf("\n  unmatched, span %d:", k + 1);
+      std::istringstream lines(spans[k].misses);
+      int shown = 0;
+      for (std::string line; shown < a.misses && std::getline(lines, line);) {
+        if (line.empty()) continue;
+        std::printf("\n  %s", line.c_str());
+        ++shown;
+      }
+      std::printf("%s\n", shown ? "" : " none");
+    }
+  }
   return kExitOk;
 }
 
@@ -858,6 +881,10 @@ Registrar reg("bench", "Measure the cost of a control tick (spherical cameras, .
                                "agreement mode: equal spans of the run to give figures for")
                     ->check(CLI::PositiveNumber)
                     ->capture_default_str();
+                sub.add_option("--misses", a->misses,
+                               "agreement mode: list this many unmatched detections of each "
+                               "span")
+                    ->check(CLI::NonNegativeNumber);
                 sub.add_option("--approach", a->approach,
                                "loop and agreement modes: si (Algorithm 5.3) or hsi (5.4); "
                                "default: hsi if the scene has beacons")

@@ -527,6 +527,45 @@ TEST_F(SphericalRendererTest, FaceAtlasHoldsEveryRobotsTile) {
   EXPECT_LT(p[1], 64);
 }
 
+// Whether the pixel at (row, col) of 512 x 256 RGB image `a` has its colour within 2 pixels
+// of the same place in `b`: a silhouette that moved by a pixel, not a different image.
+bool ColourNearby(const uint8_t* a, const uint8_t* b, int row, int col) {
+  const uint8_t* px = a + 3 * (static_cast<size_t>(row) * 512 + col);
+  for (int dr = -2; dr <= 2; ++dr) {
+    for (int dc = -2; dc <= 2; ++dc) {
+      const int r = row + dr, c = (col + dc + 512) % 512;
+      if (r < 0 || r >= 256) continue;
+      if (std::memcmp(px, b + 3 * (static_cast<size_t>(r) * 512 + c), 3) == 0) return true;
+    }
+  }
+  return false;
+}
+
+// Both 512 x 256 RGB images perceived by `vision`: the same blobs per colour (counting them
+// into *blobs, the largest centre shift into *worst_shift), the same obstacle regions and
+// gripper.
+void ExpectSamePercepts(Vision* vision, const uint8_t* ia, const uint8_t* ib, int* blobs,
+                        double* worst_shift) {
+  std::string error;
+  Percept pa, pb;
+  const cv::Mat ma(256, 512, CV_8UC3, const_cast<uint8_t*>(ia));
+  const cv::Mat mb(256, 512, CV_8UC3, const_cast<uint8_t*>(ib));
+  ASSERT_TRUE(vision->Perceive(ma, PixelOrder::kRgb, &pa, &error)) << error;
+  ASSERT_TRUE(vision->Perceive(mb, PixelOrder::kRgb, &pb, &error)) << error;
+  for (const auto& [colour, list] : pb.blobs) {
+    const auto it = pa.blobs.find(colour);
+    ASSERT_EQ(it == pa.blobs.end() ? 0u : it->second.size(), list.size()) << colour;
+    for (size_t k = 0; k < list.size(); ++k, ++*blobs) {
+      *worst_shift = std::max({*worst_shift, std::abs(it->second[k].x - list[k].x),
+                               std::abs(it->second[k].y - list[k].y)});
+    }
+  }
+  EXPECT_EQ(pa.can_move_forwards, pb.can_move_forwards);
+  EXPECT_EQ(pa.can_turn_left, pb.can_turn_left);
+  EXPECT_EQ(pa.can_turn_right, pb.can_turn_right);
+  EXPECT_EQ(pa.gripper_filled, pb.gripper_filled);
+}
+
 // The thesis scenes' floor is filled in after the readback instead of drawn in every face
 // (CameraConfig::ground_as_background): the same images, but for pixels within 4 rows (1 deg)
 // of the horizon, and the same percepts, over many poses of the swarm.
@@ -585,34 +624,10 @@ TEST(SphericalRendererGroundTest, FillingTheGroundInGivesTheSameImagesAndPercept
           // and an edge-on side face of a box meet at one pixel, either may win the depth test.
           // The filled-in image then shows the geom, whose colour the drawn image has within 2
           // pixels of the same place.
-          bool edge = false;
-          for (int dr = -2; dr <= 2 && !edge; ++dr) {
-            for (int dc = -2; dc <= 2 && !edge; ++dc) {
-              const int r = row + dr, c = (col + dc + 512) % 512;
-              if (r < 0 || r >= 256) continue;
-              edge = std::memcmp(ia + k, ib + 3 * (static_cast<size_t>(r) * 512 + c), 3) == 0;
-            }
-          }
-          (edge ? silhouette : off_horizon) += 1;
+          (ColourNearby(ia, ib, row, col) ? silhouette : off_horizon) += 1;
         }
       }
-      Percept pa, pb;
-      const cv::Mat ma(256, 512, CV_8UC3, const_cast<uint8_t*>(ia));
-      const cv::Mat mb(256, 512, CV_8UC3, const_cast<uint8_t*>(ib));
-      ASSERT_TRUE(vision.Perceive(ma, PixelOrder::kRgb, &pa, &error)) << error;
-      ASSERT_TRUE(vision.Perceive(mb, PixelOrder::kRgb, &pb, &error)) << error;
-      for (const auto& [colour, list] : pb.blobs) {
-        const auto it = pa.blobs.find(colour);
-        ASSERT_EQ(it == pa.blobs.end() ? 0u : it->second.size(), list.size()) << colour;
-        for (size_t k = 0; k < list.size(); ++k, ++blobs) {
-          worst_shift = std::max({worst_shift, std::abs(it->second[k].x - list[k].x),
-                                  std::abs(it->second[k].y - list[k].y)});
-        }
-      }
-      EXPECT_EQ(pa.can_move_forwards, pb.can_move_forwards);
-      EXPECT_EQ(pa.can_turn_left, pb.can_turn_left);
-      EXPECT_EQ(pa.can_turn_right, pb.can_turn_right);
-      EXPECT_EQ(pa.gripper_filled, pb.gripper_filled);
+      ASSERT_NO_FATAL_FAILURE(ExpectSamePercepts(&vision, ia, ib, &blobs, &worst_shift));
     }
   }
   // Near the horizon they differ where the drawn floor's huge quads, clipped by the far plane,
@@ -764,34 +779,9 @@ TEST_P(BatchedFacesTest, GiveMuJoCosImagesAndPercepts) {
           continue;
         }
         // Otherwise only on a silhouette: the colour is within 2 pixels in the other image.
-        const int row = k / 512, col = k % 512;
-        bool edge = false;
-        for (int dr = -2; dr <= 2 && !edge; ++dr) {
-          for (int dc = -2; dc <= 2 && !edge; ++dc) {
-            const int r = row + dr, c = (col + dc + 512) % 512;
-            if (r < 0 || r >= 256) continue;
-            edge = std::memcmp(ia + 3 * k, ib + 3 * (static_cast<size_t>(r) * 512 + c), 3) == 0;
-          }
-        }
-        if (!edge) ++far_off;
+        if (!ColourNearby(ia, ib, k / 512, k % 512)) ++far_off;
       }
-      Percept pa, pb;
-      const cv::Mat ma(256, 512, CV_8UC3, const_cast<uint8_t*>(ia));
-      const cv::Mat mb(256, 512, CV_8UC3, const_cast<uint8_t*>(ib));
-      ASSERT_TRUE(vision.Perceive(ma, PixelOrder::kRgb, &pa, &error)) << error;
-      ASSERT_TRUE(vision.Perceive(mb, PixelOrder::kRgb, &pb, &error)) << error;
-      for (const auto& [colour, list] : pb.blobs) {
-        const auto it = pa.blobs.find(colour);
-        ASSERT_EQ(it == pa.blobs.end() ? 0u : it->second.size(), list.size()) << colour;
-        for (size_t k = 0; k < list.size(); ++k, ++blobs) {
-          worst_shift = std::max({worst_shift, std::abs(it->second[k].x - list[k].x),
-                                  std::abs(it->second[k].y - list[k].y)});
-        }
-      }
-      EXPECT_EQ(pa.can_move_forwards, pb.can_move_forwards);
-      EXPECT_EQ(pa.can_turn_left, pb.can_turn_left);
-      EXPECT_EQ(pa.can_turn_right, pb.can_turn_right);
-      EXPECT_EQ(pa.gripper_filled, pb.gripper_filled);
+      ASSERT_NO_FATAL_FAILURE(ExpectSamePercepts(&vision, ia, ib, &blobs, &worst_shift));
     }
   }
   std::printf(
