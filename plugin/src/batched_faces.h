@@ -42,7 +42,7 @@ class BatchedFaces {
   // The quads mjr_render draws a model's plane geom with (render_context.c, makePlane: a grid
   // padded at the edges, in the plane's frame, not scaled): the grid lines along x and along y;
   // empty for a plane with an infinite side. One per plane geom of `m`, in geom order (the
-  // plane's mjvGeom::dataid), from `m`'s sizes and vis.map.
+  // plane's mjvGeom::dataid), from `m`'s sizes.
   struct PlaneGrid {
     std::vector<double> x, y;
   };
