@@ -739,12 +739,14 @@ int BenchAgreement(const BenchArgs& a, BenchScene& b) {
   for (const auto& [colour, c] : whole.by_colour) {
     if (c.rendered == 0 && c.geometric == 0) continue;
     const int unmatched = c.rendered - c.rendered_matched;
+    char missed[32] = "-";
+    if (unmatched > 0) {
+      std::snprintf(missed, sizeof(missed), "%.2f", c.unmatched_distance / unmatched);
+    }
     std::printf("  %-8s %9d %8.1f%% %9d %8.1f%% %14.2f %14s\n", colour.c_str(), c.rendered,
                 pct(c.rendered_matched, c.rendered), c.geometric,
                 pct(c.geometric_matched, c.geometric),
-                c.matched_distance / std::max(1, c.rendered_matched),
-                unmatched ? std::to_string(c.unmatched_distance / unmatched).substr(0, 5).c_str()
-                          : "-");
+                c.matched_distance / std::max(1, c.rendered_matched), missed);
   }
   std::printf("\n  %-13s %6s %9s %9s %9s %9s\n", "span, s", "poses", "rendered", "geometric",
               "regions", "gripper");
