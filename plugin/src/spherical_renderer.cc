@@ -554,7 +554,8 @@ int SphericalRenderer::SelectGeoms(int robot, const float eye[3], const float ro
       continue;
     }
     face_index_[count] = i;
-    face_geoms_[count++] = scn_.geoms[i];
+    if (!batched_frame_) face_geoms_[count] = scn_.geoms[i];  // mjr_render's copy
+    ++count;
   }
   *frustum_far = std::max(max_extent, 2 * near);
   return count;
@@ -704,10 +705,11 @@ bool SphericalRenderer::Render(const mjModel* m, mjData* d, std::string* error) 
       }
     }
     batched = batch_->Supported(scn_, eyes_.data(), num_robots(), &batched_fallback_);
-    if (batched) {
-      batch_->Begin(scn_);
-      batch_layers_.clear();
-    }
+  }
+  batched_frame_ = batched;
+  if (batched) {
+    batch_->Begin(scn_);
+    batch_layers_.clear();
   }
   for (int k = 0; k < num_robots(); ++k) {
     const Robot& robot = robots_[k];

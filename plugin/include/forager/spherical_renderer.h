@@ -259,6 +259,7 @@ class SphericalRenderer {
   std::vector<Bound> bounds_;
   std::vector<mjvGeom> face_geoms_;  // the geoms of the face being drawn
   std::vector<int> face_index_;      // their indices in the whole scene's geoms
+  bool batched_frame_ = false;       // this frame is drawn by batch_ (face_geoms_ unused)
   std::unique_ptr<BatchedFaces> batch_;
   std::string batched_note_, batched_fallback_;
   std::vector<int> batch_layers_;    // per face of the frame: its layer (layered faces)
