@@ -41,6 +41,12 @@
     <text name="forager_priority_bupimo_1" data="green,cyan"/>
     <text name="forager_priority_bupimo_2" data="cyan,green"/>
     <text name="forager_priority_bupimo_3" data="cyan,green"/>
+    <numeric name="bupimo_0_drive" data="46 0.0833707 4.5126 0.180504 0.3 7.5"/>
+    <numeric name="bupimo_1_drive" data="46 0.0833707 4.5126 0.180504 0.3 7.5"/>
+    <numeric name="bupimo_2_drive" data="46 0.0833707 4.5126 0.180504 0.3 7.5"/>
+    <numeric name="bupimo_3_drive" data="46 0.0833707 4.5126 0.180504 0.3 7.5"/>
+    <numeric name="beacon_0_drive" data="20 0.0333333 1.962 0.07848 0.3 7.5"/>
+    <numeric name="beacon_1_drive" data="20 0.0333333 1.962 0.07848 0.3 7.5"/>
   </custom>
   <worldbody>
     <!-- Arena (thesis 5.3.2.1): 188 cm square; black walls 15.5 cm high inside a 32 cm white
@@ -352,46 +358,10 @@
     </body>
   </worldbody>
   <actuator>
-    <velocity name="bupimo_0_drive_x" class="drive" joint="bupimo_0_x" kv="46"
-        ctrlrange="-0.3 0.3" forcerange="-4.5126 4.5126"/>
-    <velocity name="bupimo_0_drive_y" class="drive" joint="bupimo_0_y" kv="46"
-        ctrlrange="-0.3 0.3" forcerange="-4.5126 4.5126"/>
-    <velocity name="bupimo_0_drive_yaw" class="drive" joint="bupimo_0_yaw" kv="0.0833707"
-        ctrlrange="-7.5 7.5" forcerange="-0.180504 0.180504"/>
     <position name="bupimo_0_gripper_servo" class="gripper_servo" joint="bupimo_0_gripper"/>
-    <velocity name="bupimo_1_drive_x" class="drive" joint="bupimo_1_x" kv="46"
-        ctrlrange="-0.3 0.3" forcerange="-4.5126 4.5126"/>
-    <velocity name="bupimo_1_drive_y" class="drive" joint="bupimo_1_y" kv="46"
-        ctrlrange="-0.3 0.3" forcerange="-4.5126 4.5126"/>
-    <velocity name="bupimo_1_drive_yaw" class="drive" joint="bupimo_1_yaw" kv="0.0833707"
-        ctrlrange="-7.5 7.5" forcerange="-0.180504 0.180504"/>
     <position name="bupimo_1_gripper_servo" class="gripper_servo" joint="bupimo_1_gripper"/>
-    <velocity name="bupimo_2_drive_x" class="drive" joint="bupimo_2_x" kv="46"
-        ctrlrange="-0.3 0.3" forcerange="-4.5126 4.5126"/>
-    <velocity name="bupimo_2_drive_y" class="drive" joint="bupimo_2_y" kv="46"
-        ctrlrange="-0.3 0.3" forcerange="-4.5126 4.5126"/>
-    <velocity name="bupimo_2_drive_yaw" class="drive" joint="bupimo_2_yaw" kv="0.0833707"
-        ctrlrange="-7.5 7.5" forcerange="-0.180504 0.180504"/>
     <position name="bupimo_2_gripper_servo" class="gripper_servo" joint="bupimo_2_gripper"/>
-    <velocity name="bupimo_3_drive_x" class="drive" joint="bupimo_3_x" kv="46"
-        ctrlrange="-0.3 0.3" forcerange="-4.5126 4.5126"/>
-    <velocity name="bupimo_3_drive_y" class="drive" joint="bupimo_3_y" kv="46"
-        ctrlrange="-0.3 0.3" forcerange="-4.5126 4.5126"/>
-    <velocity name="bupimo_3_drive_yaw" class="drive" joint="bupimo_3_yaw" kv="0.0833707"
-        ctrlrange="-7.5 7.5" forcerange="-0.180504 0.180504"/>
     <position name="bupimo_3_gripper_servo" class="gripper_servo" joint="bupimo_3_gripper"/>
-    <velocity name="beacon_0_drive_x" class="drive" joint="beacon_0_x" kv="20"
-        ctrlrange="-0.3 0.3" forcerange="-1.962 1.962"/>
-    <velocity name="beacon_0_drive_y" class="drive" joint="beacon_0_y" kv="20"
-        ctrlrange="-0.3 0.3" forcerange="-1.962 1.962"/>
-    <velocity name="beacon_0_drive_yaw" class="drive" joint="beacon_0_yaw" kv="0.0333333"
-        ctrlrange="-7.5 7.5" forcerange="-0.07848 0.07848"/>
-    <velocity name="beacon_1_drive_x" class="drive" joint="beacon_1_x" kv="20"
-        ctrlrange="-0.3 0.3" forcerange="-1.962 1.962"/>
-    <velocity name="beacon_1_drive_y" class="drive" joint="beacon_1_y" kv="20"
-        ctrlrange="-0.3 0.3" forcerange="-1.962 1.962"/>
-    <velocity name="beacon_1_drive_yaw" class="drive" joint="beacon_1_yaw" kv="0.0333333"
-        ctrlrange="-7.5 7.5" forcerange="-0.07848 0.07848"/>
   </actuator>
   <sensor>
     <rangefinder name="bupimo_0_proximity_0" site="bupimo_0_proximity_0" cutoff="0.3"/>

@@ -73,16 +73,18 @@ TRACK = 2 * WHEEL_Y         # distance between the wheels' contact lines
 MAX_SURFACE_SPEED = 0.30    # m/s at the wheel rim (ours; README explains)
 
 # The drive (ours): an exact differential drive with traction-limited force. Three velocity
-# servos, one on each planar joint (`<robot>_drive_x`, `_drive_y`, `_drive_yaw`), whose targets
-# the simulation sets before every physics step from the two wheel speeds l and r (m/s, what
-# the controller commands) and the robot's heading: v = (l + r) / 2 along the heading, nothing
-# sideways (the wheels' grip), w = (r - l) / TRACK (plugin/include/forager/drive.h). The track
-# is the distance between the sites `<robot>_left_wheel_contact` and `_right_wheel_contact`.
-# Gains settle a servo in one physics step (WHEEL_KV_STEPS = h kv / m; explicit Euler is stable
-# below 2); forces are limited by the wheels' traction (TRACTION times the robot's weight, and
-# that times TRACK / 2 as a torque), so a robot pushes a puck at its commanded speed but stalls
-# against a wall or another robot, as a Zumo does. Servos on the joints, not at sites: a site
-# transmission costs MuJoCo a dense Jacobian per actuator and step (a third of the physics).
+# servos, one on each planar joint, whose targets the simulation sets before every physics step
+# from the two wheel speeds l and r (m/s, what the controller commands) and the robot's heading:
+# v = (l + r) / 2 along the heading, nothing sideways (the wheels' grip), w = (r - l) / TRACK
+# (plugin/include/forager/drive.h). The track is the distance between the sites
+# `<robot>_left_wheel_contact` and `_right_wheel_contact`. Gains settle a servo in one physics
+# step (WHEEL_KV_STEPS = h kv / m; explicit Euler is stable below 2); forces are limited by the
+# wheels' traction (TRACTION times the robot's weight, and that times TRACK / 2 as a torque), so
+# a robot pushes a puck at its commanded speed but stalls against a wall or another robot, as a
+# Zumo does. The servos are the plugin's, declared in the custom numeric `<robot>_drive`
+# (drive_numeric()), not MuJoCo actuators: MuJoCo 2.2.2 keeps a dense row of nv moment arms per
+# actuator, filled and multiplied every step, which at 192 robots and 960 pucks was three
+# quarters of the physics.
 WHEEL_KV_STEPS = 1.0
 TRACTION = 1.0
 
@@ -499,8 +501,18 @@ def box_izz(mass, sx, sy, cx=0.0, cy=0.0):
   return mass * ((sx * sx + sy * sy) / 12 + cx * cx + cy * cy)
 
 
+def drive_numeric(prefix, mass, izz, weight):
+  """The custom numeric `<prefix>_drive` declaring a robot's three servos: kv_linear, kv_yaw,
+  force_max, torque_max, speed_max, yaw_rate_max (plugin/include/forager/drive.h)."""
+  return E('numeric', ('name', prefix + '_drive'),
+           ('data', (WHEEL_KV_STEPS * mass / TIMESTEP, WHEEL_KV_STEPS * izz / TIMESTEP,
+                     TRACTION * weight, TRACTION * weight * TRACK / 2, MAX_SURFACE_SPEED,
+                     2 * MAX_SURFACE_SPEED / TRACK)))
+
+
 def robot_frame(prefix, x, y, yaw, mass, izz, com_z, actuators):
-  """A robot body's planar joints, its inertia, its wheel contact sites and its drive servos."""
+  """A robot body's planar joints, its inertia, its wheel contact sites; its drive's numeric
+  goes to `actuators`, which scene() files under <custom>."""
   weight = mass * 9.81
   parts = planar_joints(prefix, x, y, yaw, 0, 0)
   # Roll and pitch inertia do not matter in the plane; a flat box's proportions keep them valid.
@@ -509,14 +521,7 @@ def robot_frame(prefix, x, y, yaw, mass, izz, com_z, actuators):
   for side, sgn in (('left', 1), ('right', -1)):
     parts.append(E('site', ('name', '%s_%s_wheel_contact' % (prefix, side)), ('class', 'drive'),
                    ('pos', (0, sgn * TRACK / 2, 0))))
-  for axis, inertia, force, speed in (
-      ('x', mass, TRACTION * weight, MAX_SURFACE_SPEED),
-      ('y', mass, TRACTION * weight, MAX_SURFACE_SPEED),
-      ('yaw', izz, TRACTION * weight * TRACK / 2, 2 * MAX_SURFACE_SPEED / TRACK)):
-    actuators.append(E('velocity', ('name', '%s_drive_%s' % (prefix, axis)), ('class', 'drive'),
-                       ('joint', '%s_%s' % (prefix, axis)),
-                       ('kv', WHEEL_KV_STEPS * inertia / TIMESTEP),
-                       ('ctrlrange', (-speed, speed)), ('forcerange', (-force, force))))
+  actuators.append(drive_numeric(prefix, mass, izz, weight))
   return parts
 
 
@@ -688,9 +693,13 @@ def scene(model, header, settings, include, custom, world, actuators, sensors=No
   root.add(E('include', ('file', include)))
   if asset is not None:
     root.add(asset)
+  # The robots' drives are custom numerics (drive_numeric()); the rest are MuJoCo actuators.
+  custom.children.extend(a for a in actuators if a.tag == 'numeric')
+  actuators = [a for a in actuators if a.tag != 'numeric']
   root.add(custom)
   root.add(E('worldbody', children=world))
-  root.add(E('actuator', children=actuators))
+  if actuators:
+    root.add(E('actuator', children=actuators))
   if sensors:
     root.add(E('sensor', children=sensors))
   return document(root, GENERATED + header)

@@ -35,6 +35,14 @@
     <text name="forager_priority_simbot_3" data="cyan,green"/>
     <text name="forager_priority_simbot_4" data="cyan,green"/>
     <text name="forager_priority_simbot_5" data="cyan,green"/>
+    <numeric name="simbot_0_drive" data="26.5 0.0519347 2.59965 0.103986 0.3 7.5"/>
+    <numeric name="simbot_1_drive" data="26.5 0.0519347 2.59965 0.103986 0.3 7.5"/>
+    <numeric name="simbot_2_drive" data="26.5 0.0519347 2.59965 0.103986 0.3 7.5"/>
+    <numeric name="simbot_3_drive" data="26.5 0.0519347 2.59965 0.103986 0.3 7.5"/>
+    <numeric name="simbot_4_drive" data="26.5 0.0519347 2.59965 0.103986 0.3 7.5"/>
+    <numeric name="simbot_5_drive" data="26.5 0.0519347 2.59965 0.103986 0.3 7.5"/>
+    <numeric name="beacon_0_drive" data="25 0.0416667 2.4525 0.0981 0.3 7.5"/>
+    <numeric name="beacon_1_drive" data="25 0.0416667 2.4525 0.0981 0.3 7.5"/>
   </custom>
   <worldbody>
     <!-- Arena (thesis 5.3.1.1): 5 m x 5 m floor; walls 10 cm high outside it; a 5 cm high blue
@@ -398,54 +406,4 @@
       <geom name="puck_29" class="puck" material="puck_red"/>
     </body>
   </worldbody>
-  <actuator>
-    <velocity name="simbot_0_drive_x" class="drive" joint="simbot_0_x" kv="26.5"
-        ctrlrange="-0.3 0.3" forcerange="-2.59965 2.59965"/>
-    <velocity name="simbot_0_drive_y" class="drive" joint="simbot_0_y" kv="26.5"
-        ctrlrange="-0.3 0.3" forcerange="-2.59965 2.59965"/>
-    <velocity name="simbot_0_drive_yaw" class="drive" joint="simbot_0_yaw" kv="0.0519347"
-        ctrlrange="-7.5 7.5" forcerange="-0.103986 0.103986"/>
-    <velocity name="simbot_1_drive_x" class="drive" joint="simbot_1_x" kv="26.5"
-        ctrlrange="-0.3 0.3" forcerange="-2.59965 2.59965"/>
-    <velocity name="simbot_1_drive_y" class="drive" joint="simbot_1_y" kv="26.5"
-        ctrlrange="-0.3 0.3" forcerange="-2.59965 2.59965"/>
-    <velocity name="simbot_1_drive_yaw" class="drive" joint="simbot_1_yaw" kv="0.0519347"
-        ctrlrange="-7.5 7.5" forcerange="-0.103986 0.103986"/>
-    <velocity name="simbot_2_drive_x" class="drive" joint="simbot_2_x" kv="26.5"
-        ctrlrange="-0.3 0.3" forcerange="-2.59965 2.59965"/>
-    <velocity name="simbot_2_drive_y" class="drive" joint="simbot_2_y" kv="26.5"
-        ctrlrange="-0.3 0.3" forcerange="-2.59965 2.59965"/>
-    <velocity name="simbot_2_drive_yaw" class="drive" joint="simbot_2_yaw" kv="0.0519347"
-        ctrlrange="-7.5 7.5" forcerange="-0.103986 0.103986"/>
-    <velocity name="simbot_3_drive_x" class="drive" joint="simbot_3_x" kv="26.5"
-        ctrlrange="-0.3 0.3" forcerange="-2.59965 2.59965"/>
-    <velocity name="simbot_3_drive_y" class="drive" joint="simbot_3_y" kv="26.5"
-        ctrlrange="-0.3 0.3" forcerange="-2.59965 2.59965"/>
-    <velocity name="simbot_3_drive_yaw" class="drive" joint="simbot_3_yaw" kv="0.0519347"
-        ctrlrange="-7.5 7.5" forcerange="-0.103986 0.103986"/>
-    <velocity name="simbot_4_drive_x" class="drive" joint="simbot_4_x" kv="26.5"
-        ctrlrange="-0.3 0.3" forcerange="-2.59965 2.59965"/>
-    <velocity name="simbot_4_drive_y" class="drive" joint="simbot_4_y" kv="26.5"
-        ctrlrange="-0.3 0.3" forcerange="-2.59965 2.59965"/>
-    <velocity name="simbot_4_drive_yaw" class="drive" joint="simbot_4_yaw" kv="0.0519347"
-        ctrlrange="-7.5 7.5" forcerange="-0.103986 0.103986"/>
-    <velocity name="simbot_5_drive_x" class="drive" joint="simbot_5_x" kv="26.5"
-        ctrlrange="-0.3 0.3" forcerange="-2.59965 2.59965"/>
-    <velocity name="simbot_5_drive_y" class="drive" joint="simbot_5_y" kv="26.5"
-        ctrlrange="-0.3 0.3" forcerange="-2.59965 2.59965"/>
-    <velocity name="simbot_5_drive_yaw" class="drive" joint="simbot_5_yaw" kv="0.0519347"
-        ctrlrange="-7.5 7.5" forcerange="-0.103986 0.103986"/>
-    <velocity name="beacon_0_drive_x" class="drive" joint="beacon_0_x" kv="25"
-        ctrlrange="-0.3 0.3" forcerange="-2.4525 2.4525"/>
-    <velocity name="beacon_0_drive_y" class="drive" joint="beacon_0_y" kv="25"
-        ctrlrange="-0.3 0.3" forcerange="-2.4525 2.4525"/>
-    <velocity name="beacon_0_drive_yaw" class="drive" joint="beacon_0_yaw" kv="0.0416667"
-        ctrlrange="-7.5 7.5" forcerange="-0.0981 0.0981"/>
-    <velocity name="beacon_1_drive_x" class="drive" joint="beacon_1_x" kv="25"
-        ctrlrange="-0.3 0.3" forcerange="-2.4525 2.4525"/>
-    <velocity name="beacon_1_drive_y" class="drive" joint="beacon_1_y" kv="25"
-        ctrlrange="-0.3 0.3" forcerange="-2.4525 2.4525"/>
-    <velocity name="beacon_1_drive_yaw" class="drive" joint="beacon_1_yaw" kv="0.0416667"
-        ctrlrange="-7.5 7.5" forcerange="-0.0981 0.0981"/>
-  </actuator>
 </mujoco>

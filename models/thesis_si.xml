@@ -27,6 +27,12 @@
     <text name="forager_params" data="params/simbot.json"/>
     <text name="forager_operator" data="none"/>
     <text name="forager_camera_sighting" data="nest_marker 1.5 source_marker 1.5"/>
+    <numeric name="simbot_0_drive" data="26.5 0.0519347 2.59965 0.103986 0.3 7.5"/>
+    <numeric name="simbot_1_drive" data="26.5 0.0519347 2.59965 0.103986 0.3 7.5"/>
+    <numeric name="simbot_2_drive" data="26.5 0.0519347 2.59965 0.103986 0.3 7.5"/>
+    <numeric name="simbot_3_drive" data="26.5 0.0519347 2.59965 0.103986 0.3 7.5"/>
+    <numeric name="simbot_4_drive" data="26.5 0.0519347 2.59965 0.103986 0.3 7.5"/>
+    <numeric name="simbot_5_drive" data="26.5 0.0519347 2.59965 0.103986 0.3 7.5"/>
   </custom>
   <worldbody>
     <!-- Arena (thesis 5.3.1.1): 5 m x 5 m floor; walls 10 cm high outside it; a 5 cm high blue
@@ -363,42 +369,4 @@
       <geom name="puck_29" class="puck" material="puck_red"/>
     </body>
   </worldbody>
-  <actuator>
-    <velocity name="simbot_0_drive_x" class="drive" joint="simbot_0_x" kv="26.5"
-        ctrlrange="-0.3 0.3" forcerange="-2.59965 2.59965"/>
-    <velocity name="simbot_0_drive_y" class="drive" joint="simbot_0_y" kv="26.5"
-        ctrlrange="-0.3 0.3" forcerange="-2.59965 2.59965"/>
-    <velocity name="simbot_0_drive_yaw" class="drive" joint="simbot_0_yaw" kv="0.0519347"
-        ctrlrange="-7.5 7.5" forcerange="-0.103986 0.103986"/>
-    <velocity name="simbot_1_drive_x" class="drive" joint="simbot_1_x" kv="26.5"
-        ctrlrange="-0.3 0.3" forcerange="-2.59965 2.59965"/>
-    <velocity name="simbot_1_drive_y" class="drive" joint="simbot_1_y" kv="26.5"
-        ctrlrange="-0.3 0.3" forcerange="-2.59965 2.59965"/>
-    <velocity name="simbot_1_drive_yaw" class="drive" joint="simbot_1_yaw" kv="0.0519347"
-        ctrlrange="-7.5 7.5" forcerange="-0.103986 0.103986"/>
-    <velocity name="simbot_2_drive_x" class="drive" joint="simbot_2_x" kv="26.5"
-        ctrlrange="-0.3 0.3" forcerange="-2.59965 2.59965"/>
-    <velocity name="simbot_2_drive_y" class="drive" joint="simbot_2_y" kv="26.5"
-        ctrlrange="-0.3 0.3" forcerange="-2.59965 2.59965"/>
-    <velocity name="simbot_2_drive_yaw" class="drive" joint="simbot_2_yaw" kv="0.0519347"
-        ctrlrange="-7.5 7.5" forcerange="-0.103986 0.103986"/>
-    <velocity name="simbot_3_drive_x" class="drive" joint="simbot_3_x" kv="26.5"
-        ctrlrange="-0.3 0.3" forcerange="-2.59965 2.59965"/>
-    <velocity name="simbot_3_drive_y" class="drive" joint="simbot_3_y" kv="26.5"
-        ctrlrange="-0.3 0.3" forcerange="-2.59965 2.59965"/>
-    <velocity name="simbot_3_drive_yaw" class="drive" joint="simbot_3_yaw" kv="0.0519347"
-        ctrlrange="-7.5 7.5" forcerange="-0.103986 0.103986"/>
-    <velocity name="simbot_4_drive_x" class="drive" joint="simbot_4_x" kv="26.5"
-        ctrlrange="-0.3 0.3" forcerange="-2.59965 2.59965"/>
-    <velocity name="simbot_4_drive_y" class="drive" joint="simbot_4_y" kv="26.5"
-        ctrlrange="-0.3 0.3" forcerange="-2.59965 2.59965"/>
-    <velocity name="simbot_4_drive_yaw" class="drive" joint="simbot_4_yaw" kv="0.0519347"
-        ctrlrange="-7.5 7.5" forcerange="-0.103986 0.103986"/>
-    <velocity name="simbot_5_drive_x" class="drive" joint="simbot_5_x" kv="26.5"
-        ctrlrange="-0.3 0.3" forcerange="-2.59965 2.59965"/>
-    <velocity name="simbot_5_drive_y" class="drive" joint="simbot_5_y" kv="26.5"
-        ctrlrange="-0.3 0.3" forcerange="-2.59965 2.59965"/>
-    <velocity name="simbot_5_drive_yaw" class="drive" joint="simbot_5_yaw" kv="0.0519347"
-        ctrlrange="-7.5 7.5" forcerange="-0.103986 0.103986"/>
-  </actuator>
 </mujoco>

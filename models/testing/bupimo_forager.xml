@@ -37,6 +37,7 @@
     <text name="forager_profile" data="bupimo"/>
     <text name="forager_params" data="../params/bupimo.json"/>
     <text name="forager_operator" data="none"/>
+    <numeric name="bupimo_0_drive" data="46 0.0833707 4.5126 0.180504 0.3 7.5"/>
   </custom>
   <worldbody>
     <!-- Arena (thesis 5.3.2.1): 188 cm square; black walls 15.5 cm high inside a 32 cm white
@@ -114,12 +115,6 @@
     </body>
   </worldbody>
   <actuator>
-    <velocity name="bupimo_0_drive_x" class="drive" joint="bupimo_0_x" kv="46"
-        ctrlrange="-0.3 0.3" forcerange="-4.5126 4.5126"/>
-    <velocity name="bupimo_0_drive_y" class="drive" joint="bupimo_0_y" kv="46"
-        ctrlrange="-0.3 0.3" forcerange="-4.5126 4.5126"/>
-    <velocity name="bupimo_0_drive_yaw" class="drive" joint="bupimo_0_yaw" kv="0.0833707"
-        ctrlrange="-7.5 7.5" forcerange="-0.180504 0.180504"/>
     <position name="bupimo_0_gripper_servo" class="gripper_servo" joint="bupimo_0_gripper"/>
   </actuator>
   <sensor>

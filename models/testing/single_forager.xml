@@ -27,6 +27,7 @@
     <text name="forager_params" data="../params/simbot.json"/>
     <text name="forager_operator" data="none"/>
     <text name="forager_camera_sighting" data="nest_marker 1.5 source_marker 1.5"/>
+    <numeric name="simbot_0_drive" data="26.5 0.0519347 2.59965 0.103986 0.3 7.5"/>
   </custom>
   <worldbody>
     <!-- Arena (thesis 5.3.1.1): 2 m x 2 m floor; walls 10 cm high outside it; a 5 cm high blue
@@ -93,12 +94,4 @@
       <geom name="puck_02" class="puck" material="puck_red"/>
     </body>
   </worldbody>
-  <actuator>
-    <velocity name="simbot_0_drive_x" class="drive" joint="simbot_0_x" kv="26.5"
-        ctrlrange="-0.3 0.3" forcerange="-2.59965 2.59965"/>
-    <velocity name="simbot_0_drive_y" class="drive" joint="simbot_0_y" kv="26.5"
-        ctrlrange="-0.3 0.3" forcerange="-2.59965 2.59965"/>
-    <velocity name="simbot_0_drive_yaw" class="drive" joint="simbot_0_yaw" kv="0.0519347"
-        ctrlrange="-7.5 7.5" forcerange="-0.103986 0.103986"/>
-  </actuator>
 </mujoco>

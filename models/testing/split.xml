@@ -32,6 +32,10 @@
         data="nest_marker 1.5 source_marker 1.5 beacon_*_marker 1.75"/>
     <text name="forager_priority_simbot_0" data="green,cyan"/>
     <text name="forager_priority_simbot_1" data="cyan,green"/>
+    <numeric name="simbot_0_drive" data="26.5 0.0519347 2.59965 0.103986 0.3 7.5"/>
+    <numeric name="simbot_1_drive" data="26.5 0.0519347 2.59965 0.103986 0.3 7.5"/>
+    <numeric name="beacon_0_drive" data="25 0.0416667 2.4525 0.0981 0.3 7.5"/>
+    <numeric name="beacon_1_drive" data="25 0.0416667 2.4525 0.0981 0.3 7.5"/>
   </custom>
   <worldbody>
     <!-- Arena (thesis 5.3.1.1): 5 m x 5 m floor; walls 10 cm high outside it; a 5 cm high blue
@@ -145,30 +149,4 @@
       <geom name="puck_02" class="puck" material="puck_red"/>
     </body>
   </worldbody>
-  <actuator>
-    <velocity name="simbot_0_drive_x" class="drive" joint="simbot_0_x" kv="26.5"
-        ctrlrange="-0.3 0.3" forcerange="-2.59965 2.59965"/>
-    <velocity name="simbot_0_drive_y" class="drive" joint="simbot_0_y" kv="26.5"
-        ctrlrange="-0.3 0.3" forcerange="-2.59965 2.59965"/>
-    <velocity name="simbot_0_drive_yaw" class="drive" joint="simbot_0_yaw" kv="0.0519347"
-        ctrlrange="-7.5 7.5" forcerange="-0.103986 0.103986"/>
-    <velocity name="simbot_1_drive_x" class="drive" joint="simbot_1_x" kv="26.5"
-        ctrlrange="-0.3 0.3" forcerange="-2.59965 2.59965"/>
-    <velocity name="simbot_1_drive_y" class="drive" joint="simbot_1_y" kv="26.5"
-        ctrlrange="-0.3 0.3" forcerange="-2.59965 2.59965"/>
-    <velocity name="simbot_1_drive_yaw" class="drive" joint="simbot_1_yaw" kv="0.0519347"
-        ctrlrange="-7.5 7.5" forcerange="-0.103986 0.103986"/>
-    <velocity name="beacon_0_drive_x" class="drive" joint="beacon_0_x" kv="25"
-        ctrlrange="-0.3 0.3" forcerange="-2.4525 2.4525"/>
-    <velocity name="beacon_0_drive_y" class="drive" joint="beacon_0_y" kv="25"
-        ctrlrange="-0.3 0.3" forcerange="-2.4525 2.4525"/>
-    <velocity name="beacon_0_drive_yaw" class="drive" joint="beacon_0_yaw" kv="0.0416667"
-        ctrlrange="-7.5 7.5" forcerange="-0.0981 0.0981"/>
-    <velocity name="beacon_1_drive_x" class="drive" joint="beacon_1_x" kv="25"
-        ctrlrange="-0.3 0.3" forcerange="-2.4525 2.4525"/>
-    <velocity name="beacon_1_drive_y" class="drive" joint="beacon_1_y" kv="25"
-        ctrlrange="-0.3 0.3" forcerange="-2.4525 2.4525"/>
-    <velocity name="beacon_1_drive_yaw" class="drive" joint="beacon_1_yaw" kv="0.0416667"
-        ctrlrange="-7.5 7.5" forcerange="-0.0981 0.0981"/>
-  </actuator>
 </mujoco>

@@ -399,7 +399,7 @@ bool ReadSceneConfig(const mjModel* m, const std::string& scene_path, SceneConfi
       if (!FindPlanarJoints(m, name, b, &r.qpos_adr, &r.qvel_adr, &problem)) {
         return fail("robot '" + name + "' " + problem);
       }
-      if (!FindDrive(m, name, r.qpos_adr, &r.drive, &problem)) return fail(problem);
+      if (!FindDrive(m, name, r.qpos_adr, r.qvel_adr, &r.drive, &problem)) return fail(problem);
       if (r.kind != RobotKind::kBeacon) {
         r.eye_site = mj_name2id(m, mjOBJ_SITE, (name + "_eye").c_str());
         if (r.eye_site < 0)

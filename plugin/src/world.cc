@@ -40,7 +40,7 @@ uint64_t SplitMix64(uint64_t x) {
 constexpr double kParkingOffset = 1000.0;
 
 // The simulated robot's I/O: reads the rendered image, the time and the rangefinders from
-// MuJoCo; writes wheel speeds (m/s) to the wheels' speed servos.
+// MuJoCo; writes wheel speeds (m/s) for the drive's servos (forager/drive.h).
 class SimRobotIo : public RobotIo {
  public:
   // `wheels` (left, right, m/s) is where the World keeps this robot's command for the drive,
@@ -854,10 +854,10 @@ bool World::ControlIfDue(std::string* error) {
 
 void World::ApplyDrives() {
   for (size_t i = 0; i < config_.robots.size(); ++i) {
-    SetDriveTargets(m_, d_, config_.robots[i].drive, wheels_[i][0], wheels_[i][1]);
+    ApplyDrive(m_, d_, config_.robots[i].drive, wheels_[i][0], wheels_[i][1]);
   }
   for (size_t b = 0; b < config_.beacons.size(); ++b) {
-    SetDriveTargets(m_, d_, config_.beacons[b].drive, beacon_wheels_[b][0], beacon_wheels_[b][1]);
+    ApplyDrive(m_, d_, config_.beacons[b].drive, beacon_wheels_[b][0], beacon_wheels_[b][1]);
   }
 }
 

@@ -18,13 +18,13 @@ using testing::RunProcess;
 using testing::WriteFile;
 
 // The mini scene with the settings `forager run` needs; `extra_custom` goes into <custom>.
-std::string MiniScene(const std::string& extra_custom = "", bool with_yaw_servo = true) {
+std::string MiniScene(const std::string& extra_custom = "", bool with_drive = true) {
   return testing::MiniScene(R"(<numeric name="forager_pucks_to_forage" data="1"/>
     <numeric name="forager_pucks_total" data="1"/>
     <numeric name="forager_pucks_at_source" data="1"/>
     <text name="forager_params" data=")" FORAGER_SOURCE_DIR R"(/models/params/simbot.json"/>
     )" + extra_custom,
-                            with_yaw_servo);
+                            with_drive);
 }
 
 class RunBadInputTest : public ::testing::Test {
@@ -89,11 +89,11 @@ TEST_F(RunBadInputTest, BadCustomValueIsNamed) {
 
 TEST_F(RunBadInputTest, MissingRobotPartIsNamed) {
   std::string path = dir_ + "/nomotor.xml";
-  WriteFile(path, MiniScene("", /*with_yaw_servo=*/false));
+  WriteFile(path, MiniScene("", /*with_drive=*/false));
   auto r = Run({path});
   EXPECT_EQ(r.exit_code, 2) << r.err;
   EXPECT_NE(r.err.find("nomotor.xml"), std::string::npos) << r.err;
-  EXPECT_NE(r.err.find("simbot_0_drive_yaw"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("simbot_0_drive"), std::string::npos) << r.err;
 }
 
 TEST_F(RunBadInputTest, ARobotWithoutPlanarJointsIsNamed) {
@@ -105,12 +105,6 @@ TEST_F(RunBadInputTest, ARobotWithoutPlanarJointsIsNamed) {
       <joint name="simbot_0_yaw" type="hinge" axis="0 0 1"/>)";
   ASSERT_NE(scene.find(planar), std::string::npos);
   scene.replace(scene.find(planar), planar.size(), R"(<freejoint name="simbot_0_root"/>)");
-  // (and servos on the free joint, so that MuJoCo compiles it and the scene reader judges it)
-  for (const char* axis : {"x", "y", "yaw"}) {
-    const std::string j = std::string("joint=\"simbot_0_") + axis + "\"";
-    ASSERT_NE(scene.find(j), std::string::npos) << j;
-    scene.replace(scene.find(j), j.size(), "joint=\"simbot_0_root\"");
-  }
   std::string path = dir_ + "/free.xml";
   WriteFile(path, scene);
   auto r = Run({path});

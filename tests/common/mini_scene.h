@@ -1,5 +1,5 @@
-// The smallest scene ReadSceneConfig and World accept: one planar SimBot with its drive servos
-// and eye, one planar puck next to the source, the nest and source markers, four walls. Shared by the tests that feed the scene reader
+// The smallest scene ReadSceneConfig and World accept: one planar SimBot with its drive and
+// eye, one planar puck next to the source, the nest and source markers, four walls. Shared by the tests that feed the scene reader
 // bad input through the library and through `forager run`.
 #ifndef FORAGER_TESTS_COMMON_MINI_SCENE_H_
 #define FORAGER_TESTS_COMMON_MINI_SCENE_H_
@@ -8,15 +8,15 @@
 
 namespace forager::testing {
 
-// `custom` goes into <custom> as it is; without `with_yaw_servo` the robot lacks one of its
-// drive servos.
-inline std::string MiniScene(const std::string& custom, bool with_yaw_servo = true) {
-  const std::string yaw_servo =
-      with_yaw_servo ? R"(<velocity name="simbot_0_drive_yaw" joint="simbot_0_yaw" kv="0.05"/>)"
-                     : "";
+// `custom` goes into <custom> as it is; without `with_drive` the robot lacks its drive (the
+// custom numeric simbot_0_drive, forager/drive.h).
+inline std::string MiniScene(const std::string& custom, bool with_drive = true) {
+  const std::string drive =
+      with_drive ? R"(<numeric name="simbot_0_drive" data="20 0.05 2 0.08 0.3 7.5"/>)" : "";
   return R"(<mujoco model="mini">
   <custom>
     )" + custom + R"(
+    )" + drive + R"(
   </custom>
   <worldbody>
     <geom name="floor" type="plane" size="1 1 0.1"/>
@@ -42,11 +42,6 @@ inline std::string MiniScene(const std::string& custom, bool with_yaw_servo = tr
       <geom name="puck_00" type="cylinder" size="0.02 0.01"/>
     </body>
   </worldbody>
-  <actuator>
-    <velocity name="simbot_0_drive_x" joint="simbot_0_x" kv="20"/>
-    <velocity name="simbot_0_drive_y" joint="simbot_0_y" kv="20"/>
-    )" + yaw_servo + R"(
-  </actuator>
 </mujoco>
 )";
 }

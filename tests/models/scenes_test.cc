@@ -305,6 +305,14 @@ TEST_P(ModelsSceneTest, SettingsUseOnlyKnownKeysAndRequiredOnesArePresent) {
   }
   for (int i = 0; i < m->nnumeric; ++i) {
     const std::string name = mj_id2name(m.get(), mjOBJ_NUMERIC, i);
+    // A robot's drive (forager/drive.h): `<robot>_drive`, one per robot body.
+    const std::string drive = "_drive";
+    if (name.size() > drive.size() &&
+        name.compare(name.size() - drive.size(), drive.size(), drive) == 0) {
+      EXPECT_GE(BodyId(m.get(), name.substr(0, name.size() - drive.size())), 0)
+          << name << " names no robot";
+      continue;
+    }
     EXPECT_NE(std::find(numerics.begin(), numerics.end(), name), numerics.end()) << name;
   }
   for (int i = 0; i < m->ntext; ++i) {
@@ -552,7 +560,7 @@ TEST_F(ModelsTest, ThesisSiHasNoBeaconsAndHsiHasGreenAndCyanBeaconBots) {
     EXPECT_EQ(mj_name2id(hsi.get(), mjOBJ_SITE, (p + "_eye").c_str()), -1);
     DriveSpec drive;
     std::string error;
-    EXPECT_TRUE(FindDrive(hsi.get(), p, 0, &drive, &error)) << error;
+    EXPECT_TRUE(FindDrive(hsi.get(), p, 0, 0, &drive, &error)) << error;
     EXPECT_GE(mj_name2id(hsi.get(), mjOBJ_JOINT, (p + "_yaw").c_str()), 0) << "planar";
   }
   // Half the swarm ranks green first, half cyan.
@@ -630,9 +638,8 @@ TEST_P(ModelsBupimoTest,
     EXPECT_NEAR(box[4] - box[1], 0.10, 0.005) << p << " width";
     EXPECT_NEAR(box[5] - box[2], 0.19, 0.005) << p << " height";
     EXPECT_NEAR(box[2], 0.0, 1e-3) << p << " stands on the floor";
-    for (const char* suffix : {"_drive_x", "_drive_y", "_drive_yaw", "_gripper_servo"}) {
-      EXPECT_GE(mj_name2id(m.get(), mjOBJ_ACTUATOR, (p + suffix).c_str()), 0) << p << suffix;
-    }
+    EXPECT_GE(mj_name2id(m.get(), mjOBJ_NUMERIC, (p + "_drive").c_str()), 0) << p;
+    EXPECT_GE(mj_name2id(m.get(), mjOBJ_ACTUATOR, (p + "_gripper_servo").c_str()), 0) << p;
     for (int k = 0; k < 4; ++k) {
       const std::string name = p + "_proximity_" + std::to_string(k);
       const int s = mj_name2id(m.get(), mjOBJ_SENSOR, name.c_str());
@@ -692,10 +699,11 @@ TEST_F(ModelsTest, BupimoHsiHasTwoMovableGreenAndCyanBeacons) {
     const std::string p = "beacon_" + std::to_string(i);
     std::string error;
     const int x = mj_name2id(m.get(), mjOBJ_JOINT, (p + "_x").c_str());
-    ASSERT_TRUE(FindDrive(m.get(), p, m->jnt_qposadr[x], &drives[i], &error)) << error;
+    ASSERT_TRUE(FindDrive(m.get(), p, m->jnt_qposadr[x], m->jnt_dofadr[x], &drives[i], &error))
+        << error;
   }
   for (int k = 0; k < std::lround(1.0 / m->opt.timestep); ++k) {
-    for (const DriveSpec& drive : drives) SetDriveTargets(m.get(), d.get(), drive, 0.1, 0.1);
+    for (const DriveSpec& drive : drives) ApplyDrive(m.get(), d.get(), drive, 0.1, 0.1);
     mj_step(m.get(), d.get());
   }
   for (int i = 0; i < 2; ++i) {
@@ -784,9 +792,11 @@ class ModelsSimBotDriveTest : public ModelsTest {
     ASSERT_NE(m_, nullptr);
     d_.reset(mj_makeData(m_.get()));
     body_ = BodyId(m_.get(), "simbot_0");
-    qpos_ = m_->jnt_qposadr[mj_name2id(m_.get(), mjOBJ_JOINT, "simbot_0_x")];
+    const int x = mj_name2id(m_.get(), mjOBJ_JOINT, "simbot_0_x");
+    qpos_ = m_->jnt_qposadr[x];
     std::string error;
-    ASSERT_TRUE(FindDrive(m_.get(), "simbot_0", qpos_, &drive_, &error)) << error;
+    ASSERT_TRUE(FindDrive(m_.get(), "simbot_0", qpos_, m_->jnt_dofadr[x], &drive_, &error))
+        << error;
     ASSERT_GE(body_, 0);
     // Clear the floor: every puck far away, in a row.
     for (int j = 0; BodyId(m_.get(), PuckName(j)) >= 0; ++j) PlacePuck(j, 5.0 + 0.2 * j, 5.0);
@@ -845,7 +855,7 @@ class ModelsSimBotDriveTest : public ModelsTest {
     const int n = static_cast<int>(std::lround(seconds / m_->opt.timestep));
     double last = Yaw();
     for (int i = 0; i < n; ++i) {
-      SetDriveTargets(m_.get(), d_.get(), drive_, wheels_[0], wheels_[1]);
+      ApplyDrive(m_.get(), d_.get(), drive_, wheels_[0], wheels_[1]);
       mj_step(m_.get(), d_.get());
       if (turned) {
         double step = Yaw() - last;
@@ -880,19 +890,97 @@ TEST_F(ModelsSimBotDriveTest, PlanarRobotWithTractionLimitedDriveServos) {
   EXPECT_EQ(m_->geom_contype[floor] | m_->geom_conaffinity[floor], 0);
   EXPECT_NEAR(drive_.track, 0.08, 1e-9) << "the Zumo's 8 cm";
   const double weight = m_->body_subtreemass[body_] * 9.81;
-  for (int a : {drive_.servo_x, drive_.servo_y, drive_.servo_yaw}) {
-    EXPECT_EQ(m_->actuator_trntype[a], mjTRN_JOINT);
-    EXPECT_EQ(m_->actuator_biastype[a], mjBIAS_AFFINE) << "a velocity servo";
-    // Settles in one 10 ms step: h kv / inertia = 1 (explicit Euler is stable below 2).
-    const int dof = m_->jnt_dofadr[m_->actuator_trnid[2 * a]];
-    const double inertia = a == drive_.servo_yaw ? m_->body_inertia[3 * body_ + 2]
-                                                 : m_->body_subtreemass[body_];
-    EXPECT_NEAR(m_->opt.timestep * m_->actuator_gainprm[10 * a] / inertia, 1.0, 1e-3) << dof;
-  }
+  // The servos are the plugin's (forager/drive.h): no MuJoCo actuator, whose dense moment row
+  // would cost nv numbers per step.
+  EXPECT_EQ(m_->nu, 0);
+  // Settles in one 10 ms step: h kv / inertia = 1 (explicit Euler is stable below 2).
+  EXPECT_NEAR(m_->opt.timestep * drive_.kv_linear / m_->body_subtreemass[body_], 1.0, 1e-3);
+  EXPECT_NEAR(m_->opt.timestep * drive_.kv_yaw / m_->body_inertia[3 * body_ + 2], 1.0, 1e-3);
   // Twice the cruising speed, traction-limited: the robot's weight (times half the track).
-  EXPECT_NEAR(m_->actuator_ctrlrange[2 * drive_.servo_x + 1], 0.30, 1e-9);
-  EXPECT_NEAR(m_->actuator_forcerange[2 * drive_.servo_x + 1], weight, 1e-3);
-  EXPECT_NEAR(m_->actuator_forcerange[2 * drive_.servo_yaw + 1], weight * 0.04, 1e-4);
+  EXPECT_NEAR(drive_.speed_max, 0.30, 1e-9);
+  EXPECT_NEAR(drive_.yaw_rate_max, 2 * 0.30 / 0.08, 1e-9);
+  EXPECT_NEAR(drive_.force_max, weight, 1e-3);
+  EXPECT_NEAR(drive_.torque_max, weight * 0.04, 1e-4);
+}
+
+// The drive's servos are MuJoCo velocity actuators computed by the plugin (forager/drive.h):
+// the same robot driven through ApplyDrive and through three `velocity` actuators with the
+// same gains and ranges follows the same states bit for bit, through a saturated start,
+// targets beyond the speed limits, a hard turn and pushing a puck.
+TEST(DriveTest, TheDriveIsMuJoCosVelocityServoBitForBit) {
+  const auto scene = [](bool actuators) {
+    std::string s = R"(<mujoco>
+  <compiler autolimits="true"/>
+  <option timestep="0.01" cone="pyramidal"/>
+  <custom><numeric name="simbot_0_drive" data="26.5 0.0519347 2.59965 0.103986 0.3 7.5"/></custom>
+  <worldbody>
+    <body name="simbot_0">
+      <joint name="simbot_0_x" type="slide" axis="1 0 0"/>
+      <joint name="simbot_0_y" type="slide" axis="0 1 0"/>
+      <joint name="simbot_0_yaw" type="hinge" axis="0 0 1"/>
+      <inertial pos="0 0 0.02" mass="0.265" diaginertia="0.0003 0.0003 0.000519347"/>
+      <geom type="box" size="0.05 0.05 0.015" pos="0 0 0.02" contype="1" conaffinity="1"/>
+      <site name="simbot_0_left_wheel_contact" pos="0 0.04 0"/>
+      <site name="simbot_0_right_wheel_contact" pos="0 -0.04 0"/>
+    </body>
+    <body name="puck" pos="0.3 0.02 0">
+      <joint name="puck_x" type="slide" axis="1 0 0" damping="0.5"/>
+      <joint name="puck_y" type="slide" axis="0 1 0" damping="0.5"/>
+      <joint name="puck_yaw" type="hinge" axis="0 0 1" damping="0.0001"/>
+      <geom type="cylinder" size="0.02 0.01" pos="0 0 0.02" mass="0.05"/>
+    </body>
+  </worldbody>)";
+    if (actuators) {
+      s += R"(
+  <actuator>
+    <velocity joint="simbot_0_x" kv="26.5" ctrlrange="-0.3 0.3" forcerange="-2.59965 2.59965"/>
+    <velocity joint="simbot_0_y" kv="26.5" ctrlrange="-0.3 0.3" forcerange="-2.59965 2.59965"/>
+    <velocity joint="simbot_0_yaw" kv="0.0519347" ctrlrange="-7.5 7.5"
+        forcerange="-0.103986 0.103986"/>
+  </actuator>)";
+    }
+    return s + "\n</mujoco>\n";
+  };
+  ModelPtr ours, theirs;
+  for (bool actuators : {false, true}) {
+    const std::string path =
+        ::testing::TempDir() + (actuators ? "drive_actuators.xml" : "drive_ours.xml");
+    std::ofstream(path) << scene(actuators);
+    char error[1000] = "";
+    (actuators ? theirs : ours).reset(mj_loadXML(path.c_str(), nullptr, error, sizeof error));
+    ASSERT_NE(actuators ? theirs : ours, nullptr) << error;
+  }
+  ASSERT_EQ(ours->nu, 0);
+  ASSERT_EQ(theirs->nu, 3);
+  DriveSpec drive;
+  std::string error;
+  ASSERT_TRUE(FindDrive(ours.get(), "simbot_0", 0, 0, &drive, &error)) << error;
+  DataPtr a(mj_makeData(ours.get())), b(mj_makeData(theirs.get()));
+  // Wheel speeds (m/s) and for how many steps: a start that saturates the force, targets beyond
+  // the speed limit, on into the puck and pushing it, a hard avoidance turn with it, a spin.
+  const struct { double left, right; int steps; } legs[] = {
+      {0.3, 0.3, 50}, {0.6, 0.6, 20}, {0.15, 0.15, 150}, {0.15, -0.1, 80}, {-0.4, 0.5, 30}};
+  int step = 0, touching = 0;
+  for (const auto& leg : legs) {
+    for (int k = 0; k < leg.steps; ++k, ++step) {
+      ApplyDrive(ours.get(), a.get(), drive, leg.left, leg.right);
+      const double v = 0.5 * (leg.left + leg.right), w = (leg.right - leg.left) / drive.track;
+      const double heading = b->qpos[2] + 0.5 * w * theirs->opt.timestep;
+      b->ctrl[0] = v * std::cos(heading);
+      b->ctrl[1] = v * std::sin(heading);
+      b->ctrl[2] = w;
+      mj_step(ours.get(), a.get());
+      mj_step(theirs.get(), b.get());
+      touching += a->ncon > 0;
+      for (int i = 0; i < ours->nq; ++i) {
+        ASSERT_EQ(a->qpos[i], b->qpos[i]) << "qpos " << i << " at step " << step;
+        ASSERT_EQ(a->qvel[i], b->qvel[i]) << "qvel " << i << " at step " << step;
+      }
+    }
+  }
+  // The puck was pushed: the runs met contacts, not only free driving.
+  EXPECT_GT(touching, 50);
+  EXPECT_GT(std::abs(a->qpos[3]) + std::abs(a->qpos[4]), 0.1);
 }
 
 TEST_F(ModelsSimBotDriveTest, DrivesStraightWithinOnePercent) {
@@ -1073,12 +1161,14 @@ class ModelsTwoSimBotsTest : public ModelsTest {
     DriveSpec drives[2];
     for (int k = 0; k < 2; ++k) {
       std::string error;
-      ASSERT_TRUE(FindDrive(m_.get(), "simbot_" + std::to_string(k), Q(k), &drives[k], &error));
+      // Hinges and slides only: a joint's qpos address is its dof address.
+      ASSERT_TRUE(
+          FindDrive(m_.get(), "simbot_" + std::to_string(k), Q(k), Q(k), &drives[k], &error));
     }
     const int n = static_cast<int>(std::lround(seconds / m_->opt.timestep));
     for (int i = 0; i < n; ++i) {
       for (int k = 0; k < 2; ++k) {
-        SetDriveTargets(m_.get(), d_.get(), drives[k], wheels_[k][0], wheels_[k][1]);
+        ApplyDrive(m_.get(), d_.get(), drives[k], wheels_[k][0], wheels_[k][1]);
       }
       mj_step(m_.get(), d_.get());
     }

@@ -64,11 +64,11 @@ TEST(BupimoLoopTest, OneBupimoPicksAtTheSourceAndDepositsAtTheNest) {
         if (trace && d->time >= next_trace) {
           next_trace += std::atof(std::getenv("FORAGER_TEST_TRACE"));
           const auto& r = world->config().robots[0];
-          std::printf("t %6.1f pos (%.3f, %.3f) heading %.0f deg, drive %.2f %.2f %.2f, proximity",
+          const mjtNum* f = d->qfrc_applied + r.drive.dof_adr;
+          std::printf("t %6.1f pos (%.3f, %.3f) heading %.0f deg, drive %.2f %.2f %.3f, proximity",
                       d->time, d->xpos[3 * body], d->xpos[3 * body + 1],
-                      std::atan2(d->xmat[9 * body + 3], d->xmat[9 * body]) * 180 / kPi,
-                      d->ctrl[r.drive.servo_x], d->ctrl[r.drive.servo_y],
-                      d->ctrl[r.drive.servo_yaw]);
+                      std::atan2(d->xmat[9 * body + 3], d->xmat[9 * body]) * 180 / kPi, f[0],
+                      f[1], f[2]);
           for (int s : r.proximity_sensors) std::printf(" %.3f", d->sensordata[m->sensor_adr[s]]);
           std::printf("\n");
         }

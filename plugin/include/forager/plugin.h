@@ -13,8 +13,9 @@
  *   ... mj_step(m, d); ...
  *
  * Either way, every control tick the plugin renders all robots' spherical images, steps every
- * robot's controller and writes the wheel commands to the actuators; between ticks physics
- * steps at the model's timestep. The scene's <custom> fields configure it (see
+ * robot's controller and drives the robots at the commanded wheel speeds (forces in
+ * d->qfrc_applied at their planar joints, forager/drive.h); between ticks physics steps at the
+ * model's timestep. The scene's <custom> fields configure it (see
  * docs/CONVENTIONS.md). m and d stay owned by the host and must outlive the attachment.
  */
 #ifndef FORAGER_PLUGIN_H_

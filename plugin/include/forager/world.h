@@ -3,8 +3,8 @@
 //
 // The world owns world state; the controllers only express intent. Every control tick
 // (forager_control_hz of the scene) the world renders all robots' images once, steps every
-// controller through the C ABI (controller_loader.h), and holds the wheel commands on the
-// actuators until the next tick; physics steps in between at the model's timestep.
+// controller through the C ABI (controller_loader.h), and holds the wheel commands in the
+// drives' servos (forager/drive.h) until the next tick; physics steps in between at the model's timestep.
 #ifndef FORAGER_WORLD_H_
 #define FORAGER_WORLD_H_
 
@@ -119,9 +119,10 @@ class World {
   // Returns false on a failure (message in *error); the run must then stop.
   bool Step(std::string* error);
 
-  // Runs a control tick if one is due at d->time, then sets the drives' targets for this
-  // physics step (what Step does before mj_step). For hosts that call mj_step themselves, e.g.
-  // through mjcb_control: call it before every step.
+  // Runs a control tick if one is due at d->time, then sets the drives' forces for this
+  // physics step (qfrc_applied at the robots' planar dofs, forager/drive.h), as Step does
+  // before mj_step. For hosts that call mj_step themselves, e.g. through mjcb_control: call it
+  // before every step.
   bool ControlIfDue(std::string* error);
   // Puts parked and cleared pucks back on their parking poses, at rest (what Step does after
   // mj_step). Hosts that call mj_step themselves call it every step, e.g. from mjcb_control.
