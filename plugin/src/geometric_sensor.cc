@@ -341,7 +341,15 @@ void GeometricSensor::SenseRobot(int robot, const mjData* d) {
   std::fill(col_hi_.begin(), col_hi_.end(), -1);
   std::fill(col_far_.begin(), col_far_.end(), 0.0);
   const double heading_cs[2] = {std::cos(heading), std::sin(heading)};
-  for (int g : candidates_) AddHits(g, eye, heading_cs, /*targets=*/true);
+  // Each candidate in the camera frame, once; those out of sighting range dropped.
+  near_.clear();
+  for (int g : candidates_) {
+    Near n;
+    if (Place(g, eye, heading_cs, &n)) near_.push_back(n);
+  }
+  for (const Near& n : near_) {
+    if (n.target) AddHits(n, eye, /*targets=*/true);
+  }
   // Which columns hold a target (a prefix count), and how far the farthest one reaches.
   targets_far_ = 0;
   target_cols_[0] = 0;
@@ -349,7 +357,9 @@ void GeometricSensor::SenseRobot(int robot, const mjData* d) {
     target_cols_[col + 1] = target_cols_[col] + (col_hi_[col] >= 0);
     targets_far_ = std::max(targets_far_, col_far_[col]);
   }
-  for (int g : candidates_) AddHits(g, eye, heading_cs, /*targets=*/false);
+  for (const Near& n : near_) {
+    if (!n.target) AddHits(n, eye, /*targets=*/false);
+  }
   Detect(robot);
 }
 
@@ -366,8 +376,8 @@ bool GeometricSensor::AnyTargetColumn(int k0, int k1, bool wraps) const {
   return target_cols_[width] - target_cols_[a] + target_cols_[b + 1] > 0;  // across the seam
 }
 
-void GeometricSensor::AddHits(int g, const double eye[3], const double heading_cs[2],
-                              bool targets) {
+bool GeometricSensor::Place(int g, const double eye[3], const double heading_cs[2],
+                            Near* n) const {
   const Prism& p = prisms_[g];
   // Sighting: the nearest point of its bounding box, as the renderer culls.
   const double v[3] = {p.cx - eye[0], p.cy - eye[1], p.bz - eye[2]};
@@ -377,42 +387,55 @@ void GeometricSensor::AddHits(int g, const double eye[3], const double heading_c
     const double out = std::max(std::abs(a) - p.half[k], 0.0);
     d2 += out * out;
   }
-  if (d2 > geoms_[g].range * geoms_[g].range) return;
+  if (d2 > geoms_[g].range * geoms_[g].range) return false;
 
   // The prism in the camera frame (x forwards, y to the left).
   const double c = heading_cs[0], s = heading_cs[1];
-  const double px = c * v[0] + s * v[1], py = -s * v[0] + c * v[1];
-  const double ux = c * p.ux + s * p.uy, uy = -s * p.ux + c * p.uy;
-  const double vx = c * p.vx + s * p.vy, vy = -s * p.vx + c * p.vy;
+  n->geom = g;
+  n->px = c * v[0] + s * v[1];
+  n->py = -s * v[0] + c * v[1];
+  n->ux = c * p.ux + s * p.uy;
+  n->uy = -s * p.ux + c * p.uy;
+  n->vx = c * p.vx + s * p.vy;
+  n->vy = -s * p.vx + c * p.vy;
   // Its distance on the floor, and the eye in a rectangle's own frame.
-  const double dist = std::hypot(px, py);
-  const double eu = -(px * ux + py * uy), ev = -(px * vx + py * vy);
+  n->dist = std::hypot(n->px, n->py);
+  n->eu = -(n->px * n->ux + n->py * n->uy);
+  n->ev = -(n->px * n->vx + n->py * n->vy);
 
   // A target: a blob colour, or an obstacle or gripper colour low enough in the image to reach
   // the lowest region's top row from its nearest point.
   const uint32_t bits = geoms_[g].colours;
-  bool target = (bits & blob_colours_) != 0;
-  if (!target && (bits & region_colours_) != 0) {
+  n->target = (bits & blob_colours_) != 0;
+  if (!n->target && (bits & region_colours_) != 0) {
     double near_h;
     if (p.circle) {
-      near_h = std::max(0.0, dist - p.radius);
+      near_h = std::max(0.0, n->dist - p.radius);
     } else {
-      near_h = std::hypot(std::max(0.0, std::abs(eu) - p.hu), std::max(0.0, std::abs(ev) - p.hv));
+      near_h = std::hypot(std::max(0.0, std::abs(n->eu) - p.hu),
+                          std::max(0.0, std::abs(n->ev) - p.hv));
     }
-    target = p.z0 - eye[2] <= region_tan_ * near_h;
+    n->target = p.z0 - eye[2] <= region_tan_ * near_h;
   }
-  if (target != targets) return;
+  return true;
+}
+
+void GeometricSensor::AddHits(const Near& n, const double eye[3], bool targets) {
+  const int g = n.geom;
+  const Prism& p = prisms_[g];
+  const double px = n.px, py = n.py, ux = n.ux, uy = n.uy, vx = n.vx, vy = n.vy;
+  const double dist = n.dist, eu = n.eu, ev = n.ev;
 
   const int width = camera_.width;
   const double hfov = camera_.hfov_deg * kDegToRad;
   const double sign = camera_.mirror ? 1.0 : -1.0;
   const bool wraps = camera_.hfov_deg >= 360;
+  // Cheap tests first: an occluder beyond every target hides nothing.
+  if (!targets && dist - p.radius >= targets_far_) return;
   // Its azimuth interval.
   const double az_c = std::atan2(py, px);
   if (!targets) {
-    // Cheap tests first: an occluder beyond every target, or whose bounding circle's columns
-    // hold no target, hides nothing.
-    if (dist - p.radius >= targets_far_) return;
+    // Nor does one whose bounding circle's columns hold no target.
     if (dist > p.radius) {
       const double half = std::asin(p.radius / dist) + 2 * hfov / width;  // two columns' margin
       double u0 = (sign * (az_c - half) / hfov + 0.5) * width;
@@ -652,22 +675,33 @@ void GeometricSensor::Detect(int robot) {
     }
     // Per region: its top and bottom row per column (columns in order, the seam unwrapped),
     // then the contour polygon through the edge pixel centres, strip by strip.
+    // The runs of each region, in idx order (a counting sort by root).
     std::vector<int>& members = members_;
+    std::vector<int>& start = region_start_;
+    std::vector<int>& roots = roots_;
+    start.assign(idx.size() + 1, 0);
+    roots.resize(idx.size());
+    for (size_t b = 0; b < idx.size(); ++b) {
+      roots[b] = root(static_cast<int>(b));
+      ++start[roots[b] + 1];
+    }
+    for (size_t a = 0; a < idx.size(); ++a) start[a + 1] += start[a];
+    members.resize(idx.size());
+    for (size_t b = 0; b < idx.size(); ++b) members[start[roots[b]]++] = idx[b];
+    for (size_t a = idx.size(); a-- > 0;) start[a + 1] = start[a];
+    start[0] = 0;
     for (size_t a = 0; a < idx.size(); ++a) {
-      if (root(static_cast<int>(a)) != static_cast<int>(a)) continue;
-      members.clear();
+      if (roots[a] != static_cast<int>(a)) continue;
       bool at_first = false, at_last = false;
-      for (size_t b = 0; b < idx.size(); ++b) {
-        if (root(static_cast<int>(b)) != static_cast<int>(a)) continue;
-        members.push_back(idx[b]);
-        at_first |= runs_[idx[b]].col == 0;
-        at_last |= runs_[idx[b]].col == width - 1;
+      for (int m = start[a]; m < start[a + 1]; ++m) {
+        at_first |= runs_[members[m]].col == 0;
+        at_last |= runs_[members[m]].col == width - 1;
       }
       const bool unwrap = wraps && at_first && at_last;
       std::vector<Column>& cols = cols_;
       cols.clear();
-      for (int i : members) {
-        const Run& r = runs_[i];
+      for (int m = start[a]; m < start[a + 1]; ++m) {
+        const Run& r = runs_[members[m]];
         const int col = (unwrap && r.col < width / 2) ? r.col + width : r.col;
         cols.push_back(Column{col, r.top, r.bottom});
       }

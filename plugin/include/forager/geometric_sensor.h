@@ -118,10 +118,22 @@ class GeometricSensor {
 
   void UpdatePrisms(const mjModel* m, const mjData* d);
   void SenseRobot(int robot, const mjData* d);
-  // The hits of geom g: of the targets (targets = true), or of the rest only where they overlap
-  // the rows a target was hit in, in that column, and begin before the farthest target ends.
-  // heading_cs: cos and sin of the robot's heading.
-  void AddHits(int g, const double eye[3], const double heading_cs[2], bool targets);
+  // A geom within sighting range of the robot being sensed, in its camera frame (x forwards, y
+  // to the left): centre, a rectangle's axes, the distance on the floor, the eye in the
+  // rectangle's frame, and whether the vision reports it (a target).
+  struct Near {
+    int geom = 0;
+    double px = 0, py = 0, ux = 0, uy = 0, vx = 0, vy = 0;
+    double dist = 0, eu = 0, ev = 0;
+    bool target = false;
+  };
+  // Geom g seen from `eye` (heading_cs: cos and sin of the robot's heading); false when it is
+  // beyond its sighting range.
+  bool Place(int g, const double eye[3], const double heading_cs[2], Near* n) const;
+  // The hits of a near geom: of a target (targets = true), or of the rest only where they
+  // overlap the rows a target was hit in, in that column, and begin before the farthest target
+  // ends.
+  void AddHits(const Near& n, const double eye[3], bool targets);
   void Detect(int robot);
 
   CameraConfig camera_;
@@ -150,6 +162,7 @@ class GeometricSensor {
   std::vector<Hit> hits_, sorted_hits_;
   std::vector<int> col_start_;
   std::vector<int> candidates_;     // geoms near the robot being sensed
+  std::vector<Near> near_;          // ... those within their sighting range
   std::vector<int> col_lo_, col_hi_;  // per column: the rows targets were hit in (hi < 0: none)
   std::vector<double> col_far_;       // ... and the depth the farthest target ends at
   std::vector<int> target_cols_;      // columns [0, c) holding a target, for c = 0 .. width
@@ -180,7 +193,7 @@ class GeometricSensor {
     int col, top, bottom;
   };
   std::vector<Found> found_;
-  std::vector<int> idx_, parent_, members_, rank_;
+  std::vector<int> idx_, parent_, roots_, members_, region_start_, rank_;
   std::vector<Column> cols_;
   std::vector<std::pair<int, int>> order_;
 
