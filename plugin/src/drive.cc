@@ -14,6 +14,11 @@ bool FindDrive(const mjModel* m, const std::string& name, int qpos_adr, int dof_
   if (id < 0) {
     *error = "robot '" + name + "' lacks its drive: custom numeric '" + key + "' (" +
              kDriveFields + "; docs/CONVENTIONS.md)";
+    if (mj_name2id(m, mjOBJ_ACTUATOR, (name + "_drive_x").c_str()) >= 0) {
+      *error += "; its actuator '" + name +
+                "_drive_x' is the older form of the drive: make the scene again with "
+                "models/generate.py";
+    }
     return false;
   }
   if (m->numeric_size[id] != kDriveNumbers) {

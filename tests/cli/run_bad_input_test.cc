@@ -96,6 +96,24 @@ TEST_F(RunBadInputTest, MissingRobotPartIsNamed) {
   EXPECT_NE(r.err.find("simbot_0_drive"), std::string::npos) << r.err;
 }
 
+TEST_F(RunBadInputTest, ADriveOfTheOlderFormIsNamedWithTheRemedy) {
+  // Scenes made before the drive became a custom numeric drove the planar joints through
+  // MuJoCo velocity actuators: refused, naming the actuator and how to make the scene again.
+  std::string scene = MiniScene("", /*with_drive=*/false);
+  const std::string end = "</mujoco>";
+  scene.insert(scene.rfind(end),
+               R"(<actuator><velocity name="simbot_0_drive_x" joint="simbot_0_x" kv="20"/>
+  </actuator>
+)");
+  std::string path = dir_ + "/old_drive.xml";
+  WriteFile(path, scene);
+  auto r = Run({path});
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("old_drive.xml"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("'simbot_0_drive_x' is the older form"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("models/generate.py"), std::string::npos) << r.err;
+}
+
 TEST_F(RunBadInputTest, ARobotWithoutPlanarJointsIsNamed) {
   // Robots move in the plane (docs/CONVENTIONS.md): a free-jointed robot is refused by name.
   std::string scene = MiniScene();
