@@ -13,6 +13,8 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <functional>
+#include <memory>
 #include <set>
 #include <sstream>
 #include <string>
@@ -566,39 +568,44 @@ void ExpectSamePercepts(Vision* vision, const uint8_t* ia, const uint8_t* ib, in
   EXPECT_EQ(pa.gripper_filled, pb.gripper_filled);
 }
 
-// The thesis scenes' floor is filled in after the readback instead of drawn in every face
-// (CameraConfig::ground_as_background): the same images, but for pixels within 4 rows (1 deg)
-// of the horizon, and the same percepts, over many poses of the swarm.
-TEST(SphericalRendererGroundTest, FillingTheGroundInGivesTheSameImagesAndPercepts) {
-  mju_user_warning = FailOnWarning;
-  mju_user_error = AbortOnError;
-  const std::string scene = std::string(FORAGER_SOURCE_DIR) + "/models/thesis_hsi.xml";
-  std::string error;
-  ModelPtr m = LoadModel(scene, &error);
-  ASSERT_TRUE(m) << error;
+// Two renderers of one of the thesis scenes for comparing their images over many poses of the
+// swarm: `a` with the scene's own camera configuration, `b` with `change` applied to it.
+struct TwoRenderers {
+  ModelPtr m;
+  DataPtr d;
   SceneConfig sc;
-  ASSERT_TRUE(ReadSceneConfig(m.get(), scene, &sc, &error)) << error;
-  DataPtr d(mj_makeData(m.get()));
-  std::vector<std::string> names;
-  for (const RobotSpec& r : sc.robots) names.push_back(r.name);
-  CameraConfig filled = SceneCameraConfig(sc);
-  ASSERT_TRUE(filled.ground_as_background) << "the default";
-  CameraConfig drawn = filled;
-  drawn.ground_as_background = false;
-  auto a = SphericalRenderer::Create(m.get(), names, filled, &error);
-  ASSERT_TRUE(a) << error;
-  auto b = SphericalRenderer::Create(m.get(), names, drawn, &error);
-  ASSERT_TRUE(b) << error;
-  Vision vision{VisionParams(ProfileKind::kSimbot)};
-  uint64_t lcg = 7;
-  const auto uniform = [&](double lo, double hi) {
-    lcg = lcg * 6364136223846793005ull + 1442695040888963407ull;
-    return lo + (hi - lo) * static_cast<double>(lcg >> 11) / 9007199254740992.0;
-  };
-  int poses = 0, differ = 0, off_horizon = 0, silhouette = 0, blobs = 0;
-  double worst_shift = 0;
-  for (int pose = 0; pose < 12; ++pose) {
-    if (pose > 0) {  // the scene's start, then the swarm scattered over the arena
+  CameraConfig a_config, b_config;
+  std::unique_ptr<SphericalRenderer> a, b;
+  uint64_t lcg = 0;
+
+  void Make(const std::string& scene_file, uint64_t seed,
+            const std::function<void(CameraConfig*)>& change) {
+    const std::string scene = std::string(FORAGER_SOURCE_DIR) + "/models/" + scene_file;
+    std::string error;
+    m = LoadModel(scene, &error);
+    ASSERT_TRUE(m) << error;
+    ASSERT_TRUE(ReadSceneConfig(m.get(), scene, &sc, &error)) << error;
+    d.reset(mj_makeData(m.get()));
+    std::vector<std::string> names;
+    for (const RobotSpec& r : sc.robots) names.push_back(r.name);
+    a_config = SceneCameraConfig(sc);
+    b_config = a_config;
+    change(&b_config);
+    a = SphericalRenderer::Create(m.get(), names, a_config, &error);
+    ASSERT_TRUE(a) << error;
+    b = SphericalRenderer::Create(m.get(), names, b_config, &error);
+    ASSERT_TRUE(b) << error;
+    lcg = seed;
+  }
+  // Pose 0 is the scene's start; every later one scatters the robots over the 5 m arena, each
+  // at a random place and heading (a fixed generator: the same poses on every machine). Then
+  // both renderers draw it.
+  void PoseAndRender(int pose) {
+    const auto uniform = [this](double lo, double hi) {
+      lcg = lcg * 6364136223846793005ull + 1442695040888963407ull;
+      return lo + (hi - lo) * static_cast<double>(lcg >> 11) / 9007199254740992.0;
+    };
+    if (pose > 0) {
       for (const RobotSpec& r : sc.robots) {
         d->qpos[r.qpos_adr] = uniform(-2.3, 2.3);
         d->qpos[r.qpos_adr + 1] = uniform(-2.3, 2.3);
@@ -606,8 +613,29 @@ TEST(SphericalRendererGroundTest, FillingTheGroundInGivesTheSameImagesAndPercept
       }
     }
     mj_forward(m.get(), d.get());
+    std::string error;
     ASSERT_TRUE(a->Render(m.get(), d.get(), &error)) << error;
     ASSERT_TRUE(b->Render(m.get(), d.get(), &error)) << error;
+  }
+};
+
+// The thesis scenes' floor is filled in after the readback instead of drawn in every face
+// (CameraConfig::ground_as_background): the same images, but for pixels within 4 rows (1 deg)
+// of the horizon, and the same percepts, over many poses of the swarm.
+TEST(SphericalRendererGroundTest, FillingTheGroundInGivesTheSameImagesAndPercepts) {
+  mju_user_warning = FailOnWarning;
+  mju_user_error = AbortOnError;
+  TwoRenderers t;
+  ASSERT_NO_FATAL_FAILURE(
+      t.Make("thesis_hsi.xml", 7, [](CameraConfig* c) { c->ground_as_background = false; }));
+  ASSERT_TRUE(t.a_config.ground_as_background) << "the default";
+  const std::unique_ptr<SphericalRenderer>& a = t.a;
+  const std::unique_ptr<SphericalRenderer>& b = t.b;
+  Vision vision{VisionParams(ProfileKind::kSimbot)};
+  int poses = 0, differ = 0, off_horizon = 0, silhouette = 0, blobs = 0;
+  double worst_shift = 0;
+  for (int pose = 0; pose < 12; ++pose) {
+    ASSERT_NO_FATAL_FAILURE(t.PoseAndRender(pose));
     EXPECT_EQ(a->last_timing().faces_ground_filled, a->last_timing().faces);
     EXPECT_EQ(b->last_timing().faces_ground_filled, 0);
     EXPECT_LT(a->last_timing().geoms_drawn, b->last_timing().geoms_drawn);
@@ -725,44 +753,18 @@ class BatchedFacesTest : public ::testing::TestWithParam<std::string> {};
 TEST_P(BatchedFacesTest, GiveMuJoCosImagesAndPercepts) {
   mju_user_warning = FailOnWarning;
   mju_user_error = AbortOnError;
-  const std::string scene = std::string(FORAGER_SOURCE_DIR) + "/models/" + GetParam();
-  std::string error;
-  ModelPtr m = LoadModel(scene, &error);
-  ASSERT_TRUE(m) << error;
-  SceneConfig sc;
-  ASSERT_TRUE(ReadSceneConfig(m.get(), scene, &sc, &error)) << error;
-  DataPtr d(mj_makeData(m.get()));
-  std::vector<std::string> names;
-  for (const RobotSpec& r : sc.robots) names.push_back(r.name);
-  CameraConfig batched = SceneCameraConfig(sc);
-  ASSERT_TRUE(batched.batched) << "the default";
-  CameraConfig mujoco = batched;
-  mujoco.batched = false;
-  auto a = SphericalRenderer::Create(m.get(), names, batched, &error);
-  ASSERT_TRUE(a) << error;
+  TwoRenderers t;
+  ASSERT_NO_FATAL_FAILURE(t.Make(GetParam(), 11, [](CameraConfig* c) { c->batched = false; }));
+  ASSERT_TRUE(t.a_config.batched) << "the default";
+  const std::unique_ptr<SphericalRenderer>& a = t.a;
+  const std::unique_ptr<SphericalRenderer>& b = t.b;
   ASSERT_TRUE(a->batched()) << a->batched_note();
-  auto b = SphericalRenderer::Create(m.get(), names, mujoco, &error);
-  ASSERT_TRUE(b) << error;
   EXPECT_FALSE(b->batched());
   Vision vision{VisionParams(ProfileKind::kSimbot)};
-  uint64_t lcg = 11;
-  const auto uniform = [&](double lo, double hi) {
-    lcg = lcg * 6364136223846793005ull + 1442695040888963407ull;
-    return lo + (hi - lo) * static_cast<double>(lcg >> 11) / 9007199254740992.0;
-  };
   int images = 0, differ = 0, far_off = 0, blobs = 0, max_level = 0;
   double worst_shift = 0;
   for (int pose = 0; pose < 12; ++pose) {
-    if (pose > 0) {
-      for (const RobotSpec& r : sc.robots) {
-        d->qpos[r.qpos_adr] = uniform(-2.3, 2.3);
-        d->qpos[r.qpos_adr + 1] = uniform(-2.3, 2.3);
-        d->qpos[r.qpos_adr + 2] = uniform(-kPi, kPi);
-      }
-    }
-    mj_forward(m.get(), d.get());
-    ASSERT_TRUE(a->Render(m.get(), d.get(), &error)) << error;
-    ASSERT_TRUE(b->Render(m.get(), d.get(), &error)) << error;
+    ASSERT_NO_FATAL_FAILURE(t.PoseAndRender(pose));
     EXPECT_EQ(a->last_timing().faces_batched, a->last_timing().faces) << a->batched_fallback();
     EXPECT_EQ(b->last_timing().faces_batched, 0);
     EXPECT_EQ(a->last_timing().geoms_drawn, b->last_timing().geoms_drawn);
