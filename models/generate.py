@@ -1039,6 +1039,40 @@ def place_robots(n, nest, toward, placer):
   return poses
 
 
+def place_robots_spread(n, toward, placer):
+  """Poses of n SimBots spread evenly over the whole arena, none overlapping (--start spread).
+
+  The arena's inside is cut into the smallest square grid whose free cells (clear of what the
+  placer holds: the markers, the pucks at the source, the nest zone) number at least n; of
+  those cells n are taken evenly in row order, each robot at its cell's centre, headings turned
+  by the golden angle from one robot to the next, starting towards the source."""
+  limit = placer.half - THESIS_BAR_T - WALL_CLEARANCE - SB_REACH_R
+  golden = math.pi * (3 - math.sqrt(5))
+  m = max(1, int(math.ceil(math.sqrt(n))))
+  while True:
+    cell = 2 * limit / m
+    if cell < 2 * SB_REACH_R + PLACE_CLEARANCE:
+      return []
+    free = []
+    for row in range(m):
+      for col in range(m):
+        cx, cy = -limit + (col + 0.5) * cell, -limit + (row + 0.5) * cell
+        if placer.fits(cx, cy, SB_REACH_R):
+          free.append((cx, cy))
+    if len(free) >= n:
+      break
+    m += 1
+  poses = []
+  for i in range(n):
+    cx, cy = free[(i * len(free)) // n]
+    a = toward + i * golden
+    # The footprint's circle lies SB_REACH_AHEAD ahead of the body's origin.
+    x, y = cx - SB_REACH_AHEAD * math.cos(a), cy - SB_REACH_AHEAD * math.sin(a)
+    placer.take(cx, cy, SB_REACH_R)
+    poses.append((x, y, a))
+  return poses
+
+
 def place_beacons(k, nest, toward, placer):
   """Beacon poses on a line across the nest-source direction, beyond the robots, facing it."""
   u = (math.cos(toward), math.sin(toward))
@@ -1141,6 +1175,9 @@ def scene_parser():
   p.add_argument('--refill-ring', metavar='INNER,OUTER',
                  help='supply rule: refills at random this far from the source (default: the '
                  'first pucks\' places)')
+  p.add_argument('--start', choices=('nest', 'spread'), default='nest',
+                 help='the robots\' start: on rings round the nest (default, the thesis\') or '
+                 'spread evenly over the arena')
   p.add_argument('--nest', metavar='X,Y', help='nest marker (default: 25 cm from the east wall)')
   p.add_argument('--source', metavar='X,Y',
                  help='source marker (default: 50 cm from the west wall)')
@@ -1239,25 +1276,45 @@ def build_scene(args, command):
           raise SceneError('--priorities %s: %s ranks %s, which no beacon carries (%s)'
                            % (args.priorities, robot, c, ', '.join(colours)))
 
-  # Places: robots round the nest, beacons beyond them, the pucks in play by the source.
+  # Places: robots round the nest, beacons beyond them, the pucks in play by the source; or,
+  # with --start spread, the pucks and the beacons (where they stand with the robots round the
+  # nest) first, then the robots over the arena, clear of them and of the nest zone.
   toward = math.atan2(source[1] - nest[1], source[0] - nest[0])
   placer = Placer(half)
   placer.take(source[0], source[1], FLAT_MARKER)  # nobody starts on the source marker
-  poses = place_robots(n, nest, toward, placer)
-  if len(poses) < n:
-    raise SceneError('--robots %d: only %d fit round the nest at (%g, %g) in a %g m arena '
-                     '(%s); give a larger arena or a smaller swarm'
-                     % (n, len(poses), nest[0], nest[1], side, size_option))
-  beacon_poses = place_beacons(k, nest, toward, placer)
-  if beacon_poses is None:
-    raise SceneError('--beacons %d: no room for them %.2f m apart beyond the robots in a %g m '
-                     'arena (%s)' % (k, BEACON_SPACING, side, size_option))
-  at_source = supply_places(args.at_source, source, math.atan2(-source[1], -source[0])
-                            if math.hypot(*source) > 1e-9 else toward + math.pi,
-                            args.source_radius, placer)
-  if len(at_source) < args.at_source:
-    raise SceneError('--at-source %d: only %d pucks fit within --source-radius %g of the source'
-                     % (args.at_source, len(at_source), args.source_radius))
+
+  def supply():
+    places = supply_places(args.at_source, source, math.atan2(-source[1], -source[0])
+                           if math.hypot(*source) > 1e-9 else toward + math.pi,
+                           args.source_radius, placer)
+    if len(places) < args.at_source:
+      raise SceneError('--at-source %d: only %d pucks fit within --source-radius %g of the '
+                       'source' % (args.at_source, len(places), args.source_radius))
+    return places
+
+  def beacons():
+    places = place_beacons(k, nest, toward, placer)
+    if places is None:
+      raise SceneError('--beacons %d: no room for them %.2f m apart beyond the robots in a %g m '
+                       'arena (%s)' % (k, BEACON_SPACING, side, size_option))
+    return places
+
+  if args.start == 'spread':
+    at_source = supply()
+    beacon_poses = beacons()
+    placer.take(nest[0], nest[1], nest_radius)
+    poses = place_robots_spread(n, toward, placer)
+    if len(poses) < n:
+      raise SceneError('--robots %d --start spread: they do not fit apart in a %g m arena (%s); '
+                       'give a larger arena or a smaller swarm' % (n, side, size_option))
+  else:
+    poses = place_robots(n, nest, toward, placer)
+    if len(poses) < n:
+      raise SceneError('--robots %d: only %d fit round the nest at (%g, %g) in a %g m arena '
+                       '(%s); give a larger arena or a smaller swarm'
+                       % (n, len(poses), nest[0], nest[1], side, size_option))
+    beacon_poses = beacons()
+    at_source = supply()
 
   actuators = []
   world = thesis_arena(side)

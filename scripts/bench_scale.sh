@@ -5,9 +5,10 @@
 # 25 m^2 and 5 pucks a robot), then `forager bench --mode loop --perception geometric`, and a
 # table of the cost per tick and per robot, each row against the first one of the same run.
 #
-#   scripts/bench_scale.sh [COUNTS] [SECONDS] [DENSITY] [WARMUP]
-#       (defaults: 6,12,24,48,96,192 10 0.24 60: measured after 60 simulated seconds, when the
-#       swarm has left its start round the nest)
+#   scripts/bench_scale.sh [COUNTS] [SECONDS] [DENSITY] [WARMUP] [START]
+#       (defaults: 6,12,24,48,96,192 10 0.24 60 nest: measured after 60 simulated seconds, when
+#       the swarm has left its start round the nest; START spread: `generate.py scene --start
+#       spread`, the robots spread over the arena from the start)
 #
 # FORAGER (default build/bin/forager) is the binary. The scenes go to a temporary folder.
 set -euo pipefail
@@ -16,6 +17,7 @@ COUNTS=${1:-6,12,24,48,96,192}
 SECONDS_SIM=${2:-10}
 DENSITY=${3:-0.24}
 WARMUP=${4:-60}
+START=${5:-nest}
 FORAGER=${FORAGER:-build/bin/forager}
 export EGL_PLATFORM=${EGL_PLATFORM:-surfaceless}
 tmp=$(mktemp -d)
@@ -25,19 +27,20 @@ rows=()
 for n in ${COUNTS//,/ }; do
   scene="$tmp/scale_$n.xml"
   python3 models/generate.py scene --robots "$n" --beacons 2 --density "$DENSITY" \
-    --pucks $((5 * n)) --out "$scene" > /dev/null
+    --pucks $((5 * n)) --start "$START" --out "$scene" > /dev/null
   out=$("$FORAGER" bench --mode loop --perception geometric --no-baseline \
     --seconds "$SECONDS_SIM" --warmup "$WARMUP" "$scene")
   echo "$out" | sed "s/^/  [$n] /"
   rows+=("$n|$out")
 done
 
-python3 - "$DENSITY" "$WARMUP" "${rows[@]}" <<'EOF'
+python3 - "$DENSITY" "$WARMUP" "$START" "${rows[@]}" <<'EOF'
 import math, re, sys
 density = float(sys.argv[1])
 table = []
 warmup = sys.argv[2]
-for row in sys.argv[3:]:
+start = sys.argv[3]
+for row in sys.argv[4:]:
     n, out = row.split("|", 1)
     n = int(n)
     def num(pattern):
@@ -50,7 +53,8 @@ for row in sys.argv[3:]:
 first = table[0]["tick"] / table[0]["n"]
 first_sense = table[0]["sense"] / table[0]["n"]
 print(f"\ngeometric loop against the swarm's size, {density} robots per m^2, 5 pucks a robot "
-      f"(forager bench --mode loop --perception geometric, after {warmup} simulated s):")
+      f"(forager bench --mode loop --perception geometric, after {warmup} simulated s, "
+      f"robots starting {'round the nest' if start == 'nest' else 'spread over the arena'}):")
 print("| robots | arena side, m | physics, ms/tick | sensing, ms/tick | tick, ms | "
       "real-time factor | tick per robot, ms | vs first | sensing per robot, ms | vs first |")
 print("|---|---|---|---|---|---|---|---|---|---|")

@@ -121,6 +121,9 @@ def main():
                  priorities_file, '--nest', '0,1.5', '--source', '0,-1.5', '--at-source', '5',
                  '--pucks', '12'], own, 9, 3),
       ('dense40', ['--robots', '40', '--density', '2', '--pucks', '5'], {}, 40, 0),
+      ('spread24', ['--robots', '24', '--beacons', '2', '--density', '0.24', '--pucks', '12',
+                    '--at-source', '12', '--start', 'spread'],
+       {'simbot_%d' % i: rotated(['green', 'cyan'], i // 12) for i in range(24)}, 24, 2),
   ]
   for name, args, expected, n_robots, n_beacons in cases:
     scene = os.path.join(tmp, name + '.xml')
@@ -146,6 +149,18 @@ def main():
     check(len(poses) == n_robots + n_beacons, '%s: trajectory: every robot and beacon' % name)
     pairs = overlapping(poses)
     check(not pairs, '%s: no two footprints overlap at the start %s' % (name, pairs[:3]))
+    if '--start' in args:
+      # Spread over the arena (10 m: density 0.24), not round the nest: the robots span most of
+      # it both ways, and none starts within the nest zone (0.35 m).
+      xs = [x for n, x, y, h in poses if n.startswith('simbot')]
+      ys = [y for n, x, y, h in poses if n.startswith('simbot')]
+      side = math.sqrt(24 / 0.24)
+      check(max(xs) - min(xs) > 0.6 * side and max(ys) - min(ys) > 0.6 * side,
+            '%s: the robots span the arena (%.1f x %.1f m of %.1f)'
+            % (name, max(xs) - min(xs), max(ys) - min(ys), side))
+      nest_x = side / 2 - 0.25
+      check(all(math.hypot(x - nest_x, y) > 0.35 for x, y in zip(xs, ys)),
+            '%s: no robot starts in the nest zone' % name)
 
   # Refusals: exit 2 and the option with its value named.
   scene = os.path.join(tmp, 'refused.xml')
@@ -163,6 +178,7 @@ def main():
       (['--robots', '2', '--priorities', 'split'], '--priorities split: the scene has no beacons'),
       (['--robots', '2', '--pucks', '2', '--at-source', '3'], '--at-source 3'),
       (['--robots', '2', '--nest', '9,0'], '--nest 9,0: outside'),
+      (['--robots', '200', '--arena', '3', '--start', 'spread'], '--robots 200 --start spread'),
   ]
   for args, message in refusals:
     g = generate(*(args + ['--out', scene]))
