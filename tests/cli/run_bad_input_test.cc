@@ -114,6 +114,22 @@ TEST_F(RunBadInputTest, ADriveOfTheOlderFormIsNamedWithTheRemedy) {
   EXPECT_NE(r.err.find("models/generate.py"), std::string::npos) << r.err;
 }
 
+TEST_F(RunBadInputTest, AMalformedDriveIsNamed) {
+  // The drive numeric needs its six positive numbers (forager/drive.h): too few, or a zero
+  // force limit, is refused naming the numeric and what it holds.
+  for (const auto& [data, says] :
+       {std::pair<std::string, std::string>{"20 0.05 2 0.08 0.3", "has 5 numbers, expected 6"},
+        {"20 0.05 0 0.08 0.3 7.5", "number 3 is 0.000000, expected a positive finite value"}}) {
+    SCOPED_TRACE(data);
+    std::string path = dir_ + "/bad_drive.xml";
+    WriteFile(path, MiniScene(R"(<numeric name="simbot_0_drive" data=")" + data + R"("/>)",
+                              /*with_drive=*/false));
+    auto r = Run({path});
+    EXPECT_EQ(r.exit_code, 2) << r.err;
+    EXPECT_NE(r.err.find("'simbot_0_drive' " + says), std::string::npos) << r.err;
+  }
+}
+
 TEST_F(RunBadInputTest, ARobotWithoutPlanarJointsIsNamed) {
   // Robots move in the plane (docs/CONVENTIONS.md): a free-jointed robot is refused by name.
   std::string scene = MiniScene();

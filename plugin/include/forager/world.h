@@ -4,7 +4,8 @@
 // The world owns world state; the controllers only express intent. Every control tick
 // (forager_control_hz of the scene) the world renders all robots' images once, steps every
 // controller through the C ABI (controller_loader.h), and holds the wheel commands in the
-// drives' servos (forager/drive.h) until the next tick; physics steps in between at the model's timestep.
+// drives' servos (forager/drive.h) until the next tick; physics steps in between at the
+// model's timestep.
 #ifndef FORAGER_WORLD_H_
 #define FORAGER_WORLD_H_
 
