@@ -24,10 +24,12 @@ EOD
 $s4 << EOD
 6 15.65675 3.36595804573 5
 12 33.8327111111 2.71989055985 5
+24 119.419763889 22.9647569132 5
 EOD
 $s5 << EOD
 6 0.745236111111 0.103623491217 4
 12 0.976486111111 0.298487322533 5
+24 2.23799305556 1.14712940799 3
 EOD
 set title "Active time against robots (mean and sd over runs)"
 set xlabel "robots"
@@ -35,9 +37,9 @@ set ylabel "minutes"
 set grid
 set key top left
 set bars 1.5
-set xtics ("6" 6, "12" 12, "24" 24)
+set xtics ("6" 6, "12" 12, "24" 24, "48" 48)
 set logscale x 2
-set xrange [4.8:30]
+set xrange [4.8:60]
 set offsets 0, 0, graph 0.05, graph 0.05
 set terminal pngcairo size 800,600 enhanced font ",12"
 set output "active_time_min.png"

@@ -24,10 +24,12 @@ EOD
 $s4 << EOD
 6 7.48917592593 1.61035204733 5
 12 17.1559642256 0.725945911414 5
+24 51.4150132327 8.19261818671 5
 EOD
 $s5 << EOD
 6 8.1756712963 0.234504350451 4
 12 31.0550092593 7.03314672414 5
+24 72.0791098485 15.2385471266 3
 EOD
 set title "Average time per deposit against robots (mean and sd over runs)"
 set xlabel "robots"
@@ -35,9 +37,9 @@ set ylabel "minutes"
 set grid
 set key top left
 set bars 1.5
-set xtics ("6" 6, "12" 12, "24" 24)
+set xtics ("6" 6, "12" 12, "24" 24, "48" 48)
 set logscale x 2
-set xrange [4.8:30]
+set xrange [4.8:60]
 set offsets 0, 0, graph 0.05, graph 0.05
 set terminal pngcairo size 800,600 enhanced font ",12"
 set output "avg_time_per_deposit_min.png"

@@ -24,10 +24,12 @@ EOD
 $s4 << EOD
 6 1.66666666667 0 5
 12 1.66666666667 0 5
+24 1.66666666667 0 5
 EOD
 $s5 << EOD
 6 1.66666666667 0 4
 12 1.66666666667 0 5
+24 1.66666666667 0 3
 EOD
 set title "Deposits per robot against robots (mean and sd over runs)"
 set xlabel "robots"
@@ -35,9 +37,9 @@ set ylabel "pucks per robot"
 set grid
 set key top left
 set bars 1.5
-set xtics ("6" 6, "12" 12, "24" 24)
+set xtics ("6" 6, "12" 12, "24" 24, "48" 48)
 set logscale x 2
-set xrange [4.8:30]
+set xrange [4.8:60]
 set offsets 0, 0, graph 0.05, graph 0.05
 set terminal pngcairo size 800,600 enhanced font ",12"
 set output "deposits_per_robot.png"

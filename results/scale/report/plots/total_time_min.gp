@@ -24,10 +24,12 @@ EOD
 $s4 << EOD
 6 18.3611666667 4.32444835917 5
 12 40.2741666667 2.96214135194 5
+24 144.022833333 27.7641125176 5
 EOD
 $s5 << EOD
 6 18.2105833333 1.88269722542 4
 12 88.2021666667 21.5737299549 5
+24 196.790166667 35.6617568661 3
 EOD
 set title "Total time against robots (mean and sd over runs)"
 set xlabel "robots"
@@ -35,9 +37,9 @@ set ylabel "minutes"
 set grid
 set key top left
 set bars 1.5
-set xtics ("6" 6, "12" 12, "24" 24)
+set xtics ("6" 6, "12" 12, "24" 24, "48" 48)
 set logscale x 2
-set xrange [4.8:30]
+set xrange [4.8:60]
 set offsets 0, 0, graph 0.05, graph 0.05
 set terminal pngcairo size 800,600 enhanced font ",12"
 set output "total_time_min.png"

@@ -24,10 +24,12 @@ EOD
 $s4 << EOD
 6 2.70441666667 0.97295972464 5
 12 6.44145555556 0.354910425118 5
+24 24.6030694444 4.96748663297 5
 EOD
 $s5 << EOD
 6 17.4653472222 1.89542778019 4
 12 87.2256805556 21.7084702423 5
+24 194.552173611 34.5743391279 3
 EOD
 set title "Wandering time against robots (mean and sd over runs)"
 set xlabel "robots"
@@ -35,9 +37,9 @@ set ylabel "minutes"
 set grid
 set key top left
 set bars 1.5
-set xtics ("6" 6, "12" 12, "24" 24)
+set xtics ("6" 6, "12" 12, "24" 24, "48" 48)
 set logscale x 2
-set xrange [4.8:30]
+set xrange [4.8:60]
 set offsets 0, 0, graph 0.05, graph 0.05
 set terminal pngcairo size 800,600 enhanced font ",12"
 set output "wandering_time_min.png"
