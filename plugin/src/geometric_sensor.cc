@@ -10,6 +10,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "forager/vision_colour.h"
+#include "row_search.h"
 
 namespace forager {
 namespace {
@@ -515,10 +516,8 @@ void GeometricSensor::AddHits(const Near& n, const double eye[3], bool targets) 
     // this column's plane (tan(elevation) decreases down the column).
     const double tan_top = zt / (zt > 0 ? t0 : t1), tan_bot = zb / (zb < 0 ? t0 : t1);
     const double* te = tan_el_.data() + static_cast<size_t>(col) * height;
-    const int top = static_cast<int>(
-        std::lower_bound(te, te + height, tan_top, std::greater<double>()) - te);
-    const int bottom = static_cast<int>(
-        std::upper_bound(te, te + height, tan_bot, std::greater<double>()) - te) - 1;
+    const int top = FirstRowAtOrBelow(te, height, tan_top);
+    const int bottom = FirstRowBelow(te, height, tan_bot) - 1;
     if (top > bottom) continue;
     if (targets) {
       col_lo_[col] = std::min(col_lo_[col], top);

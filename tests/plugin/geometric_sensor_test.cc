@@ -5,7 +5,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <functional>
 #include <cstdio>
 #include <cstring>
 #include <map>
@@ -18,6 +21,7 @@
 #include "forager/scene_config.h"
 #include "forager/spherical_renderer.h"
 #include "../common/process.h"
+#include "../../plugin/src/row_search.h"
 #include "forager/testing.h"
 #include "forager/text_file.h"
 #include "forager/vision.h"
@@ -97,6 +101,34 @@ TEST(GeometricSensorTest, AgreesWithTheRenderedCameraOnAScaleScene) {
 }
 
 // The vision's colour boxes decide what each geom is, as they decide what each pixel is.
+// The column loop's row searches give what std::lower_bound and std::upper_bound give on a
+// non-increasing column, for every length up to two columns of rows, repeated values, and
+// values between, on and beyond the column's.
+TEST(GeometricSensorTest, RowSearchesAreTheStandardOnes) {
+  uint64_t lcg = 3;
+  const auto next = [&lcg](int n) {
+    lcg = lcg * 6364136223846793005ull + 1442695040888963407ull;
+    return static_cast<int>((lcg >> 33) % static_cast<uint64_t>(n));
+  };
+  int checked = 0;
+  for (int n = 1; n <= 512; ++n) {
+    for (int trial = 0; trial < 40; ++trial) {
+      std::vector<double> te(n);
+      for (double& v : te) v = next(41) / 10.0 - 2.0;  // steps of 0.1: many repeats
+      std::sort(te.begin(), te.end(), std::greater<double>());
+      const double v = trial % 3 == 0 ? te[next(n)] : next(47) / 10.0 - 2.35;
+      const int lower = static_cast<int>(
+          std::lower_bound(te.begin(), te.end(), v, std::greater<double>()) - te.begin());
+      const int upper = static_cast<int>(
+          std::upper_bound(te.begin(), te.end(), v, std::greater<double>()) - te.begin());
+      ASSERT_EQ(FirstRowAtOrBelow(te.data(), n, v), lower) << "n " << n << " v " << v;
+      ASSERT_EQ(FirstRowBelow(te.data(), n, v), upper) << "n " << n << " v " << v;
+      ++checked;
+    }
+  }
+  EXPECT_EQ(checked, 512 * 40);
+}
+
 TEST(GeometricSensorTest, GeomsTakeTheVisionsColours) {
   SimOptions o;
   o.scene = "models/thesis_hsi.xml";
