@@ -1,5 +1,6 @@
 #include "forager/drive.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace forager {
@@ -63,12 +64,11 @@ bool FindDrive(const mjModel* m, const std::string& name, int qpos_adr, int dof_
 
 namespace {
 
-double Clip(double x, double limit) { return x < -limit ? -limit : (x > limit ? limit : x); }
-
 // A MuJoCo velocity actuator's force, term for term as mj_fwdActuation computes it (gain times
 // the clamped control plus the affine bias -kv qvel, then the force range).
 double Servo(double target, double target_max, double kv, double qvel, double force_max) {
-  return Clip(kv * Clip(target, target_max) + -kv * qvel, force_max);
+  const double force = kv * std::clamp(target, -target_max, target_max) + -kv * qvel;
+  return std::clamp(force, -force_max, force_max);
 }
 
 }  // namespace
