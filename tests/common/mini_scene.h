@@ -1,6 +1,6 @@
 // The smallest scene ReadSceneConfig and World accept: one planar SimBot with its drive and
-// eye, one planar puck next to the source, the nest and source markers, four walls. Shared by the tests that feed the scene reader
-// bad input through the library and through `forager run`.
+// eye, one planar puck next to the source, the nest and source markers, four walls. Shared by
+// the tests that feed the scene reader bad input through the library and through `forager run`.
 #ifndef FORAGER_TESTS_COMMON_MINI_SCENE_H_
 #define FORAGER_TESTS_COMMON_MINI_SCENE_H_
 
