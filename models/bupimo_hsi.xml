@@ -49,32 +49,38 @@
     <numeric name="beacon_1_drive" data="20 0.0333333 1.962 0.07848 0.3 7.5"/>
   </custom>
   <worldbody>
-    <!-- Arena (thesis 5.3.2.1): 188 cm square; black walls 15.5 cm high inside a 32 cm white
-        frame. -->
-    <geom name="floor" type="plane" size="4.94 4.94 0.25" material="floor_grey" contype="0"
-        conaffinity="0"/>
-    <geom name="frame_north" class="arena" pos="0 0.975 0.16" size="1 0.025 0.16"
-        material="frame_white"/>
-    <geom name="frame_south" class="arena" pos="0 -0.975 0.16" size="1 0.025 0.16"
-        material="frame_white"/>
-    <geom name="frame_east" class="arena" pos="0.975 0 0.16" size="0.025 0.95 0.16"
-        material="frame_white"/>
-    <geom name="frame_west" class="arena" pos="-0.975 0 0.16" size="0.025 0.95 0.16"
-        material="frame_white"/>
-    <geom name="wall_north" class="arena" pos="0 0.945 0.0775" size="0.95 0.005 0.0775"
-        material="wall_black"/>
-    <geom name="wall_south" class="arena" pos="0 -0.945 0.0775" size="0.95 0.005 0.0775"
-        material="wall_black"/>
-    <geom name="wall_east" class="arena" pos="0.945 0 0.0775" size="0.005 0.94 0.0775"
-        material="wall_black"/>
-    <geom name="wall_west" class="arena" pos="-0.945 0 0.0775" size="0.005 0.94 0.0775"
-        material="wall_black"/>
-    <!-- Nest (east wall) and source (west wall) markers hang on the walls: an AprilTag 16h5
-        (nest id 0, source id 1) over a colour band (thesis Figure 5.10). -->
-    <geom name="nest_marker" class="flat_marker" pos="0.938 0 0.085" xyaxes="0 -1 0 0 0 1"
-        size="0.07 0.07 0.002" material="nest_marker"/>
-    <geom name="source_marker" class="flat_marker" pos="-0.938 0 0.085" xyaxes="0 1 0 0 0 1"
-        size="0.07 0.07 0.002" material="source_marker"/>
+    <body name="arena">
+      <!-- Arena (thesis 5.3.2.1): 188 cm square; black walls 15.5 cm high inside a 32 cm white
+          frame. -->
+      <geom name="floor" type="plane" size="4.94 4.94 0.25" material="floor_grey" contype="0"
+          conaffinity="0"/>
+      <geom name="frame_north" class="arena" pos="0 0.975 0.16" size="1 0.025 0.16"
+          material="frame_white"/>
+      <geom name="frame_south" class="arena" pos="0 -0.975 0.16" size="1 0.025 0.16"
+          material="frame_white"/>
+      <geom name="frame_east" class="arena" pos="0.975 0 0.16" size="0.025 0.95 0.16"
+          material="frame_white"/>
+      <geom name="frame_west" class="arena" pos="-0.975 0 0.16" size="0.025 0.95 0.16"
+          material="frame_white"/>
+      <geom name="wall_north" class="arena" pos="0 0.945 0.0775" size="0.95 0.005 0.0775"
+          material="wall_black"/>
+      <geom name="wall_south" class="arena" pos="0 -0.945 0.0775" size="0.95 0.005 0.0775"
+          material="wall_black"/>
+      <geom name="wall_east" class="arena" pos="0.945 0 0.0775" size="0.005 0.94 0.0775"
+          material="wall_black"/>
+      <geom name="wall_west" class="arena" pos="-0.945 0 0.0775" size="0.005 0.94 0.0775"
+          material="wall_black"/>
+      <!-- Nest (east wall) and source (west wall) markers hang on the walls: an AprilTag 16h5
+          (nest id 0, source id 1) over a colour band (thesis Figure 5.10). -->
+      <geom name="nest_marker" class="flat_marker" pos="0.938 0 0.085" xyaxes="0 -1 0 0 0 1"
+          size="0.07 0.07 0.002" material="nest_marker"/>
+      <geom name="source_marker" class="flat_marker" pos="-0.938 0 0.085" xyaxes="0 1 0 0 0 1"
+          size="0.07 0.07 0.002" material="source_marker"/>
+    </body>
+    <geom name="fence_north" class="fence" pos="0 0.94 0" zaxis="0 -1 0"/>
+    <geom name="fence_south" class="fence" pos="0 -0.94 0" zaxis="0 1 0"/>
+    <geom name="fence_east" class="fence" pos="0.94 0 0" zaxis="-1 0 0"/>
+    <geom name="fence_west" class="fence" pos="-0.94 0 0" zaxis="1 0 0"/>
     <!-- Four Bupimos near the nest, facing west. -->
     <body name="bupimo_0" childclass="bupimo" pos="0.55 0.15 0" quat="6.12323e-17 0 0 1">
       <joint name="bupimo_0_x" type="slide" axis="-1 -1.22465e-16 0" ref="0.55" damping="0"/>
@@ -252,109 +258,109 @@
       <joint name="puck_02_x" type="slide" axis="1 0 0" ref="-0.85" damping="2"/>
       <joint name="puck_02_y" type="slide" axis="0 1 0" ref="-4.25" damping="2"/>
       <joint name="puck_02_yaw" type="hinge" axis="0 0 1" ref="0" damping="0.0004"/>
-      <geom name="puck_02" class="puck" material="puck_green"/>
+      <geom name="puck_02" class="puck" material="puck_green" contype="0" conaffinity="0"/>
     </body>
     <body name="puck_03" pos="-0.75 -4.25 0.015">
       <joint name="puck_03_x" type="slide" axis="1 0 0" ref="-0.75" damping="2"/>
       <joint name="puck_03_y" type="slide" axis="0 1 0" ref="-4.25" damping="2"/>
       <joint name="puck_03_yaw" type="hinge" axis="0 0 1" ref="0" damping="0.0004"/>
-      <geom name="puck_03" class="puck" material="puck_green"/>
+      <geom name="puck_03" class="puck" material="puck_green" contype="0" conaffinity="0"/>
     </body>
     <body name="puck_04" pos="-0.65 -4.25 0.015">
       <joint name="puck_04_x" type="slide" axis="1 0 0" ref="-0.65" damping="2"/>
       <joint name="puck_04_y" type="slide" axis="0 1 0" ref="-4.25" damping="2"/>
       <joint name="puck_04_yaw" type="hinge" axis="0 0 1" ref="0" damping="0.0004"/>
-      <geom name="puck_04" class="puck" material="puck_green"/>
+      <geom name="puck_04" class="puck" material="puck_green" contype="0" conaffinity="0"/>
     </body>
     <body name="puck_05" pos="-0.55 -4.25 0.015">
       <joint name="puck_05_x" type="slide" axis="1 0 0" ref="-0.55" damping="2"/>
       <joint name="puck_05_y" type="slide" axis="0 1 0" ref="-4.25" damping="2"/>
       <joint name="puck_05_yaw" type="hinge" axis="0 0 1" ref="0" damping="0.0004"/>
-      <geom name="puck_05" class="puck" material="puck_green"/>
+      <geom name="puck_05" class="puck" material="puck_green" contype="0" conaffinity="0"/>
     </body>
     <body name="puck_06" pos="-0.45 -4.25 0.015">
       <joint name="puck_06_x" type="slide" axis="1 0 0" ref="-0.45" damping="2"/>
       <joint name="puck_06_y" type="slide" axis="0 1 0" ref="-4.25" damping="2"/>
       <joint name="puck_06_yaw" type="hinge" axis="0 0 1" ref="0" damping="0.0004"/>
-      <geom name="puck_06" class="puck" material="puck_green"/>
+      <geom name="puck_06" class="puck" material="puck_green" contype="0" conaffinity="0"/>
     </body>
     <body name="puck_07" pos="-0.35 -4.25 0.015">
       <joint name="puck_07_x" type="slide" axis="1 0 0" ref="-0.35" damping="2"/>
       <joint name="puck_07_y" type="slide" axis="0 1 0" ref="-4.25" damping="2"/>
       <joint name="puck_07_yaw" type="hinge" axis="0 0 1" ref="0" damping="0.0004"/>
-      <geom name="puck_07" class="puck" material="puck_green"/>
+      <geom name="puck_07" class="puck" material="puck_green" contype="0" conaffinity="0"/>
     </body>
     <body name="puck_08" pos="-0.25 -4.25 0.015">
       <joint name="puck_08_x" type="slide" axis="1 0 0" ref="-0.25" damping="2"/>
       <joint name="puck_08_y" type="slide" axis="0 1 0" ref="-4.25" damping="2"/>
       <joint name="puck_08_yaw" type="hinge" axis="0 0 1" ref="0" damping="0.0004"/>
-      <geom name="puck_08" class="puck" material="puck_green"/>
+      <geom name="puck_08" class="puck" material="puck_green" contype="0" conaffinity="0"/>
     </body>
     <body name="puck_09" pos="-0.15 -4.25 0.015">
       <joint name="puck_09_x" type="slide" axis="1 0 0" ref="-0.15" damping="2"/>
       <joint name="puck_09_y" type="slide" axis="0 1 0" ref="-4.25" damping="2"/>
       <joint name="puck_09_yaw" type="hinge" axis="0 0 1" ref="0" damping="0.0004"/>
-      <geom name="puck_09" class="puck" material="puck_green"/>
+      <geom name="puck_09" class="puck" material="puck_green" contype="0" conaffinity="0"/>
     </body>
     <body name="puck_10" pos="-0.05 -4.25 0.015">
       <joint name="puck_10_x" type="slide" axis="1 0 0" ref="-0.05" damping="2"/>
       <joint name="puck_10_y" type="slide" axis="0 1 0" ref="-4.25" damping="2"/>
       <joint name="puck_10_yaw" type="hinge" axis="0 0 1" ref="0" damping="0.0004"/>
-      <geom name="puck_10" class="puck" material="puck_green"/>
+      <geom name="puck_10" class="puck" material="puck_green" contype="0" conaffinity="0"/>
     </body>
     <body name="puck_11" pos="0.05 -4.25 0.015">
       <joint name="puck_11_x" type="slide" axis="1 0 0" ref="0.05" damping="2"/>
       <joint name="puck_11_y" type="slide" axis="0 1 0" ref="-4.25" damping="2"/>
       <joint name="puck_11_yaw" type="hinge" axis="0 0 1" ref="0" damping="0.0004"/>
-      <geom name="puck_11" class="puck" material="puck_green"/>
+      <geom name="puck_11" class="puck" material="puck_green" contype="0" conaffinity="0"/>
     </body>
     <body name="puck_12" pos="0.15 -4.25 0.015">
       <joint name="puck_12_x" type="slide" axis="1 0 0" ref="0.15" damping="2"/>
       <joint name="puck_12_y" type="slide" axis="0 1 0" ref="-4.25" damping="2"/>
       <joint name="puck_12_yaw" type="hinge" axis="0 0 1" ref="0" damping="0.0004"/>
-      <geom name="puck_12" class="puck" material="puck_green"/>
+      <geom name="puck_12" class="puck" material="puck_green" contype="0" conaffinity="0"/>
     </body>
     <body name="puck_13" pos="0.25 -4.25 0.015">
       <joint name="puck_13_x" type="slide" axis="1 0 0" ref="0.25" damping="2"/>
       <joint name="puck_13_y" type="slide" axis="0 1 0" ref="-4.25" damping="2"/>
       <joint name="puck_13_yaw" type="hinge" axis="0 0 1" ref="0" damping="0.0004"/>
-      <geom name="puck_13" class="puck" material="puck_green"/>
+      <geom name="puck_13" class="puck" material="puck_green" contype="0" conaffinity="0"/>
     </body>
     <body name="puck_14" pos="0.35 -4.25 0.015">
       <joint name="puck_14_x" type="slide" axis="1 0 0" ref="0.35" damping="2"/>
       <joint name="puck_14_y" type="slide" axis="0 1 0" ref="-4.25" damping="2"/>
       <joint name="puck_14_yaw" type="hinge" axis="0 0 1" ref="0" damping="0.0004"/>
-      <geom name="puck_14" class="puck" material="puck_green"/>
+      <geom name="puck_14" class="puck" material="puck_green" contype="0" conaffinity="0"/>
     </body>
     <body name="puck_15" pos="0.45 -4.25 0.015">
       <joint name="puck_15_x" type="slide" axis="1 0 0" ref="0.45" damping="2"/>
       <joint name="puck_15_y" type="slide" axis="0 1 0" ref="-4.25" damping="2"/>
       <joint name="puck_15_yaw" type="hinge" axis="0 0 1" ref="0" damping="0.0004"/>
-      <geom name="puck_15" class="puck" material="puck_green"/>
+      <geom name="puck_15" class="puck" material="puck_green" contype="0" conaffinity="0"/>
     </body>
     <body name="puck_16" pos="0.55 -4.25 0.015">
       <joint name="puck_16_x" type="slide" axis="1 0 0" ref="0.55" damping="2"/>
       <joint name="puck_16_y" type="slide" axis="0 1 0" ref="-4.25" damping="2"/>
       <joint name="puck_16_yaw" type="hinge" axis="0 0 1" ref="0" damping="0.0004"/>
-      <geom name="puck_16" class="puck" material="puck_green"/>
+      <geom name="puck_16" class="puck" material="puck_green" contype="0" conaffinity="0"/>
     </body>
     <body name="puck_17" pos="0.65 -4.25 0.015">
       <joint name="puck_17_x" type="slide" axis="1 0 0" ref="0.65" damping="2"/>
       <joint name="puck_17_y" type="slide" axis="0 1 0" ref="-4.25" damping="2"/>
       <joint name="puck_17_yaw" type="hinge" axis="0 0 1" ref="0" damping="0.0004"/>
-      <geom name="puck_17" class="puck" material="puck_green"/>
+      <geom name="puck_17" class="puck" material="puck_green" contype="0" conaffinity="0"/>
     </body>
     <body name="puck_18" pos="0.75 -4.25 0.015">
       <joint name="puck_18_x" type="slide" axis="1 0 0" ref="0.75" damping="2"/>
       <joint name="puck_18_y" type="slide" axis="0 1 0" ref="-4.25" damping="2"/>
       <joint name="puck_18_yaw" type="hinge" axis="0 0 1" ref="0" damping="0.0004"/>
-      <geom name="puck_18" class="puck" material="puck_green"/>
+      <geom name="puck_18" class="puck" material="puck_green" contype="0" conaffinity="0"/>
     </body>
     <body name="puck_19" pos="0.85 -4.25 0.015">
       <joint name="puck_19_x" type="slide" axis="1 0 0" ref="0.85" damping="2"/>
       <joint name="puck_19_y" type="slide" axis="0 1 0" ref="-4.25" damping="2"/>
       <joint name="puck_19_yaw" type="hinge" axis="0 0 1" ref="0" damping="0.0004"/>
-      <geom name="puck_19" class="puck" material="puck_green"/>
+      <geom name="puck_19" class="puck" material="puck_green" contype="0" conaffinity="0"/>
     </body>
   </worldbody>
   <actuator>

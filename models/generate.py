@@ -333,13 +333,23 @@ def drive_defaults():
           E('geom', ('type', 'box'), ('contype', 0), ('conaffinity', 0), ('group', 2),
             ('density', 0)),
       ]),
+      # The arena's walls are seen, never touched: the fence planes at their inner faces
+      # (fence()) are what robots and pucks meet.
       E('default', ('class', 'arena'), children=[
-          E('geom', ('type', 'box'), ('condim', 3), ('friction', (0.6, 0.005, 0.0001)),
-            ('group', 0)),
+          E('geom', ('type', 'box'), ('contype', 0), ('conaffinity', 0), ('group', 0)),
+      ]),
+      E('default', ('class', 'fence'), children=[
+          E('geom', ('type', 'plane'), ('size', (1, 1, 0.1)), ('condim', 3),
+            ('friction', (0.6, 0.005, 0.0001)), ('group', 3)),
       ]),
       E('default', ('class', 'puck'), children=[
           E('geom', ('type', 'cylinder'), ('size', (PUCK_R, PUCK_H / 2)), ('mass', PUCK_MASS),
             ('condim', 3), ('friction', (0.1, 0.005, 0.0001)), ('group', 0)),
+      ]),
+      # What a SimBot-world puck touches with (puck()): the sphere of its radius at its centre.
+      E('default', ('class', 'puck_hull'), children=[
+          E('geom', ('type', 'sphere'), ('size', (PUCK_R,)), ('density', 0), ('condim', 3),
+            ('friction', (0.1, 0.005, 0.0001)), ('group', 3)),
       ]),
   ]
 
@@ -411,6 +421,23 @@ def bupimo_classes_file():
 # ---------------------------------------------------------------------------------------------
 
 
+def fence(half):
+  """What robots and pucks touch at the walls: four planes, the half-spaces beyond |x|, |y| =
+  half (the innermost wall faces), not drawn.
+
+  Exact for this world: every collision geom is an upright box, cylinder or sphere whose height
+  overlaps the innermost wall's (the 5 cm bar in the thesis arena), so it meets the wall where
+  it meets the plane, and nothing in play is ever beyond a wall. A plane costs one analytic test
+  a geom; a wall box is 5 m long, its bounding sphere covers most of the arena, and MuJoCo
+  2.2.2 ran a box-box or libccd test against it for nearly every geom in every step."""
+  return [E('geom', ('name', 'fence_' + side), ('class', 'fence'), ('pos', pos),
+            ('zaxis', axis))
+          for side, pos, axis in [('north', (0, half, 0), (0, -1, 0)),
+                                  ('south', (0, -half, 0), (0, 1, 0)),
+                                  ('east', (half, 0, 0), (-1, 0, 0)),
+                                  ('west', (-half, 0, 0), (1, 0, 0))]]
+
+
 def square_walls(inner, wall_h, wall_t, wall_mat, name='wall', cls='arena', inset=0.0):
   """Four boxes whose inner faces lie at +-(inner/2 - inset)."""
   half = inner / 2 - inset
@@ -461,6 +488,7 @@ def thesis_arena(side):
   geoms += square_walls(side, THESIS_WALL_H, THESIS_WALL_T, 'wall_white')
   geoms += square_walls(side, THESIS_BAR_H, THESIS_BAR_T, 'wall_blue_bar', name='bar',
                         inset=THESIS_BAR_T)
+  geoms += fence(side / 2 - THESIS_BAR_T)
   return geoms
 
 
@@ -672,19 +700,57 @@ def hand_beacon(i, colour, x, y, yaw, actuators):
   ] + wheels(p))
 
 
-def puck(j, x, y, mat):
-  """Puck j at (x, y) on the floor, moving in the plane with the floor's drag (PUCK_TAU)."""
+def puck(j, x, y, mat, in_play=True, hull=True):
+  """Puck j at (x, y) on the floor, moving in the plane with the floor's drag (PUCK_TAU).
+
+  With hull, the drawn cylinder touches nothing and the sphere of its radius at its centre,
+  puck_<j>_hull, does the touching. In the plane that is exact wherever what the puck meets is
+  an upright prism spanning the puck's mid-height (every SimBot, BeaconBot and fence: the scene
+  tests check it), and sphere-sphere and sphere-box are analytic where cylinder-cylinder and
+  cylinder-box go through libccd: a pile of 29 pucks at the nest cost more physics than the
+  rest of the scene. The Bupimo's gripper flap is a plate above the puck's middle, so its
+  pucks touch as cylinders (hull=False). A puck out of play touches nothing (World parks it
+  so; the scene says so too, so that the bare model, stepped without the world, agrees)."""
   p = 'puck_%02d' % j
   izz = PUCK_MASS * PUCK_R * PUCK_R / 2
+  off = (('contype', 0), ('conaffinity', 0))
+  geoms = [E('geom', ('name', p), ('class', 'puck'), ('material', mat),
+             *(off if hull or not in_play else ()))]
+  if hull:
+    geoms.append(E('geom', ('name', p + '_hull'), ('class', 'puck_hull'),
+                   *(() if in_play else off)))
   return E('body', ('name', p), ('pos', (x, y, PUCK_H / 2)), children=planar_joints(
-      p, x, y, 0.0, PUCK_MASS / PUCK_TAU, izz / PUCK_TAU) + [
-      E('geom', ('name', p), ('class', 'puck'), ('material', mat)),
-  ])
+      p, x, y, 0.0, PUCK_MASS / PUCK_TAU, izz / PUCK_TAU) + geoms)
 
 
 # ---------------------------------------------------------------------------------------------
 # Scenes.
 # ---------------------------------------------------------------------------------------------
+
+
+def static_scenery(world):
+  """The worldbody's items with every geom seen but never touched (floor, walls, markers), and
+  the comments leading to them, moved into one body without joints, 'arena', where the first
+  of them stood; the fences stay in the world body.
+
+  MuJoCo 2.2.2 pairs the world body with every other body and tests each pair of their geoms
+  against the contact filter, untouchable ones too: fourteen scenery geoms there made a
+  thousand such tests a step with 6 robots and many thousands with 48. A static body's geoms
+  stand where they stood in the world body (it sits at the origin, unrotated)."""
+  out, arena, pending, placed = [], E('body', ('name', 'arena')), [], False
+  for item in world:
+    if isinstance(item, str):
+      pending.append(item)
+      continue
+    if item.tag == 'geom' and dict(item.attrs).get('class') != 'fence':
+      arena.children.extend(pending + [item])
+      if not placed:
+        out.append(arena)
+        placed = True
+    else:
+      out.extend(pending + [item])
+    pending = []
+  return out + pending
 
 
 def scene(model, header, settings, include, custom, world, actuators, sensors=None, asset=None):
@@ -697,7 +763,7 @@ def scene(model, header, settings, include, custom, world, actuators, sensors=No
   custom.children.extend(a for a in actuators if a.tag == 'numeric')
   actuators = [a for a in actuators if a.tag != 'numeric']
   root.add(custom)
-  root.add(E('worldbody', children=world))
+  root.add(E('worldbody', children=static_scenery(world)))
   if actuators:
     root.add(E('actuator', children=actuators))
   if sensors:
@@ -705,9 +771,10 @@ def scene(model, header, settings, include, custom, world, actuators, sensors=No
   return document(root, GENERATED + header)
 
 
-def parked_row(first, count, y, x0, mat):
+def parked_row(first, count, y, x0, mat, hull=True):
   """Pucks out of play: a row on the floor outside the arena, 10 cm apart, at rest."""
-  return [puck(first + k, x0 + 0.1 * k, y, mat) for k in range(count)]
+  return [puck(first + k, x0 + 0.1 * k, y, mat, in_play=False, hull=hull)
+          for k in range(count)]
 
 
 def thesis_positions(side):
@@ -778,6 +845,7 @@ def bupimo_arena():
   world += square_walls(side + 2 * BUPIMO_WALL_T, BUPIMO_FRAME_H, BUPIMO_FRAME_T, 'frame_white',
                         name='frame')
   world += square_walls(side, BUPIMO_WALL_H, BUPIMO_WALL_T, 'wall_black', name='wall')
+  world += fence(half)
   return world
 
 
@@ -836,9 +904,9 @@ def bupimo_scene(model, hsi):
     world.append(hand_beacon(1, 'cyan', 0.0, -0.45, math.pi, actuators))
   world.append('Pucks: 2 in play in front of the source; the other 18 parked in a row on the '
                'floor 3.3 m south of the south frame (y = -4.25), beyond every camera\'s far distance.')
-  world.append(puck(0, swx + 0.20, 0.07, 'puck_green'))
-  world.append(puck(1, swx + 0.20, -0.07, 'puck_green'))
-  world += parked_row(2, 18, -4.25, -0.85, 'puck_green')
+  world.append(puck(0, swx + 0.20, 0.07, 'puck_green', hull=False))
+  world.append(puck(1, swx + 0.20, -0.07, 'puck_green', hull=False))
+  world += parked_row(2, 18, -4.25, -0.85, 'puck_green', hull=False)
   texts = [('forager_profile', 'bupimo'), ('forager_params', 'params/bupimo.json'),
            ('forager_operator', 'scripted' if hsi else 'none')]
   if hsi:
@@ -867,8 +935,8 @@ def testing_bupimo_forager():
   world.append('One Bupimo 55 cm from the source wall, facing it.')
   world.append(bupimo_body(0, swx + 0.55, 0.0, math.pi, actuators, sensors))
   world.append('Two pucks in front of the source, as in the Bupimo scenes; none parked.')
-  world.append(puck(0, swx + 0.20, 0.07, 'puck_green'))
-  world.append(puck(1, swx + 0.20, -0.07, 'puck_green'))
+  world.append(puck(0, swx + 0.20, 0.07, 'puck_green', hull=False))
+  world.append(puck(1, swx + 0.20, -0.07, 'puck_green', hull=False))
   custom = custom_block(
       [('forager_pucks_to_forage', 1), ('forager_pucks_total', 2),
        ('forager_pucks_at_source', 2), ('forager_source_radius', 0.35),

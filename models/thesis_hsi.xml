@@ -45,32 +45,38 @@
     <numeric name="beacon_1_drive" data="25 0.0416667 2.4525 0.0981 0.3 7.5"/>
   </custom>
   <worldbody>
-    <!-- Arena (thesis 5.3.1.1): 5 m x 5 m floor; walls 10 cm high outside it; a 5 cm high blue
-        bar lines them inside. -->
-    <geom name="floor" type="plane" size="6.5 6.5 0.25" material="floor_grey" contype="0"
-        conaffinity="0"/>
-    <geom name="wall_north" class="arena" pos="0 2.525 0.05" size="2.55 0.025 0.05"
-        material="wall_white"/>
-    <geom name="wall_south" class="arena" pos="0 -2.525 0.05" size="2.55 0.025 0.05"
-        material="wall_white"/>
-    <geom name="wall_east" class="arena" pos="2.525 0 0.05" size="0.025 2.5 0.05"
-        material="wall_white"/>
-    <geom name="wall_west" class="arena" pos="-2.525 0 0.05" size="0.025 2.5 0.05"
-        material="wall_white"/>
-    <geom name="bar_north" class="arena" pos="0 2.495 0.025" size="2.5 0.005 0.025"
-        material="wall_blue_bar"/>
-    <geom name="bar_south" class="arena" pos="0 -2.495 0.025" size="2.5 0.005 0.025"
-        material="wall_blue_bar"/>
-    <geom name="bar_east" class="arena" pos="2.495 0 0.025" size="0.005 2.49 0.025"
-        material="wall_blue_bar"/>
-    <geom name="bar_west" class="arena" pos="-2.495 0 0.025" size="0.005 2.49 0.025"
-        material="wall_blue_bar"/>
-    <!-- Nest: yellow 5 cm marker flat on the floor, 25 cm from the east wall. -->
-    <geom name="nest_marker" class="flat_marker" pos="2.25 0 0.005" size="0.025 0.025 0.005"
-        material="nest_yellow"/>
-    <!-- Source: purple 5 cm marker flat on the floor, 50 cm from the west wall. -->
-    <geom name="source_marker" class="flat_marker" pos="-2 0 0.005" size="0.025 0.025 0.005"
-        material="source_purple"/>
+    <body name="arena">
+      <!-- Arena (thesis 5.3.1.1): 5 m x 5 m floor; walls 10 cm high outside it; a 5 cm high
+          blue bar lines them inside. -->
+      <geom name="floor" type="plane" size="6.5 6.5 0.25" material="floor_grey" contype="0"
+          conaffinity="0"/>
+      <geom name="wall_north" class="arena" pos="0 2.525 0.05" size="2.55 0.025 0.05"
+          material="wall_white"/>
+      <geom name="wall_south" class="arena" pos="0 -2.525 0.05" size="2.55 0.025 0.05"
+          material="wall_white"/>
+      <geom name="wall_east" class="arena" pos="2.525 0 0.05" size="0.025 2.5 0.05"
+          material="wall_white"/>
+      <geom name="wall_west" class="arena" pos="-2.525 0 0.05" size="0.025 2.5 0.05"
+          material="wall_white"/>
+      <geom name="bar_north" class="arena" pos="0 2.495 0.025" size="2.5 0.005 0.025"
+          material="wall_blue_bar"/>
+      <geom name="bar_south" class="arena" pos="0 -2.495 0.025" size="2.5 0.005 0.025"
+          material="wall_blue_bar"/>
+      <geom name="bar_east" class="arena" pos="2.495 0 0.025" size="0.005 2.49 0.025"
+          material="wall_blue_bar"/>
+      <geom name="bar_west" class="arena" pos="-2.495 0 0.025" size="0.005 2.49 0.025"
+          material="wall_blue_bar"/>
+      <!-- Nest: yellow 5 cm marker flat on the floor, 25 cm from the east wall. -->
+      <geom name="nest_marker" class="flat_marker" pos="2.25 0 0.005" size="0.025 0.025 0.005"
+          material="nest_yellow"/>
+      <!-- Source: purple 5 cm marker flat on the floor, 50 cm from the west wall. -->
+      <geom name="source_marker" class="flat_marker" pos="-2 0 0.005" size="0.025 0.025 0.005"
+          material="source_purple"/>
+    </body>
+    <geom name="fence_north" class="fence" pos="0 2.49 0" zaxis="0 -1 0"/>
+    <geom name="fence_south" class="fence" pos="0 -2.49 0" zaxis="0 1 0"/>
+    <geom name="fence_east" class="fence" pos="2.49 0 0" zaxis="-1 0 0"/>
+    <geom name="fence_west" class="fence" pos="-2.49 0 0" zaxis="1 0 0"/>
     <!-- Six SimBots on a half circle of radius 0.3 m around the nest, facing out. -->
     <body name="simbot_0" childclass="simbot" pos="2.17235 0.289778 0"
         quat="0.608761 0 0 0.793353">
@@ -229,181 +235,211 @@
       <joint name="puck_00_x" type="slide" axis="1 0 0" ref="-1.8" damping="2"/>
       <joint name="puck_00_y" type="slide" axis="0 1 0" ref="0.12" damping="2"/>
       <joint name="puck_00_yaw" type="hinge" axis="0 0 1" ref="0" damping="0.0004"/>
-      <geom name="puck_00" class="puck" material="puck_red"/>
+      <geom name="puck_00" class="puck" material="puck_red" contype="0" conaffinity="0"/>
+      <geom name="puck_00_hull" class="puck_hull"/>
     </body>
     <body name="puck_01" pos="-1.8 -0.12 0.015">
       <joint name="puck_01_x" type="slide" axis="1 0 0" ref="-1.8" damping="2"/>
       <joint name="puck_01_y" type="slide" axis="0 1 0" ref="-0.12" damping="2"/>
       <joint name="puck_01_yaw" type="hinge" axis="0 0 1" ref="0" damping="0.0004"/>
-      <geom name="puck_01" class="puck" material="puck_red"/>
+      <geom name="puck_01" class="puck" material="puck_red" contype="0" conaffinity="0"/>
+      <geom name="puck_01_hull" class="puck_hull"/>
     </body>
     <body name="puck_02" pos="-1.7 0 0.015">
       <joint name="puck_02_x" type="slide" axis="1 0 0" ref="-1.7" damping="2"/>
       <joint name="puck_02_y" type="slide" axis="0 1 0" ref="0" damping="2"/>
       <joint name="puck_02_yaw" type="hinge" axis="0 0 1" ref="0" damping="0.0004"/>
-      <geom name="puck_02" class="puck" material="puck_red"/>
+      <geom name="puck_02" class="puck" material="puck_red" contype="0" conaffinity="0"/>
+      <geom name="puck_02_hull" class="puck_hull"/>
     </body>
     <body name="puck_03" pos="-1.3 -5.75 0.015">
       <joint name="puck_03_x" type="slide" axis="1 0 0" ref="-1.3" damping="2"/>
       <joint name="puck_03_y" type="slide" axis="0 1 0" ref="-5.75" damping="2"/>
       <joint name="puck_03_yaw" type="hinge" axis="0 0 1" ref="0" damping="0.0004"/>
-      <geom name="puck_03" class="puck" material="puck_red"/>
+      <geom name="puck_03" class="puck" material="puck_red" contype="0" conaffinity="0"/>
+      <geom name="puck_03_hull" class="puck_hull" contype="0" conaffinity="0"/>
     </body>
     <body name="puck_04" pos="-1.2 -5.75 0.015">
       <joint name="puck_04_x" type="slide" axis="1 0 0" ref="-1.2" damping="2"/>
       <joint name="puck_04_y" type="slide" axis="0 1 0" ref="-5.75" damping="2"/>
       <joint name="puck_04_yaw" type="hinge" axis="0 0 1" ref="0" damping="0.0004"/>
-      <geom name="puck_04" class="puck" material="puck_red"/>
+      <geom name="puck_04" class="puck" material="puck_red" contype="0" conaffinity="0"/>
+      <geom name="puck_04_hull" class="puck_hull" contype="0" conaffinity="0"/>
     </body>
     <body name="puck_05" pos="-1.1 -5.75 0.015">
       <joint name="puck_05_x" type="slide" axis="1 0 0" ref="-1.1" damping="2"/>
       <joint name="puck_05_y" type="slide" axis="0 1 0" ref="-5.75" damping="2"/>
       <joint name="puck_05_yaw" type="hinge" axis="0 0 1" ref="0" damping="0.0004"/>
-      <geom name="puck_05" class="puck" material="puck_red"/>
+      <geom name="puck_05" class="puck" material="puck_red" contype="0" conaffinity="0"/>
+      <geom name="puck_05_hull" class="puck_hull" contype="0" conaffinity="0"/>
     </body>
     <body name="puck_06" pos="-1 -5.75 0.015">
       <joint name="puck_06_x" type="slide" axis="1 0 0" ref="-1" damping="2"/>
       <joint name="puck_06_y" type="slide" axis="0 1 0" ref="-5.75" damping="2"/>
       <joint name="puck_06_yaw" type="hinge" axis="0 0 1" ref="0" damping="0.0004"/>
-      <geom name="puck_06" class="puck" material="puck_red"/>
+      <geom name="puck_06" class="puck" material="puck_red" contype="0" conaffinity="0"/>
+      <geom name="puck_06_hull" class="puck_hull" contype="0" conaffinity="0"/>
     </body>
     <body name="puck_07" pos="-0.9 -5.75 0.015">
       <joint name="puck_07_x" type="slide" axis="1 0 0" ref="-0.9" damping="2"/>
       <joint name="puck_07_y" type="slide" axis="0 1 0" ref="-5.75" damping="2"/>
       <joint name="puck_07_yaw" type="hinge" axis="0 0 1" ref="0" damping="0.0004"/>
-      <geom name="puck_07" class="puck" material="puck_red"/>
+      <geom name="puck_07" class="puck" material="puck_red" contype="0" conaffinity="0"/>
+      <geom name="puck_07_hull" class="puck_hull" contype="0" conaffinity="0"/>
     </body>
     <body name="puck_08" pos="-0.8 -5.75 0.015">
       <joint name="puck_08_x" type="slide" axis="1 0 0" ref="-0.8" damping="2"/>
       <joint name="puck_08_y" type="slide" axis="0 1 0" ref="-5.75" damping="2"/>
       <joint name="puck_08_yaw" type="hinge" axis="0 0 1" ref="0" damping="0.0004"/>
-      <geom name="puck_08" class="puck" material="puck_red"/>
+      <geom name="puck_08" class="puck" material="puck_red" contype="0" conaffinity="0"/>
+      <geom name="puck_08_hull" class="puck_hull" contype="0" conaffinity="0"/>
     </body>
     <body name="puck_09" pos="-0.7 -5.75 0.015">
       <joint name="puck_09_x" type="slide" axis="1 0 0" ref="-0.7" damping="2"/>
       <joint name="puck_09_y" type="slide" axis="0 1 0" ref="-5.75" damping="2"/>
       <joint name="puck_09_yaw" type="hinge" axis="0 0 1" ref="0" damping="0.0004"/>
-      <geom name="puck_09" class="puck" material="puck_red"/>
+      <geom name="puck_09" class="puck" material="puck_red" contype="0" conaffinity="0"/>
+      <geom name="puck_09_hull" class="puck_hull" contype="0" conaffinity="0"/>
     </body>
     <body name="puck_10" pos="-0.6 -5.75 0.015">
       <joint name="puck_10_x" type="slide" axis="1 0 0" ref="-0.6" damping="2"/>
       <joint name="puck_10_y" type="slide" axis="0 1 0" ref="-5.75" damping="2"/>
       <joint name="puck_10_yaw" type="hinge" axis="0 0 1" ref="0" damping="0.0004"/>
-      <geom name="puck_10" class="puck" material="puck_red"/>
+      <geom name="puck_10" class="puck" material="puck_red" contype="0" conaffinity="0"/>
+      <geom name="puck_10_hull" class="puck_hull" contype="0" conaffinity="0"/>
     </body>
     <body name="puck_11" pos="-0.5 -5.75 0.015">
       <joint name="puck_11_x" type="slide" axis="1 0 0" ref="-0.5" damping="2"/>
       <joint name="puck_11_y" type="slide" axis="0 1 0" ref="-5.75" damping="2"/>
       <joint name="puck_11_yaw" type="hinge" axis="0 0 1" ref="0" damping="0.0004"/>
-      <geom name="puck_11" class="puck" material="puck_red"/>
+      <geom name="puck_11" class="puck" material="puck_red" contype="0" conaffinity="0"/>
+      <geom name="puck_11_hull" class="puck_hull" contype="0" conaffinity="0"/>
     </body>
     <body name="puck_12" pos="-0.4 -5.75 0.015">
       <joint name="puck_12_x" type="slide" axis="1 0 0" ref="-0.4" damping="2"/>
       <joint name="puck_12_y" type="slide" axis="0 1 0" ref="-5.75" damping="2"/>
       <joint name="puck_12_yaw" type="hinge" axis="0 0 1" ref="0" damping="0.0004"/>
-      <geom name="puck_12" class="puck" material="puck_red"/>
+      <geom name="puck_12" class="puck" material="puck_red" contype="0" conaffinity="0"/>
+      <geom name="puck_12_hull" class="puck_hull" contype="0" conaffinity="0"/>
     </body>
     <body name="puck_13" pos="-0.3 -5.75 0.015">
       <joint name="puck_13_x" type="slide" axis="1 0 0" ref="-0.3" damping="2"/>
       <joint name="puck_13_y" type="slide" axis="0 1 0" ref="-5.75" damping="2"/>
       <joint name="puck_13_yaw" type="hinge" axis="0 0 1" ref="0" damping="0.0004"/>
-      <geom name="puck_13" class="puck" material="puck_red"/>
+      <geom name="puck_13" class="puck" material="puck_red" contype="0" conaffinity="0"/>
+      <geom name="puck_13_hull" class="puck_hull" contype="0" conaffinity="0"/>
     </body>
     <body name="puck_14" pos="-0.2 -5.75 0.015">
       <joint name="puck_14_x" type="slide" axis="1 0 0" ref="-0.2" damping="2"/>
       <joint name="puck_14_y" type="slide" axis="0 1 0" ref="-5.75" damping="2"/>
       <joint name="puck_14_yaw" type="hinge" axis="0 0 1" ref="0" damping="0.0004"/>
-      <geom name="puck_14" class="puck" material="puck_red"/>
+      <geom name="puck_14" class="puck" material="puck_red" contype="0" conaffinity="0"/>
+      <geom name="puck_14_hull" class="puck_hull" contype="0" conaffinity="0"/>
     </body>
     <body name="puck_15" pos="-0.1 -5.75 0.015">
       <joint name="puck_15_x" type="slide" axis="1 0 0" ref="-0.1" damping="2"/>
       <joint name="puck_15_y" type="slide" axis="0 1 0" ref="-5.75" damping="2"/>
       <joint name="puck_15_yaw" type="hinge" axis="0 0 1" ref="0" damping="0.0004"/>
-      <geom name="puck_15" class="puck" material="puck_red"/>
+      <geom name="puck_15" class="puck" material="puck_red" contype="0" conaffinity="0"/>
+      <geom name="puck_15_hull" class="puck_hull" contype="0" conaffinity="0"/>
     </body>
     <body name="puck_16" pos="0 -5.75 0.015">
       <joint name="puck_16_x" type="slide" axis="1 0 0" ref="0" damping="2"/>
       <joint name="puck_16_y" type="slide" axis="0 1 0" ref="-5.75" damping="2"/>
       <joint name="puck_16_yaw" type="hinge" axis="0 0 1" ref="0" damping="0.0004"/>
-      <geom name="puck_16" class="puck" material="puck_red"/>
+      <geom name="puck_16" class="puck" material="puck_red" contype="0" conaffinity="0"/>
+      <geom name="puck_16_hull" class="puck_hull" contype="0" conaffinity="0"/>
     </body>
     <body name="puck_17" pos="0.1 -5.75 0.015">
       <joint name="puck_17_x" type="slide" axis="1 0 0" ref="0.1" damping="2"/>
       <joint name="puck_17_y" type="slide" axis="0 1 0" ref="-5.75" damping="2"/>
       <joint name="puck_17_yaw" type="hinge" axis="0 0 1" ref="0" damping="0.0004"/>
-      <geom name="puck_17" class="puck" material="puck_red"/>
+      <geom name="puck_17" class="puck" material="puck_red" contype="0" conaffinity="0"/>
+      <geom name="puck_17_hull" class="puck_hull" contype="0" conaffinity="0"/>
     </body>
     <body name="puck_18" pos="0.2 -5.75 0.015">
       <joint name="puck_18_x" type="slide" axis="1 0 0" ref="0.2" damping="2"/>
       <joint name="puck_18_y" type="slide" axis="0 1 0" ref="-5.75" damping="2"/>
       <joint name="puck_18_yaw" type="hinge" axis="0 0 1" ref="0" damping="0.0004"/>
-      <geom name="puck_18" class="puck" material="puck_red"/>
+      <geom name="puck_18" class="puck" material="puck_red" contype="0" conaffinity="0"/>
+      <geom name="puck_18_hull" class="puck_hull" contype="0" conaffinity="0"/>
     </body>
     <body name="puck_19" pos="0.3 -5.75 0.015">
       <joint name="puck_19_x" type="slide" axis="1 0 0" ref="0.3" damping="2"/>
       <joint name="puck_19_y" type="slide" axis="0 1 0" ref="-5.75" damping="2"/>
       <joint name="puck_19_yaw" type="hinge" axis="0 0 1" ref="0" damping="0.0004"/>
-      <geom name="puck_19" class="puck" material="puck_red"/>
+      <geom name="puck_19" class="puck" material="puck_red" contype="0" conaffinity="0"/>
+      <geom name="puck_19_hull" class="puck_hull" contype="0" conaffinity="0"/>
     </body>
     <body name="puck_20" pos="0.4 -5.75 0.015">
       <joint name="puck_20_x" type="slide" axis="1 0 0" ref="0.4" damping="2"/>
       <joint name="puck_20_y" type="slide" axis="0 1 0" ref="-5.75" damping="2"/>
       <joint name="puck_20_yaw" type="hinge" axis="0 0 1" ref="0" damping="0.0004"/>
-      <geom name="puck_20" class="puck" material="puck_red"/>
+      <geom name="puck_20" class="puck" material="puck_red" contype="0" conaffinity="0"/>
+      <geom name="puck_20_hull" class="puck_hull" contype="0" conaffinity="0"/>
     </body>
     <body name="puck_21" pos="0.5 -5.75 0.015">
       <joint name="puck_21_x" type="slide" axis="1 0 0" ref="0.5" damping="2"/>
       <joint name="puck_21_y" type="slide" axis="0 1 0" ref="-5.75" damping="2"/>
       <joint name="puck_21_yaw" type="hinge" axis="0 0 1" ref="0" damping="0.0004"/>
-      <geom name="puck_21" class="puck" material="puck_red"/>
+      <geom name="puck_21" class="puck" material="puck_red" contype="0" conaffinity="0"/>
+      <geom name="puck_21_hull" class="puck_hull" contype="0" conaffinity="0"/>
     </body>
     <body name="puck_22" pos="0.6 -5.75 0.015">
       <joint name="puck_22_x" type="slide" axis="1 0 0" ref="0.6" damping="2"/>
       <joint name="puck_22_y" type="slide" axis="0 1 0" ref="-5.75" damping="2"/>
       <joint name="puck_22_yaw" type="hinge" axis="0 0 1" ref="0" damping="0.0004"/>
-      <geom name="puck_22" class="puck" material="puck_red"/>
+      <geom name="puck_22" class="puck" material="puck_red" contype="0" conaffinity="0"/>
+      <geom name="puck_22_hull" class="puck_hull" contype="0" conaffinity="0"/>
     </body>
     <body name="puck_23" pos="0.7 -5.75 0.015">
       <joint name="puck_23_x" type="slide" axis="1 0 0" ref="0.7" damping="2"/>
       <joint name="puck_23_y" type="slide" axis="0 1 0" ref="-5.75" damping="2"/>
       <joint name="puck_23_yaw" type="hinge" axis="0 0 1" ref="0" damping="0.0004"/>
-      <geom name="puck_23" class="puck" material="puck_red"/>
+      <geom name="puck_23" class="puck" material="puck_red" contype="0" conaffinity="0"/>
+      <geom name="puck_23_hull" class="puck_hull" contype="0" conaffinity="0"/>
     </body>
     <body name="puck_24" pos="0.8 -5.75 0.015">
       <joint name="puck_24_x" type="slide" axis="1 0 0" ref="0.8" damping="2"/>
       <joint name="puck_24_y" type="slide" axis="0 1 0" ref="-5.75" damping="2"/>
       <joint name="puck_24_yaw" type="hinge" axis="0 0 1" ref="0" damping="0.0004"/>
-      <geom name="puck_24" class="puck" material="puck_red"/>
+      <geom name="puck_24" class="puck" material="puck_red" contype="0" conaffinity="0"/>
+      <geom name="puck_24_hull" class="puck_hull" contype="0" conaffinity="0"/>
     </body>
     <body name="puck_25" pos="0.9 -5.75 0.015">
       <joint name="puck_25_x" type="slide" axis="1 0 0" ref="0.9" damping="2"/>
       <joint name="puck_25_y" type="slide" axis="0 1 0" ref="-5.75" damping="2"/>
       <joint name="puck_25_yaw" type="hinge" axis="0 0 1" ref="0" damping="0.0004"/>
-      <geom name="puck_25" class="puck" material="puck_red"/>
+      <geom name="puck_25" class="puck" material="puck_red" contype="0" conaffinity="0"/>
+      <geom name="puck_25_hull" class="puck_hull" contype="0" conaffinity="0"/>
     </body>
     <body name="puck_26" pos="1 -5.75 0.015">
       <joint name="puck_26_x" type="slide" axis="1 0 0" ref="1" damping="2"/>
       <joint name="puck_26_y" type="slide" axis="0 1 0" ref="-5.75" damping="2"/>
       <joint name="puck_26_yaw" type="hinge" axis="0 0 1" ref="0" damping="0.0004"/>
-      <geom name="puck_26" class="puck" material="puck_red"/>
+      <geom name="puck_26" class="puck" material="puck_red" contype="0" conaffinity="0"/>
+      <geom name="puck_26_hull" class="puck_hull" contype="0" conaffinity="0"/>
     </body>
     <body name="puck_27" pos="1.1 -5.75 0.015">
       <joint name="puck_27_x" type="slide" axis="1 0 0" ref="1.1" damping="2"/>
       <joint name="puck_27_y" type="slide" axis="0 1 0" ref="-5.75" damping="2"/>
       <joint name="puck_27_yaw" type="hinge" axis="0 0 1" ref="0" damping="0.0004"/>
-      <geom name="puck_27" class="puck" material="puck_red"/>
+      <geom name="puck_27" class="puck" material="puck_red" contype="0" conaffinity="0"/>
+      <geom name="puck_27_hull" class="puck_hull" contype="0" conaffinity="0"/>
     </body>
     <body name="puck_28" pos="1.2 -5.75 0.015">
       <joint name="puck_28_x" type="slide" axis="1 0 0" ref="1.2" damping="2"/>
       <joint name="puck_28_y" type="slide" axis="0 1 0" ref="-5.75" damping="2"/>
       <joint name="puck_28_yaw" type="hinge" axis="0 0 1" ref="0" damping="0.0004"/>
-      <geom name="puck_28" class="puck" material="puck_red"/>
+      <geom name="puck_28" class="puck" material="puck_red" contype="0" conaffinity="0"/>
+      <geom name="puck_28_hull" class="puck_hull" contype="0" conaffinity="0"/>
     </body>
     <body name="puck_29" pos="1.3 -5.75 0.015">
       <joint name="puck_29_x" type="slide" axis="1 0 0" ref="1.3" damping="2"/>
       <joint name="puck_29_y" type="slide" axis="0 1 0" ref="-5.75" damping="2"/>
       <joint name="puck_29_yaw" type="hinge" axis="0 0 1" ref="0" damping="0.0004"/>
-      <geom name="puck_29" class="puck" material="puck_red"/>
+      <geom name="puck_29" class="puck" material="puck_red" contype="0" conaffinity="0"/>
+      <geom name="puck_29_hull" class="puck_hull" contype="0" conaffinity="0"/>
     </body>
   </worldbody>
 </mujoco>

@@ -36,11 +36,17 @@
       <geom type="box" contype="0" conaffinity="0" group="2" density="0"/>
     </default>
     <default class="arena">
-      <geom type="box" condim="3" friction="0.6 0.005 0.0001" group="0"/>
+      <geom type="box" contype="0" conaffinity="0" group="0"/>
+    </default>
+    <default class="fence">
+      <geom type="plane" size="1 1 0.1" condim="3" friction="0.6 0.005 0.0001" group="3"/>
     </default>
     <default class="puck">
       <geom type="cylinder" size="0.02 0.015" mass="0.02" condim="3" friction="0.1 0.005 0.0001"
           group="0"/>
+    </default>
+    <default class="puck_hull">
+      <geom type="sphere" size="0.02" density="0" condim="3" friction="0.1 0.005 0.0001" group="3"/>
     </default>
     <default class="simbot">
       <geom type="box" condim="3" friction="0.6 0.005 0.0001" group="0"/>

@@ -40,32 +40,38 @@
     <numeric name="bupimo_0_drive" data="46 0.0833707 4.5126 0.180504 0.3 7.5"/>
   </custom>
   <worldbody>
-    <!-- Arena (thesis 5.3.2.1): 188 cm square; black walls 15.5 cm high inside a 32 cm white
-        frame. -->
-    <geom name="floor" type="plane" size="4.94 4.94 0.25" material="floor_grey" contype="0"
-        conaffinity="0"/>
-    <geom name="frame_north" class="arena" pos="0 0.975 0.16" size="1 0.025 0.16"
-        material="frame_white"/>
-    <geom name="frame_south" class="arena" pos="0 -0.975 0.16" size="1 0.025 0.16"
-        material="frame_white"/>
-    <geom name="frame_east" class="arena" pos="0.975 0 0.16" size="0.025 0.95 0.16"
-        material="frame_white"/>
-    <geom name="frame_west" class="arena" pos="-0.975 0 0.16" size="0.025 0.95 0.16"
-        material="frame_white"/>
-    <geom name="wall_north" class="arena" pos="0 0.945 0.0775" size="0.95 0.005 0.0775"
-        material="wall_black"/>
-    <geom name="wall_south" class="arena" pos="0 -0.945 0.0775" size="0.95 0.005 0.0775"
-        material="wall_black"/>
-    <geom name="wall_east" class="arena" pos="0.945 0 0.0775" size="0.005 0.94 0.0775"
-        material="wall_black"/>
-    <geom name="wall_west" class="arena" pos="-0.945 0 0.0775" size="0.005 0.94 0.0775"
-        material="wall_black"/>
-    <!-- Nest (east wall) and source (west wall) markers hang on the walls: an AprilTag 16h5
-        (nest id 0, source id 1) over a colour band (thesis Figure 5.10). -->
-    <geom name="nest_marker" class="flat_marker" pos="0.938 0 0.085" xyaxes="0 -1 0 0 0 1"
-        size="0.07 0.07 0.002" material="nest_marker"/>
-    <geom name="source_marker" class="flat_marker" pos="-0.938 0 0.085" xyaxes="0 1 0 0 0 1"
-        size="0.07 0.07 0.002" material="source_marker"/>
+    <body name="arena">
+      <!-- Arena (thesis 5.3.2.1): 188 cm square; black walls 15.5 cm high inside a 32 cm white
+          frame. -->
+      <geom name="floor" type="plane" size="4.94 4.94 0.25" material="floor_grey" contype="0"
+          conaffinity="0"/>
+      <geom name="frame_north" class="arena" pos="0 0.975 0.16" size="1 0.025 0.16"
+          material="frame_white"/>
+      <geom name="frame_south" class="arena" pos="0 -0.975 0.16" size="1 0.025 0.16"
+          material="frame_white"/>
+      <geom name="frame_east" class="arena" pos="0.975 0 0.16" size="0.025 0.95 0.16"
+          material="frame_white"/>
+      <geom name="frame_west" class="arena" pos="-0.975 0 0.16" size="0.025 0.95 0.16"
+          material="frame_white"/>
+      <geom name="wall_north" class="arena" pos="0 0.945 0.0775" size="0.95 0.005 0.0775"
+          material="wall_black"/>
+      <geom name="wall_south" class="arena" pos="0 -0.945 0.0775" size="0.95 0.005 0.0775"
+          material="wall_black"/>
+      <geom name="wall_east" class="arena" pos="0.945 0 0.0775" size="0.005 0.94 0.0775"
+          material="wall_black"/>
+      <geom name="wall_west" class="arena" pos="-0.945 0 0.0775" size="0.005 0.94 0.0775"
+          material="wall_black"/>
+      <!-- Nest (east wall) and source (west wall) markers hang on the walls: an AprilTag 16h5
+          (nest id 0, source id 1) over a colour band (thesis Figure 5.10). -->
+      <geom name="nest_marker" class="flat_marker" pos="0.938 0 0.085" xyaxes="0 -1 0 0 0 1"
+          size="0.07 0.07 0.002" material="nest_marker"/>
+      <geom name="source_marker" class="flat_marker" pos="-0.938 0 0.085" xyaxes="0 1 0 0 0 1"
+          size="0.07 0.07 0.002" material="source_marker"/>
+    </body>
+    <geom name="fence_north" class="fence" pos="0 0.94 0" zaxis="0 -1 0"/>
+    <geom name="fence_south" class="fence" pos="0 -0.94 0" zaxis="0 1 0"/>
+    <geom name="fence_east" class="fence" pos="0.94 0 0" zaxis="-1 0 0"/>
+    <geom name="fence_west" class="fence" pos="-0.94 0 0" zaxis="1 0 0"/>
     <!-- One Bupimo 55 cm from the source wall, facing it. -->
     <body name="bupimo_0" childclass="bupimo" pos="-0.39 0 0" quat="6.12323e-17 0 0 1">
       <joint name="bupimo_0_x" type="slide" axis="-1 -1.22465e-16 0" ref="-0.39" damping="0"/>

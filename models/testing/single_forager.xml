@@ -30,30 +30,36 @@
     <numeric name="simbot_0_drive" data="26.5 0.0519347 2.59965 0.103986 0.3 7.5"/>
   </custom>
   <worldbody>
-    <!-- Arena (thesis 5.3.1.1): 2 m x 2 m floor; walls 10 cm high outside it; a 5 cm high blue
-        bar lines them inside. -->
-    <geom name="floor" type="plane" size="5 5 0.25" material="floor_grey" contype="0"
-        conaffinity="0"/>
-    <geom name="wall_north" class="arena" pos="0 1.025 0.05" size="1.05 0.025 0.05"
-        material="wall_white"/>
-    <geom name="wall_south" class="arena" pos="0 -1.025 0.05" size="1.05 0.025 0.05"
-        material="wall_white"/>
-    <geom name="wall_east" class="arena" pos="1.025 0 0.05" size="0.025 1 0.05"
-        material="wall_white"/>
-    <geom name="wall_west" class="arena" pos="-1.025 0 0.05" size="0.025 1 0.05"
-        material="wall_white"/>
-    <geom name="bar_north" class="arena" pos="0 0.995 0.025" size="1 0.005 0.025"
-        material="wall_blue_bar"/>
-    <geom name="bar_south" class="arena" pos="0 -0.995 0.025" size="1 0.005 0.025"
-        material="wall_blue_bar"/>
-    <geom name="bar_east" class="arena" pos="0.995 0 0.025" size="0.005 0.99 0.025"
-        material="wall_blue_bar"/>
-    <geom name="bar_west" class="arena" pos="-0.995 0 0.025" size="0.005 0.99 0.025"
-        material="wall_blue_bar"/>
-    <geom name="nest_marker" class="flat_marker" pos="0.75 0 0.005" size="0.025 0.025 0.005"
-        material="nest_yellow"/>
-    <geom name="source_marker" class="flat_marker" pos="-0.5 0 0.005" size="0.025 0.025 0.005"
-        material="source_purple"/>
+    <body name="arena">
+      <!-- Arena (thesis 5.3.1.1): 2 m x 2 m floor; walls 10 cm high outside it; a 5 cm high
+          blue bar lines them inside. -->
+      <geom name="floor" type="plane" size="5 5 0.25" material="floor_grey" contype="0"
+          conaffinity="0"/>
+      <geom name="wall_north" class="arena" pos="0 1.025 0.05" size="1.05 0.025 0.05"
+          material="wall_white"/>
+      <geom name="wall_south" class="arena" pos="0 -1.025 0.05" size="1.05 0.025 0.05"
+          material="wall_white"/>
+      <geom name="wall_east" class="arena" pos="1.025 0 0.05" size="0.025 1 0.05"
+          material="wall_white"/>
+      <geom name="wall_west" class="arena" pos="-1.025 0 0.05" size="0.025 1 0.05"
+          material="wall_white"/>
+      <geom name="bar_north" class="arena" pos="0 0.995 0.025" size="1 0.005 0.025"
+          material="wall_blue_bar"/>
+      <geom name="bar_south" class="arena" pos="0 -0.995 0.025" size="1 0.005 0.025"
+          material="wall_blue_bar"/>
+      <geom name="bar_east" class="arena" pos="0.995 0 0.025" size="0.005 0.99 0.025"
+          material="wall_blue_bar"/>
+      <geom name="bar_west" class="arena" pos="-0.995 0 0.025" size="0.005 0.99 0.025"
+          material="wall_blue_bar"/>
+      <geom name="nest_marker" class="flat_marker" pos="0.75 0 0.005" size="0.025 0.025 0.005"
+          material="nest_yellow"/>
+      <geom name="source_marker" class="flat_marker" pos="-0.5 0 0.005" size="0.025 0.025 0.005"
+          material="source_purple"/>
+    </body>
+    <geom name="fence_north" class="fence" pos="0 0.99 0" zaxis="0 -1 0"/>
+    <geom name="fence_south" class="fence" pos="0 -0.99 0" zaxis="0 1 0"/>
+    <geom name="fence_east" class="fence" pos="0.99 0 0" zaxis="-1 0 0"/>
+    <geom name="fence_west" class="fence" pos="-0.99 0 0" zaxis="1 0 0"/>
     <!-- One SimBot between nest and source, facing the source. -->
     <body name="simbot_0" childclass="simbot" pos="0.2 0 0" quat="6.12323e-17 0 0 1">
       <joint name="simbot_0_x" type="slide" axis="-1 -1.22465e-16 0" ref="0.2" damping="0"/>
@@ -79,19 +85,22 @@
       <joint name="puck_00_x" type="slide" axis="1 0 0" ref="-0.3" damping="2"/>
       <joint name="puck_00_y" type="slide" axis="0 1 0" ref="0.12" damping="2"/>
       <joint name="puck_00_yaw" type="hinge" axis="0 0 1" ref="0" damping="0.0004"/>
-      <geom name="puck_00" class="puck" material="puck_red"/>
+      <geom name="puck_00" class="puck" material="puck_red" contype="0" conaffinity="0"/>
+      <geom name="puck_00_hull" class="puck_hull"/>
     </body>
     <body name="puck_01" pos="-0.3 -0.12 0.015">
       <joint name="puck_01_x" type="slide" axis="1 0 0" ref="-0.3" damping="2"/>
       <joint name="puck_01_y" type="slide" axis="0 1 0" ref="-0.12" damping="2"/>
       <joint name="puck_01_yaw" type="hinge" axis="0 0 1" ref="0" damping="0.0004"/>
-      <geom name="puck_01" class="puck" material="puck_red"/>
+      <geom name="puck_01" class="puck" material="puck_red" contype="0" conaffinity="0"/>
+      <geom name="puck_01_hull" class="puck_hull"/>
     </body>
     <body name="puck_02" pos="-0.2 0 0.015">
       <joint name="puck_02_x" type="slide" axis="1 0 0" ref="-0.2" damping="2"/>
       <joint name="puck_02_y" type="slide" axis="0 1 0" ref="0" damping="2"/>
       <joint name="puck_02_yaw" type="hinge" axis="0 0 1" ref="0" damping="0.0004"/>
-      <geom name="puck_02" class="puck" material="puck_red"/>
+      <geom name="puck_02" class="puck" material="puck_red" contype="0" conaffinity="0"/>
+      <geom name="puck_02_hull" class="puck_hull"/>
     </body>
   </worldbody>
 </mujoco>

@@ -434,6 +434,12 @@ bool ReadSceneConfig(const mjModel* m, const std::string& scene_path, SceneConfi
       p.body = b;
       p.geom = mj_name2id(m, mjOBJ_GEOM, name.c_str());
       if (p.geom < 0) return fail("puck '" + name + "' needs a geom '" + name + "'");
+      p.contact_geom = mj_name2id(m, mjOBJ_GEOM, (name + "_hull").c_str());
+      if (p.contact_geom < 0) {
+        p.contact_geom = p.geom;
+      } else if (m->geom_bodyid[p.contact_geom] != b) {
+        return fail("geom '" + name + "_hull' is not in the body of puck '" + name + "'");
+      }
       std::string problem;
       if (!FindPlanarJoints(m, name, b, &p.qpos_adr, &p.qvel_adr, &problem)) {
         return fail("puck '" + name + "' " + problem);

@@ -141,8 +141,8 @@ TickTiming World::late_timing() const {
 void World::PlacePuck(int p, double x, double y) {
   const PuckSpec& ps = config_.pucks[p];
   if (puck_state_[p] == PuckState::kParked || puck_state_[p] == PuckState::kCleared) {
-    m_->geom_contype[ps.geom] = puck_contact_bits_[p][0];
-    m_->geom_conaffinity[ps.geom] = puck_contact_bits_[p][1];
+    m_->geom_contype[ps.contact_geom] = puck_contact_bits_[p][0];
+    m_->geom_conaffinity[ps.contact_geom] = puck_contact_bits_[p][1];
   }
   if (puck_state_[p] != PuckState::kTaken && puck_state_[p] != PuckState::kDeposited) ++taken_;
   if (puck_state_[p] == PuckState::kDeposited) --deposited_;
@@ -385,11 +385,24 @@ std::unique_ptr<World> World::CreateUnchecked(mjModel* m, mjData* d, const World
     std::copy(d->qpos + ps.qpos_adr, d->qpos + ps.qpos_adr + 3, q.begin());
     if (w->puck_state_[p] != PuckState::kParked) q[1] -= kParkingOffset;
     w->parked_qpos_.push_back(q);
-    w->puck_contact_bits_.push_back({m->geom_contype[ps.geom], m->geom_conaffinity[ps.geom]});
+    w->puck_contact_bits_.push_back(
+        {m->geom_contype[ps.contact_geom], m->geom_conaffinity[ps.contact_geom]});
     if (w->puck_state_[p] == PuckState::kParked) {
-      m->geom_contype[ps.geom] = 0;
-      m->geom_conaffinity[ps.geom] = 0;
+      m->geom_contype[ps.contact_geom] = 0;
+      m->geom_conaffinity[ps.contact_geom] = 0;
     }
+  }
+  // A puck the scene writes out of play touches nothing there (models/generate.py puck()); in
+  // play it touches as the first puck the scene gives contacts.
+  const auto touching = std::find_if(w->puck_contact_bits_.begin(), w->puck_contact_bits_.end(),
+                                     [](const std::array<int, 2>& b) { return b[0] | b[1]; });
+  if (touching == w->puck_contact_bits_.end() && !c.pucks.empty()) {
+    *error = options.scene_path + ": no puck touches anything (contype and conaffinity 0 on " +
+             "every puck's contact geom), so none could be foraged";
+    return nullptr;
+  }
+  for (auto& bits : w->puck_contact_bits_) {
+    if (!(bits[0] | bits[1])) bits = *touching;
   }
   w->RefillSource();
   mj_forward(m, d);
@@ -521,7 +534,8 @@ bool World::RefillInRing(int p) {
     bool clear = std::fabs(x) < arena_half_x_ - c.rules.refill_clearance &&
                  std::fabs(y) < arena_half_y_ - c.rules.refill_clearance;
     for (int b = 1; b < m_->nbody && clear; ++b) {
-      if (m_->body_parentid[b] != 0 || b == c.pucks[p].body) continue;
+      // Robots and pucks: the bodies that move (not the static scenery, not their parts).
+      if (m_->body_parentid[b] != 0 || m_->body_jntnum[b] == 0 || b == c.pucks[p].body) continue;
       const mjtNum* q = d_->xpos + 3 * b;
       clear = std::hypot(q[0] - x, q[1] - y) > c.rules.refill_clearance;
     }
@@ -540,8 +554,8 @@ void World::PlaceSupplyPuck(int next, double x, double y) {
   qpos[1] = y;
   qpos[2] = 0;
   for (int k = 0; k < 3; ++k) d_->qvel[p.qvel_adr + k] = 0;
-  m_->geom_contype[p.geom] = puck_contact_bits_[next][0];
-  m_->geom_conaffinity[p.geom] = puck_contact_bits_[next][1];
+  m_->geom_contype[p.contact_geom] = puck_contact_bits_[next][0];
+  m_->geom_conaffinity[p.contact_geom] = puck_contact_bits_[next][1];
   puck_state_[next] = PuckState::kSupply;
   puck_holder_[next] = -1;
   puck_seated_[next] = 0;
@@ -577,7 +591,9 @@ void World::RefillSource() {
       const double x = supply_slots_[k][0], y = supply_slots_[k][1];
       bool clear = true;
       for (int b = 1; b < m_->nbody && clear; ++b) {
-        if (m_->body_parentid[b] != 0 || b == c.pucks[next].body) continue;
+        if (m_->body_parentid[b] != 0 || m_->body_jntnum[b] == 0 || b == c.pucks[next].body) {
+          continue;
+        }
         const mjtNum* q = d_->xpos + 3 * b;
         clear = std::hypot(q[0] - x, q[1] - y) > c.rules.refill_clearance;
       }
@@ -697,8 +713,8 @@ void World::ClearDepositedPucks() {
     puck_state_[p] = PuckState::kCleared;
     const PuckSpec& ps = c.pucks[p];
     HoldAtParking(static_cast<int>(p));
-    m_->geom_contype[ps.geom] = 0;
-    m_->geom_conaffinity[ps.geom] = 0;
+    m_->geom_contype[ps.contact_geom] = 0;
+    m_->geom_conaffinity[ps.contact_geom] = 0;
   }
 }
 
@@ -740,8 +756,8 @@ void World::ReturnIdlePucks() {
     puck_rest_since_[p] = -1;
     const PuckSpec& ps = c.pucks[p];
     HoldAtParking(static_cast<int>(p));
-    m_->geom_contype[ps.geom] = 0;
-    m_->geom_conaffinity[ps.geom] = 0;
+    m_->geom_contype[ps.contact_geom] = 0;
+    m_->geom_conaffinity[ps.contact_geom] = 0;
   }
 }
 

@@ -130,6 +130,39 @@ TEST_F(RunBadInputTest, AMalformedDriveIsNamed) {
   }
 }
 
+TEST_F(RunBadInputTest, APuckHullOutsideItsPuckIsNamed) {
+  // A puck touches with the geom '<puck>_hull' where there is one (docs/CONVENTIONS.md): one
+  // in another body would move without its puck, and is refused by name.
+  std::string scene = MiniScene("");
+  const std::string robot_geom = R"(<site name="simbot_0_eye" pos="0 0 0.03"/>)";
+  ASSERT_NE(scene.find(robot_geom), std::string::npos);
+  scene.insert(scene.find(robot_geom),
+               R"(<geom name="puck_00_hull" type="sphere" size="0.02" group="3"/>)");
+  std::string path = dir_ + "/hull.xml";
+  WriteFile(path, scene);
+  auto r = Run({path});
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("hull.xml"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("'puck_00_hull' is not in the body of puck 'puck_00'"), std::string::npos)
+      << r.err;
+}
+
+TEST_F(RunBadInputTest, PucksThatTouchNothingAreNamed) {
+  // Pucks the scene writes with contype and conaffinity 0 are out of play there; if none
+  // touches, the world has no contact bits to give a puck it lays out, and says so.
+  std::string scene = MiniScene("");
+  const std::string puck = R"(<geom name="puck_00" type="cylinder" size="0.02 0.01"/>)";
+  ASSERT_NE(scene.find(puck), std::string::npos);
+  scene.replace(scene.find(puck), puck.size(),
+                R"(<geom name="puck_00" type="cylinder" size="0.02 0.01" contype="0"
+                     conaffinity="0"/>)");
+  std::string path = dir_ + "/untouchable.xml";
+  WriteFile(path, scene);
+  auto r = Run({path});
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("untouchable.xml: no puck touches anything"), std::string::npos) << r.err;
+}
+
 TEST_F(RunBadInputTest, ARobotWithoutPlanarJointsIsNamed) {
   // Robots move in the plane (docs/CONVENTIONS.md): a free-jointed robot is refused by name.
   std::string scene = MiniScene();

@@ -133,6 +133,39 @@ std::string PuckName(int j) {
   return buf;
 }
 
+// The geom puck j touches with: its hull where the scene gives one, else its cylinder.
+int ContactGeom(const mjModel* m, int j) {
+  const int hull = GeomId(m, PuckName(j) + "_hull");
+  return hull >= 0 ? hull : GeomId(m, PuckName(j));
+}
+
+// A geom's half height and whether it stands upright (its axis, or for a box one of its
+// axes, vertical; a sphere always).
+double HalfHeight(const mjModel* m, const mjData* d, int g, bool* upright) {
+  const mjtNum* x = d->geom_xmat + 9 * g;  // row-major: column k is the geom's axis k
+  const mjtNum* s = m->geom_size + 3 * g;
+  switch (m->geom_type[g]) {
+    case mjGEOM_SPHERE:
+      *upright = true;
+      return s[0];
+    case mjGEOM_CYLINDER:
+      *upright = std::fabs(x[8]) > 1 - 1e-9;
+      return s[1];
+    case mjGEOM_BOX:
+      for (int k = 0; k < 3; ++k) {
+        if (std::fabs(x[6 + k]) > 1 - 1e-9) {
+          *upright = true;
+          return s[k];
+        }
+      }
+      *upright = false;
+      return 0;
+    default:
+      *upright = false;
+      return 0;
+  }
+}
+
 const mjtNum* Numeric(const mjModel* m, const std::string& key, int* size = nullptr) {
   const int id = mj_name2id(m, mjOBJ_NUMERIC, key.c_str());
   if (id < 0) return nullptr;
@@ -227,7 +260,9 @@ TEST_P(ModelsSceneTest, CompilesAndStepsOneSecondWithoutWarnings) {
 }
 
 // Robots and pucks move in the plane (models/README.md "Physics"): three joints each, no free
-// joint, a floor that nothing touches, and 10 ms steps.
+// joint, a floor that nothing touches, and 10 ms steps. The scenery that is seen and never
+// touched stands in one body without joints, 'arena', at the origin (models/generate.py
+// static_scenery()), leaving only the fences in the world body.
 TEST_P(ModelsSceneTest, PhysicsIsPlanarAndCheap) {
   ModelPtr m = Load(GetParam());
   ASSERT_NE(m, nullptr);
@@ -236,8 +271,22 @@ TEST_P(ModelsSceneTest, PhysicsIsPlanarAndCheap) {
     EXPECT_NE(m->jnt_type[j], mjJNT_FREE) << mj_id2name(m.get(), mjOBJ_JOINT, j);
     EXPECT_NE(m->jnt_type[j], mjJNT_BALL) << mj_id2name(m.get(), mjOBJ_JOINT, j);
   }
+  const int arena = BodyId(m.get(), "arena");
+  ASSERT_GE(arena, 0);
+  EXPECT_EQ(m->body_parentid[arena], 0);
+  EXPECT_EQ(m->body_jntnum[arena], 0);
+  for (int k = 0; k < 3; ++k) EXPECT_EQ(m->body_pos[3 * arena + k], 0) << k;
+  EXPECT_EQ(m->body_quat[4 * arena], 1);
+  for (int g = 0; g < m->ngeom; ++g) {
+    const std::string name = mj_id2name(m.get(), mjOBJ_GEOM, g);
+    if (m->geom_bodyid[g] == arena) {
+      EXPECT_EQ(m->geom_contype[g] | m->geom_conaffinity[g], 0) << name << " is only seen";
+    } else if (m->geom_bodyid[g] == 0) {
+      EXPECT_EQ(name.rfind("fence_", 0), 0u) << name << " belongs in the arena body";
+    }
+  }
   for (int b = 1; b < m->nbody; ++b) {
-    if (m->body_parentid[b] != 0) continue;
+    if (m->body_parentid[b] != 0 || b == arena) continue;
     const std::string name = mj_id2name(m.get(), mjOBJ_BODY, b);
     ASSERT_EQ(m->body_jntnum[b], 3) << name;
     const int j = m->body_jntadr[b];
@@ -249,6 +298,118 @@ TEST_P(ModelsSceneTest, PhysicsIsPlanarAndCheap) {
   const int floor = GeomId(m.get(), "floor");
   ASSERT_GE(floor, 0);
   EXPECT_EQ(m->geom_contype[floor] | m->geom_conaffinity[floor], 0) << "nothing touches the floor";
+}
+
+// The walls are seen, never touched: four planes at their innermost faces are what robots and
+// pucks meet (models/generate.py fence()). That is exact because nothing in play is beyond a
+// wall and every geom that touches is an upright box or cylinder, or a sphere, whose height
+// overlaps the innermost wall's: it meets that wall where it meets the plane.
+TEST_P(ModelsSceneTest, WallsAreTouchedAtTheirInnerFacesByFencePlanes) {
+  ModelPtr m = Load(GetParam());
+  ASSERT_NE(m, nullptr);
+  DataPtr d(mj_makeData(m.get()));
+  mj_forward(m.get(), d.get());
+  double lowest_wall = 1e9;
+  for (const char* side : {"north", "south", "east", "west"}) {
+    SCOPED_TRACE(side);
+    const int axis = (side[0] == 'n' || side[0] == 's') ? 1 : 0;
+    const double sign = (side[0] == 'n' || side[0] == 'e') ? 1 : -1;
+    double inner = 1e9, height = 0;
+    for (const char* kind : {"wall_", "bar_", "frame_"}) {
+      const int g = GeomId(m.get(), std::string(kind) + side);
+      if (g < 0) continue;
+      EXPECT_EQ(m->geom_contype[g] | m->geom_conaffinity[g], 0) << kind << " is only seen";
+      if (kind[0] == 'f') continue;  // the Bupimo's frame stands outside its walls
+      const double face = sign * d->geom_xpos[3 * g + axis] - m->geom_size[3 * g + axis];
+      if (face < inner) {
+        inner = face;
+        height = d->geom_xpos[3 * g + 2] + m->geom_size[3 * g + 2];
+      }
+    }
+    ASSERT_LT(inner, 1e9) << "no wall";
+    lowest_wall = std::min(lowest_wall, height);
+    const int fence = GeomId(m.get(), std::string("fence_") + side);
+    ASSERT_GE(fence, 0);
+    EXPECT_EQ(m->geom_type[fence], mjGEOM_PLANE);
+    EXPECT_GE(m->geom_group[fence], 3) << "not drawn";
+    EXPECT_NE(m->geom_contype[fence] | m->geom_conaffinity[fence], 0);
+    EXPECT_NEAR(sign * d->geom_xpos[3 * fence + axis], inner, 1e-9) << "at the innermost face";
+    const mjtNum* xm = d->geom_xmat + 9 * fence;
+    const double normal[3] = {xm[2], xm[5], xm[8]};
+    for (int k = 0; k < 3; ++k) {
+      EXPECT_NEAR(normal[k], k == axis ? -sign : 0.0, 1e-9) << "facing into the arena, " << k;
+    }
+  }
+  for (int g = 0; g < m->ngeom; ++g) {
+    if (!(m->geom_contype[g] | m->geom_conaffinity[g])) continue;
+    const std::string name = mj_id2name(m.get(), mjOBJ_GEOM, g);
+    if (name.rfind("fence_", 0) == 0) continue;
+    SCOPED_TRACE(name);
+    EXPECT_NE(m->geom_bodyid[g], 0) << "in the world body only the fences touch";
+    bool upright = false;
+    const double half = HalfHeight(m.get(), d.get(), g, &upright);
+    EXPECT_TRUE(upright);
+    EXPECT_LT(d->geom_xpos[3 * g + 2] - half, lowest_wall) << "reaches below the walls' top";
+    EXPECT_GT(d->geom_xpos[3 * g + 2] + half, 0) << "above the floor";
+  }
+}
+
+// A SimBot-world puck touches as the sphere of its radius at its centre, the drawn cylinder
+// touching nothing (models/generate.py puck()): in the plane that is the cylinder's own contact
+// wherever what it meets is upright and spans the puck's mid-height, which every touching
+// robot geom does. The Bupimo's pucks touch as cylinders (its gripper flap is a plate above
+// their middle). Either way, the pucks out of play, beyond the fences, touch nothing.
+TEST_P(ModelsSceneTest, APuckTouchesAsTheCircleOfItsCylinder) {
+  ModelPtr m = Load(GetParam());
+  ASSERT_NE(m, nullptr);
+  DataPtr d(mj_makeData(m.get()));
+  mj_forward(m.get(), d.get());
+  const int east = GeomId(m.get(), "fence_east"), north = GeomId(m.get(), "fence_north");
+  ASSERT_GE(east, 0);
+  ASSERT_GE(north, 0);
+  int in_play = 0;
+  for (int j = 0; BodyId(m.get(), PuckName(j)) >= 0; ++j) {
+    SCOPED_TRACE(PuckName(j));
+    const int b = BodyId(m.get(), PuckName(j));
+    const int cyl = GeomId(m.get(), PuckName(j));
+    const int hull = GeomId(m.get(), PuckName(j) + "_hull");
+    ASSERT_EQ(m->geom_type[cyl], mjGEOM_CYLINDER);
+    EXPECT_LT(m->geom_group[cyl], 3) << "drawn";
+    EXPECT_NEAR(m->body_mass[b], 0.02, 1e-12);
+    const bool bupimo = GetParam().find("bupimo") != std::string::npos;
+    EXPECT_EQ(hull >= 0, !bupimo);
+    const int touching = ContactGeom(m.get(), j);
+    if (hull >= 0) {
+      EXPECT_EQ(m->geom_bodyid[hull], b);
+      EXPECT_EQ(m->geom_type[hull], mjGEOM_SPHERE);
+      EXPECT_EQ(m->geom_size[3 * hull], m->geom_size[3 * cyl]) << "the cylinder's radius";
+      for (int k = 0; k < 3; ++k) {
+        EXPECT_EQ(d->geom_xpos[3 * hull + k], d->geom_xpos[3 * cyl + k]) << "its centre";
+      }
+      EXPECT_GE(m->geom_group[hull], 3) << "not drawn";
+      EXPECT_EQ(m->geom_contype[cyl] | m->geom_conaffinity[cyl], 0) << "only the hull touches";
+      // Every touching geom of a robot spans the puck's mid-height and stands upright.
+      const double mid = d->geom_xpos[3 * cyl + 2];
+      for (int g = 0; g < m->ngeom; ++g) {
+        const int gb = m->geom_bodyid[g];
+        if (gb == 0 || !(m->geom_contype[g] | m->geom_conaffinity[g])) continue;
+        const std::string body = mj_id2name(m.get(), mjOBJ_BODY, gb);
+        if (body.rfind("puck_", 0) == 0) continue;
+        bool upright = false;
+        const double half = HalfHeight(m.get(), d.get(), g, &upright);
+        EXPECT_TRUE(upright) << mj_id2name(m.get(), mjOBJ_GEOM, g);
+        EXPECT_LT(d->geom_xpos[3 * g + 2] - half, mid) << mj_id2name(m.get(), mjOBJ_GEOM, g);
+        EXPECT_GT(d->geom_xpos[3 * g + 2] + half, mid) << mj_id2name(m.get(), mjOBJ_GEOM, g);
+      }
+    }
+    const mjtNum* p = d->xpos + 3 * b;
+    const bool inside = std::fabs(p[0]) < d->geom_xpos[3 * east] &&
+                        std::fabs(p[1]) < d->geom_xpos[3 * north + 1];
+    EXPECT_EQ((m->geom_contype[touching] | m->geom_conaffinity[touching]) != 0, inside)
+        << "in play touches, out of play does not";
+    in_play += inside;
+  }
+  EXPECT_GT(in_play, 0);
 }
 
 TEST_P(ModelsSceneTest, RenderingIsCheapAndColoursDoNotDependOnPose) {
@@ -514,7 +675,7 @@ TEST_P(ModelsSceneTest, EveryGeomOfARobotStartsWithItsBodyName) {
   for (int g = 0; g < m->ngeom; ++g) {
     int b = m->geom_bodyid[g];
     while (b != 0 && m->body_parentid[b] != 0) b = m->body_parentid[b];
-    if (b == 0) continue;
+    if (b == 0 || m->body_jntnum[b] == 0) continue;  // the world and the static scenery
     const std::string body = mj_id2name(m.get(), mjOBJ_BODY, b);
     const char* name = mj_id2name(m.get(), mjOBJ_GEOM, g);
     ASSERT_NE(name, nullptr) << "unnamed geom in " << body;
@@ -798,8 +959,14 @@ class ModelsSimBotDriveTest : public ModelsTest {
     ASSERT_TRUE(FindDrive(m_.get(), "simbot_0", qpos_, m_->jnt_dofadr[x], &drive_, &error))
         << error;
     ASSERT_GE(body_, 0);
-    // Clear the floor: every puck far away, in a row.
-    for (int j = 0; BodyId(m_.get(), PuckName(j)) >= 0; ++j) PlacePuck(j, 5.0 + 0.2 * j, 5.0);
+    // Clear the floor: every puck out of play, far away in a row (beyond the fences, so
+    // touching nothing, as the world parks a puck), until a test places it.
+    for (int j = 0; BodyId(m_.get(), PuckName(j)) >= 0; ++j) {
+      const int g = ContactGeom(m_.get(), j);
+      contact_bits_.push_back({m_->geom_contype[g], m_->geom_conaffinity[g]});
+      m_->geom_contype[g] = m_->geom_conaffinity[g] = 0;
+      PlacePuck(j, 5.0 + 0.2 * j, 5.0);
+    }
   }
 
   // qpos of the planar joints is the world pose itself (their refs are the scene's pose).
@@ -810,6 +977,11 @@ class ModelsSimBotDriveTest : public ModelsTest {
     mj_forward(m_.get(), d_.get());
   }
   void PlacePuck(int j, double x, double y) {
+    if (std::max(std::fabs(x), std::fabs(y)) < 2.5) {  // in play: it touches again
+      const int g = ContactGeom(m_.get(), j);
+      m_->geom_contype[g] = contact_bits_[j][0];
+      m_->geom_conaffinity[g] = contact_bits_[j][1];
+    }
     const int jnt = mj_name2id(m_.get(), mjOBJ_JOINT, (PuckName(j) + "_x").c_str());
     d_->qpos[m_->jnt_qposadr[jnt]] = x;
     d_->qpos[m_->jnt_qposadr[jnt] + 1] = y;
@@ -877,6 +1049,7 @@ class ModelsSimBotDriveTest : public ModelsTest {
   int body_ = -1, qpos_ = -1;
   DriveSpec drive_;
   std::array<double, 2> wheels_ = {0, 0};
+  std::vector<std::array<int, 2>> contact_bits_;  // each puck's, as the scene gives them
 };
 
 TEST_F(ModelsSimBotDriveTest, PlanarRobotWithTractionLimitedDriveServos) {
@@ -1080,6 +1253,23 @@ TEST_F(ModelsSimBotDriveTest, KeepsAHeldPuckWhenItHitsAWallAndTurnsAway) {
     EXPECT_TRUE(PuckInGripper(0)) << Where(0);
     EXPECT_LT(PuckPos(0)[0] + 0.02, 0.99 + 0.002);
   }
+}
+
+// Contacts lie where the geometry says (a puck touches as its hull, the bar as its fence): two
+// pucks pressed 3 mm into each other come to rest their two radii apart, and a puck pressed
+// 3 mm into the bar comes to rest against its face, both within half a millimetre.
+TEST_F(ModelsSimBotDriveTest, PucksRestAgainstEachOtherAndTheBarAtTheirRadius) {
+  const double r = m_->geom_size[3 * GeomId(m_.get(), PuckName(0))];
+  PlaceRobot(-0.6, 0.0, 0.0);
+  PlacePuck(0, 0.0, 0.5);
+  PlacePuck(1, 2 * r - 0.003, 0.5);
+  PlacePuck(2, 0.99 - r + 0.003, -0.5);
+  Run(1.0);
+  EXPECT_NEAR(std::hypot(PuckPos(1)[0] - PuckPos(0)[0], PuckPos(1)[1] - PuckPos(0)[1]), 2 * r,
+              5e-4);
+  EXPECT_NEAR(PuckPos(1)[1], 0.5, 1e-6) << "pushed apart along the line of their centres";
+  EXPECT_NEAR(PuckPos(2)[0] + r, 0.99, 5e-4);
+  EXPECT_NEAR(PuckPos(2)[1], -0.5, 1e-6);
 }
 
 TEST_F(ModelsSimBotDriveTest, AWallStopsTheRobotAtItsTraction) {

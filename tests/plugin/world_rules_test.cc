@@ -72,7 +72,7 @@ TEST_F(WorldRulesTest, ParkedPucksStayOutOfThePhysicsAndLaidOutOnesJoinIt) {
   ASSERT_EQ(Count("supply"), 3);
   ASSERT_EQ(Count("parked"), 27);
   for (size_t p = 0; p < v0.pucks.size(); ++p) {
-    const int g = world_->config().pucks[p].geom;
+    const int g = world_->config().pucks[p].contact_geom;
     const bool parked = std::strcmp(v0.puck_states[p], "parked") == 0;
     EXPECT_EQ(m_->geom_contype[g] == 0 && m_->geom_conaffinity[g] == 0, parked) << p;
   }
@@ -399,12 +399,12 @@ TEST(WorldRulesClearTest, ADepositedPuckLeavesTheArenaAfterTheClearTime) {
   step_to(2.0);
   ASSERT_STREQ(world->View().puck_states[p], "deposited");
   EXPECT_EQ(world->deposited(), 1);
-  EXPECT_NE(m->geom_contype[ps.geom], 0);
+  EXPECT_NE(m->geom_contype[ps.contact_geom], 0);
   step_to(4.0);  // counted at about 1.5 s; cleared 2 s later
   EXPECT_STREQ(world->View().puck_states[p], "cleared");
   EXPECT_EQ(world->deposited(), 1);
-  EXPECT_EQ(m->geom_contype[ps.geom], 0);
-  EXPECT_EQ(m->geom_conaffinity[ps.geom], 0);
+  EXPECT_EQ(m->geom_contype[ps.contact_geom], 0);
+  EXPECT_EQ(m->geom_conaffinity[ps.contact_geom], 0);
   const double dist_from_nest =
       std::hypot(d->xpos[3 * ps.body] - v.nest_x, d->xpos[3 * ps.body + 1] - v.nest_y);
   EXPECT_GT(dist_from_nest, 2.0) << "a cleared puck is off the arena";

@@ -42,7 +42,8 @@ struct RobotSpec {
 struct PuckSpec {
   std::string name;
   int body = -1;
-  int geom = -1;
+  int geom = -1;          // the drawn geom, named as the puck
+  int contact_geom = -1;  // what touches: '<name>_hull' where the scene has one, else geom
   int qpos_adr = -1;  // planar joints, as RobotSpec's
   int qvel_adr = -1;
 };
