@@ -4,9 +4,9 @@
 // mjModel::numeric_data / text_data, and ReadSceneConfig reads those; fuzzing the XML would
 // mostly fuzz MuJoCo.
 //
-// A small scene (two SimBots, a beacon, three pucks, the markers) is compiled once, with
-// kNumeric numeric fields of kNumericSize values and kText text fields of kTextSize bytes under
-// long placeholder names. Each input then picks, per field, a key (a known forager_ key, a
+// A small scene (two SimBots, a beacon, three pucks, the markers, in the scenes' own form) is
+// compiled once, with kNumeric numeric fields of kNumericSize values and kText text fields of
+// kTextSize bytes under long placeholder names. Each input then picks, per field, a key (a known forager_ key, a
 // priority key for an existing or missing robot, a foreign key, or fuzzed bytes), a size and
 // values (fuzzed doubles, whole numbers, NaN, infinities, values past int) or text, writes them
 // into the model in place, and reads the settings.
@@ -56,67 +56,46 @@ std::string SceneXml() {
     custom += "<text name=\"" + Placeholder("t", i) + "\" data=\"" +
               std::string(kTextSize - 1, 'x') + "\"/>\n";
   }
-  std::string bodies;
-  for (int r = 0; r < 2; ++r) {
-    const std::string n = "simbot_" + std::to_string(r);
-    bodies += "<body name=\"" + n + "\" pos=\"" + std::to_string(r) +
-              " 0 0.02\">"
-              "<freejoint name=\"" +
-              n +
-              "_root\"/>"
-              "<geom name=\"" +
-              n +
-              "_chassis\" type=\"box\" size=\"0.05 0.05 0.015\"/>"
-              "<site name=\"" +
-              n +
-              "_eye\" pos=\"0 0 0.03\"/>"
-              "<body name=\"" +
-              n + "_lw\"><joint name=\"" + n +
-              "_left_wheel\" axis=\"0 1 0\"/>"
-              "<geom name=\"" +
-              n +
-              "_left_tyre\" type=\"cylinder\" size=\"0.015 0.004\"/></body>"
-              "<body name=\"" +
-              n + "_rw\"><joint name=\"" + n +
-              "_right_wheel\" axis=\"0 1 0\"/>"
-              "<geom name=\"" +
-              n +
-              "_right_tyre\" type=\"cylinder\" size=\"0.015 0.004\"/></body>"
-              "</body>\n";
+  // Robots, a beacon and pucks in the scenes' form (docs/CONVENTIONS.md): planar joints, the
+  // drive numeric and its wheel contact sites; one puck touches with a hull, as the SimBot
+  // world's do. With valid bodies the reader goes past the settings to the bodies.
+  auto planar = [](const std::string& n) {
+    return "<joint name=\"" + n + "_x\" type=\"slide\" axis=\"1 0 0\"/><joint name=\"" + n +
+           "_y\" type=\"slide\" axis=\"0 1 0\"/><joint name=\"" + n +
+           "_yaw\" type=\"hinge\" axis=\"0 0 1\"/>";
+  };
+  std::string bodies, drives;
+  for (const std::string n : {"simbot_0", "simbot_1", "beacon_0"}) {
+    const bool beacon = n[0] == 'b';
+    bodies += "<body name=\"" + n + "\" pos=\"" + (beacon ? "0 1" : n == "simbot_0" ? "0 0" : "1 0") +
+              " 0.02\">" + planar(n) + "<geom name=\"" + n +
+              "_chassis\" type=\"box\" size=\"0.05 0.05 0.015\" mass=\"0.2\"/>" +
+              (beacon ? "<geom name=\"beacon_0_marker\" type=\"box\" size=\"0.03 0.03 0.01\" "
+                        "pos=\"0 0 0.03\" material=\"beacon_green\" contype=\"0\" conaffinity=\"0\"/>"
+                      : "<site name=\"" + n + "_eye\" pos=\"0 0 0.03\"/>") +
+              "<site name=\"" + n + "_left_wheel_contact\" pos=\"0 0.04 0\"/><site name=\"" + n +
+              "_right_wheel_contact\" pos=\"0 -0.04 0\"/></body>\n";
+    drives += "<numeric name=\"" + n + "_drive\" data=\"20 0.05 2 0.08 0.3 7.5\"/>\n";
   }
-  bodies +=
-      "<body name=\"beacon_0\" pos=\"0 1 0.02\"><freejoint name=\"beacon_0_root\"/>"
-      "<geom name=\"beacon_0_marker\" type=\"box\" size=\"0.03 0.03 0.01\" "
-      "material=\"beacon_green\"/>"
-      "<body><joint name=\"beacon_0_left_wheel\" axis=\"0 1 0\"/>"
-      "<geom name=\"beacon_0_left_tyre\" type=\"cylinder\" size=\"0.015 0.004\"/></body>"
-      "<body><joint name=\"beacon_0_right_wheel\" axis=\"0 1 0\"/>"
-      "<geom type=\"cylinder\" size=\"0.015 0.004\"/></body></body>\n";
   for (int p = 0; p < 3; ++p) {
     const std::string n = "puck_0" + std::to_string(p);
-    bodies += "<body name=\"" + n + "\" pos=\"0." + std::to_string(p + 3) +
-              " 0.5 0.01\">"
-              "<freejoint name=\"" +
-              n +
-              "_root\"/>"
-              "<geom name=\"" +
-              n + "\" type=\"cylinder\" size=\"0.02 0.01\"/></body>\n";
-  }
-  std::string actuators;
-  for (const char* r : {"simbot_0", "simbot_1", "beacon_0"}) {
-    for (const char* side : {"left", "right"}) {
-      actuators += std::string("<velocity name=\"") + r + "_" + side + "_motor\" joint=\"" + r +
-                   "_" + side + "_wheel\" kv=\"0.01\"/>\n";
-    }
+    bodies += "<body name=\"" + n + "\" pos=\"0." + std::to_string(p + 3) + " 0.5 0.01\">" +
+              planar(n) + "<geom name=\"" + n + "\" type=\"cylinder\" size=\"0.02 0.01\"" +
+              (p == 0 ? " contype=\"0\" conaffinity=\"0\"/><geom name=\"" + n +
+                            "_hull\" type=\"sphere\" size=\"0.02\" density=\"0\" group=\"3\"/>"
+                      : "/>") +
+              "</body>\n";
   }
   return "<mujoco model=\"fuzz\">\n<asset><material name=\"beacon_green\" rgba=\"0 1 0 1\"/>"
          "</asset>\n<custom>\n" +
-         custom +
+         custom + drives +
+         "<numeric name=\"forager_pucks_total\" data=\"3\"/>\n"
+         "<numeric name=\"forager_pucks_to_forage\" data=\"3\"/>\n" +
          "</custom>\n<worldbody>\n"
-         "<geom name=\"floor\" type=\"plane\" size=\"2 2 0.1\"/>\n"
+         "<geom name=\"floor\" type=\"plane\" size=\"2 2 0.1\" contype=\"0\" conaffinity=\"0\"/>\n"
          "<geom name=\"nest_marker\" type=\"box\" size=\"0.025 0.025 0.001\" pos=\"-1 0 0\"/>\n"
          "<geom name=\"source_marker\" type=\"box\" size=\"0.025 0.025 0.001\" pos=\"1 0 0\"/>\n" +
-         bodies + "</worldbody>\n<actuator>\n" + actuators + "</actuator>\n</mujoco>\n";
+         bodies + "</worldbody>\n</mujoco>\n";
 }
 
 mjModel* BaseModel() {
@@ -131,6 +110,17 @@ mjModel* BaseModel() {
   unlink(path);
   if (m == nullptr) {
     std::fprintf(stderr, "fuzz_scene_custom: the base scene does not compile: %s\n", error);
+    std::abort();
+  }
+  // As compiled (placeholder keys only) the scene is one the reader accepts, so an input that
+  // leaves the settings valid reaches the robots, beacons and pucks.
+  forager::SceneConfig config;
+  std::string why;
+  if (!forager::ReadSceneConfig(m, "/fuzz/scene.xml", &config, &why) ||
+      config.robots.size() != 2 || config.beacons.size() != 1 || config.pucks.size() != 3 ||
+      config.pucks[0].contact_geom == config.pucks[0].geom) {
+    std::fprintf(stderr, "fuzz_scene_custom: the base scene is not accepted as built: %s\n",
+                 why.c_str());
     std::abort();
   }
   return m;
