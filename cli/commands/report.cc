@@ -74,6 +74,7 @@ struct ReportArgs {
   bool pool = false;
   std::string beacon_wandering = "wandering";  // or "active" (MetricsOptions)
   std::string group_by;  // comma-separated facets (RunRecord::facets); empty: one report
+  double horizon_min = 0;  // > 0: metrics over each run's first horizon_min (MetricsOptions)
 };
 
 struct RunRecord {
@@ -95,6 +96,9 @@ struct RunRecord {
   std::vector<double> robot_deposits;
   std::string note;  // why it was not averaged
   bool used = false;
+  // With --horizon: the run went on to the horizon (finished or not), and its values are
+  // those of its first horizon minutes.
+  bool at_horizon = false;
   // What defines the run's experiment and where it came from, flattened ("settings.pucks_total"
   // -> "30"): runs of one approach are averaged only when these agree (or with --pool).
   std::map<std::string, std::string> config;
@@ -287,6 +291,24 @@ RunRecord ReadRunFields(const fs::path& run_json, RunRecord r, const MetricsOpti
     r.error = "run.json status '" + r.status + "' is none of complete/incomplete/failed/running" +
               (r.error.empty() ? "" : "; " + r.error);
     r.status = "failed";
+  }
+  if (options.horizon_s > 0 && (r.status == "complete" || r.status == "incomplete")) {
+    // Every run that reached the horizon, finished or not, over its first horizon seconds.
+    if (r.status == "incomplete" && r.sim_time_s < options.horizon_s - 1e-6) return r;
+    RunMetrics cut;
+    if (!ParseEventsFile(r.dir + "/events.csv", &cut, &why, options)) {
+      r.status = "failed";
+      r.error = why;
+      return r;
+    }
+    r.at_horizon = true;
+    r.values[static_cast<int>(MetricId::kTotalTime)] = cut.total_time_min;
+    r.values[static_cast<int>(MetricId::kDepositsPerRobot)] = cut.swarm.deposits_mean;
+    r.values[static_cast<int>(MetricId::kAvgTimePerDeposit)] = cut.swarm.avg_time_per_deposit_min;
+    r.values[static_cast<int>(MetricId::kWanderingTime)] = cut.swarm.wandering_time_min;
+    r.values[static_cast<int>(MetricId::kActiveTime)] = cut.swarm.active_time_min;
+    for (const RobotMetrics& rm : cut.robots) r.robot_deposits.push_back(rm.deposits);
+    return r;
   }
   if (r.status != "complete") return r;
 
@@ -494,6 +516,7 @@ std::vector<std::string> ProvenanceRows(const std::map<std::string, Group>& grou
 MetricsOptions MetricsOptionsOf(const ReportArgs& a) {
   MetricsOptions o;
   o.beacon_wandering_is_wandering = a.beacon_wandering == "wandering";
+  o.horizon_s = a.horizon_min * 60;
   return o;
 }
 
@@ -603,11 +626,13 @@ ReportNumbers WriteReport(const ReportArgs& a, std::vector<RunRecord> all, const
     g.runs.push_back(&r);
     g.status_counts[r.status]++;
     if (!r.scene_name.empty()) g.scenes.insert(r.scene_name);
-    if (r.status == "complete") {
+    if (r.status == "complete" || r.at_horizon) {
       r.used = true;
       profiles.push_back(r.profile);
     } else {
-      r.note = r.status + " (not averaged)";
+      r.note = r.status + (metrics_options.horizon_s > 0 && r.status == "incomplete"
+                               ? " before the horizon (not averaged)"
+                               : " (not averaged)");
     }
   }
   // One configuration per approach, or --pool.
@@ -774,6 +799,14 @@ ReportNumbers WriteReport(const ReportArgs& a, std::vector<RunRecord> all, const
   md << "Each run's values are its swarm means (per robot) from metrics.json, in minutes except "
         "deposits. Only complete runs are averaged; sd is the sample standard deviation "
         "(n - 1) over runs.\n\n";
+  if (metrics_options.horizon_s > 0) {
+    md << "`--horizon " << Num(a.horizon_min) << "`: each run's values are those of "
+       << "its first " << Num(a.horizon_min) << " simulated minutes, computed again "
+       << "from its events.csv; every run that went on that long is averaged, finished or not "
+          "(a run cut there has that total time, and its deposits are those made by then), so "
+          "that swarms too slow to finish compare by what they did in the same time. Runs that "
+          "stopped earlier without finishing are not averaged.\n\n";
+  }
   if (!metrics_options.beacon_wandering_is_wandering) {
     md << "`--beacon-wandering active`: wandering round a reached beacon counts as active "
           "following, not as wandering (computed again from each run's events.csv).\n\n";
@@ -1420,6 +1453,10 @@ Registrar reg(
                      "Comma-separated keys (robots, beacons, perception, scene, or a run.json "
                      "settings key such as pucks_total): one report per combination of their "
                      "values in OUT/<group>/, and OUT/groups.md with line plots against the first");
+      sub.add_option("--horizon", a->horizon_min,
+                     "Minutes: every run's metrics over its first MIN simulated minutes (from "
+                     "events.csv), averaging every run that went on that long, finished or not")
+          ->check(FiniteNumber() & CLI::PositiveNumber);
       sub.add_flag("--pool", a->pool,
                    "Average runs of one approach even when their settings or provenance differ "
                    "(the report lists the differences); without it such a mix is refused");

@@ -113,6 +113,26 @@ bool ParseEventsCsv(std::string_view text, const std::string& name, std::vector<
 
 bool ComputeMetrics(const std::vector<EventRow>& rows, const std::string& name, RunMetrics* out,
                     std::string* error, const MetricsOptions& options) {
+  if (options.horizon_s > 0) {
+    double start_s = kMaxEventTimeS;
+    for (const EventRow& r : rows) {
+      if (r.event == Event::kExperimentStart) start_s = std::min(start_s, r.time_s);
+    }
+    const double cut_s = start_s + options.horizon_s;
+    std::vector<EventRow> cut;
+    cut.reserve(rows.size());
+    for (const EventRow& r : rows) {
+      if (r.time_s <= cut_s) {
+        cut.push_back(r);
+      } else if (r.event == Event::kExperimentEnd) {
+        cut.push_back(r);
+        cut.back().time_s = cut_s;
+      }
+    }
+    MetricsOptions whole = options;
+    whole.horizon_s = 0;
+    return ComputeMetrics(cut, name, out, error, whole);
+  }
   // Group the rows by robot, in file order, checking each robot's sequence.
   struct RobotLog {
     std::vector<const EventRow*> rows;

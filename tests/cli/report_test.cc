@@ -271,6 +271,69 @@ TEST_F(ReportTest, SingleRunDirectoryAndBupimoReference) {
   EXPECT_NEAR(D(s["total_time_min"]["thesis_hsi_mean"]), 23.376, 1e-12);
 }
 
+// --horizon MIN: every run that went on MIN minutes is averaged over its first MIN, finished
+// or not (its events.csv read again and cut there); one that stopped earlier is not.
+TEST(ReportHorizonTest, RunsThatReachedTheHorizonAreAveragedOverItsFirstMinutes) {
+  const std::string root = MakeTempDir("report_horizon");
+  // HSI: complete at 90 s, one deposit at 60 s; the horizon (2 min) changes nothing.
+  Values h{1.5, 1, 1, 0.5, 1};
+  MakeRun(root + "/hsi/run_0", "hsi", 1, "complete", &h);
+  WriteFile(root + "/hsi/run_0/events.csv",
+            "time_s,robot,event,detail\n0,simbot_0,experiment_start,\n"
+            "0,simbot_0,wander_without_puck,\n10,simbot_0,approach_source,\n"
+            "20,simbot_0,pick_up,\n30,simbot_0,approach_nest,\n60,simbot_0,deposit,\n"
+            "63,simbot_0,wander_without_puck,\n90,simbot_0,experiment_end,\n");
+  // SI: stopped at its 300 s limit with deposits at 100 and 250 s. Over 120 s: one deposit,
+  // wandering [0,50] + [103,120] = 67 s, active 53 s, total 2 min.
+  Values limit{5, 1, 1, 1, 1};
+  MakeRun(root + "/si/run_0", "si", 2, "incomplete", &limit);
+  WriteFile(root + "/si/run_0/events.csv",
+            "time_s,robot,event,detail\n0,simbot_0,experiment_start,\n"
+            "0,simbot_0,wander_without_puck,\n50,simbot_0,approach_source,\n"
+            "60,simbot_0,pick_up,\n70,simbot_0,approach_nest,\n100,simbot_0,deposit,\n"
+            "103,simbot_0,wander_without_puck,\n200,simbot_0,approach_source,\n"
+            "210,simbot_0,pick_up,\n220,simbot_0,approach_nest,\n250,simbot_0,deposit,\n"
+            "253,simbot_0,wander_without_puck,\n300,simbot_0,experiment_end,\n");
+  // SI: stopped at 60 s without finishing: short of the horizon, not averaged.
+  Values early{1, 0, 1, 1, 0};
+  MakeRun(root + "/si/run_1", "si", 3, "incomplete", &early);
+  WriteFile(root + "/si/run_1/events.csv",
+            "time_s,robot,event,detail\n0,simbot_0,experiment_start,\n"
+            "0,simbot_0,wander_without_puck,\n60,simbot_0,experiment_end,\n");
+
+  ProcessResult r = Forager({"report", root + "/hsi", root + "/si", "--out", root + "/rep",
+                             "--horizon", "2"});
+  ASSERT_EQ(r.exit_code, 0) << Describe(r);
+  auto s = ReadSummary(root + "/rep/summary.csv");
+  EXPECT_EQ(s["total_time_min"]["hsi_n"], "1");
+  EXPECT_DOUBLE_EQ(D(s["total_time_min"]["hsi_mean"]), 1.5);
+  EXPECT_EQ(s["total_time_min"]["si_n"], "1");
+  EXPECT_DOUBLE_EQ(D(s["total_time_min"]["si_mean"]), 2.0);
+  EXPECT_DOUBLE_EQ(D(s["deposits_per_robot"]["si_mean"]), 1);
+  EXPECT_NEAR(D(s["wandering_time_min"]["si_mean"]), 67.0 / 60, 1e-9);
+  EXPECT_NEAR(D(s["active_time_min"]["si_mean"]), 53.0 / 60, 1e-9);
+  EXPECT_NEAR(D(s["avg_time_per_deposit_min"]["si_mean"]), 100.0 / 60, 1e-9);
+  const std::string md = ReadFile(root + "/rep/report.md");
+  EXPECT_NE(md.find("`--horizon 2`"), std::string::npos) << md;
+  EXPECT_NE(md.find("incomplete before the horizon (not averaged)"), std::string::npos) << md;
+  const std::string runs = ReadFile(root + "/rep/runs.csv");
+  EXPECT_NE(runs.find("si/run_0,models/thesis_si.xml,si,2,incomplete,yes,"), std::string::npos)
+      << runs;
+  EXPECT_NE(runs.find("si/run_1,models/thesis_si.xml,si,3,incomplete,no,"), std::string::npos)
+      << runs;
+
+  // Without it the incomplete runs are not averaged; a horizon that is not a positive finite
+  // number is refused.
+  r = Forager({"report", root + "/hsi", root + "/si", "--out", root + "/rep0"});
+  ASSERT_EQ(r.exit_code, 0) << Describe(r);
+  EXPECT_EQ(ReadSummary(root + "/rep0/summary.csv")["total_time_min"]["si_n"], "0");
+  for (const char* bad : {"0", "-5", "nan", "inf"}) {
+    r = Forager({"report", root + "/hsi", "--out", root + "/rep_bad", "--horizon", bad});
+    EXPECT_EQ(r.exit_code, 2) << bad << ": " << Describe(r);
+    EXPECT_NE(r.err.find("--horizon"), std::string::npos) << r.err;
+  }
+}
+
 TEST(ReportBadInputTest, NoRunsOrNoDirectoryExitsTwoNamingIt) {
   std::string root = MakeTempDir("report_bad");
   fs::create_directories(root + "/nothing/here");

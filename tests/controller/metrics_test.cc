@@ -116,6 +116,44 @@ TEST(MetricsTest, WanderingByABeaconIsWanderingUnlessToldOtherwise) {
   EXPECT_DOUBLE_EQ(f.total_time_min, m.total_time_min);
 }
 
+// With a horizon the metrics are those of the log's first horizon_s seconds, every robot
+// ending there. kLog cut at 150 s, worked out by hand:
+//  simbot_0: wandering [0,30] 30 + [50,90] 40 + [103,150] 47 = 117 s = 1.95 min; active
+//            15 + 5 + 10 + 3 = 33 s = 0.55 min; one deposit (100 s): average 100 s.
+//  simbot_1: wandering [0,60] 60 s = 1.0 min; active [60,150] 90 s = 1.5 min; its deposit at
+//            160 s is beyond the horizon: none, no average.
+//  total 150 s = 2.5 min; deposits mean 0.5; average per deposit 100 s (simbot_0 alone).
+// A horizon beyond the log's end changes nothing.
+TEST(MetricsTest, AHorizonCutsTheLogAndEndsEveryRobotThere) {
+  std::vector<EventRow> rows;
+  std::string error;
+  ASSERT_TRUE(ParseEventsCsv(kLog, "events.csv", &rows, &error)) << error;
+  MetricsOptions at150;
+  at150.horizon_s = 150;
+  RunMetrics m;
+  ASSERT_TRUE(ComputeMetrics(rows, "events.csv", &m, &error, at150)) << error;
+  EXPECT_DOUBLE_EQ(m.end_s, 150);
+  EXPECT_DOUBLE_EQ(m.total_time_min, 2.5);
+  ASSERT_EQ(m.robots.size(), 2u);
+  EXPECT_EQ(m.robots[0].deposits, 1);
+  EXPECT_NEAR(*m.robots[0].avg_time_per_deposit_min, 100.0 / 60, 1e-12);
+  EXPECT_NEAR(m.robots[0].wandering_time_min, 1.95, 1e-12);
+  EXPECT_NEAR(m.robots[0].active_time_min, 0.55, 1e-12);
+  EXPECT_EQ(m.robots[1].deposits, 0);
+  EXPECT_FALSE(m.robots[1].avg_time_per_deposit_min.has_value());
+  EXPECT_NEAR(m.robots[1].wandering_time_min, 1.0, 1e-12);
+  EXPECT_NEAR(m.robots[1].active_time_min, 1.5, 1e-12);
+  EXPECT_DOUBLE_EQ(m.swarm.deposits_mean, 0.5);
+  EXPECT_NEAR(*m.swarm.avg_time_per_deposit_min, 100.0 / 60, 1e-12);
+
+  RunMetrics whole, beyond;
+  MetricsOptions at300;
+  at300.horizon_s = 300;
+  ASSERT_TRUE(ComputeMetrics(rows, "events.csv", &whole, &error)) << error;
+  ASSERT_TRUE(ComputeMetrics(rows, "events.csv", &beyond, &error, at300)) << error;
+  EXPECT_EQ(MetricsToJson(beyond).dump(), MetricsToJson(whole).dump());
+}
+
 TEST(MetricsTest, ADepositCountsOnlyAfterAPickUp) {
   // simbot_0 picks up once and deposits three times (the puck it left in the nest, pushed
   // into its gripper again): one deposit, two repeats. simbot_1 deposits without ever

@@ -104,6 +104,12 @@ struct MetricsOptions {
   // min); false counts it as active following instead, to measure what the choice changes
   // (`forager report --beacon-wandering active`).
   bool beacon_wandering_is_wandering = true;
+  // When positive, the metrics of the log's first horizon_s seconds (from its first
+  // experiment_start): later rows are left out and every robot still running then ends there,
+  // as if the experiment had stopped (`forager report --horizon`), so that swarms too slow to
+  // finish compare by what they did in the same time. The total time of a run cut so is the
+  // horizon; a log that ends before it is read whole.
+  double horizon_s = 0;
 };
 
 bool ComputeMetrics(const std::vector<EventRow>& rows, const std::string& name, RunMetrics* out,
