@@ -734,9 +734,10 @@ def static_scenery(world):
   of them stood; the fences stay in the world body.
 
   MuJoCo 2.2.2 pairs the world body with every other body and tests each pair of their geoms
-  against the contact filter, untouchable ones too: fourteen scenery geoms there made a
-  thousand such tests a step with 6 robots and many thousands with 48. A static body's geoms
-  stand where they stood in the world body (it sits at the origin, unrotated)."""
+  against the contact filter, untouchable ones too: the thesis scene's eleven scenery geoms
+  there made over a thousand such tests a step (its collision phase took 9.0 us a step with
+  them in this body, 15.3 us in the world body). A static body's geoms stand where they stood
+  in the world body (it sits at the origin, unrotated)."""
   out, arena, pending, placed = [], E('body', ('name', 'arena')), [], False
   for item in world:
     if isinstance(item, str):

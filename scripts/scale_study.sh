@@ -11,6 +11,8 @@
 #       (defaults: results/scale 6,12 5 2 0.24)
 #
 # FORAGER (default build/bin/forager) is the binary; finished runs are resumed, not re-run.
+# MAX_TIME (default 14400) is every run's limit in simulated seconds; HORIZON, when set, makes
+# the report compare the runs over their first HORIZON minutes (`forager report --horizon`).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 OUT=${1:-results/scale}
@@ -21,6 +23,9 @@ DENSITY=${5:-0.24}
 BEACONS=${6:-2}
 PERCEPTION=${7:-geometric}
 FORAGER=${FORAGER:-build/bin/forager}
+MAX_TIME=${MAX_TIME:-14400}
+horizon=()
+[ -n "${HORIZON:-}" ] && horizon=(--horizon "$HORIZON")
 export EGL_PLATFORM=${EGL_PLATFORM:-surfaceless}
 mkdir -p "$OUT/scenes"
 cp -r models/simbot models/params "$OUT/scenes/"
@@ -40,7 +45,7 @@ for n in ${COUNTS//,/ }; do
   for approach in hsi si; do
     echo "== $n robots, $BEACONS beacons, $PERCEPTION perception, $approach"
     "$FORAGER" batch --scene "$scene" --runs "$RUNS" --jobs "$JOBS" --seed 1 --approach "$approach" \
-      --perception "$PERCEPTION" --max-time 14400 --timeout 7200 --out "$set_dir/$approach" ||
+      --perception "$PERCEPTION" --max-time "$MAX_TIME" --timeout 7200 --out "$set_dir/$approach" ||
       [ $? -le 3 ]
   done
 done
@@ -48,4 +53,4 @@ done
 # Every set in OUT so far (a later call with other COUNTS, BEACONS or PERCEPTION adds groups).
 sets=$(find "$OUT" -mindepth 1 -maxdepth 1 -type d -name 'N*' | sort)
 # shellcheck disable=SC2086
-"$FORAGER" report $sets --group-by robots,beacons,perception --out "$OUT/report"
+"$FORAGER" report $sets --group-by robots,beacons,perception "${horizon[@]}" --out "$OUT/report"
