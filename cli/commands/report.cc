@@ -1356,15 +1356,20 @@ void GroupedReport(const ReportArgs& a, std::vector<RunRecord> all, const std::s
   const std::string key_list = CommaJoined(keys);
   std::ostringstream md;
   md << "# Foraging report by " << key_list << "\n\n"
-     << "Made by `forager report --group-by " << key_list << "` from " << runs_found
-     << " run directories found under:";
+     << "Made by `forager report --group-by " << key_list
+     << (a.horizon_min > 0 ? " --horizon " + Num(a.horizon_min) : std::string()) << "` from "
+     << runs_found << " run directories found under:";
   for (const auto& d : a.dirs) md << " `" << d << "`";
   md << ".\n\n"
      << "The runs fall into " << groups.size() << " group" << (groups.size() == 1 ? "" : "s")
      << " by their " << key_list
      << "; each group has a full report of its own (provenance, runs, the thesis' tables, box "
         "plots) in the folder named in the last column. Here: each metric's mean ± sample sd "
-        "(n = complete runs) per group and approach, and a line plot against "
+     << (a.horizon_min > 0
+             ? "over each run's first " + Num(a.horizon_min) +
+                   " minutes (n = runs that went on that long, finished or not)"
+             : std::string("(n = complete runs)"))
+     << " per group and approach, and a line plot against "
      << keys[0] << " (one line per approach"
      << (keys.size() > 1 ? " and combination of the other keys" : "")
      << "; error bars: the sample sd). Numbers: groups.csv.\n\n";

@@ -322,6 +322,14 @@ TEST(ReportHorizonTest, RunsThatReachedTheHorizonAreAveragedOverItsFirstMinutes)
   EXPECT_NE(runs.find("si/run_1,models/thesis_si.xml,si,3,incomplete,no,"), std::string::npos)
       << runs;
 
+  // Grouped, the table over the groups says so too.
+  r = Forager({"report", root + "/hsi", root + "/si", "--out", root + "/rep_g", "--group-by",
+               "scene", "--horizon", "2"});
+  ASSERT_EQ(r.exit_code, 0) << Describe(r);
+  const std::string groups = ReadFile(root + "/rep_g/groups.md");
+  EXPECT_NE(groups.find("--group-by scene --horizon 2`"), std::string::npos) << groups;
+  EXPECT_NE(groups.find("over each run's first 2 minutes"), std::string::npos) << groups;
+
   // Without it the incomplete runs are not averaged; a horizon that is not a positive finite
   // number is refused.
   r = Forager({"report", root + "/hsi", root + "/si", "--out", root + "/rep0"});

@@ -1,0 +1,27 @@
+# forager report --group-by robots,beacons,perception: Total time (total_time_min) against robots.
+# Each line: one approach and combination of the other keys; points: the mean over the group's complete runs, error bars: the sample sd (none for
+# n = 1). Lines are shifted a little along x so that their error bars stay apart.
+# Data: x mean sd n. Rerun with: gnuplot total_time_min.gp
+$s0 << EOD
+48 120 0 5
+EOD
+$s1 << EOD
+48 120 0 5
+EOD
+set title "Total time against robots (mean and sd over runs)"
+set xlabel "robots"
+set ylabel "minutes"
+set grid
+set key top left
+set bars 1.5
+set xtics ("48" 48)
+set xrange [47.5:48.5]
+set offsets 0, 0, graph 0.05, graph 0.05
+set terminal pngcairo size 800,600 enhanced font ",12"
+set output "total_time_min.png"
+plot $s0 using ($1+-0.02):2:3 with yerrorlines lw 1.5 lc rgb "#4477aa" dt 1 pt 7 title "With HSI, beacons=2, perception=geometric", \
+     $s1 using ($1+0.02):2:3 with yerrorlines lw 1.5 lc rgb "#4477aa" dt 2 pt 5 title "Without HSI, beacons=2, perception=geometric"
+set terminal svg size 800,600 dynamic enhanced font "Arial,12"
+set output "total_time_min.svg"
+replot
+unset output
