@@ -90,6 +90,38 @@ TEST_F(WorldRulesTest, ParkedPucksStayOutOfThePhysicsAndLaidOutOnesJoinIt) {
   EXPECT_NEAR(d_->xpos[3 * world_->config().pucks[s].body + 2], 0.015, 2e-3);
 }
 
+// The scene writes its parked pucks without contacts (models/generate.py puck()); one the
+// world lays out at the source touches as the pucks in play at the start do, with its hull.
+TEST_F(WorldRulesTest, APuckLaidOutFromItsParkingTouchesAsThePucksInPlayDo) {
+  const auto& pucks = world_->config().pucks;
+  const int first = First("supply");
+  ASSERT_GE(first, 0);
+  const int hull = pucks[first].contact_geom;
+  ASSERT_NE(hull, pucks[first].geom) << "the thesis scene's pucks touch with their hulls";
+  const int bits[2] = {m_->geom_contype[hull], m_->geom_conaffinity[hull]};
+  ASSERT_NE(bits[0] | bits[1], 0);
+  std::vector<int> parked;
+  for (size_t p = 0; p < pucks.size(); ++p) {
+    if (std::strcmp(world_->View().puck_states[p], "parked") == 0) parked.push_back(p);
+  }
+  ASSERT_FALSE(parked.empty());
+  // Taken away from the source: the world lays out a parked one in its place.
+  StepTo(1.0);
+  Place(first, 0.0, 0.0);
+  StepTo(3.0);
+  ASSERT_EQ(world_->taken_from_source(), 1);
+  int laid_out = 0;
+  for (int p : parked) {
+    if (std::strcmp(world_->View().puck_states[p], "supply") != 0) continue;
+    ++laid_out;
+    EXPECT_EQ(m_->geom_contype[pucks[p].contact_geom], bits[0]) << p;
+    EXPECT_EQ(m_->geom_conaffinity[pucks[p].contact_geom], bits[1]) << p;
+    EXPECT_EQ(m_->geom_contype[pucks[p].geom] | m_->geom_conaffinity[pucks[p].geom], 0)
+        << p << ": its drawn cylinder still touches nothing";
+  }
+  EXPECT_EQ(laid_out, 1);
+}
+
 TEST_F(WorldRulesTest, ASupplyPuckStuckAtTheWallGoesBackToTheSourceAfter30s) {
   StepTo(1.0);
   const int p = First("supply");
