@@ -8,6 +8,12 @@ EOD
 $s1 << EOD
 48 0.575 0.060020251212 5
 EOD
+$s2 << EOD
+48 0.284722222222 0.0984544922136 3
+EOD
+$s3 << EOD
+48 0.479166666667 0.126724219381 3
+EOD
 set title "Deposits per robot against robots (mean and sd over runs)"
 set xlabel "robots"
 set ylabel "pucks per robot"
@@ -19,8 +25,10 @@ set xrange [47.5:48.5]
 set offsets 0, 0, graph 0.05, graph 0.05
 set terminal pngcairo size 800,600 enhanced font ",12"
 set output "deposits_per_robot.png"
-plot $s0 using ($1+-0.02):2:3 with yerrorlines lw 1.5 lc rgb "#4477aa" dt 1 pt 7 title "With HSI, beacons=2, perception=geometric", \
-     $s1 using ($1+0.02):2:3 with yerrorlines lw 1.5 lc rgb "#4477aa" dt 2 pt 5 title "Without HSI, beacons=2, perception=geometric"
+plot $s0 using ($1+-0.06):2:3 with yerrorlines lw 1.5 lc rgb "#4477aa" dt 1 pt 7 title "With HSI, beacons=2, perception=geometric", \
+     $s1 using ($1+-0.02):2:3 with yerrorlines lw 1.5 lc rgb "#4477aa" dt 2 pt 5 title "Without HSI, beacons=2, perception=geometric", \
+     $s2 using ($1+0.02):2:3 with yerrorlines lw 1.5 lc rgb "#ee6677" dt 1 pt 7 title "With HSI, beacons=4, perception=geometric", \
+     $s3 using ($1+0.06):2:3 with yerrorlines lw 1.5 lc rgb "#ee6677" dt 2 pt 5 title "Without HSI, beacons=4, perception=geometric"
 set terminal svg size 800,600 dynamic enhanced font "Arial,12"
 set output "deposits_per_robot.svg"
 replot
