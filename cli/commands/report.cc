@@ -16,7 +16,10 @@
 // A run counts in the statistics only when its run.json says "complete" and its metrics.json
 // is readable; its five values are the swarm means of metrics.json (written by `forager run`
 // from events.csv through forager/metrics.h). Incomplete, failed and unfinished ("running":
-// killed, or still going) runs are counted and listed, never averaged. Two run directories with
+// killed, or still going) runs are counted and listed, never averaged; with --horizon MIN,
+// every complete or incomplete run that went on MIN minutes is averaged over its first MIN,
+// its values computed again from its events.csv (forager/metrics.h, MetricsOptions::horizon_s).
+// Two run directories with
 // the same scene file name, approach, seed and configuration (a run merged twice, e.g. from an
 // overlapping copy) are reported and counted once: a complete one is kept over a non-complete
 // one, then the first path in sorted order.
