@@ -19,10 +19,9 @@
 // killed, or still going) runs are counted and listed, never averaged; with --horizon MIN,
 // every complete or incomplete run that went on MIN minutes is averaged over its first MIN,
 // its values computed again from its events.csv (forager/metrics.h, MetricsOptions::horizon_s).
-// Two run directories with
-// the same scene file name, approach, seed and configuration (a run merged twice, e.g. from an
-// overlapping copy) are reported and counted once: a complete one is kept over a non-complete
-// one, then the first path in sorted order.
+// Two run directories with the same scene file name, approach, seed and configuration (a run
+// merged twice, e.g. from an overlapping copy) are reported and counted once: a complete one
+// is kept over a non-complete one, then the first path in sorted order.
 //
 // Outputs in REPORT_DIR (default: DIR/report for the first DIR):
 //   report.md     the tables against the thesis, the box plots, the lists of runs left out;
