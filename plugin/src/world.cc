@@ -523,6 +523,18 @@ double World::GripperDepth(int puck, int robot) const {
 
 // forager_refill_ring: puck `p` at a random free spot of the ring round the source (uniform
 // by area, rejection sampling from the run's seed). False when 200 tries found none free.
+bool World::ClearForRefill(int p, double x, double y) const {
+  for (int b = 1; b < m_->nbody; ++b) {
+    // Robots and pucks: the bodies that move (not the static scenery, not their parts).
+    if (m_->body_parentid[b] != 0 || m_->body_jntnum[b] == 0 || b == config_.pucks[p].body) {
+      continue;
+    }
+    const mjtNum* q = d_->xpos + 3 * b;
+    if (std::hypot(q[0] - x, q[1] - y) <= config_.rules.refill_clearance) return false;
+  }
+  return true;
+}
+
 bool World::RefillInRing(int p) {
   const SceneConfig& c = config_;
   std::uniform_real_distribution<double> unit(0.0, 1.0);
@@ -531,14 +543,9 @@ bool World::RefillInRing(int p) {
     const double r = std::sqrt(r0 * r0 + (r1 * r1 - r0 * r0) * unit(rng_));
     const double a = 2 * M_PI * unit(rng_);
     const double x = source_x_ + r * std::cos(a), y = source_y_ + r * std::sin(a);
-    bool clear = std::fabs(x) < arena_half_x_ - c.rules.refill_clearance &&
-                 std::fabs(y) < arena_half_y_ - c.rules.refill_clearance;
-    for (int b = 1; b < m_->nbody && clear; ++b) {
-      // Robots and pucks: the bodies that move (not the static scenery, not their parts).
-      if (m_->body_parentid[b] != 0 || m_->body_jntnum[b] == 0 || b == c.pucks[p].body) continue;
-      const mjtNum* q = d_->xpos + 3 * b;
-      clear = std::hypot(q[0] - x, q[1] - y) > c.rules.refill_clearance;
-    }
+    const bool clear = std::fabs(x) < arena_half_x_ - c.rules.refill_clearance &&
+                       std::fabs(y) < arena_half_y_ - c.rules.refill_clearance &&
+                       ClearForRefill(p, x, y);
     if (clear) {
       PlaceSupplyPuck(p, x, y);
       return true;
@@ -588,16 +595,9 @@ void World::RefillSource() {
     }
     int slot = -1;
     for (size_t k = 0; k < supply_slots_.size() && slot < 0; ++k) {
-      const double x = supply_slots_[k][0], y = supply_slots_[k][1];
-      bool clear = true;
-      for (int b = 1; b < m_->nbody && clear; ++b) {
-        if (m_->body_parentid[b] != 0 || m_->body_jntnum[b] == 0 || b == c.pucks[next].body) {
-          continue;
-        }
-        const mjtNum* q = d_->xpos + 3 * b;
-        clear = std::hypot(q[0] - x, q[1] - y) > c.rules.refill_clearance;
+      if (ClearForRefill(next, supply_slots_[k][0], supply_slots_[k][1])) {
+        slot = static_cast<int>(k);
       }
-      if (clear) slot = static_cast<int>(k);
     }
     if (slot < 0) return;
     PlaceSupplyPuck(next, supply_slots_[slot][0], supply_slots_[slot][1]);

@@ -209,6 +209,8 @@ class World {
   bool ControlTick(std::string* error);
   void UpdatePucks();
   void RefillSource();
+  // Whether (x, y) lies farther than the refill clearance from every robot and puck but `puck`.
+  bool ClearForRefill(int puck, double x, double y) const;
   bool RefillInRing(int puck);
   void PlaceSupplyPuck(int puck, double x, double y);
   void RemoveSource();
