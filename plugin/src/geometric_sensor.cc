@@ -10,6 +10,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "forager/vision_colour.h"
+#include "fast_atan.h"
 #include "row_search.h"
 
 namespace forager {
@@ -37,6 +38,10 @@ void GeomRgba(const mjModel* m, int g, float rgba[4]) {
   const float* src = (mat >= 0 && own_default) ? m->mat_rgba + 4 * mat : own;
   std::copy(src, src + 4, rgba);
 }
+
+// What the azimuth intervals are widened by: ten times FastAtan2's error bound (a column spans
+// 12 mrad at 512 columns).
+constexpr double kAzimuthSlack = 10 * kFastAtan2MaxError;
 
 double WrapPi(double a) {
   while (a > kPi) a -= 2 * kPi;
@@ -400,7 +405,7 @@ bool GeometricSensor::Place(int g, const double eye[3], const double heading_cs[
   n->vx = c * p.vx + s * p.vy;
   n->vy = -s * p.vx + c * p.vy;
   // Its distance on the floor, and the eye in a rectangle's own frame.
-  n->dist = std::hypot(n->px, n->py);
+  n->dist = std::sqrt(n->px * n->px + n->py * n->py);
   n->eu = -(n->px * n->ux + n->py * n->uy);
   n->ev = -(n->px * n->vx + n->py * n->vy);
 
@@ -413,8 +418,9 @@ bool GeometricSensor::Place(int g, const double eye[3], const double heading_cs[
     if (p.circle) {
       near_h = std::max(0.0, n->dist - p.radius);
     } else {
-      near_h = std::hypot(std::max(0.0, std::abs(n->eu) - p.hu),
-                          std::max(0.0, std::abs(n->ev) - p.hv));
+      const double du = std::max(0.0, std::abs(n->eu) - p.hu),
+                   dv = std::max(0.0, std::abs(n->ev) - p.hv);
+      near_h = std::sqrt(du * du + dv * dv);
     }
     n->target = p.z0 - eye[2] <= region_tan_ * near_h;
   }
@@ -433,12 +439,13 @@ void GeometricSensor::AddHits(const Near& n, const double eye[3], bool targets) 
   const bool wraps = camera_.hfov_deg >= 360;
   // Cheap tests first: an occluder beyond every target hides nothing.
   if (!targets && dist - p.radius >= targets_far_) return;
-  // Its azimuth interval.
-  const double az_c = std::atan2(py, px);
+  // Its azimuth interval, widened by more than FastAtan2's error: the columns it spans are a
+  // superset of those of the exact interval, and each column's own ray test decides.
+  const double az_c = FastAtan2(py, px);
   if (!targets) {
     // Nor does one whose bounding circle's columns hold no target.
     if (dist > p.radius) {
-      const double half = std::asin(p.radius / dist) + 2 * hfov / width;  // two columns' margin
+      const double half = std::asin(p.radius / dist) + 2 * hfov / width + kAzimuthSlack;  // two columns' margin
       double u0 = (sign * (az_c - half) / hfov + 0.5) * width;
       double u1 = (sign * (az_c + half) / hfov + 0.5) * width;
       if (u0 > u1) std::swap(u0, u1);
@@ -451,7 +458,7 @@ void GeometricSensor::AddHits(const Near& n, const double eye[3], bool targets) 
   double a0, a1;
   if (p.circle) {
     if (dist <= p.radius * (1 + 1e-9)) return;  // the eye is above or inside it
-    const double half = std::asin(p.radius / dist);
+    const double half = std::asin(p.radius / dist) + kAzimuthSlack;
     a0 = az_c - half;
     a1 = az_c + half;
   } else {
@@ -462,10 +469,12 @@ void GeometricSensor::AddHits(const Near& n, const double eye[3], bool targets) 
       const double su = (corner & 1) ? 1 : -1, sv = (corner & 2) ? 1 : -1;
       const double qx = px + su * p.hu * ux + sv * p.hv * vx;
       const double qy = py + su * p.hu * uy + sv * p.hv * vy;
-      const double rel = WrapPi(std::atan2(qy, qx) - az_c);
+      const double rel = WrapPi(FastAtan2(qy, qx) - az_c);
       a0 = std::min(a0, az_c + rel);
       a1 = std::max(a1, az_c + rel);
     }
+    a0 -= kAzimuthSlack;
+    a1 += kAzimuthSlack;
   }
 
   // Columns whose centre azimuth lies in it. Mirrored: the column grows with azimuth.

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdint>
 #include <functional>
+#include <initializer_list>
 #include <cstdio>
 #include <cstring>
 #include <map>
@@ -21,6 +22,7 @@
 #include "forager/scene_config.h"
 #include "forager/spherical_renderer.h"
 #include "../common/process.h"
+#include "../../plugin/src/fast_atan.h"
 #include "../../plugin/src/row_search.h"
 #include "forager/testing.h"
 #include "forager/text_file.h"
@@ -127,6 +129,37 @@ TEST(GeometricSensorTest, RowSearchesAreTheStandardOnes) {
     }
   }
   EXPECT_EQ(checked, 512 * 40);
+}
+
+// The column ranges are widened by ten times the bound (kAzimuthSlack): a larger error would
+// let a range miss a column the exact atan2 gives.
+TEST(GeometricSensorTest, FastAtan2IsWithinItsBound) {
+  constexpr double kPi = 3.14159265358979323846;
+  double worst = 0;
+  int checked = 0;
+  for (int i = 0; i <= 400000; ++i) {
+    const double t = -kPi + 2 * kPi * i / 400000.0;
+    for (const double scale : {1e-7, 1.0, 3e5}) {
+      const double y = scale * std::sin(t), x = scale * std::cos(t);
+      double err = std::abs(FastAtan2(y, x) - std::atan2(y, x));
+      err = std::min(err, std::abs(err - 2 * kPi));  // +pi and -pi are one direction
+      worst = std::max(worst, err);
+      ++checked;
+    }
+  }
+  // The axes and the diagonals, where the polynomial's branches meet.
+  for (const double x : {-1.0, 0.0, 1.0}) {
+    for (const double y : {-1.0, 0.0, 1.0}) {
+      if (x == 0 && y == 0) continue;
+      worst = std::max(worst, std::abs(FastAtan2(y, x) - std::atan2(y, x)));
+    }
+  }
+  EXPECT_EQ(FastAtan2(0, 0), 0);
+  EXPECT_EQ(checked, 3 * 400001);
+  EXPECT_LE(worst, kFastAtan2MaxError);
+  EXPECT_GT(worst, 0);  // an approximation: a copy of std::atan2 would need no slack
+  std::printf("FastAtan2: largest error %.3g rad over %d directions (bound %.3g)\n", worst,
+              checked, kFastAtan2MaxError);
 }
 
 TEST(GeometricSensorTest, GeomsTakeTheVisionsColours) {

@@ -35,8 +35,10 @@
 // range; per geom only the image columns it spans are visited; the geoms the vision reports
 // (blob colours, and obstacle or gripper colours near enough to reach their regions) are traced
 // first, the others only where they may hide one of those (the rows and depths of that column's
-// targets); rows that sample one cube-face pixel share one depth test. Work buffers are kept
-// between calls. Thread-compatible.
+// targets); rows that sample one cube-face pixel share one depth test; a geom's columns come
+// from a polynomial atan2 (plugin/src/fast_atan.h) over an interval widened past its error, so
+// that they hold every column the exact angles give and the columns' own ray tests decide, as
+// before. Work buffers are kept between calls. Thread-compatible.
 #ifndef FORAGER_GEOMETRIC_SENSOR_H_
 #define FORAGER_GEOMETRIC_SENSOR_H_
 
