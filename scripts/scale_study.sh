@@ -13,6 +13,8 @@
 # FORAGER (default build/bin/forager) is the binary; finished runs are resumed, not re-run.
 # MAX_TIME (default 14400) is every run's limit in simulated seconds; HORIZON, when set, makes
 # the report compare the runs over their first HORIZON minutes (`forager report --horizon`).
+# AT_SOURCE replaces the N / 2 pucks at the source (at most 80 fit within the thesis' 0.75 m
+# source radius, so 192 robots need AT_SOURCE=80; the generator refuses more by name).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 OUT=${1:-results/scale}
@@ -35,7 +37,7 @@ for n in ${COUNTS//,/ }; do
   set_dir="$OUT/N$n$([ "$BEACONS" = 2 ] || echo "_beacons$BEACONS")"
   set_dir="$set_dir$([ "$PERCEPTION" = geometric ] || echo "_$PERCEPTION")"
   pucks=$(((10 * n + 5) / 6))
-  at_source=$(((n + 1) / 2))
+  at_source=${AT_SOURCE:-$(((n + 1) / 2))}
   [ "$at_source" -lt 3 ] && at_source=3
   python3 models/generate.py scene --robots "$n" --beacons "$BEACONS" --density "$DENSITY" \
     --pucks "$pucks" --at-source "$at_source" --out "$scene" > /dev/null
