@@ -540,6 +540,50 @@ TEST(VisionTest, FusedRgbToHsvIsBitExactForAllColours) {
   }
 }
 
+// Rendered images are mostly runs of one colour, which the fused classifier labels eight
+// pixels at a time: runs of every length from 1 to 40 (breaks at every offset from a group of
+// eight), single odd pixels inside runs, a width that is no multiple of eight, and a view into
+// a wider image (rows not contiguous, bytes beyond each row's end that must not be read as its
+// own), in RGB and BGR order, against the labels of the HSV image.
+TEST(VisionTest, FusedClassifierLabelsRunsOfOneColourAsEveryPixel) {
+  std::mt19937 rng(7);
+  const cv::Vec3b palette[] = {cv::Vec3b(255, 0, 0),   cv::Vec3b(230, 0, 30),
+                               cv::Vec3b(0, 0, 255),   cv::Vec3b(255, 255, 0),
+                               cv::Vec3b(128, 0, 128), cv::Vec3b(0, 255, 0),
+                               cv::Vec3b(0, 255, 255), cv::Vec3b(128, 128, 128),
+                               cv::Vec3b(0, 0, 0),     cv::Vec3b(191, 64, 64)};
+  cv::Mat wide(64, 517 + 11, CV_8UC3);
+  for (int y = 0; y < wide.rows; ++y) {
+    cv::Vec3b* row = wide.ptr<cv::Vec3b>(y);
+    for (int x = 0; x < wide.cols;) {
+      const cv::Vec3b c = palette[rng() % 10];
+      const int len = 1 + static_cast<int>(rng() % 40);
+      for (int i = 0; i < len && x < wide.cols; ++i, ++x) row[x] = c;
+      if (rng() % 4 == 0 && x < wide.cols) row[x++] = palette[rng() % 10];  // an odd pixel
+    }
+  }
+  // The view: 517 columns from column 5 (the 6 columns either side differ from its edges).
+  const cv::Mat rgb = wide(cv::Rect(5, 0, 517, wide.rows));
+  for (ProfileKind kind : {ProfileKind::kSimbot, ProfileKind::kBupimo}) {
+    const ColourClassifier classifier(VisionParams(kind).colours);
+    cv::Mat hsv, from_hsv, fused, bgr_wide;
+    std::vector<RowSpan> spans_hsv, spans_fused;
+    cv::cvtColor(rgb, hsv, cv::COLOR_RGB2HSV);
+    classifier.Classify(hsv, &from_hsv, &spans_hsv);
+    classifier.ClassifyColour(rgb, false, &fused, &spans_fused);
+    EXPECT_EQ(cv::countNonZero(from_hsv != fused), 0);
+    cv::cvtColor(wide, bgr_wide, cv::COLOR_RGB2BGR);
+    classifier.ClassifyColour(bgr_wide(cv::Rect(5, 0, 517, wide.rows)), true, &fused,
+                              &spans_fused);
+    EXPECT_EQ(cv::countNonZero(from_hsv != fused), 0);
+    EXPECT_GT(cv::countNonZero(from_hsv), rgb.total() / 4);  // colours of interest are there
+    for (int k = 0; k < classifier.size(); ++k) {
+      EXPECT_EQ(spans_hsv[k].first, spans_fused[k].first);
+      EXPECT_EQ(spans_hsv[k].last, spans_fused[k].last);
+    }
+  }
+}
+
 TEST(VisionTest, SinglePassEqualsPerColourOnRandomImages) {
   std::mt19937 rng(42);
   for (int trial = 0; trial < 6; ++trial) {
