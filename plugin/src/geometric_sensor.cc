@@ -1,6 +1,7 @@
 #include "forager/geometric_sensor.h"
 
 #include <algorithm>
+#include <cassert>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -651,9 +652,11 @@ void GeometricSensor::Detect(int robot) {
       if (geoms_[runs_[i].geom].colours >> k & 1u) idx.push_back(static_cast<int>(i));
     }
     if (idx.empty()) continue;
-    std::sort(idx.begin(), idx.end(), [&](int a, int b) {
+    // runs_ is in column order and, within a column, top to bottom (the occlusion loop above
+    // goes through the columns in order, each from its top row), so idx is too.
+    assert(std::is_sorted(idx.begin(), idx.end(), [&](int a, int b) {
       return runs_[a].col != runs_[b].col ? runs_[a].col < runs_[b].col : runs_[a].top < runs_[b].top;
-    });
+    }));
     parent.resize(idx.size());
     std::iota(parent.begin(), parent.end(), 0);
     const auto root = [&](int i) {
@@ -713,7 +716,10 @@ void GeometricSensor::Detect(int robot) {
         const int col = (unwrap && r.col < width / 2) ? r.col + width : r.col;
         cols.push_back(Column{col, r.top, r.bottom});
       }
-      std::sort(cols.begin(), cols.end(), [](const Column& p, const Column& q) { return p.col < q.col; });
+      // In column order already (members keep idx's order), but where the seam was unwrapped.
+      if (unwrap) {
+        std::sort(cols.begin(), cols.end(), [](const Column& p, const Column& q) { return p.col < q.col; });
+      }
       size_t n = 0;
       for (size_t i = 0; i < cols.size(); ++i) {
         if (n > 0 && cols[n - 1].col == cols[i].col) {
