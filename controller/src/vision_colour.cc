@@ -266,9 +266,8 @@ void ColourClassifier::ClassifyColourImpl(const cv::Mat& image, cv::Mat* labels,
       // image: nine pixels in ten of the thesis scenes' lie in such groups): their bytes equal
       // the bytes three before them.
       while (run_key != 0 && x + 8 <= cols && SameAsThreeBefore24(p)) {
-        uint64_t four;
-        const uint64_t label64 = run_label;
-        four = label64 | label64 << 16 | label64 << 32 | label64 << 48;
+        const uint64_t one = run_label;
+        const uint64_t four = one | one << 16 | one << 32 | one << 48;
         std::memcpy(l + x, &four, 8);
         std::memcpy(l + x + 4, &four, 8);
         x += 8;

@@ -23,8 +23,10 @@ inline double FastAtan2(double y, double x) {
   if (hi == 0) return 0;
   const double a = lo / hi;  // [0, 1]: atan(a) by an odd minimax polynomial
   const double s = a * a;
-  double r = ((((((-0.0117212 * s + 0.05265332) * s - 0.11643287) * s + 0.19354346) * s -
-                0.33262347) * s + 0.99997726) * a);
+  double r =
+      ((((((-0.0117212 * s + 0.05265332) * s - 0.11643287) * s + 0.19354346) * s - 0.33262347) * s +
+        0.99997726) *
+       a);
   if (ay > ax) r = kHalfPi - r;
   if (x < 0) r = kPi - r;
   return y < 0 ? -r : r;

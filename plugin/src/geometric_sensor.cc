@@ -446,7 +446,8 @@ void GeometricSensor::AddHits(const Near& n, const double eye[3], bool targets) 
   if (!targets) {
     // Nor does one whose bounding circle's columns hold no target.
     if (dist > p.radius) {
-      const double half = std::asin(p.radius / dist) + 2 * hfov / width + kAzimuthSlack;  // two columns' margin
+      // Two columns' margin.
+      const double half = std::asin(p.radius / dist) + 2 * hfov / width + kAzimuthSlack;
       double u0 = (sign * (az_c - half) / hfov + 0.5) * width;
       double u1 = (sign * (az_c + half) / hfov + 0.5) * width;
       if (u0 > u1) std::swap(u0, u1);
