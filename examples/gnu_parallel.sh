@@ -18,8 +18,8 @@
 # ends. A run's seed depends only on SEED, the scene and k, so the shards together are exactly
 # the unsharded batch.
 #
-# Resume: run the same command again. Each shard skips its complete runs (on the host that
-# holds them) and redoes the rest.
+# Resume: run the same command again. Each shard skips its finished runs (complete, or ended at
+# --max-time; on the host that holds them) and redoes the rest.
 #
 # Merge and report (done at the end of this script; again by hand at any time):
 #

@@ -14,8 +14,8 @@
 # OUT/batch.shard-K-of-N.json. A run's seed depends only on SEED, the scene and k, so the
 # shards together are exactly the unsharded batch.
 #
-# Resume: submit the same command again (same --array range). Complete runs are skipped;
-# incomplete, failed, timed-out and killed ones are redone. When Slurm stops a task at its
+# Resume: submit the same command again (same --array range). Finished runs (complete, or
+# ended at --max-time) are skipped; interrupted, failed, timed-out and killed ones are redone. When Slurm stops a task at its
 # time limit it sends SIGTERM first: the batch stops its runs (recorded as interrupted) and
 # exits; the next submission redoes only those. To redo only some shards, name the shard count:
 #

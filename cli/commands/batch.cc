@@ -7,8 +7,10 @@
 // is rewritten atomically after every run ends, so a batch killed at any moment leaves a valid
 // index, and each run's own files are written atomically by `forager run`.
 //
-// Resuming: the same command again skips every run whose run.json says "complete" and redoes
-// (after clearing its directory) every other one: incomplete, failed, killed or never started.
+// Resuming: the same command again skips every finished run, whose run.json says "complete",
+// or "incomplete" at its --max-time (it ran to its limit and was not stopped by a signal: the
+// same seed and settings would end it the same way), and redoes (after clearing its directory)
+// every other one: stopped early, failed, killed or never started.
 // A resume must define the same experiment: DIR's index records the batch's settings (every
 // option passed to the runs, and the SHA-256 of every scene file), and a resume with another
 // value of any of them, or with a scene file whose content changed, is refused naming the
@@ -105,7 +107,7 @@ struct RunState {
   std::string path;  // DIR/<stem>/run_<k>
   // pending, running, complete, incomplete, failed, timeout, interrupted
   std::string status = "pending";
-  bool skipped = false;  // complete before this batch started
+  bool skipped = false;  // finished before this batch started (complete or at --max-time)
   pid_t pid = 0;
   Clock::time_point started;
   bool timed_out = false;
@@ -362,10 +364,20 @@ void Batch::CheckResume() {
 void Batch::LoadExisting() {
   for (auto& r : runs_) {
     auto run = ReadJson(r.path + "/run.json");
-    if (!run || run->value("status", "") != "complete") continue;
+    if (!run) continue;
+    const std::string status = run->value("status", "");
+    const auto number = [&](const char* key) {
+      auto it = run->find(key);
+      return it != run->end() && it->is_number() ? it->get<double>() : -1.0;
+    };
+    const bool at_limit = status == "incomplete" && !run->contains("stopped_by") &&
+                          number("max_time_s") > 0 &&
+                          number("sim_time_s") >= number("max_time_s") - 1e-6;
+    if (status != "complete" && !at_limit) continue;
+    const std::string kind = at_limit ? "run ended at its --max-time" : "complete run";
     uint64_t seed = run->value("seed", uint64_t{0});
     if (seed != r.plan.seed) {
-      throw BadInput(r.path + "/run.json: complete run with seed " + std::to_string(seed) +
+      throw BadInput(r.path + "/run.json: " + kind + " with seed " + std::to_string(seed) +
                      ", but this batch gives it seed " + std::to_string(r.plan.seed) +
                      " (another --seed?); use another --out or remove that directory");
     }
@@ -378,7 +390,7 @@ void Batch::LoadExisting() {
     if (a_.pucks) {
       const int pucks = static_cast<int>(setting("pucks_to_forage", -1));
       if (pucks != *a_.pucks) {
-        throw BadInput(r.path + "/run.json: complete run with " + std::to_string(pucks) +
+        throw BadInput(r.path + "/run.json: " + kind + " with " + std::to_string(pucks) +
                        " pucks to forage, but --pucks is " + std::to_string(*a_.pucks) +
                        "; use another --out or remove that directory");
       }
@@ -386,14 +398,14 @@ void Batch::LoadExisting() {
     if (a_.nest_clear_after) {
       const double clear = setting("nest_clear_after_s", -1);
       if (clear != *a_.nest_clear_after) {
-        throw BadInput(r.path + "/run.json: complete run with nest_clear_after_s " +
+        throw BadInput(r.path + "/run.json: " + kind + " with nest_clear_after_s " +
                        std::to_string(clear) + ", but --nest-clear-after is " +
                        std::to_string(*a_.nest_clear_after) +
                        "; use another --out or remove that directory");
       }
     }
     const auto refuse = [&](const std::string& what) {
-      throw BadInput(r.path + "/run.json: complete run " + what +
+      throw BadInput(r.path + "/run.json: " + kind + " " + what +
                      "; use another --out or remove that directory");
     };
     const auto text_at = [&](const char* key) {
@@ -452,7 +464,7 @@ void Batch::LoadExisting() {
       const std::vector<std::string> changed = ChangedProvenanceFiles(*prov);
       if (!changed.empty()) refuse("whose " + changed.front());
     }
-    r.status = "complete";
+    r.status = status;
     r.skipped = true;
     r.sim_s = run->value("sim_time_s", 0.0);
     r.wall_s = run->value("wall_time_s", 0.0);
@@ -644,7 +656,7 @@ void Batch::WriteBatchJson() {
     e["seed"] = r.plan.seed;
     e["dir"] = r.plan.dir;
     e["status"] = r.status;
-    if (r.skipped) e["skipped"] = true;  // complete before this invocation
+    if (r.skipped) e["skipped"] = true;  // finished before this invocation
     if (r.status == "running") e["pid"] = r.pid;
     if (r.status != "pending" && r.status != "running") {
       e["wall_time_s"] = r.wall_s;
@@ -761,7 +773,7 @@ int Batch::Run() {
   {
     char line[512];
     std::snprintf(line, sizeof(line),
-                  "forager batch: %zu runs (%zu scenes x %d)%s, %d already complete, %d to run, "
+                  "forager batch: %zu runs (%zu scenes x %d)%s, %d already done, %d to run, "
                   "%d at a time, in %s",
                   plan.size(), a_.scenes.size(), a_.runs,
                   a_.shard.empty()

@@ -347,6 +347,37 @@ TEST(BatchTest, MaxTimeRunIsIncompleteAndReportListsItWithoutAveraging) {
   std::string md = ReadFile(dir + "/rep/report.md");
   EXPECT_NE(md.find("single_forager/run_0"), std::string::npos) << md;
   EXPECT_NE(md.find("incomplete"), std::string::npos);
+
+  // A run that ended at its --max-time is finished: a resume (e.g. one that adds runs to the
+  // set) leaves it as it is, still incomplete.
+  const std::string run0 = dir + "/single_forager/run_0/run.json";
+  const std::string before = ReadFile(run0);
+  r = Forager(args);
+  ASSERT_EQ(r.exit_code, 3) << Describe(r);
+  EXPECT_NE(r.out.find("0 runs in "), std::string::npos) << r.out;
+  EXPECT_NE(r.err.find("1 already done, 0 to run"), std::string::npos) << r.err;
+  EXPECT_EQ(ReadFile(run0), before);
+  json bj = ReadJsonFile(dir + "/batch.json");
+  EXPECT_EQ(bj["runs"][0]["status"], "incomplete");
+  EXPECT_EQ(bj["runs"][0]["skipped"], true);
+  // One stopped by a signal before its limit is redone, and so is one that stopped early.
+  for (const char* how : {"signal", "early"}) {
+    SCOPED_TRACE(how);
+    json rj = json::parse(before);
+    if (std::string(how) == "signal") {
+      rj["stopped_by"] = "signal";
+    } else {
+      rj["sim_time_s"] = 0.5;
+    }
+    testing::WriteFile(run0, rj.dump(2));
+    r = Forager(args);
+    ASSERT_EQ(r.exit_code, 3) << Describe(r);
+    EXPECT_NE(r.out.find("1 runs in "), std::string::npos) << r.out;
+    json again = ReadJsonFile(run0);
+    EXPECT_FALSE(again.contains("stopped_by"));
+    EXPECT_GE(again["sim_time_s"].get<double>(), 1.0 - 1e-6);
+    EXPECT_EQ(again["status"], "incomplete");
+  }
 }
 
 TEST(BatchTest, TimedOutRunIsRecordedAsFailedWithItsStderrAndTheBatchGoesOn) {
