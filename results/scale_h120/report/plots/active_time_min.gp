@@ -4,15 +4,17 @@
 # Data: x mean sd n. Rerun with: gnuplot active_time_min.gp
 $s0 << EOD
 48 82.7701041667 3.72828430132 5
+96 69.3722858796 5.59604207171 3
 EOD
 $s1 << EOD
 48 0.586131944444 0.370638702566 5
+96 0.113072916667 0.0167509353289 3
 EOD
 $s2 << EOD
-48 96.1918402778 3.39542218952 3
+48 94.72775 4.03248488422 5
 EOD
 $s3 << EOD
-48 0.341400462963 0.0243963169819 3
+48 0.379277777778 0.0583732058257 5
 EOD
 set title "Active time against robots (mean and sd over runs)"
 set xlabel "robots"
@@ -20,15 +22,16 @@ set ylabel "minutes"
 set grid
 set key top left
 set bars 1.5
-set xtics ("48" 48)
-set xrange [47.5:48.5]
+set xtics ("48" 48, "96" 96, "192" 192)
+set logscale x 2
+set xrange [38.4:240]
 set offsets 0, 0, graph 0.05, graph 0.05
 set terminal pngcairo size 800,600 enhanced font ",12"
 set output "active_time_min.png"
-plot $s0 using ($1+-0.06):2:3 with yerrorlines lw 1.5 lc rgb "#4477aa" dt 1 pt 7 title "With HSI, beacons=2, perception=geometric", \
-     $s1 using ($1+-0.02):2:3 with yerrorlines lw 1.5 lc rgb "#4477aa" dt 2 pt 5 title "Without HSI, beacons=2, perception=geometric", \
-     $s2 using ($1+0.02):2:3 with yerrorlines lw 1.5 lc rgb "#ee6677" dt 1 pt 7 title "With HSI, beacons=4, perception=geometric", \
-     $s3 using ($1+0.06):2:3 with yerrorlines lw 1.5 lc rgb "#ee6677" dt 2 pt 5 title "Without HSI, beacons=4, perception=geometric"
+plot $s0 using ($1*0.95663036715):2:3 with yerrorlines lw 1.5 lc rgb "#4477aa" dt 1 pt 7 title "With HSI, beacons=2, perception=geometric", \
+     $s1 using ($1*0.985329278164):2:3 with yerrorlines lw 1.5 lc rgb "#4477aa" dt 2 pt 5 title "Without HSI, beacons=2, perception=geometric", \
+     $s2 using ($1*1.01488915651):2:3 with yerrorlines lw 1.5 lc rgb "#ee6677" dt 1 pt 7 title "With HSI, beacons=4, perception=geometric", \
+     $s3 using ($1*1.0453358312):2:3 with yerrorlines lw 1.5 lc rgb "#ee6677" dt 2 pt 5 title "Without HSI, beacons=4, perception=geometric"
 set terminal svg size 800,600 dynamic enhanced font "Arial,12"
 set output "active_time_min.svg"
 replot

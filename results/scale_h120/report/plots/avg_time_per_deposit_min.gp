@@ -4,15 +4,17 @@
 # Data: x mean sd n. Rerun with: gnuplot avg_time_per_deposit_min.gp
 $s0 << EOD
 48 75.4866474359 8.63988449972 5
+96 85.4543055556 20.4522181217 3
 EOD
 $s1 << EOD
 48 74.2536118034 3.71190799471 5
+96 89.556523569 4.99254404666 3
 EOD
 $s2 << EOD
-48 65.1196094276 4.14576357219 3
+48 69.067699519 7.54841585698 5
 EOD
 $s3 << EOD
-48 75.7240680556 5.8057316792 3
+48 73.8349241667 5.40964565475 5
 EOD
 set title "Average time per deposit against robots (mean and sd over runs)"
 set xlabel "robots"
@@ -20,15 +22,16 @@ set ylabel "minutes"
 set grid
 set key top left
 set bars 1.5
-set xtics ("48" 48)
-set xrange [47.5:48.5]
+set xtics ("48" 48, "96" 96, "192" 192)
+set logscale x 2
+set xrange [38.4:240]
 set offsets 0, 0, graph 0.05, graph 0.05
 set terminal pngcairo size 800,600 enhanced font ",12"
 set output "avg_time_per_deposit_min.png"
-plot $s0 using ($1+-0.06):2:3 with yerrorlines lw 1.5 lc rgb "#4477aa" dt 1 pt 7 title "With HSI, beacons=2, perception=geometric", \
-     $s1 using ($1+-0.02):2:3 with yerrorlines lw 1.5 lc rgb "#4477aa" dt 2 pt 5 title "Without HSI, beacons=2, perception=geometric", \
-     $s2 using ($1+0.02):2:3 with yerrorlines lw 1.5 lc rgb "#ee6677" dt 1 pt 7 title "With HSI, beacons=4, perception=geometric", \
-     $s3 using ($1+0.06):2:3 with yerrorlines lw 1.5 lc rgb "#ee6677" dt 2 pt 5 title "Without HSI, beacons=4, perception=geometric"
+plot $s0 using ($1*0.95663036715):2:3 with yerrorlines lw 1.5 lc rgb "#4477aa" dt 1 pt 7 title "With HSI, beacons=2, perception=geometric", \
+     $s1 using ($1*0.985329278164):2:3 with yerrorlines lw 1.5 lc rgb "#4477aa" dt 2 pt 5 title "Without HSI, beacons=2, perception=geometric", \
+     $s2 using ($1*1.01488915651):2:3 with yerrorlines lw 1.5 lc rgb "#ee6677" dt 1 pt 7 title "With HSI, beacons=4, perception=geometric", \
+     $s3 using ($1*1.0453358312):2:3 with yerrorlines lw 1.5 lc rgb "#ee6677" dt 2 pt 5 title "Without HSI, beacons=4, perception=geometric"
 set terminal svg size 800,600 dynamic enhanced font "Arial,12"
 set output "avg_time_per_deposit_min.svg"
 replot

@@ -4,15 +4,17 @@
 # Data: x mean sd n. Rerun with: gnuplot deposits_per_robot.gp
 $s0 << EOD
 48 0.154166666667 0.0891218734842 5
+96 0.0277777777778 0.0120281306081 3
 EOD
 $s1 << EOD
 48 0.575 0.060020251212 5
+96 0.107638888889 0.0216840208278 3
 EOD
 $s2 << EOD
-48 0.284722222222 0.0984544922136 3
+48 0.279166666667 0.0828108621431 5
 EOD
 $s3 << EOD
-48 0.479166666667 0.126724219381 3
+48 0.491666666667 0.0915245109854 5
 EOD
 set title "Deposits per robot against robots (mean and sd over runs)"
 set xlabel "robots"
@@ -20,15 +22,16 @@ set ylabel "pucks per robot"
 set grid
 set key top left
 set bars 1.5
-set xtics ("48" 48)
-set xrange [47.5:48.5]
+set xtics ("48" 48, "96" 96, "192" 192)
+set logscale x 2
+set xrange [38.4:240]
 set offsets 0, 0, graph 0.05, graph 0.05
 set terminal pngcairo size 800,600 enhanced font ",12"
 set output "deposits_per_robot.png"
-plot $s0 using ($1+-0.06):2:3 with yerrorlines lw 1.5 lc rgb "#4477aa" dt 1 pt 7 title "With HSI, beacons=2, perception=geometric", \
-     $s1 using ($1+-0.02):2:3 with yerrorlines lw 1.5 lc rgb "#4477aa" dt 2 pt 5 title "Without HSI, beacons=2, perception=geometric", \
-     $s2 using ($1+0.02):2:3 with yerrorlines lw 1.5 lc rgb "#ee6677" dt 1 pt 7 title "With HSI, beacons=4, perception=geometric", \
-     $s3 using ($1+0.06):2:3 with yerrorlines lw 1.5 lc rgb "#ee6677" dt 2 pt 5 title "Without HSI, beacons=4, perception=geometric"
+plot $s0 using ($1*0.95663036715):2:3 with yerrorlines lw 1.5 lc rgb "#4477aa" dt 1 pt 7 title "With HSI, beacons=2, perception=geometric", \
+     $s1 using ($1*0.985329278164):2:3 with yerrorlines lw 1.5 lc rgb "#4477aa" dt 2 pt 5 title "Without HSI, beacons=2, perception=geometric", \
+     $s2 using ($1*1.01488915651):2:3 with yerrorlines lw 1.5 lc rgb "#ee6677" dt 1 pt 7 title "With HSI, beacons=4, perception=geometric", \
+     $s3 using ($1*1.0453358312):2:3 with yerrorlines lw 1.5 lc rgb "#ee6677" dt 2 pt 5 title "Without HSI, beacons=4, perception=geometric"
 set terminal svg size 800,600 dynamic enhanced font "Arial,12"
 set output "deposits_per_robot.svg"
 replot

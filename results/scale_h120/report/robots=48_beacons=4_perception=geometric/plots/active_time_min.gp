@@ -4,13 +4,16 @@
 # Rerun with: gnuplot active_time_min.gp
 $box << EOD
 # x whisker_low q1 median q3 whisker_high
-1 93.3096875 94.3203472222 95.3310069444 97.6329166667 99.9348263889
-2 0.325069444444 0.327378472222 0.3296875 0.349565972222 0.369444444444
+1 93.3096875 93.3096875 95.3310069444 96.1308680556 99.9348263889
+2 0.325069444444 0.3296875 0.369444444444 0.407118055556 0.465069444444
+EOD
+$outliers << EOD
+1 88.9323611111
 EOD
 set title "Active time"
 set ylabel "minutes"
 set xrange [0.4:2.6]
-set xtics ("With HSI (n=3)" 1, "Without HSI (n=3)" 2)
+set xtics ("With HSI (n=5)" 1, "Without HSI (n=5)" 2)
 set offsets 0, 0, graph 0.05, graph 0.05
 set grid ytics
 set key off
@@ -20,7 +23,8 @@ set bars 2
 set terminal pngcairo size 800,600 enhanced font ",12"
 set output "active_time_min.png"
 plot $box using 1:3:2:6:5 with candlesticks whiskerbars 0.5 lc rgb "#4477aa" lw 1.5, \
-     $box using 1:4:4:4:4 with candlesticks lc rgb "black" lw 2.5
+     $box using 1:4:4:4:4 with candlesticks lc rgb "black" lw 2.5, \
+     $outliers using 1:2 with points pt 6 ps 1.3 lc rgb "#cc3311"
 set terminal svg size 800,600 dynamic enhanced font "Arial,12"
 set output "active_time_min.svg"
 replot

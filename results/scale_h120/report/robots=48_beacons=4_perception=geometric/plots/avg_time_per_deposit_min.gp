@@ -4,13 +4,17 @@
 # Rerun with: gnuplot avg_time_per_deposit_min.gp
 $box << EOD
 # x whisker_low q1 median q3 whisker_high
-1 60.4515555556 63.4931641414 66.5347727273 67.4536363636 68.3725
-2 69.0354333333 73.8562409722 78.6770486111 79.0683854167 79.4597222222
+1 66.5347727273 66.5347727273 68.3725 68.7997619048 68.7997619048
+2 67.6190833333 69.0354333333 74.3833333333 78.6770486111 79.4597222222
+EOD
+$outliers << EOD
+1 60.4515555556
+1 81.1799074074
 EOD
 set title "Average time per deposit"
 set ylabel "minutes"
 set xrange [0.4:2.6]
-set xtics ("With HSI (n=3)" 1, "Without HSI (n=3)" 2)
+set xtics ("With HSI (n=5)" 1, "Without HSI (n=5)" 2)
 set offsets 0, 0, graph 0.05, graph 0.05
 set grid ytics
 set key off
@@ -20,7 +24,8 @@ set bars 2
 set terminal pngcairo size 800,600 enhanced font ",12"
 set output "avg_time_per_deposit_min.png"
 plot $box using 1:3:2:6:5 with candlesticks whiskerbars 0.5 lc rgb "#4477aa" lw 1.5, \
-     $box using 1:4:4:4:4 with candlesticks lc rgb "black" lw 2.5
+     $box using 1:4:4:4:4 with candlesticks lc rgb "black" lw 2.5, \
+     $outliers using 1:2 with points pt 6 ps 1.3 lc rgb "#cc3311"
 set terminal svg size 800,600 dynamic enhanced font "Arial,12"
 set output "avg_time_per_deposit_min.svg"
 replot
