@@ -15,9 +15,10 @@
 # shards together are exactly the unsharded batch.
 #
 # Resume: submit the same command again (same --array range). Finished runs (complete, or
-# ended at --max-time) are skipped; interrupted, failed, timed-out and killed ones are redone. When Slurm stops a task at its
-# time limit it sends SIGTERM first: the batch stops its runs (recorded as interrupted) and
-# exits; the next submission redoes only those. To redo only some shards, name the shard count:
+# ended at --max-time) are skipped; interrupted, failed, timed-out and killed ones are redone.
+# When Slurm stops a task at its time limit it sends SIGTERM first: the batch stops its runs
+# (recorded as interrupted) and exits; the next submission redoes only those. To redo only
+# some shards, name the shard count:
 #
 #   SHARDS=10 sbatch --array=3,7 examples/slurm_batch.sbatch   # shards 3 and 7 of 10
 #
