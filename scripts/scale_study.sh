@@ -13,6 +13,8 @@
 # FORAGER (default build/bin/forager) is the binary; finished runs are resumed, not re-run.
 # MAX_TIME (default 14400) is every run's limit in simulated seconds; HORIZON, when set, makes
 # the report compare the runs over their first HORIZON minutes (`forager report --horizon`).
+# POOL=1 lets the report average runs made by different builds (`forager report --pool`, which
+# lists the differences; without it a set that mixes commits is refused by name).
 # AT_SOURCE replaces the N / 2 pucks at the source (at most 80 fit within the thesis' 0.75 m
 # source radius, so 192 robots need AT_SOURCE=80; the generator refuses more by name).
 set -euo pipefail
@@ -26,8 +28,9 @@ BEACONS=${6:-2}
 PERCEPTION=${7:-geometric}
 FORAGER=${FORAGER:-build/bin/forager}
 MAX_TIME=${MAX_TIME:-14400}
-horizon=()
-[ -n "${HORIZON:-}" ] && horizon=(--horizon "$HORIZON")
+report_opts=()
+[ -n "${HORIZON:-}" ] && report_opts+=(--horizon "$HORIZON")
+[ "${POOL:-0}" = 1 ] && report_opts+=(--pool)
 export EGL_PLATFORM=${EGL_PLATFORM:-surfaceless}
 mkdir -p "$OUT/scenes"
 cp -r models/simbot models/params "$OUT/scenes/"
@@ -55,4 +58,4 @@ done
 # Every set in OUT so far (a later call with other COUNTS, BEACONS or PERCEPTION adds groups).
 sets=$(find "$OUT" -mindepth 1 -maxdepth 1 -type d -name 'N*' | sort)
 # shellcheck disable=SC2086
-"$FORAGER" report $sets --group-by robots,beacons,perception "${horizon[@]}" --out "$OUT/report"
+"$FORAGER" report $sets --group-by robots,beacons,perception "${report_opts[@]}" --out "$OUT/report"
