@@ -366,6 +366,7 @@ void Batch::LoadExisting() {
     auto run = ReadJson(r.path + "/run.json");
     if (!run) continue;
     const std::string status = run->value("status", "");
+    // A number of run.json, -1 when absent or not a number.
     const auto number = [&](const char* key) {
       auto it = run->find(key);
       return it != run->end() && it->is_number() ? it->get<double>() : -1.0;
@@ -437,8 +438,7 @@ void Batch::LoadExisting() {
       if (had != want) refuse("with --set " + had.dump() + ", but this batch has " + want.dump());
     }
     if (a_.max_time) {
-      auto it = run->find("max_time_s");
-      double t = it != run->end() && it->is_number() ? it->get<double>() : -1;
+      const double t = number("max_time_s");
       if (t != *a_.max_time) {
         refuse("with max_time_s " + Number(t) + ", but --max-time is " + Number(*a_.max_time));
       }

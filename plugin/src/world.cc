@@ -521,8 +521,6 @@ double World::GripperDepth(int puck, int robot) const {
   return inside ? fwd : std::nan("");
 }
 
-// forager_refill_ring: puck `p` at a random free spot of the ring round the source (uniform
-// by area, rejection sampling from the run's seed). False when 200 tries found none free.
 bool World::ClearForRefill(int p, double x, double y) const {
   for (int b = 1; b < m_->nbody; ++b) {
     // Robots and pucks: the bodies that move (not the static scenery, not their parts).
@@ -535,6 +533,8 @@ bool World::ClearForRefill(int p, double x, double y) const {
   return true;
 }
 
+// forager_refill_ring: puck `p` at a random free spot of the ring round the source (uniform
+// by area, rejection sampling from the run's seed). False when 200 tries found none free.
 bool World::RefillInRing(int p) {
   const SceneConfig& c = config_;
   std::uniform_real_distribution<double> unit(0.0, 1.0);
