@@ -6,8 +6,12 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <gtest/gtest.h>
+
 #include <chrono>
+#include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
@@ -15,6 +19,44 @@
 extern char** environ;
 
 namespace forager::testing {
+namespace {
+
+// The directories MakeTempDir made, removed when the test program exits: a full ctest run
+// would otherwise leave a few dozen in /tmp each time. They stay (and are listed on stderr)
+// when a test failed or FORAGER_KEEP_TEST_DIRS is set, so that what a test wrote can be read.
+// Only the process that made them removes them (a forked child that exits removes nothing).
+class TempDirs {
+ public:
+  ~TempDirs() {
+    if (dirs_.empty() || getpid() != owner_) return;
+    const bool failed = ::testing::UnitTest::GetInstance()->Failed();
+    const char* keep = std::getenv("FORAGER_KEEP_TEST_DIRS");
+    if (failed || (keep != nullptr && *keep != '\0')) {
+      for (const auto& d : dirs_) std::fprintf(stderr, "kept test directory %s\n", d.c_str());
+      return;
+    }
+    for (const auto& d : dirs_) {
+      std::error_code ec;
+      std::filesystem::remove_all(d, ec);
+      if (ec) std::fprintf(stderr, "cannot remove %s: %s\n", d.c_str(), ec.message().c_str());
+    }
+  }
+  void Add(const std::string& dir) {
+    if (dirs_.empty()) owner_ = getpid();
+    dirs_.push_back(dir);
+  }
+
+ private:
+  std::vector<std::string> dirs_;
+  pid_t owner_ = 0;
+};
+
+TempDirs& Made() {
+  static TempDirs dirs;
+  return dirs;
+}
+
+}  // namespace
 
 ProcessResult RunProcess(const std::vector<std::string>& argv, double timeout_s,
                          const std::vector<std::string>& env) {
@@ -88,6 +130,7 @@ std::string MakeTempDir(const std::string& tag) {
   std::vector<char> buf(tmpl.begin(), tmpl.end());
   buf.push_back('\0');
   if (mkdtemp(buf.data()) == nullptr) throw std::runtime_error("mkdtemp failed");
+  Made().Add(buf.data());
   return buf.data();
 }
 

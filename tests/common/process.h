@@ -21,7 +21,8 @@ ProcessResult RunProcess(const std::vector<std::string>& argv, double timeout_s 
 // The forager executable of this build.
 std::string ForagerExe();
 
-// A fresh empty temporary directory (removed by the OS tmp cleaner; tests may delete it).
+// A fresh empty temporary directory, removed with its contents when the test program exits,
+// unless a test failed or FORAGER_KEEP_TEST_DIRS is set (then its path is printed).
 std::string MakeTempDir(const std::string& tag);
 
 // Writes a file, creating nothing else.
