@@ -1257,6 +1257,9 @@ def scene_parser():
                  help='each robot\'s priority list (default split, as the thesis)')
   p.add_argument('--operator', default=None, help='forager_operator (default scripted with '
                  'beacons, none without)')
+  p.add_argument('--beacon-contacts', choices=('all', 'walls'), default='all',
+                 help='forager_beacon_contacts: all (default, the thesis\' BeaconBot) or walls '
+                 '(beacons pass through robots and pucks)')
   p.add_argument('--out', required=True, help='the scene file to write')
   return p
 
@@ -1419,6 +1422,10 @@ def build_scene(args, command):
            ('forager_operator', args.operator or ('scripted' if k else 'none')),
            ('forager_camera_sighting', thesis_sighting(k > 0))]
   texts += [('forager_priority_' + r, ','.join(priorities[r])) for r in robots if r in priorities]
+  if args.beacon_contacts != 'all':
+    if not k:
+      raise SceneError('--beacon-contacts %s: the scene has no beacons' % args.beacon_contacts)
+    texts.append(('forager_beacon_contacts', args.beacon_contacts))
   numerics = [('forager_pucks_to_forage', forage), ('forager_pucks_total', args.pucks),
               ('forager_pucks_at_source', args.at_source),
               ('forager_source_radius', args.source_radius),

@@ -106,7 +106,8 @@ struct RunRecord {
   std::map<std::string, std::string> config;
   std::string config_key;  // config, joined: equal keys, equal configurations
   // What --group-by can split on besides config: "robots" and "beacons" (how many the run's
-  // settings list), "perception" (rendered when run.json predates the key), "scene" (file name).
+  // settings list), "perception" (rendered when run.json predates the key), "beacon_contacts"
+  // (all when it predates that key), "scene" (file name).
   std::map<std::string, std::string> facets;
 };
 
@@ -264,6 +265,8 @@ RunRecord ReadRunFields(const fs::path& run_json, RunRecord r, const MetricsOpti
       auto it = st->find(list);
       if (it != st->end() && it->is_array()) r.facets[list] = std::to_string(it->size());
     }
+    // Beacons touched everything before runs recorded the setting.
+    r.facets["beacon_contacts"] = st->value("beacon_contacts", "all");
   }
   auto seed = run->find("seed");
   if (seed != run->end() && seed->is_number_unsigned()) r.seed = seed->get<uint64_t>();

@@ -111,7 +111,7 @@ const std::vector<std::string>& KnownSceneKeys() {
                                   "forager_params",          "forager_operator",
                                   "forager_camera_doughnut", "forager_camera_tessellation",
                                   "forager_camera_sighting", "forager_perception",
-                                  "forager_camera_renderer"};
+                                  "forager_camera_renderer", "forager_beacon_contacts"};
     int n = 0;
     const char* const* rules = RuleKeys(&n);
     k.insert(k.end(), rules, rules + n);
@@ -123,7 +123,8 @@ const std::vector<std::string>& KnownSceneKeys() {
 bool IsTextSceneKey(const std::string& key) {
   return key == "forager_profile" || key == "forager_params" || key == "forager_operator" ||
          key == "forager_camera_sighting" || key == "forager_perception" ||
-         key == "forager_camera_renderer" || key.rfind(kPriorityPrefix, 0) == 0;
+         key == "forager_camera_renderer" || key == "forager_beacon_contacts" ||
+         key.rfind(kPriorityPrefix, 0) == 0;
 }
 
 namespace {
@@ -320,6 +321,11 @@ bool ReadSceneConfig(const mjModel* m, const std::string& scene_path, SceneConfi
         return fail(key + ": expected 'rendered' or 'geometric', found '" + value + "'");
       }
       c.perception = value;
+    } else if (key == "forager_beacon_contacts") {
+      if (value != "all" && value != "walls") {
+        return fail(key + ": expected 'all' or 'walls', found '" + value + "'");
+      }
+      c.beacon_contacts = value;
     } else if (key == "forager_camera_sighting") {
       // "NAME RANGE NAME RANGE ...": geoms whose name matches NAME (one '*' stands for any
       // text) are drawn by the robots' cameras only within RANGE m of the eye.

@@ -112,6 +112,42 @@ Pose2 BodyPose(const mjData* d, int body) {
   return p;
 }
 
+// `forager_beacon_contacts walls`: every beacon touches only what never moves (the walls and
+// their fences, whatever the scene makes them of), through a contact bit of its own: the
+// static geoms gain it in contype, the beacons' geoms keep it alone in conaffinity (so beacons
+// do not meet each other either). MuJoCo pairs two geoms when either's contype meets the
+// other's conaffinity, so nothing that moves can meet a beacon as long as no scene geom uses
+// the bit; one that does is refused by name.
+constexpr int kStaticContactBit = 1 << 30;
+
+bool BeaconsTouchOnlyWalls(mjModel* m, const SceneConfig& c, const std::string& scene,
+                           std::string* error) {
+  std::vector<char> beacon(m->nbody, 0);
+  for (const RobotSpec& b : c.beacons) beacon[b.body] = 1;
+  for (int b = 1; b < m->nbody; ++b) beacon[b] = beacon[b] || beacon[m->body_parentid[b]];
+  for (int g = 0; g < m->ngeom; ++g) {
+    int& type = m->geom_contype[g];
+    int& affinity = m->geom_conaffinity[g];
+    if ((type | affinity) & kStaticContactBit) {
+      const char* name = mj_id2name(m, mjOBJ_GEOM, g);
+      *error = scene + ": forager_beacon_contacts walls: geom " +
+               (name != nullptr ? std::string("'") + name + "'" : "#" + std::to_string(g)) +
+               " uses contact bit 30 (contype/conaffinity 0x40000000), which keeps the beacons "
+               "to the walls";
+      return false;
+    }
+    if (!(type | affinity)) continue;
+    const int body = m->geom_bodyid[g];
+    if (m->body_weldid[body] == 0) {
+      type |= kStaticContactBit;
+    } else if (beacon[body]) {
+      type = 0;
+      affinity = kStaticContactBit;
+    }
+  }
+  return true;
+}
+
 }  // namespace
 
 TickTiming& TickTiming::operator-=(const TickTiming& o) {
@@ -403,6 +439,9 @@ std::unique_ptr<World> World::CreateUnchecked(mjModel* m, mjData* d, const World
   }
   for (auto& bits : w->puck_contact_bits_) {
     if (!(bits[0] | bits[1])) bits = *touching;
+  }
+  if (c.beacon_contacts == "walls" && !BeaconsTouchOnlyWalls(m, c, options.scene_path, error)) {
+    return nullptr;
   }
   w->RefillSource();
   mj_forward(m, d);

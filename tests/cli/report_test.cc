@@ -471,6 +471,33 @@ TEST(ReportGroupByTest, OneReportPerGroupAndLinePlotsAgainstTheFirstKey) {
   }
 }
 
+TEST(ReportGroupByTest, BeaconContactsSplitsRunsAndRunsBeforeTheKeyHadAll) {
+  // Runs that predate settings.beacon_contacts had beacons that touch everything.
+  const std::string root = MakeTempDir("report_group_contacts");
+  const json before = Swarm(2, 2, "geometric", "abc");
+  json walls = before;
+  walls["settings"]["beacon_contacts"] = "walls";
+  json all = before;
+  all["settings"]["beacon_contacts"] = "all";
+  Values h10{10, 5, 2, 1, 9}, h20{20, 5, 4, 2, 18}, h30{30, 5, 6, 3, 27}, s40{40, 5, 8, 4, 36};
+  MakeRun(root + "/old/hsi/run_0", "hsi", 1, "complete", &h10, true, before);
+  MakeRun(root + "/old/si/run_0", "si", 1, "complete", &s40, true, before);
+  MakeRun(root + "/all/hsi/run_0", "hsi", 2, "complete", &h20, true, all);
+  MakeRun(root + "/walls/hsi/run_0", "hsi", 1, "complete", &h30, true, walls);
+  ProcessResult r = Forager({"report", root + "/old", root + "/all", root + "/walls",
+                             "--group-by", "beacon_contacts", "--pool", "--out", root + "/rep"},
+                            {"FORAGER_GNUPLOT=/nonexistent/gnuplot"});
+  ASSERT_EQ(r.exit_code, 0) << Describe(r);
+  EXPECT_NE(r.out.find("4 runs found in 2 groups by beacon_contacts"), std::string::npos) << r.out;
+  auto a = ReadSummary(root + "/rep/beacon_contacts=all/summary.csv");
+  EXPECT_EQ(a["total_time_min"]["hsi_n"], "2");
+  EXPECT_DOUBLE_EQ(D(a["total_time_min"]["hsi_mean"]), 15);
+  auto w = ReadSummary(root + "/rep/beacon_contacts=walls/summary.csv");
+  EXPECT_EQ(w["total_time_min"]["hsi_n"], "1");
+  EXPECT_DOUBLE_EQ(D(w["total_time_min"]["hsi_mean"]), 30);
+  EXPECT_EQ(w["total_time_min"]["si_n"], "0");
+}
+
 TEST(ReportGroupByTest, UnknownKeysAndMixedGroupsAreRefusedByName) {
   const std::string root = MakeTempDir("report_group_bad");
   Values v{10, 5, 2, 1, 9};

@@ -124,6 +124,8 @@ def main():
       ('spread24', ['--robots', '24', '--beacons', '2', '--density', '0.24', '--pucks', '12',
                     '--at-source', '12', '--start', 'spread'],
        {'simbot_%d' % i: rotated(['green', 'cyan'], i // 12) for i in range(24)}, 24, 2),
+      ('walls6', ['--robots', '6', '--beacons', '2', '--beacon-contacts', 'walls'],
+       {'simbot_%d' % i: rotated(['green', 'cyan'], i // 3) for i in range(6)}, 6, 2),
   ]
   for name, args, expected, n_robots, n_beacons in cases:
     scene = os.path.join(tmp, name + '.xml')
@@ -145,6 +147,9 @@ def main():
           '%s: run.json: the world runs those priorities' % name)
     check(len(settings['robots']) == n_robots and len(settings['beacons']) == n_beacons,
           '%s: run.json: %d robots, %d beacons' % (name, n_robots, n_beacons))
+    contacts = 'walls' if '--beacon-contacts' in args else 'all'
+    check(settings.get('beacon_contacts') == contacts,
+          '%s: run.json: beacon_contacts %s (%s)' % (name, contacts, settings.get('beacon_contacts')))
     poses = start_poses(os.path.join(out, 'trajectory.csv'))
     check(len(poses) == n_robots + n_beacons, '%s: trajectory: every robot and beacon' % name)
     pairs = overlapping(poses)
@@ -179,6 +184,8 @@ def main():
       (['--robots', '2', '--pucks', '2', '--at-source', '3'], '--at-source 3'),
       (['--robots', '2', '--nest', '9,0'], '--nest 9,0: outside'),
       (['--robots', '200', '--arena', '3', '--start', 'spread'], '--robots 200 --start spread'),
+      (['--robots', '2', '--beacon-contacts', 'walls'],
+       '--beacon-contacts walls: the scene has no beacons'),
   ]
   for args, message in refusals:
     g = generate(*(args + ['--out', scene]))

@@ -16,6 +16,9 @@ add_dependencies(plugin_world_rules_test forager_priority)
 forager_add_test(NAME plugin_testing_api_test SOURCES testing_api_test.cc ../common/process.cc
                  LIBS forager_testing)
 add_dependencies(plugin_testing_api_test forager_priority)
+forager_add_test(NAME plugin_beacon_contacts_test SOURCES beacon_contacts_test.cc
+                 LIBS forager_testing)
+add_dependencies(plugin_beacon_contacts_test forager_priority)
 
 # The live viewer's keyboard operator and timeline recorder (no display needed).
 if(TARGET forager_viewer)

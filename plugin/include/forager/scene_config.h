@@ -76,6 +76,11 @@ struct SceneConfig {
   // controller's vision) or "geometric" (forager/geometric_sensor.h: the same detections
   // computed from the geoms, no pixels).
   std::string perception = "rendered";
+  // `forager_beacon_contacts`: "all" (the thesis' BeaconBot is a SimBot without gripper and
+  // camera, so it touches robots, pucks and walls) or "walls" (the beacons touch only what
+  // does not move, the walls: they pass through robots and pucks as a marker carried over the
+  // swarm would, while the robots still see them and their bodies).
+  std::string beacon_contacts = "all";
 
   // Layout.
   std::vector<RobotSpec> robots;   // camera robots (SimBots, Bupimos), by index
@@ -94,7 +99,8 @@ bool ReadSceneConfig(const mjModel* m, const std::string& scene_path, SceneConfi
                      std::string* error, const std::map<std::string, std::string>& set = {});
 
 // Whether `key` is a text <custom> field (forager_profile, forager_params, forager_operator,
-// forager_camera_sighting, forager_perception, forager_priority_<robot>); the other keys are
+// forager_camera_sighting, forager_perception, forager_camera_renderer,
+// forager_beacon_contacts, forager_priority_<robot>); the other keys are
 // numeric.
 bool IsTextSceneKey(const std::string& key);
 

@@ -1,0 +1,126 @@
+// forager_beacon_contacts, through the public test API (forager/testing.h) with real MuJoCo
+// physics: "all" (the thesis' BeaconBot, a SimBot without gripper and camera) touches what it
+// meets; "walls" passes through pucks, robots and other beacons and stops at the walls.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "forager/testing.h"
+
+namespace forager {
+namespace {
+
+using testing::Sim;
+using testing::SimOptions;
+
+const std::string kController = std::string(FORAGER_BINARY_DIR) + "/lib/libforager_priority.so";
+// split.xml: beacon_0 at (0, 0.9) facing +x, the east fence at x = 2.49.
+const std::string kScene = "models/testing/split.xml";
+
+SimOptions Options(const std::string& contacts) {
+  SimOptions o;
+  o.scene = kScene;
+  o.controller = kController;
+  o.render = false;
+  o.scene_set = {{"forager_beacon_contacts", contacts}};
+  return o;
+}
+
+// What beacon_0 met driving east to the east wall through simbot_0 (facing it, its controller
+// blind: it wanders), beacon_1 and puck_00, which stand in its way.
+struct Drive {
+  Pose2 beacon0, beacon1, puck;
+  double nearest_robot = 1e9;  // beacon_0's closest approach to simbot_0, centre to centre, m
+  int with_movers = 0;  // contacts of a beacon with anything that moves, summed over steps
+  int with_walls = 0;   // contacts of beacon_0 with what does not move, summed over steps
+};
+
+Drive DriveEast(const std::string& contacts) {
+  Drive r;
+  std::string error;
+  auto sim = Sim::Open(Options(contacts), &error);
+  EXPECT_NE(sim, nullptr) << error;
+  if (!sim) return r;
+  EXPECT_TRUE(sim->Place("simbot_0", {0.25, 0.9, M_PI}));
+  EXPECT_TRUE(sim->Place("beacon_1", {0.6, 0.9, 0}));
+  EXPECT_TRUE(sim->Place("puck_00", {1.2, 0.9, 0}));
+  sim->PressKey(0.1, 'w');
+  const mjModel* m = sim->model();
+  const mjData* d = sim->data();
+  const int b0 = mj_name2id(m, mjOBJ_BODY, "beacon_0");
+  const int b1 = mj_name2id(m, mjOBJ_BODY, "beacon_1");
+  const int robot = mj_name2id(m, mjOBJ_BODY, "simbot_0");
+  EXPECT_TRUE(sim->RunTo(19.0, [&] {
+    r.nearest_robot = std::min(r.nearest_robot, std::hypot(d->xpos[3 * b0] - d->xpos[3 * robot],
+                                                           d->xpos[3 * b0 + 1] - d->xpos[3 * robot + 1]));
+    for (int c = 0; c < d->ncon; ++c) {
+      const int g1 = m->geom_bodyid[d->contact[c].geom1];
+      const int g2 = m->geom_bodyid[d->contact[c].geom2];
+      for (const auto& [a, other] : {std::pair{g1, g2}, std::pair{g2, g1}}) {
+        if (a != b0 && a != b1) continue;
+        if (m->body_weldid[other] == 0) {
+          r.with_walls += a == b0;
+        } else {
+          ++r.with_movers;
+        }
+      }
+    }
+  }));
+  r.beacon0 = *sim->Where("beacon_0");
+  r.beacon1 = *sim->Where("beacon_1");
+  r.puck = *sim->Where("puck_00");
+  return r;
+}
+
+TEST(BeaconContactsTest, WallsBeaconsPassThroughWhatMovesAndStopAtTheWall) {
+  const Drive r = DriveEast("walls");
+  // 0.15 m/s for 18.9 s would be 2.8 m: the fence stops it with its 5 cm half-side at 2.49.
+  EXPECT_NEAR(r.beacon0.x, 2.44, 0.02);
+  EXPECT_NEAR(r.beacon0.y, 0.9, 0.02);
+  EXPECT_GT(r.with_walls, 0);
+  EXPECT_EQ(r.with_movers, 0);
+  // Their 10 cm chassis overlapped: beacon_0 went through the robot.
+  EXPECT_LT(r.nearest_robot, 0.05);
+  EXPECT_NEAR(r.beacon1.x, 0.6, 0.005) << "beacon_0 went through beacon_1";
+  EXPECT_NEAR(r.puck.x, 1.2, 0.005) << "and through the puck";
+  EXPECT_NEAR(r.puck.y, 0.9, 0.005);
+}
+
+TEST(BeaconContactsTest, AllBeaconsPushWhatTheyMeetAsTheThesisBeaconBot) {
+  const Drive r = DriveEast("all");
+  EXPECT_GT(r.with_movers, 0);
+  EXPECT_GT(r.nearest_robot, 0.09) << "the robot and beacon_0 never overlap";
+  // The robot in its way (its drive holding it) keeps beacon_0 far from the wall.
+  EXPECT_LT(r.beacon0.x, 2.0);
+}
+
+TEST(BeaconContactsTest, BadValuesAndAClashingContactBitAreRefusedByName) {
+  std::string error;
+  EXPECT_EQ(Sim::Open(Options("sometimes"), &error), nullptr);
+  EXPECT_NE(error.find("forager_beacon_contacts: expected 'all' or 'walls', found 'sometimes'"),
+            std::string::npos)
+      << error;
+  // A scene geom already using the bit that keeps the beacons to the walls.
+  std::ifstream in(kScene);
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string xml = text.str();
+  const std::string at = "name=\"fence_east\" class=\"fence\"";
+  ASSERT_NE(xml.find(at), std::string::npos);
+  xml.replace(xml.find(at), at.size(), at + " conaffinity=\"1073741825\"");
+  SimOptions o = Options("walls");
+  o.scene_xml = xml;
+  error.clear();
+  EXPECT_EQ(Sim::Open(o, &error), nullptr);
+  EXPECT_NE(error.find("geom 'fence_east' uses contact bit 30"), std::string::npos) << error;
+  // The same scene with the thesis' beacons is fine.
+  o.scene_set.clear();
+  error.clear();
+  EXPECT_NE(Sim::Open(o, &error), nullptr) << error;
+}
+
+}  // namespace
+}  // namespace forager
