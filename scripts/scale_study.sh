@@ -17,6 +17,8 @@
 # lists the differences; without it a set that mixes commits is refused by name).
 # AT_SOURCE replaces the N / 2 pucks at the source (at most 80 fit within the thesis' 0.75 m
 # source radius, so 192 robots need AT_SOURCE=80; the generator refuses more by name).
+# BEACON_CONTACTS=walls makes beacons that touch only the walls (`generate.py scene
+# --beacon-contacts walls`; sets N<N>..._beacon_walls, scenes scale_<N>..._walls.xml).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 OUT=${1:-results/scale}
@@ -26,6 +28,7 @@ JOBS=${4:-2}
 DENSITY=${5:-0.24}
 BEACONS=${6:-2}
 PERCEPTION=${7:-geometric}
+BEACON_CONTACTS=${BEACON_CONTACTS:-all}
 FORAGER=${FORAGER:-build/bin/forager}
 MAX_TIME=${MAX_TIME:-14400}
 report_opts=()
@@ -36,14 +39,17 @@ mkdir -p "$OUT/scenes"
 cp -r models/simbot models/params "$OUT/scenes/"
 
 for n in ${COUNTS//,/ }; do
-  scene="$OUT/scenes/scale_$n$([ "$BEACONS" = 2 ] || echo "_b$BEACONS").xml"
+  scene="$OUT/scenes/scale_$n$([ "$BEACONS" = 2 ] || echo "_b$BEACONS")"
+  scene="$scene$([ "$BEACON_CONTACTS" = all ] || echo "_$BEACON_CONTACTS").xml"
   set_dir="$OUT/N$n$([ "$BEACONS" = 2 ] || echo "_beacons$BEACONS")"
   set_dir="$set_dir$([ "$PERCEPTION" = geometric ] || echo "_$PERCEPTION")"
+  set_dir="$set_dir$([ "$BEACON_CONTACTS" = all ] || echo "_beacon_$BEACON_CONTACTS")"
   pucks=$(((10 * n + 5) / 6))
   at_source=${AT_SOURCE:-$(((n + 1) / 2))}
   [ "$at_source" -lt 3 ] && at_source=3
   python3 models/generate.py scene --robots "$n" --beacons "$BEACONS" --density "$DENSITY" \
-    --pucks "$pucks" --at-source "$at_source" --out "$scene" > /dev/null
+    --pucks "$pucks" --at-source "$at_source" --beacon-contacts "$BEACON_CONTACTS" \
+    --out "$scene" > /dev/null
   # The scene's includes and parameter file, next to it, so that the set is self-contained.
   sed -i -e "s|file=\"[^\"]*simbot/simbot_classes.xml\"|file=\"simbot/simbot_classes.xml\"|" \
     -e "s|data=\"[^\"]*params/simbot.json\"|data=\"params/simbot.json\"|" "$scene"
@@ -55,7 +61,9 @@ for n in ${COUNTS//,/ }; do
   done
 done
 
-# Every set in OUT so far (a later call with other COUNTS, BEACONS or PERCEPTION adds groups).
+# Every set in OUT so far (a later call with other COUNTS, BEACONS, PERCEPTION or
+# BEACON_CONTACTS adds groups).
 sets=$(find "$OUT" -mindepth 1 -maxdepth 1 -type d -name 'N*' | sort)
 # shellcheck disable=SC2086
-"$FORAGER" report $sets --group-by robots,beacons,perception "${report_opts[@]}" --out "$OUT/report"
+"$FORAGER" report $sets --group-by robots,beacons,perception,beacon_contacts "${report_opts[@]}" \
+  --out "$OUT/report"
