@@ -11,6 +11,7 @@ import csv
 import json
 import math
 import os
+import re
 import shutil
 import subprocess
 import sys
@@ -152,6 +153,18 @@ def main():
           '%s: run.json: beacon_contacts %s (%s)' % (name, contacts, settings.get('beacon_contacts')))
     poses = start_poses(os.path.join(out, 'trajectory.csv'))
     check(len(poses) == n_robots + n_beacons, '%s: trajectory: every robot and beacon' % name)
+    if n_beacons:
+      # scripts/beacon_trace.py on the run: a row every 10 s (0, 10, 20), each beacon's
+      # distances and its followers (the robots ranking its colour first) counted.
+      t = subprocess.run([sys.executable, os.path.join(ROOT, 'scripts', 'beacon_trace.py'), out,
+                          '--every', '10'], capture_output=True, text=True)
+      rows = [l for l in t.stdout.splitlines() if re.match(r'\| \d', l)]
+      firsts = [x['priorities'][0] for x in settings['robots'] if x['priorities']]
+      counts = ['of %d |' % firsts.count(b['colour']) for b in settings['beacons']]
+      check(t.returncode == 0 and len(rows) == 3 and
+            all(c in rows[0] for c in counts) and 'beacon_%d:' % (n_beacons - 1) in t.stdout,
+            '%s: beacon_trace.py tabulates the run (rc %d: %s%s)'
+            % (name, t.returncode, t.stderr.strip(), t.stdout[-300:]))
     pairs = overlapping(poses)
     check(not pairs, '%s: no two footprints overlap at the start %s' % (name, pairs[:3]))
     if '--start' in args:
