@@ -47,9 +47,10 @@ for n in ${COUNTS//,/ }; do
   pucks=$(((10 * n + 5) / 6))
   at_source=${AT_SOURCE:-$(((n + 1) / 2))}
   [ "$at_source" -lt 3 ] && at_source=3
+  contacts=()
+  [ "$BEACON_CONTACTS" = all ] || contacts=(--beacon-contacts "$BEACON_CONTACTS")
   python3 models/generate.py scene --robots "$n" --beacons "$BEACONS" --density "$DENSITY" \
-    --pucks "$pucks" --at-source "$at_source" --beacon-contacts "$BEACON_CONTACTS" \
-    --out "$scene" > /dev/null
+    --pucks "$pucks" --at-source "$at_source" "${contacts[@]}" --out "$scene" > /dev/null
   # The scene's includes and parameter file, next to it, so that the set is self-contained.
   sed -i -e "s|file=\"[^\"]*simbot/simbot_classes.xml\"|file=\"simbot/simbot_classes.xml\"|" \
     -e "s|data=\"[^\"]*params/simbot.json\"|data=\"params/simbot.json\"|" "$scene"
