@@ -465,10 +465,10 @@ std::string GnuplotScript(const MetricInfo& m, const std::map<std::string, Group
   if (have_outliers) {
     plot += ", \\\n     $outliers using 1:2 with points pt 6 ps 1.3 lc rgb \"#cc3311\"";
   }
-  s << "set terminal pngcairo size 800,600 enhanced font \",12\"\n"
+  s << "set terminal pngcairo size 800,600 noenhanced font \",12\"\n"
     << "set output \"" << m.key << ".png\"\n"
     << plot << "\n"
-    << "set terminal svg size 800,600 dynamic enhanced font \"Arial,12\"\n"
+    << "set terminal svg size 800,600 dynamic noenhanced font \"Arial,12\"\n"
     << "set output \"" << m.key << ".svg\"\n"
     << "replot\n"
     << "unset output\n";
@@ -1261,10 +1261,10 @@ std::string LinePlotScript(const MetricInfo& m, const std::vector<std::string>& 
     ++k;
   }
   if (drawn == 0) plot << "plot NaN notitle";
-  s << "set terminal pngcairo size 800,600 enhanced font \",12\"\n"
+  s << "set terminal pngcairo size 800,600 noenhanced font \",12\"\n"
     << "set output \"" << m.key << ".png\"\n"
     << plot.str() << "\n"
-    << "set terminal svg size 800,600 dynamic enhanced font \"Arial,12\"\n"
+    << "set terminal svg size 800,600 dynamic noenhanced font \"Arial,12\"\n"
     << "set output \"" << m.key << ".svg\"\n"
     << "replot\n"
     << "unset output\n";

@@ -496,6 +496,16 @@ TEST(ReportGroupByTest, BeaconContactsSplitsRunsAndRunsBeforeTheKeyHadAll) {
   EXPECT_EQ(w["total_time_min"]["hsi_n"], "1");
   EXPECT_DOUBLE_EQ(D(w["total_time_min"]["hsi_mean"]), 30);
   EXPECT_EQ(w["total_time_min"]["si_n"], "0");
+  // Names with underscores are drawn as written: gnuplot's enhanced text would make
+  // "beacon_contacts" a subscript.
+  const std::string gp = ReadFile(root + "/rep/plots/total_time_min.gp");
+  EXPECT_NE(gp.find("set xlabel \"beacon_contacts\""), std::string::npos) << gp;
+  EXPECT_NE(gp.find("pngcairo size 800,600 noenhanced"), std::string::npos) << gp;
+  EXPECT_EQ(gp.find(" enhanced"), std::string::npos) << gp;
+  const std::string box =
+      ReadFile(root + "/rep/beacon_contacts=walls/plots/total_time_min.gp");
+  EXPECT_NE(box.find("noenhanced"), std::string::npos) << box;
+  EXPECT_EQ(box.find(" enhanced"), std::string::npos) << box;
 }
 
 TEST(ReportGroupByTest, UnknownKeysAndMixedGroupsAreRefusedByName) {
