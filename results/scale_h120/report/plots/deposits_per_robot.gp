@@ -1,20 +1,25 @@
-# forager report --group-by robots,beacons,perception: Deposits per robot (deposits_per_robot) against robots.
+# forager report --group-by robots,beacons,perception,beacon_contacts: Deposits per robot (deposits_per_robot) against robots.
 # Each line: one approach and combination of the other keys; points: the mean over the group's complete runs, error bars: the sample sd (none for
 # n = 1). Lines are shifted a little along x so that their error bars stay apart.
 # Data: x mean sd n. Rerun with: gnuplot deposits_per_robot.gp
 $s0 << EOD
 48 0.154166666667 0.0891218734842 5
-96 0.0277777777778 0.0120281306081 3
+96 0.0291666666667 0.00871520860973 5
 EOD
 $s1 << EOD
 48 0.575 0.060020251212 5
-96 0.107638888889 0.0216840208278 3
+96 0.11875 0.0309008270296 5
 EOD
 $s2 << EOD
-48 0.279166666667 0.0828108621431 5
+48 0.125 0.0625 3
 EOD
-$s3 << EOD
+$s4 << EOD
+48 0.279166666667 0.0828108621431 5
+96 0.015625 0.00736569563736 2
+EOD
+$s5 << EOD
 48 0.491666666667 0.0915245109854 5
+96 0.15625 0.0589255650989 2
 EOD
 set title "Deposits per robot against robots (mean and sd over runs)"
 set xlabel "robots"
@@ -26,13 +31,14 @@ set xtics ("48" 48, "96" 96, "192" 192)
 set logscale x 2
 set xrange [38.4:240]
 set offsets 0, 0, graph 0.05, graph 0.05
-set terminal pngcairo size 800,600 enhanced font ",12"
+set terminal pngcairo size 800,600 noenhanced font ",12"
 set output "deposits_per_robot.png"
-plot $s0 using ($1*0.95663036715):2:3 with yerrorlines lw 1.5 lc rgb "#4477aa" dt 1 pt 7 title "With HSI, beacons=2, perception=geometric", \
-     $s1 using ($1*0.985329278164):2:3 with yerrorlines lw 1.5 lc rgb "#4477aa" dt 2 pt 5 title "Without HSI, beacons=2, perception=geometric", \
-     $s2 using ($1*1.01488915651):2:3 with yerrorlines lw 1.5 lc rgb "#ee6677" dt 1 pt 7 title "With HSI, beacons=4, perception=geometric", \
-     $s3 using ($1*1.0453358312):2:3 with yerrorlines lw 1.5 lc rgb "#ee6677" dt 2 pt 5 title "Without HSI, beacons=4, perception=geometric"
-set terminal svg size 800,600 dynamic enhanced font "Arial,12"
+plot $s0 using ($1*0.942595909134):2:3 with yerrorlines lw 1.5 lc rgb "#4477aa" dt 1 pt 7 title "With HSI, beacons=2, perception=geometric, beacon_contacts=all", \
+     $s1 using ($1*0.970873786408):2:3 with yerrorlines lw 1.5 lc rgb "#4477aa" dt 2 pt 5 title "Without HSI, beacons=2, perception=geometric, beacon_contacts=all", \
+     $s2 using ($1*1):2:3 with yerrorlines lw 1.5 lc rgb "#ee6677" dt 1 pt 7 title "With HSI, beacons=2, perception=geometric, beacon_contacts=walls", \
+     $s4 using ($1*1.03):2:3 with yerrorlines lw 1.5 lc rgb "#228833" dt 1 pt 7 title "With HSI, beacons=4, perception=geometric, beacon_contacts=all", \
+     $s5 using ($1*1.0609):2:3 with yerrorlines lw 1.5 lc rgb "#228833" dt 2 pt 5 title "Without HSI, beacons=4, perception=geometric, beacon_contacts=all"
+set terminal svg size 800,600 dynamic noenhanced font "Arial,12"
 set output "deposits_per_robot.svg"
 replot
 unset output
