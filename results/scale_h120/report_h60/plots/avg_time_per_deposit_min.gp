@@ -15,11 +15,11 @@ $s2 << EOD
 EOD
 $s4 << EOD
 48 41.663697619 3.47017586508 5
-96 40.33 0 1
+96 48.9233333333 12.152808546 2
 EOD
 $s5 << EOD
 48 44.8499583333 3.12843259282 5
-96 58.0633333333 0 1
+96 50.7866666667 10.2907606889 2
 EOD
 set title "Average time per deposit against robots (mean and sd over runs)"
 set xlabel "robots"

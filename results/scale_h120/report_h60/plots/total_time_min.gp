@@ -17,11 +17,11 @@ $s2 << EOD
 EOD
 $s4 << EOD
 48 60 0 5
-96 60 0 2
+96 60 0 3
 EOD
 $s5 << EOD
 48 60 0 5
-96 60 0 2
+96 60 0 3
 EOD
 set title "Total time against robots (mean and sd over runs)"
 set xlabel "robots"

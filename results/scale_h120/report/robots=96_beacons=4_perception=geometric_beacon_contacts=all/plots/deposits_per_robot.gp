@@ -4,13 +4,13 @@
 # Rerun with: gnuplot deposits_per_robot.gp
 $box << EOD
 # x whisker_low q1 median q3 whisker_high
-1 0.0104166666667 0.0130208333333 0.015625 0.0182291666667 0.0208333333333
-2 0.114583333333 0.135416666667 0.15625 0.177083333333 0.197916666667
+1 0.0104166666667 0.015625 0.0208333333333 0.0208333333333 0.0208333333333
+2 0.114583333333 0.125 0.135416666667 0.166666666667 0.197916666667
 EOD
 set title "Deposits per robot"
 set ylabel "pucks per robot"
 set xrange [0.4:2.6]
-set xtics ("With HSI (n=2)" 1, "Without HSI (n=2)" 2)
+set xtics ("With HSI (n=3)" 1, "Without HSI (n=3)" 2)
 set offsets 0, 0, graph 0.05, graph 0.05
 set grid ytics
 set key off

@@ -4,13 +4,13 @@
 # Rerun with: gnuplot avg_time_per_deposit_min.gp
 $box << EOD
 # x whisker_low q1 median q3 whisker_high
-1 40.33 40.33 40.33 40.33 40.33
-2 58.0633333333 58.0633333333 58.0633333333 58.0633333333 58.0633333333
+1 40.33 44.6266666667 48.9233333333 53.22 57.5166666667
+2 43.51 47.1483333333 50.7866666667 54.425 58.0633333333
 EOD
 set title "Average time per deposit"
 set ylabel "minutes"
 set xrange [0.4:2.6]
-set xtics ("With HSI (n=1)" 1, "Without HSI (n=1)" 2)
+set xtics ("With HSI (n=2)" 1, "Without HSI (n=2)" 2)
 set offsets 0, 0, graph 0.05, graph 0.05
 set grid ytics
 set key off

@@ -4,13 +4,13 @@
 # Rerun with: gnuplot wandering_time_min.gp
 $box << EOD
 # x whisker_low q1 median q3 whisker_high
-1 6.00364583333 6.1623046875 6.32096354167 6.47962239583 6.63828125
-2 59.9537847222 59.9546310764 59.9554774306 59.9563237847 59.9571701389
+1 6.00364583333 6.32096354167 6.63828125 6.86770833333 7.09713541667
+2 59.9326736111 59.9432291667 59.9537847222 59.9554774306 59.9571701389
 EOD
 set title "Wandering time"
 set ylabel "minutes"
 set xrange [0.4:2.6]
-set xtics ("With HSI (n=2)" 1, "Without HSI (n=2)" 2)
+set xtics ("With HSI (n=3)" 1, "Without HSI (n=3)" 2)
 set offsets 0, 0, graph 0.05, graph 0.05
 set grid ytics
 set key off
