@@ -187,19 +187,34 @@ class ScriptedOperator : public BeaconOperator {
   }
 
   // The follower to fetch or wait for: one lost beyond sight first; while leading, one lagging
-  // beyond keep_within. -1: none.
+  // beyond keep_within (with lag_share > 0, the farthest once that share of the kept followers
+  // lies beyond keep_within). -1: none.
   int ToHerd(const WorldView& view, size_t b) const {
     const BeaconState& s = beacons_[b];
     if (s.phase == Phase::kHold) return -1;
     const Pose2& me = view.beacons[b];
-    for (int pass = 0; pass < 2; ++pass) {
-      if (pass == 1 && !Leading(s.phase)) break;
-      const double beyond = pass == 0 ? p_.sight : p_.keep_within;
-      for (int r : s.followers) {
-        if (Keeps(view, s, r) && Dist(view.robots[r], me) > beyond) return r;
-      }
+    for (int r : s.followers) {
+      if (Keeps(view, s, r) && Dist(view.robots[r], me) > p_.sight) return r;
     }
-    return -1;
+    if (!Leading(s.phase)) return -1;
+    if (p_.lag_share <= 0) {
+      for (int r : s.followers) {
+        if (Keeps(view, s, r) && Dist(view.robots[r], me) > p_.keep_within) return r;
+      }
+      return -1;
+    }
+    int kept = 0, beyond = 0, farthest = -1;
+    double farthest_d = p_.keep_within;
+    for (int r : s.followers) {
+      if (!Keeps(view, s, r)) continue;
+      ++kept;
+      const double d = Dist(view.robots[r], me);
+      if (d <= p_.keep_within) continue;
+      ++beyond;
+      if (d > farthest_d) farthest_d = d, farthest = r;
+    }
+    const double needed = std::max(1.0, std::ceil(p_.lag_share * kept - 1e-9));
+    return beyond >= needed ? farthest : -1;
   }
 
   // Waiting at the source or the nest but pushed or herded off its post (the leg's last
@@ -449,6 +464,7 @@ bool ParseScriptedOperatorParams(const std::string& text, const std::string& nam
       {"heading_tolerance", &p.heading_tolerance, true},
       {"sight", &p.sight, true},
       {"keep_within", &p.keep_within, true},
+      {"lag_share", &p.lag_share, false},
       {"herd_until", &p.herd_until, true},
       {"wait_offset", &p.wait_offset, false},
       {"lag_wait_max", &p.lag_wait_max, false},
@@ -459,7 +475,10 @@ bool ParseScriptedOperatorParams(const std::string& text, const std::string& nam
       {"nest_wait_max", &p.nest_wait_max, false},
       {"end_game_stand_off", &p.end_game_stand_off, false},
   };
-  for (const Field& f : fields) r.Number(f.key, f.value, 0, kInf, /*min_open=*/f.positive);
+  for (const Field& f : fields) {
+    const double max = std::string(f.key) == "lag_share" ? 1 : kInf;
+    r.Number(f.key, f.value, 0, max, /*min_open=*/f.positive);
+  }
   r.Bool("herd_lagging", &p.herd_lagging);
   r.Bool("herd_empty_to_nest", &p.herd_empty_to_nest);
   r.Bool("return_to_post", &p.return_to_post);

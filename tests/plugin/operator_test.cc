@@ -177,6 +177,48 @@ TEST(ScriptedOperatorTest, PatientWaitsForALaggingFollowerAndHerdsALostOne) {
   EXPECT_EQ(LastMove(keys, 0, BeaconMove::kStop), BeaconMove::kLeft);
 }
 
+TEST(ScriptedOperatorTest, WithALagShareTheSubswarmLagsOnlyOnceThatShareOfItLags) {
+  // Beacon 0 leads four followers of its own (robots 0, 1, 4 and 5) and waits for laggers;
+  // `share` lags once half of them are beyond keep_within, `each` once any one is.
+  auto params = [](double lag_share, bool herd) {
+    ScriptedOperatorParams p;
+    p.herd_lagging = herd;
+    p.lag_wait_max = 1e9;
+    p.lag_share = lag_share;
+    return p;
+  };
+  auto share = MakeScriptedOperator(params(0.5, false));
+  auto each = MakeScriptedOperator(params(0, false));
+  auto herd = MakeScriptedOperator(params(0.5, true));
+  WorldView v = ScriptedView();
+  v.robots.push_back({-1.6, 0.4, 0});
+  v.robots.push_back({-1.6, 0.2, 0});
+  v.robot_priorities.push_back({"green", "cyan"});
+  v.robot_priorities.push_back({"green", "cyan"});
+  v.robot_has_puck.assign(6, false);
+  v.beacons[0].heading = std::atan2(0.4, -0.15);
+  auto move = [&](BeaconOperator* op, BeaconMove before) {
+    std::vector<BeaconKey> keys;
+    op->Update(v, &keys);
+    return LastMove(keys, 0, before);
+  };
+  for (auto* op : {share.get(), each.get(), herd.get()}) {
+    ASSERT_EQ(move(op, BeaconMove::kStop), BeaconMove::kForwards);
+  }
+  // One of four 1.2 m behind: `each` stops for it, `share` and `herd` lead on.
+  v.robots[1] = {-2.7, 0.3, 0};
+  v.time = 0.1;
+  EXPECT_EQ(move(each.get(), BeaconMove::kForwards), BeaconMove::kStop);
+  EXPECT_EQ(move(share.get(), BeaconMove::kForwards), BeaconMove::kForwards);
+  EXPECT_EQ(move(herd.get(), BeaconMove::kForwards), BeaconMove::kForwards);
+  // A second one, robot 0, 1.05 m away to its right (listed before robot 1): half lags.
+  // `share` stands; `herd` turns back to the farthest, robot 1, to its left.
+  v.robots[0] = {-0.45, 0.3, 0};
+  v.time = 0.2;
+  EXPECT_EQ(move(share.get(), BeaconMove::kForwards), BeaconMove::kStop);
+  EXPECT_EQ(move(herd.get(), BeaconMove::kForwards), BeaconMove::kLeft);
+}
+
 // A toy arena for the operator alone: beacons move with their latched key commands at
 // 0.15 m/s (turning at 1 rad/s). Robots drive at 0.15 m/s: one without a puck that is within
 // 1 m of a supply puck (the thesis' 100 cm sighting of the source) drives to the nearest and
@@ -462,6 +504,7 @@ TEST(ScriptedOperatorParamsTest, TheShippedFileHoldsTheDefaults) {
   ScriptedOperatorParams p;
   p.lane_offset = p.source_stand_off = p.nest_stand_off = p.wait_offset = -1;
   p.lag_wait_max = p.herd_max = p.source_reach = p.end_game_stand_off = -1;
+  p.lag_share = 0.5;
   p.herd_lagging = !p.herd_lagging;  // the file must set every one of them
   p.herd_empty_to_nest = !p.herd_empty_to_nest;
   p.return_to_post = !p.return_to_post;
@@ -478,6 +521,7 @@ TEST(ScriptedOperatorParamsTest, TheShippedFileHoldsTheDefaults) {
   EXPECT_EQ(p.heading_tolerance, d.heading_tolerance);
   EXPECT_EQ(p.sight, d.sight);
   EXPECT_EQ(p.keep_within, d.keep_within);
+  EXPECT_EQ(p.lag_share, d.lag_share);
   EXPECT_EQ(p.herd_until, d.herd_until);
   EXPECT_EQ(p.wait_offset, d.wait_offset);
   EXPECT_EQ(p.source_wait_some, d.source_wait_some);
