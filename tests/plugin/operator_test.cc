@@ -133,15 +133,17 @@ TEST(ScriptedOperatorTest, FirstBeaconLeadsOutAlongItsLaneSecondHolds) {
   EXPECT_TRUE(keys.empty());
 }
 
-ScriptedOperatorParams Patient() {
+ScriptedOperatorParams Shipped(const std::string& name) {
   ScriptedOperatorParams p;
   std::string error;
-  const std::string path = std::string(FORAGER_SOURCE_DIR) + "/models/operator/patient.json";
+  const std::string path = std::string(FORAGER_SOURCE_DIR) + "/models/operator/" + name;
   std::string text;
   EXPECT_TRUE(ReadTextFile(path, &text, &error)) << error;
   EXPECT_TRUE(ParseScriptedOperatorParams(text, path, &p, &error)) << error;
   return p;
 }
+
+ScriptedOperatorParams Patient() { return Shipped("patient.json"); }
 
 TEST(ScriptedOperatorTest, HerdsALaggingFollowerAndALostOne) {
   auto op = MakeScriptedOperator(ScriptedOperatorParams());
@@ -243,6 +245,7 @@ struct ToyArena {
                                 // thesis scenes' holders round a post beyond their depositing
                                 // distance of the nest)
   bool source_runs_out = false;  // true: the source is gone once its last puck is taken
+  double robot_speed = 0.15;     // m/s of every robot (the beacons drive at 0.15)
   // The least distance between two beacons standing still (above 0.15 m two 10 cm chassis never
   // touch; both on one post: 0).
   double closest_waiting = INFINITY;
@@ -331,8 +334,8 @@ struct ToyArena {
     auto drive_to = [&](double x, double y, double stop) {
       const double d = std::hypot(x - me.x, y - me.y);
       if (d <= stop) return;
-      me.x += 0.15 * dt * (x - me.x) / d;
-      me.y += 0.15 * dt * (y - me.y) / d;
+      me.x += robot_speed * dt * (x - me.x) / d;
+      me.y += robot_speed * dt * (y - me.y) / d;
     };
     if (v.robot_has_puck[r] && !holders_deposit) {
       const Pose2& b = v.beacons[BeaconOf(r)];
@@ -446,6 +449,39 @@ TEST(ScriptedOperatorTest, AFollowerThatNeverComesStallsOnlyThePatientOperator) 
   patient.Run(op2.get(), 1200);
   EXPECT_EQ(patient.deposits, 0) << "beacon 0 waits for it forever, beacon 1 holds";
   EXPECT_LT(patient.b0_at_source, 0);
+}
+
+TEST(ScriptedOperatorTest, TheCrowdOperatorLeavesTheLostBehindAndDrivesEveryBeacon) {
+  // The same frozen follower, over 3000 s: the default operator fetches it (beacon 0 comes
+  // within herd_until of it) and goes on without it after 30 s a leg; models/operator/
+  // crowd.json never turns back for it, but stands for it (half of beacon 0's two followers
+  // lag) until its 900 s of waiting in the first leg are spent, then goes on. It drives both
+  // beacons at once.
+  auto run = [](const ScriptedOperatorParams& p, double* closest) {
+    ToyArena arena(100);
+    arena.frozen = {1};
+    arena.v.robots[1] = {-2.6, -0.5, 0};
+    auto op = MakeScriptedOperator(p);
+    *closest = INFINITY;
+    for (int tick = 0; tick < 30000; ++tick) {
+      arena.Run(op.get(), 0.1);
+      const Pose2 &b = arena.v.beacons[0], &r = arena.v.robots[1];
+      *closest = std::min(*closest, std::hypot(b.x - r.x, b.y - r.y));
+    }
+    return arena;
+  };
+  double scripted_closest = 0, crowd_closest = 0;
+  ToyArena scripted = run(ScriptedOperatorParams(), &scripted_closest);
+  ToyArena crowd = run(Shipped("crowd.json"), &crowd_closest);
+  EXPECT_LT(scripted_closest, ScriptedOperatorParams().herd_until + 0.05);
+  EXPECT_GT(crowd_closest, 0.9) << "the nearest its return lane passes the frozen follower";
+  EXPECT_GE(scripted.deposits, 8);
+  EXPECT_GE(crowd.deposits, 8);
+  EXPECT_LT(scripted.b0_at_source, 100);
+  EXPECT_GT(crowd.b0_at_source, 900) << "stood for the lagging half first";
+  EXPECT_EQ(scripted.both_moving_ticks, 0);
+  EXPECT_GT(crowd.both_moving_ticks, 0);
+  EXPECT_EQ(crowd.both_at_source_ticks, 0) << "one subswarm at the source at a time";
 }
 
 TEST(ScriptedOperatorTest, LeavesTheSourceOnceTheFollowersThatCanGetAPuckHaveOne) {
