@@ -19,6 +19,8 @@
 # source radius, so 192 robots need AT_SOURCE=80; the generator refuses more by name).
 # BEACON_CONTACTS=walls makes beacons that touch only the walls (`generate.py scene
 # --beacon-contacts walls`; sets N<N>..._beacon_walls, scenes scale_<N>..._walls.xml).
+# OPERATOR=FILE runs both approaches with `--operator scripted:FILE` (e.g.
+# models/operator/crowd.json; sets N<N>..._op_<file stem>, on the same scenes and seeds).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 OUT=${1:-results/scale}
@@ -29,6 +31,9 @@ DENSITY=${5:-0.24}
 BEACONS=${6:-2}
 PERCEPTION=${7:-geometric}
 BEACON_CONTACTS=${BEACON_CONTACTS:-all}
+OPERATOR=${OPERATOR:-}
+operator_opts=()
+[ -n "$OPERATOR" ] && operator_opts=(--operator "scripted:$OPERATOR")
 FORAGER=${FORAGER:-build/bin/forager}
 MAX_TIME=${MAX_TIME:-14400}
 report_opts=()
@@ -44,6 +49,7 @@ for n in ${COUNTS//,/ }; do
   set_dir="$OUT/N$n$([ "$BEACONS" = 2 ] || echo "_beacons$BEACONS")"
   set_dir="$set_dir$([ "$PERCEPTION" = geometric ] || echo "_$PERCEPTION")"
   set_dir="$set_dir$([ "$BEACON_CONTACTS" = all ] || echo "_beacon_$BEACON_CONTACTS")"
+  [ -n "$OPERATOR" ] && set_dir="${set_dir}_op_$(basename "$OPERATOR" .json)"
   pucks=$(((10 * n + 5) / 6))
   at_source=${AT_SOURCE:-$(((n + 1) / 2))}
   [ "$at_source" -lt 3 ] && at_source=3
@@ -57,14 +63,15 @@ for n in ${COUNTS//,/ }; do
   for approach in hsi si; do
     echo "== $n robots, $BEACONS beacons, $PERCEPTION perception, $approach"
     "$FORAGER" batch --scene "$scene" --runs "$RUNS" --jobs "$JOBS" --seed 1 --approach "$approach" \
-      --perception "$PERCEPTION" --max-time "$MAX_TIME" --timeout 7200 --out "$set_dir/$approach" ||
+      --perception "$PERCEPTION" --max-time "$MAX_TIME" --timeout 7200 "${operator_opts[@]}" \
+      --out "$set_dir/$approach" ||
       [ $? -le 3 ]
   done
 done
 
-# Every set in OUT so far (a later call with other COUNTS, BEACONS, PERCEPTION or
-# BEACON_CONTACTS adds groups).
+# Every set in OUT so far (a later call with other COUNTS, BEACONS, PERCEPTION,
+# BEACON_CONTACTS or OPERATOR adds groups).
 sets=$(find "$OUT" -mindepth 1 -maxdepth 1 -type d -name 'N*' | sort)
 # shellcheck disable=SC2086
-"$FORAGER" report $sets --group-by robots,beacons,perception,beacon_contacts "${report_opts[@]}" \
+"$FORAGER" report $sets --group-by robots,beacons,perception,beacon_contacts,operator "${report_opts[@]}" \
   --out "$OUT/report"

@@ -107,7 +107,8 @@ struct RunRecord {
   std::string config_key;  // config, joined: equal keys, equal configurations
   // What --group-by can split on besides config: "robots" and "beacons" (how many the run's
   // settings list), "perception" (rendered when run.json predates the key), "beacon_contacts"
-  // (all when it predates that key), "scene" (file name).
+  // (all when it predates that key), "scene" (file name), "operator" (run.json's operator with
+  // a file named by its stem: "scripted:crowd" for scripted:models/operator/crowd.json).
   std::map<std::string, std::string> facets;
 };
 
@@ -260,6 +261,13 @@ RunRecord ReadRunFields(const fs::path& run_json, RunRecord r, const MetricsOpti
   r.approach = run->value("approach", "");
   r.facets["scene"] = r.scene_name;
   r.facets["perception"] = run->value("perception", "rendered");
+  if (std::string op = run->value("operator", ""); !op.empty()) {
+    // The file's contents are in the configuration (its SHA-256); its name labels the group.
+    if (const size_t colon = op.find(':'); colon != std::string::npos) {
+      op = op.substr(0, colon + 1) + fs::path(op.substr(colon + 1)).stem().string();
+    }
+    r.facets["operator"] = op;
+  }
   if (const auto st = run->find("settings"); st != run->end() && st->is_object()) {
     for (const char* list : {"robots", "beacons"}) {
       auto it = st->find(list);

@@ -508,6 +508,47 @@ TEST(ReportGroupByTest, BeaconContactsSplitsRunsAndRunsBeforeTheKeyHadAll) {
   EXPECT_EQ(box.find(" enhanced"), std::string::npos) << box;
 }
 
+TEST(ReportGroupByTest, OperatorSplitsRunsByTheParameterFilesName) {
+  // The configuration keeps only "scripted" of "scripted:FILE" (and the file's SHA-256), so
+  // the facet is what tells the operators' runs apart by name.
+  const std::string root = MakeTempDir("report_group_operator");
+  const json swarm = Swarm(2, 2, "geometric", "abc");
+  auto with = [&](const std::string& op, const std::string& sha) {
+    json j = swarm;
+    j["operator"] = op;
+    if (!sha.empty()) {
+      j["provenance"]["files"] = json::array({{{"role", "operator"}, {"path", "x"}, {"sha256", sha}}});
+    }
+    return j;
+  };
+  Values h10{10, 5, 2, 1, 9}, h20{20, 5, 4, 2, 18}, h30{30, 5, 6, 3, 27};
+  MakeRun(root + "/default/hsi/run_0", "hsi", 1, "complete", &h10, true, with("scripted", ""));
+  MakeRun(root + "/crowd/hsi/run_0", "hsi", 1, "complete", &h20, true,
+          with("scripted:models/operator/crowd.json", "aa"));
+  MakeRun(root + "/crowd/hsi/run_1", "hsi", 2, "complete", &h30, true,
+          with("scripted:/elsewhere/crowd.json", "aa"));
+  ProcessResult r = Forager({"report", root + "/default", root + "/crowd", "--group-by",
+                             "operator", "--out", root + "/rep"},
+                            {"FORAGER_GNUPLOT=/nonexistent/gnuplot"});
+  ASSERT_EQ(r.exit_code, 0) << Describe(r);
+  EXPECT_NE(r.out.find("3 runs found in 2 groups by operator"), std::string::npos) << r.out;
+  auto d = ReadSummary(root + "/rep/operator=scripted/summary.csv");
+  EXPECT_EQ(d["total_time_min"]["hsi_n"], "1");
+  auto c = ReadSummary(root + "/rep/operator=scripted_crowd/summary.csv");
+  EXPECT_EQ(c["total_time_min"]["hsi_n"], "2");
+  EXPECT_DOUBLE_EQ(D(c["total_time_min"]["hsi_mean"]), 25);
+  // Two files of one name but different contents in one group are a mix, refused by name.
+  MakeRun(root + "/crowd/hsi/run_2", "hsi", 3, "complete", &h30, true,
+          with("scripted:crowd.json", "bb"));
+  r = Forager({"report", root + "/default", root + "/crowd", "--group-by", "operator", "--out",
+               root + "/rep2"});
+  EXPECT_EQ(r.exit_code, 2) << Describe(r);
+  EXPECT_NE(r.err.find("in the group operator=scripted:crowd, the hsi runs differ in "
+                       "provenance.sha256.operator"),
+            std::string::npos)
+      << r.err;
+}
+
 TEST(ReportGroupByTest, UnknownKeysAndMixedGroupsAreRefusedByName) {
   const std::string root = MakeTempDir("report_group_bad");
   Values v{10, 5, 2, 1, 9};
