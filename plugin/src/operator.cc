@@ -449,12 +449,13 @@ bool ParseScriptedOperatorParams(const std::string& text, const std::string& nam
   JsonReader r(doc, name, "", error);
   if (!r.IsObject()) return false;
   ScriptedOperatorParams p = *out;
-  // Every field, its place, and whether it must be > 0 (all must be >= 0).
+  // Every field, its place, whether it must be > 0 (all must be >= 0) and its largest value.
   constexpr double kInf = INFINITY;
   struct Field {
     const char* key;
     double* value;
     bool positive;
+    double max = kInf;
   };
   const Field fields[] = {
       {"lane_offset", &p.lane_offset, false},
@@ -464,7 +465,7 @@ bool ParseScriptedOperatorParams(const std::string& text, const std::string& nam
       {"heading_tolerance", &p.heading_tolerance, true},
       {"sight", &p.sight, true},
       {"keep_within", &p.keep_within, true},
-      {"lag_share", &p.lag_share, false},
+      {"lag_share", &p.lag_share, false, 1},
       {"herd_until", &p.herd_until, true},
       {"wait_offset", &p.wait_offset, false},
       {"lag_wait_max", &p.lag_wait_max, false},
@@ -475,10 +476,7 @@ bool ParseScriptedOperatorParams(const std::string& text, const std::string& nam
       {"nest_wait_max", &p.nest_wait_max, false},
       {"end_game_stand_off", &p.end_game_stand_off, false},
   };
-  for (const Field& f : fields) {
-    const double max = std::string(f.key) == "lag_share" ? 1 : kInf;
-    r.Number(f.key, f.value, 0, max, /*min_open=*/f.positive);
-  }
+  for (const Field& f : fields) r.Number(f.key, f.value, 0, f.max, /*min_open=*/f.positive);
   r.Bool("herd_lagging", &p.herd_lagging);
   r.Bool("herd_empty_to_nest", &p.herd_empty_to_nest);
   r.Bool("return_to_post", &p.return_to_post);

@@ -587,6 +587,9 @@ TEST(ScriptedOperatorParamsTest, AMissingKeyKeepsItsDefaultABadOneIsNamed) {
   EXPECT_NE(error.find("nest_stand_off"), std::string::npos) << error;  // lists the known keys
   EXPECT_FALSE(ParseScriptedOperatorParams(R"({"sight": 0})", "op.json", &p, &error));
   EXPECT_NE(error.find("op.json: sight: expected a number > 0, got 0"), std::string::npos) << error;
+  EXPECT_FALSE(ParseScriptedOperatorParams(R"({"lag_share": 1.5})", "op.json", &p, &error));
+  EXPECT_NE(error.find("op.json: lag_share: expected a number"), std::string::npos) << error;
+  EXPECT_NE(error.find("1.5"), std::string::npos) << error;
   EXPECT_FALSE(ParseScriptedOperatorParams(R"({"lane_offset": "far"})", "op.json", &p, &error));
   EXPECT_NE(error.find("op.json: lane_offset: expected a number"), std::string::npos) << error;
   EXPECT_FALSE(ParseScriptedOperatorParams("[1, 2]", "op.json", &p, &error));
