@@ -180,6 +180,31 @@ def main():
       check(all(math.hypot(x - nest_x, y) > 0.35 for x, y in zip(xs, ys)),
             '%s: no robot starts in the nest zone' % name)
 
+  # scripts/follower_time.py on a hand-made run: robot a (green first) spends 0-10 s with
+  # green, 10-30 s with cyan (wandering round it), 30-40 s alone; robot b (cyan first) 0-40 s
+  # alone but for 20-30 s following cyan. Robot-time 80 s: own 20, other 20, alone 40.
+  hand = os.path.join(tmp, 'hand')
+  os.makedirs(hand)
+  with open(os.path.join(hand, 'run.json'), 'w') as f:
+    json.dump({'settings': {'robots': [{'name': 'a', 'priorities': ['green', 'cyan']},
+                                       {'name': 'b', 'priorities': ['cyan', 'green']}]}}, f)
+  with open(os.path.join(hand, 'events.csv'), 'w') as f:
+    f.write('time_s,robot,event,detail\n0,a,experiment_start,\n0,a,follow_beacon,green\n'
+            '0,b,experiment_start,\n0,b,approach_source,\n10,a,wander_without_puck,cyan\n'
+            '20,b,follow_beacon,cyan\n25,b,puck_deposited,puck_01\n30,a,approach_nest,\n'
+            '30,b,wander_with_puck,\n40,a,experiment_end,\n40,b,experiment_end,\n')
+  ft = os.path.join(ROOT, 'scripts', 'follower_time.py')
+  t = subprocess.run([sys.executable, ft, hand], capture_output=True, text=True)
+  check(t.returncode == 0 and '| 2 | 0.250 | 0.250 | 0.500 |' in t.stdout,
+        'follower_time.py: shares of robot-time (rc %d: %s%s)' % (t.returncode, t.stderr, t.stdout))
+  t = subprocess.run([sys.executable, ft, hand, '--until', '20'], capture_output=True, text=True)
+  check(t.returncode == 0 and '| 2 | 0.250 | 0.250 | 0.500 |' in t.stdout,
+        'follower_time.py --until 20: a 10 s own and 10 s other, b 20 s alone (%s)' % t.stdout)
+  t = subprocess.run([sys.executable, ft, os.path.join(tmp, 'nowhere')], capture_output=True,
+                     text=True)
+  check(t.returncode != 0 and 'no such file' in t.stderr,
+        'follower_time.py: a folder without a run is named (%s)' % t.stderr.strip())
+
   # Refusals: exit 2 and the option with its value named.
   scene = os.path.join(tmp, 'refused.xml')
   bad_colour = os.path.join(tmp, 'bad_colour.json')
