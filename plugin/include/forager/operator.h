@@ -39,7 +39,8 @@ inline constexpr const char* kTimelineHeader = "time_s,key,action";
 // a practised operator (thesis 5.2.2, 5.3.1.2 and 6.5): one beacon driven at a time, lagging
 // followers herded, every wait bounded. models/operator/patient.json is the other end: both
 // beacons driven at once, waiting for every lagging follower and for every follower to hold
-// a puck.
+// a puck. models/operator/crowd.json is for subswarms too large to keep within reach: paced by
+// half the crowd (lag_share), no one fetched, every beacon driven at once.
 struct ScriptedOperatorParams {
   double lane_offset = 0.7;      // the two paths run this far either side of the nest-source line
   double source_stand_off = 0.6; // waits this far short of the source marker (its robots then

@@ -1,0 +1,35 @@
+# forager report --group-by robots,beacons,perception,beacon_contacts,operator: Deposits per robot (deposits_per_robot) against robots.
+# Each line: one approach and combination of the other keys; points: the mean over the group's complete runs, error bars: the sample sd (none for
+# n = 1). Lines are shifted a little along x so that their error bars stay apart.
+# Data: x mean sd n. Rerun with: gnuplot deposits_per_robot.gp
+$s0 << EOD
+6 1.66666666667 0 5
+EOD
+$s1 << EOD
+6 1.66666666667 0 5
+EOD
+$s2 << EOD
+6 1.66666666667 0 5
+EOD
+$s3 << EOD
+6 1.66666666667 0 3
+EOD
+set title "Deposits per robot against robots (mean and sd over runs)"
+set xlabel "robots"
+set ylabel "pucks per robot"
+set grid
+set key top left
+set bars 1.5
+set xtics ("6" 6)
+set xrange [5.5:6.5]
+set offsets 0, 0, graph 0.05, graph 0.05
+set terminal pngcairo size 800,600 noenhanced font ",12"
+set output "deposits_per_robot.png"
+plot $s0 using ($1+-0.06):2:3 with yerrorlines lw 1.5 lc rgb "#4477aa" dt 1 pt 7 title "With HSI, beacons=2, perception=geometric, beacon_contacts=all, operator=scripted", \
+     $s1 using ($1+-0.02):2:3 with yerrorlines lw 1.5 lc rgb "#4477aa" dt 2 pt 5 title "Without HSI, beacons=2, perception=geometric, beacon_contacts=all, operator=scripted", \
+     $s2 using ($1+0.02):2:3 with yerrorlines lw 1.5 lc rgb "#ee6677" dt 1 pt 7 title "With HSI, beacons=2, perception=geometric, beacon_contacts=all, operator=scripted:crowd", \
+     $s3 using ($1+0.06):2:3 with yerrorlines lw 1.5 lc rgb "#ee6677" dt 2 pt 5 title "Without HSI, beacons=2, perception=geometric, beacon_contacts=all, operator=scripted:crowd"
+set terminal svg size 800,600 dynamic noenhanced font "Arial,12"
+set output "deposits_per_robot.svg"
+replot
+unset output
