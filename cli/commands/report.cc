@@ -1184,7 +1184,7 @@ std::string LinePlotScript(const MetricInfo& m, const std::vector<std::string>& 
   const bool log_x = numeric && lo > 0 && hi / lo >= 4;
 
   struct Series {
-    std::string approach, rest;
+    std::string approach, rest, label;
     int colour;
     std::ostringstream data;
     int points = 0;
@@ -1194,6 +1194,21 @@ std::string LinePlotScript(const MetricInfo& m, const std::vector<std::string>& 
     std::string rest = Joined(keys, g.values, 1, ", ");
     if (std::find(rests.begin(), rests.end(), rest) == rests.end()) rests.push_back(rest);
   }
+  // The other keys that have one value in every group name no line: the lines' titles leave
+  // them out and the plot's title states them once (long titles push the key off the plot).
+  std::vector<bool> varies(keys.size(), false);
+  std::string same;
+  for (size_t i = 1; i < keys.size(); ++i) {
+    for (const auto& g : groups) varies[i] = varies[i] || g.values[i] != groups[0].values[i];
+    if (!varies[i]) same += (same.empty() ? "" : ", ") + keys[i] + "=" + groups[0].values[i];
+  }
+  auto label = [&](const ReportGroup& g) {
+    std::string l;
+    for (size_t i = 1; i < keys.size(); ++i) {
+      if (varies[i]) l += (l.empty() ? "" : ", ") + keys[i] + "=" + g.values[i];
+    }
+    return l;
+  };
   std::vector<std::unique_ptr<Series>> series;
   for (size_t c = 0; c < rests.size(); ++c) {
     for (const char* ap : kApproaches) {
@@ -1208,6 +1223,7 @@ std::string LinePlotScript(const MetricInfo& m, const std::vector<std::string>& 
     const std::string rest = Joined(keys, g.values, 1, ", ");
     for (auto& s : series) {
       if (s->rest != rest) continue;
+      s->label = label(g);
       auto st = g.numbers.stats.find(s->approach);
       if (st == g.numbers.stats.end()) continue;
       const BoxStats& b = st->second[static_cast<int>(m.id)];
@@ -1234,11 +1250,12 @@ std::string LinePlotScript(const MetricInfo& m, const std::vector<std::string>& 
     ++drawn;
   }
   std::string unit = std::string(m.unit) == "min" ? "minutes" : "pucks per robot";
-  s << "set title \"" << m.label << " against " << keys[0] << " (mean and sd over runs)\"\n"
+  s << "set title \"" << m.label << " against " << keys[0] << " (mean and sd over runs)"
+    << (same.empty() ? "" : "\\n" + same + " in every line") << "\"\n"
     << "set xlabel \"" << keys[0] << "\"\n"
     << "set ylabel \"" << unit << "\"\n"
     << "set grid\n"
-    << "set key top left\n"
+    << "set key below left Left reverse\n"
     << "set bars 1.5\n";
   std::ostringstream tics;
   for (size_t i = 0; i < xs.size(); ++i) {
@@ -1261,7 +1278,7 @@ std::string LinePlotScript(const MetricInfo& m, const std::vector<std::string>& 
     const double shift = k - (drawn - 1) / 2.0;
     std::string x = log_x ? "($1*" + Num(std::pow(1.03, shift)) + ")"
                           : "($1+" + Num(shift * (hi > lo ? (hi - lo) * 0.01 : 0.04)) + ")";
-    std::string title = ApproachLabel(se.approach) + (se.rest.empty() ? "" : ", " + se.rest);
+    std::string title = ApproachLabel(se.approach) + (se.label.empty() ? "" : ", " + se.label);
     plot << (k ? ", \\\n     " : "plot ") << "$s" << i << " using " << x
          << ":2:3 with yerrorlines lw 1.5 lc rgb \"" << kColours[se.colour % 8] << "\" dt "
          << (se.approach == "hsi" ? 1 : 2) << " pt " << (se.approach == "hsi" ? 7 : 5)
@@ -1269,10 +1286,12 @@ std::string LinePlotScript(const MetricInfo& m, const std::vector<std::string>& 
     ++k;
   }
   if (drawn == 0) plot << "plot NaN notitle";
-  s << "set terminal pngcairo size 800,600 noenhanced font \",12\"\n"
+  // The key below the plot, one line each: the canvas grows with them.
+  const std::string size = "800," + std::to_string(600 + 20 * drawn);
+  s << "set terminal pngcairo size " << size << " noenhanced font \",12\"\n"
     << "set output \"" << m.key << ".png\"\n"
     << plot.str() << "\n"
-    << "set terminal svg size 800,600 dynamic noenhanced font \"Arial,12\"\n"
+    << "set terminal svg size " << size << " dynamic noenhanced font \"Arial,12\"\n"
     << "set output \"" << m.key << ".svg\"\n"
     << "replot\n"
     << "unset output\n";

@@ -461,6 +461,18 @@ TEST(ReportGroupByTest, OneReportPerGroupAndLinePlotsAgainstTheFirstKey) {
   EXPECT_NE(words.find("1 15 7.07106781187 2\n2 12 0 1\nEOD"), std::string::npos) << words;
   EXPECT_NE(words.find("title \"With HSI, robots=2\""), std::string::npos) << words;
 
+  // A key with one value in every group names no line: the plot's title states it once.
+  r = Forager({"report", root + "/a", root + "/b", root + "/c", "--group-by",
+               "robots,perception,profile", "--out", root + "/rep4"},
+              {"FORAGER_GNUPLOT=/nonexistent/gnuplot"});
+  ASSERT_EQ(r.exit_code, 0) << Describe(r);
+  const std::string same = ReadFile(root + "/rep4/plots/total_time_min.gp");
+  EXPECT_NE(same.find("title \"With HSI, perception=rendered\""), std::string::npos) << same;
+  EXPECT_EQ(same.find(", profile="), std::string::npos) << same;
+  EXPECT_NE(same.find("(mean and sd over runs)\\nprofile=simbot in every line\""),
+            std::string::npos)
+      << same;
+
   if (RunProcess({"/bin/sh", "-c", "command -v gnuplot"}, 10).exit_code == 0) {
     r = Forager({"report", root + "/a", root + "/b", "--group-by", "robots", "--out",
                  root + "/rep2"});
@@ -500,7 +512,10 @@ TEST(ReportGroupByTest, BeaconContactsSplitsRunsAndRunsBeforeTheKeyHadAll) {
   // "beacon_contacts" a subscript.
   const std::string gp = ReadFile(root + "/rep/plots/total_time_min.gp");
   EXPECT_NE(gp.find("set xlabel \"beacon_contacts\""), std::string::npos) << gp;
-  EXPECT_NE(gp.find("pngcairo size 800,600 noenhanced"), std::string::npos) << gp;
+  // Two lines (HSI and SI, against beacon_contacts), their key below the plot: 600 + 2 x 20
+  // pixels high.
+  EXPECT_NE(gp.find("pngcairo size 800,640 noenhanced"), std::string::npos) << gp;
+  EXPECT_NE(gp.find("set key below"), std::string::npos) << gp;
   EXPECT_EQ(gp.find(" enhanced"), std::string::npos) << gp;
   const std::string box =
       ReadFile(root + "/rep/beacon_contacts=walls/plots/total_time_min.gp");
