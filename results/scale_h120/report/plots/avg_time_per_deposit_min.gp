@@ -1,44 +1,57 @@
-# forager report --group-by robots,beacons,perception,beacon_contacts: Average time per deposit (avg_time_per_deposit_min) against robots.
+# forager report --group-by robots,beacons,perception,beacon_contacts,operator: Average time per deposit (avg_time_per_deposit_min) against robots.
 # Each line: one approach and combination of the other keys; points: the mean over the group's complete runs, error bars: the sample sd (none for
 # n = 1). Lines are shifted a little along x so that their error bars stay apart.
 # Data: x mean sd n. Rerun with: gnuplot avg_time_per_deposit_min.gp
-$s0 << EOD
+$s1 << EOD
+48 77.7345347075 4.36163224098 5
+EOD
+$s2 << EOD
 48 75.4866474359 8.63988449972 5
 96 87.9681388889 17.35400084 5
 EOD
-$s1 << EOD
+$s3 << EOD
 48 74.2536118034 3.71190799471 5
 96 88.9660058081 4.19975229177 5
 EOD
-$s2 << EOD
+$s4 << EOD
+48 58.1369959728 6.01635226957 5
+96 76.7295155945 4.78471157602 3
+EOD
+$s5 << EOD
+48 73.4301526608 4.32318233847 5
+EOD
+$s6 << EOD
 48 84.2680555556 4.97913857113 3
 EOD
-$s4 << EOD
+$s8 << EOD
 48 69.067699519 7.54841585698 5
 96 64.3852777778 23.4561656834 3
 EOD
-$s5 << EOD
+$s9 << EOD
 48 73.8349241667 5.40964565475 5
 96 88.9997503374 2.26804264972 3
 EOD
-set title "Average time per deposit against robots (mean and sd over runs)"
+set title "Average time per deposit against robots (mean and sd over runs)\nperception=geometric in every line"
 set xlabel "robots"
 set ylabel "minutes"
 set grid
-set key top left
+set key below left Left reverse
 set bars 1.5
 set xtics ("48" 48, "96" 96, "192" 192)
 set logscale x 2
 set xrange [38.4:240]
 set offsets 0, 0, graph 0.05, graph 0.05
-set terminal pngcairo size 800,600 noenhanced font ",12"
+set terminal pngcairo size 800,760 noenhanced font ",12"
 set output "avg_time_per_deposit_min.png"
-plot $s0 using ($1*0.942595909134):2:3 with yerrorlines lw 1.5 lc rgb "#4477aa" dt 1 pt 7 title "With HSI, beacons=2, perception=geometric, beacon_contacts=all", \
-     $s1 using ($1*0.970873786408):2:3 with yerrorlines lw 1.5 lc rgb "#4477aa" dt 2 pt 5 title "Without HSI, beacons=2, perception=geometric, beacon_contacts=all", \
-     $s2 using ($1*1):2:3 with yerrorlines lw 1.5 lc rgb "#ee6677" dt 1 pt 7 title "With HSI, beacons=2, perception=geometric, beacon_contacts=walls", \
-     $s4 using ($1*1.03):2:3 with yerrorlines lw 1.5 lc rgb "#228833" dt 1 pt 7 title "With HSI, beacons=4, perception=geometric, beacon_contacts=all", \
-     $s5 using ($1*1.0609):2:3 with yerrorlines lw 1.5 lc rgb "#228833" dt 2 pt 5 title "Without HSI, beacons=4, perception=geometric, beacon_contacts=all"
-set terminal svg size 800,600 dynamic noenhanced font "Arial,12"
+plot $s1 using ($1*0.901715870629):2:3 with yerrorlines lw 1.5 lc rgb "#4477aa" dt 2 pt 5 title "Without HSI, beacons=0, beacon_contacts=all, operator=none", \
+     $s2 using ($1*0.928767346747):2:3 with yerrorlines lw 1.5 lc rgb "#ee6677" dt 1 pt 7 title "With HSI, beacons=2, beacon_contacts=all, operator=scripted", \
+     $s3 using ($1*0.95663036715):2:3 with yerrorlines lw 1.5 lc rgb "#ee6677" dt 2 pt 5 title "Without HSI, beacons=2, beacon_contacts=all, operator=scripted", \
+     $s4 using ($1*0.985329278164):2:3 with yerrorlines lw 1.5 lc rgb "#228833" dt 1 pt 7 title "With HSI, beacons=2, beacon_contacts=all, operator=scripted:crowd", \
+     $s5 using ($1*1.01488915651):2:3 with yerrorlines lw 1.5 lc rgb "#228833" dt 2 pt 5 title "Without HSI, beacons=2, beacon_contacts=all, operator=scripted:crowd", \
+     $s6 using ($1*1.0453358312):2:3 with yerrorlines lw 1.5 lc rgb "#ccbb44" dt 1 pt 7 title "With HSI, beacons=2, beacon_contacts=walls, operator=scripted", \
+     $s8 using ($1*1.07669590614):2:3 with yerrorlines lw 1.5 lc rgb "#66ccee" dt 1 pt 7 title "With HSI, beacons=4, beacon_contacts=all, operator=scripted", \
+     $s9 using ($1*1.10899678332):2:3 with yerrorlines lw 1.5 lc rgb "#66ccee" dt 2 pt 5 title "Without HSI, beacons=4, beacon_contacts=all, operator=scripted"
+set terminal svg size 800,760 dynamic noenhanced font "Arial,12"
 set output "avg_time_per_deposit_min.svg"
 replot
 unset output

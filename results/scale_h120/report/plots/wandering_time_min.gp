@@ -1,44 +1,57 @@
-# forager report --group-by robots,beacons,perception,beacon_contacts: Wandering time (wandering_time_min) against robots.
+# forager report --group-by robots,beacons,perception,beacon_contacts,operator: Wandering time (wandering_time_min) against robots.
 # Each line: one approach and combination of the other keys; points: the mean over the group's complete runs, error bars: the sample sd (none for
 # n = 1). Lines are shifted a little along x so that their error bars stay apart.
 # Data: x mean sd n. Rerun with: gnuplot wandering_time_min.gp
-$s0 << EOD
+$s1 << EOD
+48 119.605944444 0.139805981304 5
+EOD
+$s2 << EOD
 48 37.2298958333 3.72828430132 5
 96 46.2081180556 8.07125897155 5
 EOD
-$s1 << EOD
+$s3 << EOD
 48 119.413868056 0.370638702566 5
 96 119.855979167 0.0778807607761 5
 EOD
-$s2 << EOD
+$s4 << EOD
+48 48.1702361111 1.74275992963 5
+96 70.7931018519 1.03077610995 3
+EOD
+$s5 << EOD
+48 119.641236111 0.0655889846426 5
+EOD
+$s6 << EOD
 48 26.7654976852 4.36863166927 3
 EOD
-$s4 << EOD
+$s8 << EOD
 48 25.27225 4.03248488422 5
 96 18.2621180556 3.6817613001 3
 EOD
-$s5 << EOD
+$s9 << EOD
 48 119.620722222 0.0583732058257 5
 96 119.867361111 0.022610946084 3
 EOD
-set title "Wandering time against robots (mean and sd over runs)"
+set title "Wandering time against robots (mean and sd over runs)\nperception=geometric in every line"
 set xlabel "robots"
 set ylabel "minutes"
 set grid
-set key top left
+set key below left Left reverse
 set bars 1.5
 set xtics ("48" 48, "96" 96, "192" 192)
 set logscale x 2
 set xrange [38.4:240]
 set offsets 0, 0, graph 0.05, graph 0.05
-set terminal pngcairo size 800,600 noenhanced font ",12"
+set terminal pngcairo size 800,760 noenhanced font ",12"
 set output "wandering_time_min.png"
-plot $s0 using ($1*0.942595909134):2:3 with yerrorlines lw 1.5 lc rgb "#4477aa" dt 1 pt 7 title "With HSI, beacons=2, perception=geometric, beacon_contacts=all", \
-     $s1 using ($1*0.970873786408):2:3 with yerrorlines lw 1.5 lc rgb "#4477aa" dt 2 pt 5 title "Without HSI, beacons=2, perception=geometric, beacon_contacts=all", \
-     $s2 using ($1*1):2:3 with yerrorlines lw 1.5 lc rgb "#ee6677" dt 1 pt 7 title "With HSI, beacons=2, perception=geometric, beacon_contacts=walls", \
-     $s4 using ($1*1.03):2:3 with yerrorlines lw 1.5 lc rgb "#228833" dt 1 pt 7 title "With HSI, beacons=4, perception=geometric, beacon_contacts=all", \
-     $s5 using ($1*1.0609):2:3 with yerrorlines lw 1.5 lc rgb "#228833" dt 2 pt 5 title "Without HSI, beacons=4, perception=geometric, beacon_contacts=all"
-set terminal svg size 800,600 dynamic noenhanced font "Arial,12"
+plot $s1 using ($1*0.901715870629):2:3 with yerrorlines lw 1.5 lc rgb "#4477aa" dt 2 pt 5 title "Without HSI, beacons=0, beacon_contacts=all, operator=none", \
+     $s2 using ($1*0.928767346747):2:3 with yerrorlines lw 1.5 lc rgb "#ee6677" dt 1 pt 7 title "With HSI, beacons=2, beacon_contacts=all, operator=scripted", \
+     $s3 using ($1*0.95663036715):2:3 with yerrorlines lw 1.5 lc rgb "#ee6677" dt 2 pt 5 title "Without HSI, beacons=2, beacon_contacts=all, operator=scripted", \
+     $s4 using ($1*0.985329278164):2:3 with yerrorlines lw 1.5 lc rgb "#228833" dt 1 pt 7 title "With HSI, beacons=2, beacon_contacts=all, operator=scripted:crowd", \
+     $s5 using ($1*1.01488915651):2:3 with yerrorlines lw 1.5 lc rgb "#228833" dt 2 pt 5 title "Without HSI, beacons=2, beacon_contacts=all, operator=scripted:crowd", \
+     $s6 using ($1*1.0453358312):2:3 with yerrorlines lw 1.5 lc rgb "#ccbb44" dt 1 pt 7 title "With HSI, beacons=2, beacon_contacts=walls, operator=scripted", \
+     $s8 using ($1*1.07669590614):2:3 with yerrorlines lw 1.5 lc rgb "#66ccee" dt 1 pt 7 title "With HSI, beacons=4, beacon_contacts=all, operator=scripted", \
+     $s9 using ($1*1.10899678332):2:3 with yerrorlines lw 1.5 lc rgb "#66ccee" dt 2 pt 5 title "Without HSI, beacons=4, beacon_contacts=all, operator=scripted"
+set terminal svg size 800,760 dynamic noenhanced font "Arial,12"
 set output "wandering_time_min.svg"
 replot
 unset output

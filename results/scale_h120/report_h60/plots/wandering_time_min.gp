@@ -1,46 +1,59 @@
-# forager report --group-by robots,beacons,perception,beacon_contacts: Wandering time (wandering_time_min) against robots.
+# forager report --group-by robots,beacons,perception,beacon_contacts,operator: Wandering time (wandering_time_min) against robots.
 # Each line: one approach and combination of the other keys; points: the mean over the group's complete runs, error bars: the sample sd (none for
 # n = 1). Lines are shifted a little along x so that their error bars stay apart.
 # Data: x mean sd n. Rerun with: gnuplot wandering_time_min.gp
-$s0 << EOD
+$s1 << EOD
+48 59.8549444444 0.0214242245095 5
+EOD
+$s2 << EOD
 48 11.3317152778 3.65062413256 5
 96 13.8721180556 2.92243468453 5
 192 30.2316579861 0 1
 EOD
-$s1 << EOD
+$s3 << EOD
 48 59.8107638889 0.142021796676 5
 96 59.9393819444 0.035350536112 5
 192 59.9963975694 0 1
 EOD
-$s2 << EOD
+$s4 << EOD
+48 21.9521666667 1.25796123713 5
+96 31.3530902778 1.88074415898 3
+EOD
+$s5 << EOD
+48 59.8247708333 0.0560962490631 5
+EOD
+$s6 << EOD
 48 10.4516203704 2.85243564328 3
 EOD
-$s4 << EOD
+$s8 << EOD
 48 12.1047361111 1.86883481536 5
 96 6.5796875 0.549094516335 3
 EOD
-$s5 << EOD
+$s9 << EOD
 48 59.8438472222 0.045425873228 5
 96 59.9478761574 0.0132741599327 3
 EOD
-set title "Wandering time against robots (mean and sd over runs)"
+set title "Wandering time against robots (mean and sd over runs)\nperception=geometric in every line"
 set xlabel "robots"
 set ylabel "minutes"
 set grid
-set key top left
+set key below left Left reverse
 set bars 1.5
 set xtics ("48" 48, "96" 96, "192" 192)
 set logscale x 2
 set xrange [38.4:240]
 set offsets 0, 0, graph 0.05, graph 0.05
-set terminal pngcairo size 800,600 noenhanced font ",12"
+set terminal pngcairo size 800,760 noenhanced font ",12"
 set output "wandering_time_min.png"
-plot $s0 using ($1*0.942595909134):2:3 with yerrorlines lw 1.5 lc rgb "#4477aa" dt 1 pt 7 title "With HSI, beacons=2, perception=geometric, beacon_contacts=all", \
-     $s1 using ($1*0.970873786408):2:3 with yerrorlines lw 1.5 lc rgb "#4477aa" dt 2 pt 5 title "Without HSI, beacons=2, perception=geometric, beacon_contacts=all", \
-     $s2 using ($1*1):2:3 with yerrorlines lw 1.5 lc rgb "#ee6677" dt 1 pt 7 title "With HSI, beacons=2, perception=geometric, beacon_contacts=walls", \
-     $s4 using ($1*1.03):2:3 with yerrorlines lw 1.5 lc rgb "#228833" dt 1 pt 7 title "With HSI, beacons=4, perception=geometric, beacon_contacts=all", \
-     $s5 using ($1*1.0609):2:3 with yerrorlines lw 1.5 lc rgb "#228833" dt 2 pt 5 title "Without HSI, beacons=4, perception=geometric, beacon_contacts=all"
-set terminal svg size 800,600 dynamic noenhanced font "Arial,12"
+plot $s1 using ($1*0.901715870629):2:3 with yerrorlines lw 1.5 lc rgb "#4477aa" dt 2 pt 5 title "Without HSI, beacons=0, beacon_contacts=all, operator=none", \
+     $s2 using ($1*0.928767346747):2:3 with yerrorlines lw 1.5 lc rgb "#ee6677" dt 1 pt 7 title "With HSI, beacons=2, beacon_contacts=all, operator=scripted", \
+     $s3 using ($1*0.95663036715):2:3 with yerrorlines lw 1.5 lc rgb "#ee6677" dt 2 pt 5 title "Without HSI, beacons=2, beacon_contacts=all, operator=scripted", \
+     $s4 using ($1*0.985329278164):2:3 with yerrorlines lw 1.5 lc rgb "#228833" dt 1 pt 7 title "With HSI, beacons=2, beacon_contacts=all, operator=scripted:crowd", \
+     $s5 using ($1*1.01488915651):2:3 with yerrorlines lw 1.5 lc rgb "#228833" dt 2 pt 5 title "Without HSI, beacons=2, beacon_contacts=all, operator=scripted:crowd", \
+     $s6 using ($1*1.0453358312):2:3 with yerrorlines lw 1.5 lc rgb "#ccbb44" dt 1 pt 7 title "With HSI, beacons=2, beacon_contacts=walls, operator=scripted", \
+     $s8 using ($1*1.07669590614):2:3 with yerrorlines lw 1.5 lc rgb "#66ccee" dt 1 pt 7 title "With HSI, beacons=4, beacon_contacts=all, operator=scripted", \
+     $s9 using ($1*1.10899678332):2:3 with yerrorlines lw 1.5 lc rgb "#66ccee" dt 2 pt 5 title "Without HSI, beacons=4, beacon_contacts=all, operator=scripted"
+set terminal svg size 800,760 dynamic noenhanced font "Arial,12"
 set output "wandering_time_min.svg"
 replot
 unset output

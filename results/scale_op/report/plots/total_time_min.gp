@@ -14,22 +14,22 @@ EOD
 $s3 << EOD
 6 24.3440555556 8.0056147542 3
 EOD
-set title "Total time against robots (mean and sd over runs)"
+set title "Total time against robots (mean and sd over runs)\nbeacons=2, perception=geometric, beacon_contacts=all in every line"
 set xlabel "robots"
 set ylabel "minutes"
 set grid
-set key top left
+set key below left Left reverse
 set bars 1.5
 set xtics ("6" 6)
 set xrange [5.5:6.5]
 set offsets 0, 0, graph 0.05, graph 0.05
-set terminal pngcairo size 800,600 noenhanced font ",12"
+set terminal pngcairo size 800,680 noenhanced font ",12"
 set output "total_time_min.png"
-plot $s0 using ($1+-0.06):2:3 with yerrorlines lw 1.5 lc rgb "#4477aa" dt 1 pt 7 title "With HSI, beacons=2, perception=geometric, beacon_contacts=all, operator=scripted", \
-     $s1 using ($1+-0.02):2:3 with yerrorlines lw 1.5 lc rgb "#4477aa" dt 2 pt 5 title "Without HSI, beacons=2, perception=geometric, beacon_contacts=all, operator=scripted", \
-     $s2 using ($1+0.02):2:3 with yerrorlines lw 1.5 lc rgb "#ee6677" dt 1 pt 7 title "With HSI, beacons=2, perception=geometric, beacon_contacts=all, operator=scripted:crowd", \
-     $s3 using ($1+0.06):2:3 with yerrorlines lw 1.5 lc rgb "#ee6677" dt 2 pt 5 title "Without HSI, beacons=2, perception=geometric, beacon_contacts=all, operator=scripted:crowd"
-set terminal svg size 800,600 dynamic noenhanced font "Arial,12"
+plot $s0 using ($1+-0.06):2:3 with yerrorlines lw 1.5 lc rgb "#4477aa" dt 1 pt 7 title "With HSI, operator=scripted", \
+     $s1 using ($1+-0.02):2:3 with yerrorlines lw 1.5 lc rgb "#4477aa" dt 2 pt 5 title "Without HSI, operator=scripted", \
+     $s2 using ($1+0.02):2:3 with yerrorlines lw 1.5 lc rgb "#ee6677" dt 1 pt 7 title "With HSI, operator=scripted:crowd", \
+     $s3 using ($1+0.06):2:3 with yerrorlines lw 1.5 lc rgb "#ee6677" dt 2 pt 5 title "Without HSI, operator=scripted:crowd"
+set terminal svg size 800,680 dynamic noenhanced font "Arial,12"
 set output "total_time_min.svg"
 replot
 unset output
