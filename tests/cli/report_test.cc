@@ -517,8 +517,7 @@ TEST(ReportGroupByTest, BeaconContactsSplitsRunsAndRunsBeforeTheKeyHadAll) {
   EXPECT_NE(gp.find("pngcairo size 800,640 noenhanced"), std::string::npos) << gp;
   EXPECT_NE(gp.find("set key below"), std::string::npos) << gp;
   EXPECT_EQ(gp.find(" enhanced"), std::string::npos) << gp;
-  const std::string box =
-      ReadFile(root + "/rep/beacon_contacts=walls/plots/total_time_min.gp");
+  const std::string box = ReadFile(root + "/rep/beacon_contacts=walls/plots/total_time_min.gp");
   EXPECT_NE(box.find("noenhanced"), std::string::npos) << box;
   EXPECT_EQ(box.find(" enhanced"), std::string::npos) << box;
 }
@@ -532,7 +531,8 @@ TEST(ReportGroupByTest, OperatorSplitsRunsByTheParameterFilesName) {
     json j = swarm;
     j["operator"] = op;
     if (!sha.empty()) {
-      j["provenance"]["files"] = json::array({{{"role", "operator"}, {"path", "x"}, {"sha256", sha}}});
+      j["provenance"]["files"] =
+          json::array({{{"role", "operator"}, {"path", "x"}, {"sha256", sha}}});
     }
     return j;
   };
@@ -542,8 +542,8 @@ TEST(ReportGroupByTest, OperatorSplitsRunsByTheParameterFilesName) {
           with("scripted:models/operator/crowd.json", "aa"));
   MakeRun(root + "/crowd/hsi/run_1", "hsi", 2, "complete", &h30, true,
           with("scripted:/elsewhere/crowd.json", "aa"));
-  ProcessResult r = Forager({"report", root + "/default", root + "/crowd", "--group-by",
-                             "operator", "--out", root + "/rep"},
+  ProcessResult r = Forager({"report", root + "/default", root + "/crowd", "--group-by", "operator",
+                             "--out", root + "/rep"},
                             {"FORAGER_GNUPLOT=/nonexistent/gnuplot"});
   ASSERT_EQ(r.exit_code, 0) << Describe(r);
   EXPECT_NE(r.out.find("3 runs found in 2 groups by operator"), std::string::npos) << r.out;

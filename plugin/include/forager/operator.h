@@ -51,10 +51,11 @@ struct ScriptedOperatorParams {
   double heading_tolerance = 0.35;  // rad; beyond it the beacon turns on the spot
   double sight = 1.5;            // a follower farther than this has lost its beacon
   double keep_within = 1.0;      // while leading, a follower farther than this lags behind
-  double lag_share = 0;           // in [0, 1]: while leading, the subswarm lags once this share of
-                                 // its kept followers (and at least one) is beyond keep_within;
-                                 // 0: any one follower. Above 0 the one fetched or waited for
-                                 // is the farthest. For crowds too large to keep within reach.
+  double lag_share = 0;          // in [0, 1]: while leading, the subswarm lags once this
+                                 // share of its kept followers (and at least one) is beyond
+                                 // keep_within; 0: any one follower. Above 0 the one fetched
+                                 // or waited for is the farthest. For crowds too large to
+                                 // keep within reach.
   double herd_until = 0.8;       // herding a follower ends this close to it
   double wait_offset = 0.3;      // beacon 0 waits this far to the +v side of the line, 1 to -v;
                                  // 2 and 3 as 0 and 1 but this much farther from the marker,
