@@ -24,12 +24,18 @@ $s6 << EOD
 48 120 0 3
 EOD
 $s8 << EOD
+48 120 0 3
+EOD
+$s10 << EOD
 48 120 0 5
 96 120 0 3
 EOD
-$s9 << EOD
+$s11 << EOD
 48 120 0 5
 96 120 0 3
+EOD
+$s12 << EOD
+48 120 0 2
 EOD
 set title "Total time against robots (mean and sd over runs)\nperception=geometric in every line"
 set xlabel "robots"
@@ -41,17 +47,19 @@ set xtics ("48" 48, "96" 96, "192" 192)
 set logscale x 2
 set xrange [38.4:240]
 set offsets 0, 0, graph 0.05, graph 0.05
-set terminal pngcairo size 800,760 noenhanced font ",12"
+set terminal pngcairo size 800,800 noenhanced font ",12"
 set output "total_time_min.png"
-plot $s1 using ($1*0.901715870629):2:3 with yerrorlines lw 1.5 lc rgb "#4477aa" dt 2 pt 5 title "Without HSI, beacons=0, beacon_contacts=all, operator=none", \
-     $s2 using ($1*0.928767346747):2:3 with yerrorlines lw 1.5 lc rgb "#ee6677" dt 1 pt 7 title "With HSI, beacons=2, beacon_contacts=all, operator=scripted", \
-     $s3 using ($1*0.95663036715):2:3 with yerrorlines lw 1.5 lc rgb "#ee6677" dt 2 pt 5 title "Without HSI, beacons=2, beacon_contacts=all, operator=scripted", \
-     $s4 using ($1*0.985329278164):2:3 with yerrorlines lw 1.5 lc rgb "#228833" dt 1 pt 7 title "With HSI, beacons=2, beacon_contacts=all, operator=scripted:crowd", \
-     $s5 using ($1*1.01488915651):2:3 with yerrorlines lw 1.5 lc rgb "#228833" dt 2 pt 5 title "Without HSI, beacons=2, beacon_contacts=all, operator=scripted:crowd", \
-     $s6 using ($1*1.0453358312):2:3 with yerrorlines lw 1.5 lc rgb "#ccbb44" dt 1 pt 7 title "With HSI, beacons=2, beacon_contacts=walls, operator=scripted", \
-     $s8 using ($1*1.07669590614):2:3 with yerrorlines lw 1.5 lc rgb "#66ccee" dt 1 pt 7 title "With HSI, beacons=4, beacon_contacts=all, operator=scripted", \
-     $s9 using ($1*1.10899678332):2:3 with yerrorlines lw 1.5 lc rgb "#66ccee" dt 2 pt 5 title "Without HSI, beacons=4, beacon_contacts=all, operator=scripted"
-set terminal svg size 800,760 dynamic noenhanced font "Arial,12"
+plot $s1 using ($1*0.875452301581):2:3 with yerrorlines lw 1.5 lc rgb "#4477aa" dt 2 pt 5 title "Without HSI, beacons=0, beacon_contacts=all, operator=none", \
+     $s2 using ($1*0.901715870629):2:3 with yerrorlines lw 1.5 lc rgb "#ee6677" dt 1 pt 7 title "With HSI, beacons=2, beacon_contacts=all, operator=scripted", \
+     $s3 using ($1*0.928767346747):2:3 with yerrorlines lw 1.5 lc rgb "#ee6677" dt 2 pt 5 title "Without HSI, beacons=2, beacon_contacts=all, operator=scripted", \
+     $s4 using ($1*0.95663036715):2:3 with yerrorlines lw 1.5 lc rgb "#228833" dt 1 pt 7 title "With HSI, beacons=2, beacon_contacts=all, operator=scripted:crowd", \
+     $s5 using ($1*0.985329278164):2:3 with yerrorlines lw 1.5 lc rgb "#228833" dt 2 pt 5 title "Without HSI, beacons=2, beacon_contacts=all, operator=scripted:crowd", \
+     $s6 using ($1*1.01488915651):2:3 with yerrorlines lw 1.5 lc rgb "#ccbb44" dt 1 pt 7 title "With HSI, beacons=2, beacon_contacts=all, operator=scripted:crowd_one_beacon", \
+     $s8 using ($1*1.0453358312):2:3 with yerrorlines lw 1.5 lc rgb "#66ccee" dt 1 pt 7 title "With HSI, beacons=2, beacon_contacts=walls, operator=scripted", \
+     $s10 using ($1*1.07669590614):2:3 with yerrorlines lw 1.5 lc rgb "#aa3377" dt 1 pt 7 title "With HSI, beacons=4, beacon_contacts=all, operator=scripted", \
+     $s11 using ($1*1.10899678332):2:3 with yerrorlines lw 1.5 lc rgb "#aa3377" dt 2 pt 5 title "Without HSI, beacons=4, beacon_contacts=all, operator=scripted", \
+     $s12 using ($1*1.14226668682):2:3 with yerrorlines lw 1.5 lc rgb "#bbbbbb" dt 1 pt 7 title "With HSI, beacons=4, beacon_contacts=all, operator=scripted:crowd"
+set terminal svg size 800,800 dynamic noenhanced font "Arial,12"
 set output "total_time_min.svg"
 replot
 unset output
