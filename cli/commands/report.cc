@@ -1183,19 +1183,9 @@ std::string LinePlotScript(const MetricInfo& m, const std::vector<std::string>& 
   double lo = x_of(xs.front()), hi = x_of(xs.back());
   const bool log_x = numeric && lo > 0 && hi / lo >= 4;
 
-  struct Series {
-    std::string approach, rest, label;
-    int colour;
-    std::ostringstream data;
-    int points = 0;
-  };
-  std::vector<std::string> rests;
-  for (const auto& g : groups) {
-    std::string rest = Joined(keys, g.values, 1, ", ");
-    if (std::find(rests.begin(), rests.end(), rest) == rests.end()) rests.push_back(rest);
-  }
-  // The other keys that have one value in every group name no line: the lines' titles leave
-  // them out and the plot's title states them once (long titles push the key off the plot).
+  // The other keys that have one value in every group name no line: a line is one approach
+  // and combination of the keys that differ, titled by them, and the plot's title states the
+  // others once (long titles push the key off the plot).
   std::vector<bool> varies(keys.size(), false);
   std::string same;
   for (size_t i = 1; i < keys.size(); ++i) {
@@ -1209,21 +1199,31 @@ std::string LinePlotScript(const MetricInfo& m, const std::vector<std::string>& 
     }
     return l;
   };
+  struct Series {
+    std::string approach, label;
+    int colour;
+    std::ostringstream data;
+    int points = 0;
+  };
+  std::vector<std::string> labels;
+  for (const auto& g : groups) {
+    const std::string l = label(g);
+    if (std::find(labels.begin(), labels.end(), l) == labels.end()) labels.push_back(l);
+  }
   std::vector<std::unique_ptr<Series>> series;
-  for (size_t c = 0; c < rests.size(); ++c) {
+  for (size_t c = 0; c < labels.size(); ++c) {
     for (const char* ap : kApproaches) {
       auto s = std::make_unique<Series>();
       s->approach = ap;
-      s->rest = rests[c];
+      s->label = labels[c];
       s->colour = static_cast<int>(c);
       series.push_back(std::move(s));
     }
   }
   for (const auto& g : groups) {  // groups are sorted, so each series' x ascend
-    const std::string rest = Joined(keys, g.values, 1, ", ");
+    const std::string l = label(g);
     for (auto& s : series) {
-      if (s->rest != rest) continue;
-      s->label = label(g);
+      if (s->label != l) continue;
       auto st = g.numbers.stats.find(s->approach);
       if (st == g.numbers.stats.end()) continue;
       const BoxStats& b = st->second[static_cast<int>(m.id)];
