@@ -21,6 +21,9 @@
 # --beacon-contacts walls`; sets N<N>..._beacon_walls, scenes scale_<N>..._walls.xml).
 # OPERATOR=FILE runs both approaches with `--operator scripted:FILE` (e.g.
 # models/operator/crowd.json; sets N<N>..._op_<file stem>, on the same scenes and seeds).
+# APPROACHES (default "hsi si") picks the approaches run: under SI the beacons are out of play
+# and no operator acts, so an OPERATOR set's SI runs are those of the set without OPERATOR
+# (the same events), and APPROACHES=hsi leaves them out.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 OUT=${1:-results/scale}
@@ -32,6 +35,7 @@ BEACONS=${6:-2}
 PERCEPTION=${7:-geometric}
 BEACON_CONTACTS=${BEACON_CONTACTS:-all}
 OPERATOR=${OPERATOR:-}
+APPROACHES=${APPROACHES:-hsi si}
 operator_opts=()
 [ -n "$OPERATOR" ] && operator_opts=(--operator "scripted:$OPERATOR")
 FORAGER=${FORAGER:-build/bin/forager}
@@ -60,7 +64,7 @@ for n in ${COUNTS//,/ }; do
   # The scene's includes and parameter file, next to it, so that the set is self-contained.
   sed -i -e "s|file=\"[^\"]*simbot/simbot_classes.xml\"|file=\"simbot/simbot_classes.xml\"|" \
     -e "s|data=\"[^\"]*params/simbot.json\"|data=\"params/simbot.json\"|" "$scene"
-  for approach in hsi si; do
+  for approach in $APPROACHES; do
     echo "== $n robots, $BEACONS beacons, $PERCEPTION perception, $approach"
     "$FORAGER" batch --scene "$scene" --runs "$RUNS" --jobs "$JOBS" --seed 1 --approach "$approach" \
       --perception "$PERCEPTION" --max-time "$MAX_TIME" --timeout 7200 "${operator_opts[@]}" \

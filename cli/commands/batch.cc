@@ -897,7 +897,7 @@ Registrar reg(
                      "Passed to every run: seconds after a deposit that the puck leaves the arena")
           ->check(FiniteNumber())
           ->check(CLI::NonNegativeNumber);
-      sub.add_option("--approach", a->approach, "Passed to every run: si or hsi")
+      sub.add_option("--approach", a->approach, "Passed to every run: si (beacons parked out of play) or hsi")
           ->check(CLI::IsMember({"si", "hsi"}));
       sub.add_option("--controller", a->controller, "Passed to every run: the controller library");
       sub.add_option("--params", a->params,

@@ -888,8 +888,8 @@ Registrar reg("bench", "Measure the cost of a control tick (spherical cameras, .
                                "span")
                     ->check(CLI::NonNegativeNumber);
                 sub.add_option("--approach", a->approach,
-                               "loop and agreement modes: si (Algorithm 5.3) or hsi (5.4); "
-                               "default: hsi if the scene has beacons")
+                               "loop and agreement modes: si (Algorithm 5.3, beacons parked out "
+                               "of play) or hsi (5.4); default: hsi if the scene has beacons")
                     ->check(CLI::IsMember({"si", "hsi"}));
                 AddPerceptionOption(sub, &a->perception);
                 sub.add_option("--without", a->without,

@@ -72,7 +72,7 @@ bool WriteTrajectory(std::FILE* f, const World& w) {
                  v.robots[i].x, v.robots[i].y, v.robots[i].heading,
                  v.robot_has_puck[i] ? "puck" : "");
   }
-  for (size_t b = 0; b < v.beacons.size(); ++b) {
+  for (size_t b = 0; b < v.beacons.size() && w.beacons_in_play(); ++b) {
     std::fprintf(f, "%.3f,beacon,%s,%.4f,%.4f,%.4f,%s\n", v.time, c.beacons[b].name.c_str(),
                  v.beacons[b].x, v.beacons[b].y, v.beacons[b].heading, v.beacon_colours[b].c_str());
   }
@@ -335,8 +335,8 @@ Registrar reg("run", "Run one headless experiment on a scene and write its resul
                     ->check(FiniteNumber())
                     ->check(CLI::NonNegativeNumber);
                 sub.add_option("--approach", a->approach,
-                               "si (Algorithm 5.3) or hsi (5.4); default: hsi if the scene has "
-                               "beacons")
+                               "si (Algorithm 5.3; the scene's beacons parked out of play) or "
+                               "hsi (5.4); default: hsi if the scene has beacons")
                     ->check(CLI::IsMember({"si", "hsi"}));
                 sub.add_option("--controller", a->controller,
                                "Controller library (default: $FORAGER_CONTROLLER, else the "

@@ -32,6 +32,7 @@ struct ViewArgs {
   int pucks = 0;
   double nest_clear_after = -1;
   std::string approach;
+  std::vector<std::string> set;  // --set KEY=VALUE: scene <custom> fields replaced or added
   std::string controller;
   std::string perception;
   bool paused = false;
@@ -60,6 +61,7 @@ int View(const ViewArgs& a) {
   o.pucks = a.pucks;
   o.nest_clear_after = a.nest_clear_after;
   o.approach = a.approach;
+  o.scene_set = ParseSceneSet("--set", a.set);
   o.controller = a.controller;
   o.perception = a.perception;
   o.paused = a.paused;
@@ -134,8 +136,14 @@ Registrar reg(
       sub.add_option("--pucks", a->pucks,
                      "Pucks to forage (overrides the scene's forager_pucks_to_forage)")
           ->check(CLI::PositiveNumber);
-      sub.add_option("--approach", a->approach, "si or hsi (default: hsi if the scene has beacons)")
+      sub.add_option("--approach", a->approach,
+                     "si or hsi (default: hsi if the scene has beacons; si parks them out of play)")
           ->check(CLI::IsMember({"si", "hsi"}));
+      sub.add_option("--set", a->set,
+                     "KEY=VALUE: replace or add the scene's <custom> field KEY, as forager run's "
+                     "--set; repeat for several")
+          ->take_all()
+          ->allow_extra_args(false);
       sub.add_option("--controller", a->controller,
                      "Controller library (default: build/lib/libforager_priority.so)");
       sub.add_flag("--trace", a->trace,

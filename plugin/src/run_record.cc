@@ -288,6 +288,7 @@ ordered_json SettingsJson(const World& w, const mjModel* m) {
   s["beacons"] = ordered_json::array();
   for (const auto& b : c.beacons) s["beacons"].push_back({{"name", b.name}, {"colour", b.marker_colour}});
   s["beacon_contacts"] = c.beacon_contacts;
+  s["beacons_in_play"] = w.beacons_in_play();
   return s;
 }
 

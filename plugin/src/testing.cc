@@ -137,6 +137,10 @@ int Sim::PuckIndex(const std::string& name) const {
   if (int i = RobotIndex(name); i >= 0) {
     world_->PlaceRobot(i, pose);
   } else if (int b = BeaconIndex(name); b >= 0) {
+    if (!world_->beacons_in_play()) {
+      return ::testing::AssertionFailure()
+             << "Place: beacon '" << name << "' is out of play under approach si";
+    }
     world_->PlaceRobot(b, pose, /*beacon=*/true);
   } else if (int p = PuckIndex(name); p >= 0) {
     world_->PlacePuck(p, pose.x, pose.y);

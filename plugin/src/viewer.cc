@@ -210,6 +210,7 @@ ViewerStatus Viewer::Setup(std::string* error) {
   options.pucks_to_forage = o_.pucks;
   options.nest_clear_after = o_.nest_clear_after;
   options.approach = o_.approach;
+  options.scene_set = o_.scene_set;
   options.perception = o_.perception;
   options.controller_path = o_.controller;
   options.events_path = out_->Staged("events.csv");
@@ -724,6 +725,7 @@ std::string Viewer::ReplayCommand() const {
     cmd += std::string(" --nest-clear-after ") + c;
   }
   if (!o_.approach.empty()) cmd += " --approach " + o_.approach;
+  for (const auto& [key, value] : o_.scene_set) cmd += " --set " + key + "=" + value;
   if (!o_.perception.empty()) cmd += " --perception " + o_.perception;
   if (!o_.controller.empty()) cmd += " --controller " + o_.controller;
   if (!o_.record.empty()) cmd += " --operator timeline:" + o_.record;

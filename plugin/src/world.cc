@@ -205,6 +205,20 @@ void World::PlaceRobot(int i, const Pose2& pose, bool beacon) {
   mj_forward(m_, d_);
 }
 
+void World::ParkBeacons() {
+  std::vector<char> beacon(m_->nbody, 0);
+  for (const RobotSpec& b : config_.beacons) {
+    beacon[b.body] = 1;
+    mjtNum* q = d_->qpos + b.qpos_adr;
+    q[1] -= kParkingOffset;
+    std::fill(d_->qvel + b.qvel_adr, d_->qvel + b.qvel_adr + 3, 0.0);
+  }
+  for (int b = 1; b < m_->nbody; ++b) beacon[b] = beacon[b] || beacon[m_->body_parentid[b]];
+  for (int g = 0; g < m_->ngeom; ++g) {
+    if (beacon[m_->geom_bodyid[g]]) m_->geom_contype[g] = m_->geom_conaffinity[g] = 0;
+  }
+}
+
 World::~World() {
   if (events_ != nullptr) std::fclose(events_);
 }
@@ -261,6 +275,7 @@ std::unique_ptr<World> World::CreateUnchecked(mjModel* m, mjData* d, const World
     return nullptr;
   }
   w->options_.approach = approach;
+  w->beacons_in_play_ = approach == "hsi";
 
   // Controller library and parameters.
   std::string lib_path =
@@ -444,6 +459,7 @@ std::unique_ptr<World> World::CreateUnchecked(mjModel* m, mjData* d, const World
     return nullptr;
   }
   w->RefillSource();
+  if (!w->beacons_in_play_) w->ParkBeacons();
   mj_forward(m, d);
 
   w->beacon_moves_.assign(c.beacons.size(), BeaconMove::kStop);
@@ -476,7 +492,7 @@ const forager_percept* World::GeometricPercept(int i) const {
 }
 
 void World::CommandBeacon(int beacon, BeaconMove move) {
-  if (beacon >= 0 && beacon < static_cast<int>(beacon_moves_.size())) {
+  if (beacons_in_play_ && beacon >= 0 && beacon < static_cast<int>(beacon_moves_.size())) {
     beacon_moves_[beacon] = move;
   }
 }
@@ -829,7 +845,7 @@ bool World::ControlTick(std::string* error) {
   auto t0 = Clock::now();
   // World rules first, so that controllers see the refilled source.
   UpdatePucks();
-  if (operator_) {
+  if (operator_ && beacons_in_play_) {
     std::vector<BeaconKey> keys;
     operator_->Update(View(), &keys);
     for (const auto& k : keys) CommandBeacon(k.beacon, k.move);

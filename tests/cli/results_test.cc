@@ -272,7 +272,12 @@ TEST(ResultsTest, BatchPassesEveryExperimentOptionAndRecordsIt) {
   EXPECT_EQ(run["trajectory_s"].get<double>(), 0.5);
   EXPECT_EQ(run["settings"]["pucks_to_forage"], 2);
   EXPECT_EQ(run["settings"]["nest_clear_after_s"].get<double>(), 3.0);
-  EXPECT_TRUE(fs::exists(dir + "/thesis_hsi/run_0/trajectory.csv"));
+  // SI on a scene with beacons: the beacons out of play, and out of the trajectory.
+  EXPECT_EQ(run["settings"]["beacons"].size(), 2u);
+  EXPECT_EQ(run["settings"]["beacons_in_play"], false);
+  const std::string trajectory = ReadFile(dir + "/thesis_hsi/run_0/trajectory.csv");
+  EXPECT_NE(trajectory.find(",robot,simbot_0,"), std::string::npos) << trajectory;
+  EXPECT_EQ(trajectory.find(",beacon,"), std::string::npos) << trajectory;
   json settings = ReadJsonFile(dir + "/batch.json")["settings"];
   EXPECT_EQ(settings["approach"], "si");
   EXPECT_EQ(settings["operator"], "none");

@@ -382,11 +382,11 @@ class ViewTest : public ::testing::Test {
     return Tick();
   }
 
-  // Replays `ops` headless with `forager run` to `out` and expects the same events.csv as
-  // `live_out`'s, byte for byte.
+  // Replays `ops` headless with `forager run` (and `extra` arguments) to `out` and expects the
+  // same events.csv as `live_out`'s, byte for byte.
   void ExpectReplayIdentical(const std::string& scene, const std::string& seed,
                              const std::string& ops, const std::string& live_out,
-                             const std::string& out, const std::string& approach = "") {
+                             const std::string& out, const std::vector<std::string>& extra = {}) {
     nlohmann::json run = nlohmann::json::parse(ReadFile(live_out + "/run.json"));
     double end = run["sim_time_s"].get<double>();
     char end_text[64];
@@ -394,7 +394,7 @@ class ViewTest : public ::testing::Test {
     std::vector<std::string> argv = {
         ForagerExe(),      "run",        scene,    "--seed", seed, "--operator",
         "timeline:" + ops, "--max-time", end_text, "--out",  out,  "--quiet"};
-    if (!approach.empty()) argv.insert(argv.end(), {"--approach", approach});
+    argv.insert(argv.end(), extra.begin(), extra.end());
     ProcessResult r = RunProcess(argv, 300, {"EGL_PLATFORM=surfaceless"});
     ASSERT_TRUE(r.exit_code == 0 || r.exit_code == 3) << r.exit_code << "\n" << r.err;
     std::string live = ReadFile(live_out + "/events.csv");
@@ -413,10 +413,15 @@ class ViewTest : public ::testing::Test {
 TEST_F(ViewTest, EachKeyMovesItsBeaconAndTheRecordingReplays) {
   const std::string title = "forager-view-test-keys";
   const std::string scene = "models/testing/split.xml";
-  Child v(ViewArgs({scene, "--seed", "5", "--approach", "si", "--trace", "--speed", "0", "--record",
-                    dir_ + "/ops.csv", "--out", dir_ + "/live", "--title", title, "--width", "800",
-                    "--height", "600"}),
-          env_);
+  // HSI with empty priority lists: the beacons are in play, no robot follows them (under si the
+  // world parks them out of play).
+  const std::vector<std::string> unfollowed = {"--set", "forager_priority_simbot_0=", "--set",
+                                               "forager_priority_simbot_1="};
+  std::vector<std::string> args = {scene,   "--seed",  "5",   "--trace", "--speed",
+                                   "0",     "--record", dir_ + "/ops.csv", "--out", dir_ + "/live",
+                                   "--title", title,   "--width", "800",  "--height", "600"};
+  args.insert(args.end(), unfollowed.begin(), unfollowed.end());
+  Child v(ViewArgs(args), env_);
   size_t cursor = 0;
   ASSERT_GE(WaitTick(&v, 0, &cursor, 120).t, 0) << v.Err();
   std::string window = FocusWindow(title);
@@ -518,7 +523,8 @@ TEST_F(ViewTest, EachKeyMovesItsBeaconAndTheRecordingReplays) {
   EXPECT_GE(presses, 10);
   EXPECT_GE(releases, 10);
 
-  ExpectReplayIdentical(scene, "5", dir_ + "/ops.csv", dir_ + "/live", dir_ + "/replay", "si");
+  ExpectReplayIdentical(scene, "5", dir_ + "/ops.csv", dir_ + "/live", dir_ + "/replay",
+                        unfollowed);
 }
 
 // A session on the thesis arena with the scripted operator under the keyboard, ending itself at

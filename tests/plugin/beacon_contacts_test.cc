@@ -122,5 +122,61 @@ TEST(BeaconContactsTest, BadValuesAndAClashingContactBitAreRefusedByName) {
   EXPECT_NE(Sim::Open(o, &error), nullptr) << error;
 }
 
+// The thesis' swarm alone has no beacons: under approach si on a scene with beacons the world
+// parks them out of play (touching nothing) and neither an operator nor keys move them; under
+// hsi the same operator drives them on the same scene.
+TEST(BeaconContactsTest, UnderSiTheBeaconsAreOutOfPlayAndNothingMovesThem) {
+  auto open = [](const std::string& approach) {
+    SimOptions o;
+    o.scene = "models/thesis_hsi.xml";
+    o.controller = kController;
+    o.render = false;
+    o.approach = approach;
+    o.operator_spec = "scripted";
+    std::string error;
+    auto sim = Sim::Open(o, &error);
+    EXPECT_NE(sim, nullptr) << error;
+    return sim;
+  };
+  auto hsi = open("hsi");
+  auto si = open("si");
+  ASSERT_TRUE(hsi && si);
+  for (const std::string b : {"beacon_0", "beacon_1"}) {
+    const Pose2 start = *hsi->Where(b);
+    const Pose2 parked = *si->Where(b);
+    EXPECT_DOUBLE_EQ(parked.x, start.x) << b;
+    EXPECT_DOUBLE_EQ(parked.y, start.y - 1000.0) << b;
+    EXPECT_DOUBLE_EQ(parked.heading, start.heading) << b;
+  }
+  EXPECT_FALSE(si->Place("beacon_0", {0, 0, 0}));
+  si->PressKey(1.0, 'w');
+  si->PressKey(1.0, 'i');
+
+  const mjModel* m = si->model();
+  const mjData* d = si->data();
+  const int b0 = mj_name2id(m, mjOBJ_BODY, "beacon_0");
+  const int b1 = mj_name2id(m, mjOBJ_BODY, "beacon_1");
+  int contacts = 0;
+  const Pose2 parked0 = *si->Where("beacon_0");
+  ASSERT_TRUE(si->RunTo(60.0, [&] {
+    for (int c = 0; c < d->ncon; ++c) {
+      for (int g : {d->contact[c].geom1, d->contact[c].geom2}) {
+        const int body = m->body_rootid[m->geom_bodyid[g]];
+        contacts += body == b0 || body == b1;
+      }
+    }
+  }));
+  EXPECT_EQ(contacts, 0);
+  const Pose2 still = *si->Where("beacon_0");
+  EXPECT_DOUBLE_EQ(still.x, parked0.x);
+  EXPECT_DOUBLE_EQ(still.y, parked0.y);
+  EXPECT_DOUBLE_EQ(still.heading, parked0.heading);
+
+  const Pose2 from = *hsi->Where("beacon_0");
+  ASSERT_TRUE(hsi->RunTo(60.0));
+  const Pose2 to = *hsi->Where("beacon_0");
+  EXPECT_GT(std::hypot(to.x - from.x, to.y - from.y), 0.3) << "the scripted operator drove nothing";
+}
+
 }  // namespace
 }  // namespace forager

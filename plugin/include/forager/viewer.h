@@ -19,6 +19,7 @@
 #define FORAGER_VIEWER_H_
 
 #include <cstdint>
+#include <map>
 #include <string>
 
 namespace forager {
@@ -30,6 +31,8 @@ struct ViewerOptions {
   int pucks = 0;                 // > 0 overrides the scene's forager_pucks_to_forage
   double nest_clear_after = -1;  // >= 0 overrides the scene's forager_nest_clear_after
   std::string approach;          // "", "si" or "hsi"
+  // Scene <custom> fields replaced or added, as `forager run --set KEY=VALUE` does.
+  std::map<std::string, std::string> scene_set;
   std::string perception;        // "", "rendered" or "geometric" (WorldOptions::perception)
   std::string controller;        // "" = default controller library
   std::string out = "out/view";  // events.csv, metrics.json, run.json (as forager run's)

@@ -146,8 +146,12 @@ class World {
                ? forager::EventName(Event::kPuckDeposited)
                : library_->EventName(kind);
   }
-  // Latches a beacon command (what a key press does).
+  // Latches a beacon command (what a key press does); none while the beacons are out of play.
   void CommandBeacon(int beacon, BeaconMove move);
+  // False under --approach si on a scene with beacons: the thesis' swarm alone has no beacons,
+  // so the world parks them out of play at the start (kParkingOffset south of where the scene
+  // puts them, touching nothing), drives none and runs no operator. True otherwise.
+  bool beacons_in_play() const { return beacons_in_play_; }
 
   const SceneConfig& config() const { return config_; }
   const WorldOptions& options() const { return options_; }
@@ -209,6 +213,8 @@ class World {
   bool ControlTick(std::string* error);
   void UpdatePucks();
   void RefillSource();
+  // Takes every beacon out of play (see beacons_in_play()).
+  void ParkBeacons();
   // Whether (x, y) lies farther than the refill clearance from every robot and puck but `puck`.
   bool ClearForRefill(int puck, double x, double y) const;
   bool RefillInRing(int puck);
@@ -239,6 +245,7 @@ class World {
   std::string perception_ = "rendered";
   std::vector<uint8_t> blank_image_;
   std::unique_ptr<BeaconOperator> operator_;
+  bool beacons_in_play_ = true;
   EventObserver observer_;
   std::vector<BeaconMove> beacon_moves_;
   std::mt19937_64 rng_;
