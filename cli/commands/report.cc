@@ -110,6 +110,10 @@ struct RunRecord {
   // (all when it predates that key), "scene" (file name), "operator" (run.json's operator with
   // a file named by its stem: "scripted:crowd" for scripted:models/operator/crowd.json).
   std::map<std::string, std::string> facets;
+  // An SI run whose beacons were out of play (run.json settings.beacons_in_play false): no
+  // operator acted in it, so under --group-by operator it is the SI control of every operator
+  // group that its other keys match.
+  bool operator_free = false;
 };
 
 // Flattens `j` into `out` as "a.b.c" -> JSON text of the leaf.
@@ -275,6 +279,8 @@ RunRecord ReadRunFields(const fs::path& run_json, RunRecord r, const MetricsOpti
     }
     // Beacons touched everything before runs recorded the setting.
     r.facets["beacon_contacts"] = st->value("beacon_contacts", "all");
+    const auto in_play = st->find("beacons_in_play");
+    r.operator_free = in_play != st->end() && in_play->is_boolean() && !in_play->get<bool>();
   }
   auto seed = run->find("seed");
   if (seed != run->end() && seed->is_number_unsigned()) r.seed = seed->get<uint64_t>();
@@ -1314,27 +1320,54 @@ void GroupedReport(const ReportArgs& a, std::vector<RunRecord> all, const std::s
     }
   }
   std::map<std::vector<std::string>, std::vector<RunRecord>, ValuesLess> by_values;
+  // Under an operator key, runs in which no operator acted (RunRecord::operator_free) join
+  // every group of an operator that matches their other keys, and their own only where none
+  // does.
+  const auto op_key = std::find(keys.begin(), keys.end(), "operator");
+  const size_t op_at = static_cast<size_t>(op_key - keys.begin());
+  std::vector<std::pair<std::vector<std::string>, RunRecord>> shared;
+  size_t runs_found = 0;
   for (auto& r : all) {
     if (r.status == "corrupt") {
       std::fprintf(stderr, "forager report: %s (left out)\n", r.error.c_str());
       corrupt.push_back(r.error);
       continue;
     }
+    ++runs_found;
     std::vector<std::string> values;
     for (const auto& k : keys) values.push_back(FacetOf(r, k).value_or("absent"));
-    by_values[values].push_back(std::move(r));
+    if (op_key != keys.end() && r.operator_free) {
+      shared.emplace_back(std::move(values), std::move(r));
+    } else {
+      by_values[values].push_back(std::move(r));
+    }
+  }
+  size_t shared_joins = 0;
+  std::vector<std::vector<std::string>> own;  // shared runs' own groups, where no other matched
+  for (auto& [values, r] : shared) {
+    std::vector<std::vector<std::string>> matches;
+    for (const auto& [group, runs] : by_values) {
+      bool same = std::find(own.begin(), own.end(), group) == own.end();
+      for (size_t k = 0; k < keys.size() && same; ++k) same = k == op_at || group[k] == values[k];
+      if (same) matches.push_back(group);
+    }
+    if (matches.empty()) {
+      if (!by_values.count(values)) own.push_back(values);
+      by_values[values].push_back(std::move(r));
+      continue;
+    }
+    shared_joins += matches.size();
+    for (const auto& group : matches) by_values[group].push_back(r);
   }
   std::string error;
   const std::string plots = out + "/plots";
   if (!MakeDirs(plots, &error)) throw BadInput("--out: " + error);
 
   std::vector<ReportGroup> groups;
-  size_t runs_found = 0;
   for (auto& [values, runs] : by_values) {
     ReportGroup g;
     g.values = values;
     g.folder = GroupFolder(keys, values);
-    runs_found += runs.size();
     g.numbers = WriteReport(a, std::move(runs), out + "/" + g.folder,
                             Joined(keys, values, 0, ", "), false);
     groups.push_back(std::move(g));
@@ -1405,6 +1438,12 @@ void GroupedReport(const ReportArgs& a, std::vector<RunRecord> all, const std::s
      << keys[0] << " (one line per approach"
      << (keys.size() > 1 ? " and combination of the other keys" : "")
      << "; error bars: the sample sd). Numbers: groups.csv.\n\n";
+  if (shared_joins > 0) {
+    md << "SI runs with the beacons out of play (`settings.beacons_in_play` false: no operator "
+          "acted in them) are the SI runs of every operator's group with their other keys: "
+       << shared.size() << " such run" << (shared.size() == 1 ? "" : "s") << ", counted in "
+       << shared_joins << " group places.\n\n";
+  }
   if (!corrupt.empty()) {
     md << corrupt.size() << " corrupt run.json file" << (corrupt.size() == 1 ? "" : "s")
        << " left out:\n\n";
@@ -1487,8 +1526,9 @@ Registrar reg(
           ->check(CLI::IsMember({"wandering", "active"}))
           ->capture_default_str();
       sub.add_option("--group-by", a->group_by,
-                     "Comma-separated keys (robots, beacons, perception, scene, or a run.json "
-                     "settings key such as pucks_total): one report per combination of their "
+                     "Comma-separated keys (robots, beacons, perception, beacon_contacts, "
+                     "operator, scene, or a run.json settings key such as pucks_total): one "
+                     "report per combination of their "
                      "values in OUT/<group>/, and OUT/groups.md with line plots against the first");
       sub.add_option("--horizon", a->horizon_min,
                      "Minutes: every run's metrics over its first MIN simulated minutes (from "

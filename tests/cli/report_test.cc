@@ -564,6 +564,56 @@ TEST(ReportGroupByTest, OperatorSplitsRunsByTheParameterFilesName) {
       << r.err;
 }
 
+// An SI run with its beacons out of play had no operator acting in it: under --group-by
+// operator it is the SI control of every operator's group, where an SI run that recorded no
+// beacons_in_play (made while SI drove the beacons) stays in its own operator's group.
+TEST(ReportGroupByTest, SiRunsWithoutBeaconsInPlayAreTheControlOfEveryOperator) {
+  const std::string root = MakeTempDir("report_group_operator_free");
+  const json swarm = Swarm(2, 2, "geometric", "abc");
+  auto with = [&](const std::string& op, bool parked) {
+    json j = swarm;
+    j["operator"] = op;
+    if (parked) j["settings"]["beacons_in_play"] = false;
+    return j;
+  };
+  Values h10{10, 5, 2, 1, 9}, h20{20, 5, 4, 2, 18}, s40{40, 5, 8, 4, 36}, s60{60, 5, 12, 6, 54},
+      s80{80, 5, 16, 8, 72};
+  MakeRun(root + "/default/hsi/run_0", "hsi", 1, "complete", &h10, true, with("scripted", false));
+  MakeRun(root + "/crowd/hsi/run_0", "hsi", 1, "complete", &h20, true,
+          with("scripted:models/operator/crowd.json", false));
+  MakeRun(root + "/default/si/run_0", "si", 1, "complete", &s40, true, with("scripted", true));
+  MakeRun(root + "/default/si/run_1", "si", 2, "complete", &s60, true, with("scripted", true));
+  ProcessResult r = Forager({"report", root + "/default", root + "/crowd", "--group-by", "operator",
+                             "--out", root + "/rep"},
+                            {"FORAGER_GNUPLOT=/nonexistent/gnuplot"});
+  ASSERT_EQ(r.exit_code, 0) << Describe(r);
+  EXPECT_NE(r.out.find("4 runs found in 2 groups by operator"), std::string::npos) << r.out;
+  for (const char* group : {"operator=scripted", "operator=scripted_crowd"}) {
+    auto g = ReadSummary(root + "/rep/" + group + "/summary.csv");
+    EXPECT_EQ(g["total_time_min"]["si_n"], "2") << group;
+    EXPECT_DOUBLE_EQ(D(g["total_time_min"]["si_mean"]), 50) << group;
+  }
+  EXPECT_NE(ReadFile(root + "/rep/groups.md").find("2 such runs, counted in 4 group places"),
+            std::string::npos);
+  // Without the key (SI runs made while SI drove the beacons): the operator's group only.
+  MakeRun(root + "/old/si/run_0", "si", 3, "complete", &s80, true, with("scripted", false));
+  r = Forager({"report", root + "/old", root + "/crowd", "--group-by", "operator", "--out",
+               root + "/rep_old"},
+              {"FORAGER_GNUPLOT=/nonexistent/gnuplot"});
+  ASSERT_EQ(r.exit_code, 0) << Describe(r);
+  EXPECT_EQ(ReadSummary(root + "/rep_old/operator=scripted/summary.csv")["total_time_min"]["si_n"],
+            "1");
+  EXPECT_EQ(
+      ReadSummary(root + "/rep_old/operator=scripted_crowd/summary.csv")["total_time_min"]["si_n"],
+      "0");
+  // With only SI runs no operator has a group: they keep their own.
+  r = Forager({"report", root + "/default/si", "--group-by", "operator", "--out", root + "/rep_si"},
+              {"FORAGER_GNUPLOT=/nonexistent/gnuplot"});
+  ASSERT_EQ(r.exit_code, 0) << Describe(r);
+  EXPECT_EQ(ReadSummary(root + "/rep_si/operator=scripted/summary.csv")["total_time_min"]["si_n"],
+            "2");
+}
+
 TEST(ReportGroupByTest, UnknownKeysAndMixedGroupsAreRefusedByName) {
   const std::string root = MakeTempDir("report_group_bad");
   Values v{10, 5, 2, 1, 9};
