@@ -2,13 +2,14 @@
 # Priority-based HSI against the swarm alone as the swarm grows (issue 18, docs/scale.md): for
 # each robot count N, a scene made by `generate.py scene --robots N --beacons 2 --density D`
 # with the thesis' proportions (10 pucks to forage per 6 robots, N / 2 pucks at the source),
-# RUNS runs with HSI and RUNS with SI (`--approach si`, same scene and seeds), geometric
-# perception. Writes OUT/scenes/, OUT/N<N>/{hsi,si}/ (forager batches), OUT/N<N>/report/ (both
-# approaches in one forager report), OUT/table.md, and OUT/scale.png (gnuplot: total time and
-# time per deposit against the swarm's size, mean and sd; data in OUT/scale_{hsi,si}.dat).
+# RUNS runs with HSI and RUNS with SI (`--approach si`: the same scene and seeds, its beacons
+# parked out of play), geometric perception. Writes OUT/scenes/, OUT/N<N>.../{hsi,si}/ (forager
+# batches) and OUT/report/: `forager report --group-by robots,beacons,perception,
+# beacon_contacts,operator` over every set in OUT (groups.md, groups.csv, line plots of each
+# metric against the swarm's size, one full report per group).
 #
-#   scripts/scale_study.sh [OUT] [COUNTS] [RUNS] [JOBS] [DENSITY]
-#       (defaults: results/scale 6,12 5 2 0.24)
+#   scripts/scale_study.sh [OUT] [COUNTS] [RUNS] [JOBS] [DENSITY] [BEACONS] [PERCEPTION]
+#       (defaults: results/scale 6,12 5 2 0.24 2 geometric)
 #
 # FORAGER (default build/bin/forager) is the binary; finished runs are resumed, not re-run.
 # MAX_TIME (default 14400) is every run's limit in simulated seconds; HORIZON, when set, makes
