@@ -714,6 +714,18 @@ bool Viewer::WriteScreenshot(const mjrRect& viewport, std::string* error) {
   return ok;
 }
 
+// `word` as one shell word: as it is when it holds only characters no shell treats specially,
+// else in single quotes.
+std::string ShellWord(const std::string& word) {
+  const bool plain = !word.empty() && word.find_first_not_of(
+                                          "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz"
+                                          "0123456789_.,:/+=@%-") == std::string::npos;
+  if (plain) return word;
+  std::string quoted = "'";
+  for (char c : word) quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return quoted + "'";
+}
+
 std::string Viewer::ReplayCommand() const {
   char t[64];
   std::snprintf(t, sizeof(t), "%.17g", world_->time());
@@ -725,7 +737,7 @@ std::string Viewer::ReplayCommand() const {
     cmd += std::string(" --nest-clear-after ") + c;
   }
   if (!o_.approach.empty()) cmd += " --approach " + o_.approach;
-  for (const auto& [key, value] : o_.scene_set) cmd += " --set " + key + "=" + value;
+  for (const auto& [key, value] : o_.scene_set) cmd += " --set " + ShellWord(key + "=" + value);
   if (!o_.perception.empty()) cmd += " --perception " + o_.perception;
   if (!o_.controller.empty()) cmd += " --controller " + o_.controller;
   if (!o_.record.empty()) cmd += " --operator timeline:" + o_.record;

@@ -525,6 +525,20 @@ TEST_F(ViewTest, EachKeyMovesItsBeaconAndTheRecordingReplays) {
 
   ExpectReplayIdentical(scene, "5", dir_ + "/ops.csv", dir_ + "/live", dir_ + "/replay",
                         unfollowed);
+
+  // The replay command the viewer printed and kept in run.json, run by a shell as written, its
+  // --set words included, gives the same events too.
+  nlohmann::json run = nlohmann::json::parse(ReadFile(dir_ + "/live/run.json"));
+  std::string cmd = run["replay"].get<std::string>();
+  ASSERT_EQ(cmd.rfind("forager run ", 0), 0u) << cmd;
+  EXPECT_NE(cmd.find(" --set forager_priority_simbot_0= --set forager_priority_simbot_1="),
+            std::string::npos)
+      << cmd;
+  cmd = "'" + ForagerExe() + "'" + cmd.substr(std::string("forager").size()) + " --out '" + dir_ +
+        "/printed' --quiet";
+  ProcessResult r = RunProcess({"/bin/sh", "-c", cmd}, 300, {"EGL_PLATFORM=surfaceless"});
+  ASSERT_TRUE(r.exit_code == 0 || r.exit_code == 3) << r.exit_code << "\n" << cmd << "\n" << r.err;
+  EXPECT_EQ(ReadFile(dir_ + "/live/events.csv"), ReadFile(dir_ + "/printed/events.csv")) << cmd;
 }
 
 // A session on the thesis arena with the scripted operator under the keyboard, ending itself at
