@@ -1,0 +1,78 @@
+# forager report --group-by robots,beacons,perception,beacon_contacts,operator: Deposits per robot (deposits_per_robot) against robots.
+# Each line: one approach and combination of the other keys; points: the mean over the group's complete runs, error bars: the sample sd (none for
+# n = 1). Lines are shifted a little along x so that their error bars stay apart.
+# Data: x mean sd n. Rerun with: gnuplot deposits_per_robot.gp
+$s0 << EOD
+6 1.66666666667 0 5
+12 1.66666666667 0 5
+24 1.66666666667 0 3
+EOD
+$s1 << EOD
+6 1.66666666667 0 5
+12 1.66666666667 0 5
+24 1.66666666667 0 4
+EOD
+$s2 << EOD
+6 1.66666666667 0 5
+12 1.66666666667 0 5
+24 1.66666666667 0 5
+EOD
+$s3 << EOD
+6 1.66666666667 0 5
+12 1.66666666667 0 5
+24 1.66666666667 0 4
+EOD
+$s4 << EOD
+6 1.66666666667 0 5
+12 1.66666666667 0 5
+EOD
+$s5 << EOD
+6 1.66666666667 0 5
+12 1.66666666667 0 5
+EOD
+$s6 << EOD
+6 1.66666666667 0 5
+12 1.66666666667 0 5
+24 1.66666666667 0 5
+EOD
+$s7 << EOD
+6 1.66666666667 0 4
+12 1.66666666667 0 5
+24 1.66666666667 0 4
+EOD
+$s8 << EOD
+6 1.66666666667 0 5
+12 1.66666666667 0 5
+24 1.66666666667 0 5
+EOD
+$s9 << EOD
+6 1.66666666667 0 4
+12 1.66666666667 0 5
+24 1.66666666667 0 4
+EOD
+set title "Deposits per robot against robots (mean and sd over runs)\nbeacon_contacts=all in every line"
+set xlabel "robots"
+set ylabel "pucks per robot"
+set grid
+set key below left Left reverse
+set bars 1.5
+set xtics ("6" 6, "12" 12, "24" 24)
+set logscale x 2
+set xrange [4.8:30]
+set offsets 0, 0, graph 0.05, graph 0.05
+set terminal pngcairo size 800,800 noenhanced font ",12"
+set output "deposits_per_robot.png"
+plot $s0 using ($1*0.875452301581):2:3 with yerrorlines lw 1.5 lc rgb "#4477aa" dt 1 pt 7 title "With HSI, beacons=2, perception=geometric, operator=scripted", \
+     $s1 using ($1*0.901715870629):2:3 with yerrorlines lw 1.5 lc rgb "#4477aa" dt 2 pt 5 title "Without HSI, beacons=2, perception=geometric, operator=scripted", \
+     $s2 using ($1*0.928767346747):2:3 with yerrorlines lw 1.5 lc rgb "#ee6677" dt 1 pt 7 title "With HSI, beacons=2, perception=geometric, operator=scripted:crowd", \
+     $s3 using ($1*0.95663036715):2:3 with yerrorlines lw 1.5 lc rgb "#ee6677" dt 2 pt 5 title "Without HSI, beacons=2, perception=geometric, operator=scripted:crowd", \
+     $s4 using ($1*0.985329278164):2:3 with yerrorlines lw 1.5 lc rgb "#228833" dt 1 pt 7 title "With HSI, beacons=2, perception=rendered, operator=scripted", \
+     $s5 using ($1*1.01488915651):2:3 with yerrorlines lw 1.5 lc rgb "#228833" dt 2 pt 5 title "Without HSI, beacons=2, perception=rendered, operator=scripted", \
+     $s6 using ($1*1.0453358312):2:3 with yerrorlines lw 1.5 lc rgb "#ccbb44" dt 1 pt 7 title "With HSI, beacons=4, perception=geometric, operator=scripted", \
+     $s7 using ($1*1.07669590614):2:3 with yerrorlines lw 1.5 lc rgb "#ccbb44" dt 2 pt 5 title "Without HSI, beacons=4, perception=geometric, operator=scripted", \
+     $s8 using ($1*1.10899678332):2:3 with yerrorlines lw 1.5 lc rgb "#66ccee" dt 1 pt 7 title "With HSI, beacons=4, perception=geometric, operator=scripted:crowd", \
+     $s9 using ($1*1.14226668682):2:3 with yerrorlines lw 1.5 lc rgb "#66ccee" dt 2 pt 5 title "Without HSI, beacons=4, perception=geometric, operator=scripted:crowd"
+set terminal svg size 800,800 dynamic noenhanced font "Arial,12"
+set output "deposits_per_robot.svg"
+replot
+unset output

@@ -1,0 +1,78 @@
+# forager report --group-by robots,beacons,perception,beacon_contacts,operator: Total time (total_time_min) against robots.
+# Each line: one approach and combination of the other keys; points: the mean over the group's complete runs, error bars: the sample sd (none for
+# n = 1). Lines are shifted a little along x so that their error bars stay apart.
+# Data: x mean sd n. Rerun with: gnuplot total_time_min.gp
+$s0 << EOD
+6 12.9871666667 0.376313256034 5
+12 35.3728333333 4.62163700555 5
+24 160.996277778 24.1084204592 3
+EOD
+$s1 << EOD
+6 27.7141666667 2.06059713568 5
+12 66.4031666667 19.7658085958 5
+24 170.83225 40.5824695636 4
+EOD
+$s2 << EOD
+6 13.4511666667 3.65909115158 5
+12 29.1065 6.12026000265 5
+24 99.6538333333 20.9888921152 5
+EOD
+$s3 << EOD
+6 27.7141666667 2.06059713568 5
+12 66.4031666667 19.7658085958 5
+24 170.83225 40.5824695636 4
+EOD
+$s4 << EOD
+6 13.4365 2.30676974722 5
+12 38.1848333333 1.70080756962 5
+EOD
+$s5 << EOD
+6 23.4805 6.65154278261 5
+12 50.0871666667 8.42786255359 5
+EOD
+$s6 << EOD
+6 17.2188333333 3.5429376935 5
+12 43.4155 3.86645319095 5
+24 147.806166667 10.8201256411 5
+EOD
+$s7 << EOD
+6 20.3935 8.37046228645 4
+12 59.7168333333 10.9908756349 5
+24 148.94975 8.16401094858 4
+EOD
+$s8 << EOD
+6 11.7338333333 1.28582247781 5
+12 28.7565 2.33631844766 5
+24 78.4391666667 10.69693353 5
+EOD
+$s9 << EOD
+6 20.3935 8.37046228645 4
+12 59.7168333333 10.9908756349 5
+24 148.94975 8.16401094858 4
+EOD
+set title "Total time against robots (mean and sd over runs)\nbeacon_contacts=all in every line"
+set xlabel "robots"
+set ylabel "minutes"
+set grid
+set key below left Left reverse
+set bars 1.5
+set xtics ("6" 6, "12" 12, "24" 24)
+set logscale x 2
+set xrange [4.8:30]
+set offsets 0, 0, graph 0.05, graph 0.05
+set terminal pngcairo size 800,800 noenhanced font ",12"
+set output "total_time_min.png"
+plot $s0 using ($1*0.875452301581):2:3 with yerrorlines lw 1.5 lc rgb "#4477aa" dt 1 pt 7 title "With HSI, beacons=2, perception=geometric, operator=scripted", \
+     $s1 using ($1*0.901715870629):2:3 with yerrorlines lw 1.5 lc rgb "#4477aa" dt 2 pt 5 title "Without HSI, beacons=2, perception=geometric, operator=scripted", \
+     $s2 using ($1*0.928767346747):2:3 with yerrorlines lw 1.5 lc rgb "#ee6677" dt 1 pt 7 title "With HSI, beacons=2, perception=geometric, operator=scripted:crowd", \
+     $s3 using ($1*0.95663036715):2:3 with yerrorlines lw 1.5 lc rgb "#ee6677" dt 2 pt 5 title "Without HSI, beacons=2, perception=geometric, operator=scripted:crowd", \
+     $s4 using ($1*0.985329278164):2:3 with yerrorlines lw 1.5 lc rgb "#228833" dt 1 pt 7 title "With HSI, beacons=2, perception=rendered, operator=scripted", \
+     $s5 using ($1*1.01488915651):2:3 with yerrorlines lw 1.5 lc rgb "#228833" dt 2 pt 5 title "Without HSI, beacons=2, perception=rendered, operator=scripted", \
+     $s6 using ($1*1.0453358312):2:3 with yerrorlines lw 1.5 lc rgb "#ccbb44" dt 1 pt 7 title "With HSI, beacons=4, perception=geometric, operator=scripted", \
+     $s7 using ($1*1.07669590614):2:3 with yerrorlines lw 1.5 lc rgb "#ccbb44" dt 2 pt 5 title "Without HSI, beacons=4, perception=geometric, operator=scripted", \
+     $s8 using ($1*1.10899678332):2:3 with yerrorlines lw 1.5 lc rgb "#66ccee" dt 1 pt 7 title "With HSI, beacons=4, perception=geometric, operator=scripted:crowd", \
+     $s9 using ($1*1.14226668682):2:3 with yerrorlines lw 1.5 lc rgb "#66ccee" dt 2 pt 5 title "Without HSI, beacons=4, perception=geometric, operator=scripted:crowd"
+set terminal svg size 800,800 dynamic noenhanced font "Arial,12"
+set output "total_time_min.svg"
+replot
+unset output
