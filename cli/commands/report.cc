@@ -1343,16 +1343,16 @@ void GroupedReport(const ReportArgs& a, std::vector<RunRecord> all, const std::s
     }
   }
   size_t shared_joins = 0;
-  std::vector<std::vector<std::string>> own;  // shared runs' own groups, where no other matched
+  std::vector<std::vector<std::string>> regular;  // the groups of the runs an operator acted in
+  for (const auto& [group, runs] : by_values) regular.push_back(group);
   for (auto& [values, r] : shared) {
     std::vector<std::vector<std::string>> matches;
-    for (const auto& [group, runs] : by_values) {
-      bool same = std::find(own.begin(), own.end(), group) == own.end();
+    for (const auto& group : regular) {
+      bool same = true;
       for (size_t k = 0; k < keys.size() && same; ++k) same = k == op_at || group[k] == values[k];
       if (same) matches.push_back(group);
     }
     if (matches.empty()) {
-      if (!by_values.count(values)) own.push_back(values);
       by_values[values].push_back(std::move(r));
       continue;
     }
@@ -1528,8 +1528,8 @@ Registrar reg(
       sub.add_option("--group-by", a->group_by,
                      "Comma-separated keys (robots, beacons, perception, beacon_contacts, "
                      "operator, scene, or a run.json settings key such as pucks_total): one "
-                     "report per combination of their "
-                     "values in OUT/<group>/, and OUT/groups.md with line plots against the first");
+                     "report per combination of their values in OUT/<group>/, and "
+                     "OUT/groups.md with line plots against the first");
       sub.add_option("--horizon", a->horizon_min,
                      "Minutes: every run's metrics over its first MIN simulated minutes (from "
                      "events.csv), averaging every run that went on that long, finished or not")

@@ -120,11 +120,17 @@ Pose2 BodyPose(const mjData* d, int body) {
 // the bit; one that does is refused by name.
 constexpr int kStaticContactBit = 1 << 30;
 
-bool BeaconsTouchOnlyWalls(mjModel* m, const SceneConfig& c, const std::string& scene,
-                           std::string* error) {
+// Per body of `m`: 1 for a beacon's body and every body below it, else 0.
+std::vector<char> BeaconBodies(const mjModel* m, const SceneConfig& c) {
   std::vector<char> beacon(m->nbody, 0);
   for (const RobotSpec& b : c.beacons) beacon[b.body] = 1;
   for (int b = 1; b < m->nbody; ++b) beacon[b] = beacon[b] || beacon[m->body_parentid[b]];
+  return beacon;
+}
+
+bool BeaconsTouchOnlyWalls(mjModel* m, const SceneConfig& c, const std::string& scene,
+                           std::string* error) {
+  const std::vector<char> beacon = BeaconBodies(m, c);
   for (int g = 0; g < m->ngeom; ++g) {
     int& type = m->geom_contype[g];
     int& affinity = m->geom_conaffinity[g];
@@ -206,14 +212,11 @@ void World::PlaceRobot(int i, const Pose2& pose, bool beacon) {
 }
 
 void World::ParkBeacons() {
-  std::vector<char> beacon(m_->nbody, 0);
   for (const RobotSpec& b : config_.beacons) {
-    beacon[b.body] = 1;
-    mjtNum* q = d_->qpos + b.qpos_adr;
-    q[1] -= kParkingOffset;
+    d_->qpos[b.qpos_adr + 1] -= kParkingOffset;
     std::fill(d_->qvel + b.qvel_adr, d_->qvel + b.qvel_adr + 3, 0.0);
   }
-  for (int b = 1; b < m_->nbody; ++b) beacon[b] = beacon[b] || beacon[m_->body_parentid[b]];
+  const std::vector<char> beacon = BeaconBodies(m_, config_);
   for (int g = 0; g < m_->ngeom; ++g) {
     if (beacon[m_->geom_bodyid[g]]) m_->geom_contype[g] = m_->geom_conaffinity[g] = 0;
   }
