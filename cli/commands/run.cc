@@ -189,6 +189,7 @@ int Run(RunArgs a) {
   options.params_path = a.params;
   options.scene_set = ParseSceneSet("--set", a.set);
   options.events_path = out->Staged("events.csv");
+  options.operator_log_path = out->Staged("operator.csv");
   auto world = World::Create(m.get(), d.get(), options, &error);
   if (!world) throw BadInput(error);
 

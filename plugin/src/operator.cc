@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
@@ -62,9 +63,13 @@ class ScriptedOperator : public BeaconOperator {
       bool needs = NeedsDriving(view, b);
       if (needs && s.needs_since < 0) s.needs_since = view.time;
       if (!needs) s.needs_since = -1;
+      const bool off = OffPost(view, b);
+      if (off != s.off_post) Note(view.time, b, off ? "off_post" : "on_post", -1, Where(view, b));
+      s.off_post = off;
     }
     if (p_.one_beacon_at_a_time) {
       if (focus_ < 0 || beacons_[static_cast<size_t>(focus_)].needs_since < 0) {
+        const int was = focus_;
         focus_ = -1;
         for (size_t b = 0; b < beacons_.size(); ++b) {
           double since = beacons_[b].needs_since;
@@ -73,6 +78,7 @@ class ScriptedOperator : public BeaconOperator {
             focus_ = static_cast<int>(b);
           }
         }
+        if (focus_ >= 0 && focus_ != was) Note(view.time, static_cast<size_t>(focus_), "focus");
       }
     }
     for (size_t b = 0; b < beacons_.size(); ++b) {
@@ -86,8 +92,36 @@ class ScriptedOperator : public BeaconOperator {
     }
   }
 
+  void TakeNotes(std::vector<OperatorNote>* out) override {
+    out->insert(out->end(), std::make_move_iterator(notes_.begin()),
+                std::make_move_iterator(notes_.end()));
+    notes_.clear();
+  }
+
  private:
   enum class Phase { kHold, kToSource, kAtSource, kToNest, kAtNest };
+
+  static const char* PhaseWord(Phase p) {
+    switch (p) {
+      case Phase::kHold: return "hold";
+      case Phase::kToSource: return "to_source";
+      case Phase::kAtSource: return "at_source";
+      case Phase::kToNest: return "to_nest";
+      case Phase::kAtNest: return "at_nest";
+    }
+    return "";
+  }
+
+  void Note(double t, size_t b, const char* decision, int robot = -1, std::string detail = "") {
+    notes_.push_back({t, static_cast<int>(b), decision, robot, std::move(detail)});
+  }
+
+  // The beacon's position, for the log.
+  static std::string Where(const WorldView& view, size_t b) {
+    char buf[64];
+    std::snprintf(buf, sizeof(buf), "%.2f %.2f", view.beacons[b].x, view.beacons[b].y);
+    return buf;
+  }
 
   struct BeaconState {
     Phase phase = Phase::kHold;
@@ -100,8 +134,11 @@ class ScriptedOperator : public BeaconOperator {
     double lag_waited = 0;         // time stood waiting for laggers in this leg
     std::vector<int> left_behind;  // given up for this leg (herd_max)
     BeaconMove last_move = BeaconMove::kStop;
+    bool off_post = false;         // OffPost at the last tick (for the log)
+    bool waiting = false;          // stood waiting for a lagger at the last tick (for the log)
     std::vector<int> followers;  // robots ranking this beacon's colour first
     bool ready = false;          // ready to set out for the source this tick (AdvanceWait)
+    const char* ready_why = "";  // and why (for the log)
     double set_out = -INFINITY;  // when it last set out for the source
   };
 
@@ -122,7 +159,7 @@ class ScriptedOperator : public BeaconOperator {
       }
     }
     // Beacon 0 leaves at once; the others hold at the nest until it heads back.
-    if (!beacons_.empty()) StartLeg(0, Phase::kToSource, view.time);
+    if (!beacons_.empty()) StartLeg(0, Phase::kToSource, view.time, "start");
   }
 
   // Waypoints of a leg: out along lane +v, back along lane -v (thesis Figure 5.5 (a)); each
@@ -142,8 +179,14 @@ class ScriptedOperator : public BeaconOperator {
             nest_ + (ns + behind) * u_ + side * v_};
   }
 
-  void StartLeg(size_t b, Phase phase, double now) {
+  // `why` goes to the log: what ended the wait before the leg.
+  void StartLeg(size_t b, Phase phase, double now, std::string why) {
     BeaconState& s = beacons_[b];
+    // (Holding on while the source stays empty restarts kHold every tick: logged once.)
+    if (phase != Phase::kHold || s.phase != Phase::kHold) {
+      if (s.herding >= 0) Note(now, b, "herd_end", s.herding, "leg_ended");
+      Note(now, b, PhaseWord(phase), -1, std::move(why));
+    }
     s.phase = phase;
     if (phase == Phase::kToSource) s.set_out = now;
     s.path = Path(b, phase);
@@ -263,30 +306,34 @@ class ScriptedOperator : public BeaconOperator {
             (p_.share_source || !view.source_present || !other_at_source())) {
           if (view.source_present) {
             s.ready = true;
+            s.ready_why = "turn";
           } else {
-            StartLeg(b, Phase::kHold, view.time);
+            StartLeg(b, Phase::kHold, view.time, "source_empty");
           }
         }
         break;
       case Phase::kAtSource: {
         bool done = p_.leave_source == "all" ? empty == 0 : holders > 0 && !AnyCanGetAPuck(view, s);
-        if (done || (holders > 0 && waited > p_.source_wait_some) || waited > p_.source_wait_max ||
-            !view.source_present) {
-          StartLeg(b, Phase::kToNest, view.time);
-        }
+        const char* why = done                                         ? "done"
+                          : holders > 0 && waited > p_.source_wait_some ? "source_wait_some"
+                          : waited > p_.source_wait_max                 ? "source_wait_max"
+                          : !view.source_present                        ? "source_empty"
+                                                                        : nullptr;
+        if (why) StartLeg(b, Phase::kToNest, view.time, why);
         break;
       }
       case Phase::kAtNest:
         if (view.source_present && (holders == 0 || waited > p_.nest_wait_max) &&
             (p_.share_source || !other_at_source())) {
           s.ready = true;
+          s.ready_why = holders == 0 ? "delivered" : "nest_wait_max";
         } else if (!view.source_present && holders > 0 && waited > p_.nest_wait_max) {
           // The end game: the source is empty and followers still hold pucks that they have
           // not delivered from round the post (they stay with their beacon, and its post may lie
           // beyond their depositing distance of the nest). The operator moves the beacon up to
           // the nest marker, so that they circle it there; otherwise they would circle the
           // post for good.
-          StartLeg(b, Phase::kToNest, view.time);
+          StartLeg(b, Phase::kToNest, view.time, "end_game");
           Vec to_post = s.path.back() - nest_;
           const double len = std::max(Norm(to_post), 1e-6);
           s.path = {nest_ + (p_.end_game_stand_off / len) * to_post};
@@ -306,12 +353,15 @@ class ScriptedOperator : public BeaconOperator {
       if (!beacons_[b].ready) continue;
       beacons_[b].ready = false;
       if (p_.share_source) {
-        StartLeg(b, Phase::kToSource, view.time);
+        StartLeg(b, Phase::kToSource, view.time, beacons_[b].ready_why);
       } else if (next < 0 || beacons_[b].set_out < beacons_[static_cast<size_t>(next)].set_out) {
         next = static_cast<int>(b);
       }
     }
-    if (next >= 0) StartLeg(static_cast<size_t>(next), Phase::kToSource, view.time);
+    if (next >= 0) {
+      StartLeg(static_cast<size_t>(next), Phase::kToSource, view.time,
+               beacons_[static_cast<size_t>(next)].ready_why);
+    }
   }
 
   // Whether a follower without a puck is within source_reach of a puck still at the source.
@@ -333,6 +383,8 @@ class ScriptedOperator : public BeaconOperator {
     BeaconState& s = beacons_[b];
     const Pose2& me = view.beacons[b];
     BeaconMove move = BeaconMove::kStop;
+    const bool was_waiting = s.waiting;
+    s.waiting = false;
 
     if (s.herding < 0) {
       int r = ToHerd(view, b);
@@ -340,9 +392,12 @@ class ScriptedOperator : public BeaconOperator {
         const bool lost = Dist(view.robots[r], me) > p_.sight;
         if (lost || p_.herd_lagging) {
           s.herding = r;
+          Note(view.time, b, "herd", r, lost ? "lost" : "lagging");
         } else if (s.lag_waited < p_.lag_wait_max) {
           // Stand and wait for a follower that lags behind but still sees the beacon.
           s.lag_waited += dt_;
+          s.waiting = true;
+          if (!was_waiting) Note(view.time, b, "wait_lag", r);
           return BeaconMove::kStop;
         }
       }
@@ -350,9 +405,12 @@ class ScriptedOperator : public BeaconOperator {
     if (s.herding >= 0) {
       const Pose2& lost = view.robots[s.herding];
       if (Dist(lost, me) < p_.herd_until || !Keeps(view, s, s.herding)) {
+        Note(view.time, b, "herd_end", s.herding,
+             Dist(lost, me) < p_.herd_until ? "reached" : "not_kept");
         s.herding = -1;
       } else if ((s.herded[s.herding] += dt_) > p_.herd_max) {
         // Summed over the leg: one that cannot come would otherwise be fetched again and again.
+        Note(view.time, b, "herd_end", s.herding, "left_behind");
         s.left_behind.push_back(s.herding);
         s.herding = -1;
       } else {
@@ -369,6 +427,7 @@ class ScriptedOperator : public BeaconOperator {
         // The wait belongs to the leg: who was given up stays given up until the next one.
         s.phase = s.phase == Phase::kToSource ? Phase::kAtSource : Phase::kAtNest;
         s.phase_since = view.time;
+        Note(view.time, b, PhaseWord(s.phase), -1, Where(view, b));
       }
     }
     return move;
@@ -378,6 +437,7 @@ class ScriptedOperator : public BeaconOperator {
   Vec nest_, source_, u_, v_;
   std::vector<BeaconState> beacons_;
   int focus_ = -1;  // the beacon being driven (one_beacon_at_a_time)
+  std::vector<OperatorNote> notes_;  // decisions since the last TakeNotes
   double last_time_ = -1, dt_ = 0;
 };
 

@@ -214,6 +214,7 @@ ViewerStatus Viewer::Setup(std::string* error) {
   options.perception = o_.perception;
   options.controller_path = o_.controller;
   options.events_path = out_->Staged("events.csv");
+  options.operator_log_path = out_->Staged("operator.csv");
   world_ = World::Create(m_.get(), d_.get(), options, error);
   if (!world_) return ViewerStatus::kBadInput;
   ReleaseEgl();

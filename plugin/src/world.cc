@@ -224,6 +224,7 @@ void World::ParkBeacons() {
 
 World::~World() {
   if (events_ != nullptr) std::fclose(events_);
+  if (operator_log_ != nullptr) std::fclose(operator_log_);
 }
 
 std::unique_ptr<World> World::Create(mjModel* m, mjData* d, const WorldOptions& options,
@@ -476,6 +477,14 @@ std::unique_ptr<World> World::CreateUnchecked(mjModel* m, mjData* d, const World
       return nullptr;
     }
     std::fputs("time_s,robot,event,detail\n", w->events_);
+  }
+  if (!options.operator_log_path.empty()) {
+    w->operator_log_ = std::fopen(options.operator_log_path.c_str(), "w");
+    if (w->operator_log_ == nullptr) {
+      *error = "cannot write operator log '" + options.operator_log_path + "'";
+      return nullptr;
+    }
+    std::fprintf(w->operator_log_, "%s\n", kOperatorLogHeader);
   }
   return w;
 }
@@ -852,6 +861,7 @@ bool World::ControlTick(std::string* error) {
     std::vector<BeaconKey> keys;
     operator_->Update(View(), &keys);
     for (const auto& k : keys) CommandBeacon(k.beacon, k.move);
+    if (operator_log_ != nullptr) WriteOperatorNotes();
   }
   ApplyBeaconMoves();
   timing_.rules_ms += MsSince(t0);
@@ -893,14 +903,32 @@ bool World::ControlTick(std::string* error) {
   return true;
 }
 
-bool World::CheckLog(std::string* error) {
-  if (events_ == nullptr || !log_error_.empty()) return log_error_.empty();
-  if (std::fflush(events_) != 0 || std::ferror(events_) != 0) {
-    log_error_ = "cannot write event log " + options_.events_path + ": " + std::strerror(errno);
-    *error = log_error_;
-    return false;
+void World::WriteOperatorNotes() {
+  std::vector<OperatorNote> notes;
+  operator_->TakeNotes(&notes);
+  for (const OperatorNote& n : notes) {
+    const bool beacon = n.beacon >= 0 && n.beacon < static_cast<int>(config_.beacons.size());
+    const bool robot = n.robot >= 0 && n.robot < static_cast<int>(config_.robots.size());
+    std::fprintf(operator_log_, "%.3f,%s,%s,%s,%s\n", n.time_s,
+                 beacon ? CsvCell(config_.beacons[n.beacon].name).c_str() : "",
+                 CsvCell(n.decision).c_str(),
+                 robot ? CsvCell(config_.robots[n.robot].name).c_str() : "",
+                 CsvCell(n.detail).c_str());
   }
-  return true;
+}
+
+bool World::CheckLog(std::string* error) {
+  if (!log_error_.empty()) return false;
+  if (events_ != nullptr && (std::fflush(events_) != 0 || std::ferror(events_) != 0)) {
+    log_error_ = "cannot write event log " + options_.events_path + ": " + std::strerror(errno);
+  } else if (operator_log_ != nullptr &&
+             (std::fflush(operator_log_) != 0 || std::ferror(operator_log_) != 0)) {
+    log_error_ =
+        "cannot write operator log " + options_.operator_log_path + ": " + std::strerror(errno);
+  }
+  if (log_error_.empty()) return true;
+  *error = log_error_;
+  return false;
 }
 
 std::string World::renderer_description() const {
@@ -958,13 +986,20 @@ void World::Finish() {
     ios_[i]->Stop();
     WriteEvents(static_cast<int>(i), cmd);
   }
+  std::string error;
+  CheckLog(&error);
   if (events_ != nullptr) {
-    std::string error;
-    CheckLog(&error);
     if (std::fclose(events_) != 0 && log_error_.empty()) {
       log_error_ = "cannot write event log " + options_.events_path + ": " + std::strerror(errno);
     }
     events_ = nullptr;
+  }
+  if (operator_log_ != nullptr) {
+    if (std::fclose(operator_log_) != 0 && log_error_.empty()) {
+      log_error_ =
+          "cannot write operator log " + options_.operator_log_path + ": " + std::strerror(errno);
+    }
+    operator_log_ = nullptr;
   }
 }
 

@@ -164,11 +164,57 @@ TEST(ResultsTest, FinishedRunReplacesTheEarlierResultsWhole) {
   ProcessResult r = Forager({"run", kScene, "--max-time", "1", "--out", dir}, 120);
   ASSERT_EQ(r.exit_code, 3) << Describe(r);
   // The earlier trajectory.csv is gone (this run wrote none); the rest is this run's.
-  EXPECT_EQ(Listing(dir), (std::set<std::string>{"events.csv", "metrics.json", "run.json"}));
+  EXPECT_EQ(Listing(dir),
+            (std::set<std::string>{"events.csv", "metrics.json", "operator.csv", "run.json"}));
+  // No beacons, no operator: its log is the header alone.
+  EXPECT_EQ(ReadFile(dir + "/operator.csv"), "time_s,beacon,decision,robot,detail\n");
   json run = ReadJsonFile(dir + "/run.json");
   EXPECT_EQ(run["status"], "incomplete");
   EXPECT_FALSE(run.contains("earlier"));
   EXPECT_NE(ReadFile(dir + "/metrics.json").find("total_time_min"), std::string::npos);
+}
+
+// The scripted operator's decisions go to operator.csv: on the thesis HSI scene beacon 0 sets
+// out at once, its fetches name the scene's robots, and it arrives at the source before it
+// heads back and beacon 1 sets out (the thesis' alternation); the same run twice gives the
+// same log.
+TEST(ResultsTest, TheScriptedOperatorsDecisionsAreLoggedWithTheRun) {
+  const std::string root = MakeTempDir("results_operator_log");
+  for (const char* out : {"a", "b"}) {
+    ProcessResult r = Forager({"run", "models/thesis_hsi.xml", "--perception", "geometric",
+                               "--max-time", "300", "--quiet", "--out", root + "/" + out},
+                              240);
+    ASSERT_EQ(r.exit_code, 3) << Describe(r);
+  }
+  const std::string log = ReadFile(root + "/a/operator.csv");
+  EXPECT_EQ(log, ReadFile(root + "/b/operator.csv"));
+  std::istringstream in(log);
+  std::string line;
+  std::getline(in, line);
+  EXPECT_EQ(line, "time_s,beacon,decision,robot,detail");
+  std::getline(in, line);
+  EXPECT_EQ(line, "0.000,beacon_0,to_source,,start");
+  std::vector<std::string> order;  // the legs, "beacon decision"
+  int rows = 0;
+  while (std::getline(in, line)) {
+    ++rows;
+    std::vector<std::string> f;
+    std::stringstream ls(line);
+    std::string cell;
+    while (std::getline(ls, cell, ',')) f.push_back(cell);
+    if (f.size() == 4) f.push_back("");
+    ASSERT_EQ(f.size(), 5u) << line;
+    EXPECT_TRUE(f[1] == "beacon_0" || f[1] == "beacon_1") << line;
+    if (f[2] == "herd" || f[2] == "herd_end") {
+      EXPECT_EQ(f[3].rfind("simbot_", 0), 0u) << line;
+    }
+    if (f[2].rfind("to_", 0) == 0 || f[2].rfind("at_", 0) == 0) order.push_back(f[1] + " " + f[2]);
+  }
+  EXPECT_GT(rows, 3);
+  ASSERT_GE(order.size(), 3u) << log;
+  EXPECT_EQ(order[0], "beacon_0 at_source") << log;
+  EXPECT_EQ(order[1], "beacon_0 to_nest") << log;
+  EXPECT_EQ(order[2], "beacon_1 to_source") << log;
 }
 
 // ---- 3. Write errors end the run as failed, with nothing temporary left ----------------------
@@ -278,6 +324,8 @@ TEST(ResultsTest, BatchPassesEveryExperimentOptionAndRecordsIt) {
   const std::string trajectory = ReadFile(dir + "/thesis_hsi/run_0/trajectory.csv");
   EXPECT_NE(trajectory.find(",robot,simbot_0,"), std::string::npos) << trajectory;
   EXPECT_EQ(trajectory.find(",beacon,"), std::string::npos) << trajectory;
+  EXPECT_EQ(ReadFile(dir + "/thesis_hsi/run_0/operator.csv"),
+            "time_s,beacon,decision,robot,detail\n");
   json settings = ReadJsonFile(dir + "/batch.json")["settings"];
   EXPECT_EQ(settings["approach"], "si");
   EXPECT_EQ(settings["operator"], "none");

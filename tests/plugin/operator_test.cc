@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <set>
 #include <sstream>
 #include <string>
 
@@ -249,6 +250,9 @@ struct ToyArena {
   // The least distance between two beacons standing still (above 0.15 m two 10 cm chassis never
   // touch; both on one post: 0).
   double closest_waiting = INFINITY;
+  // The operator's log, and where each note's beacon stood when it was made.
+  std::vector<OperatorNote> notes;
+  std::vector<Pose2> note_pose;
 
   explicit ToyArena(int supply, int beacons = 2) {
     if (beacons != 2) {
@@ -292,6 +296,11 @@ struct ToyArena {
     for (int tick = 0; tick * dt < seconds; ++tick) {
       keys.clear();
       op->Update(v, &keys);
+      const size_t noted = notes.size();
+      op->TakeNotes(&notes);
+      for (size_t i = noted; i < notes.size(); ++i) {
+        note_pose.push_back(v.beacons.at(static_cast<size_t>(notes[i].beacon)));
+      }
       for (const auto& k : keys) moves[static_cast<size_t>(k.beacon)] = k.move;
       both_moving_ticks += std::count_if(moves.begin(), moves.end(), Moving) >= 2;
       for (size_t a = 0; a < v.beacons.size(); ++a) {
@@ -449,6 +458,81 @@ TEST(ScriptedOperatorTest, AFollowerThatNeverComesStallsOnlyThePatientOperator) 
   patient.Run(op2.get(), 1200);
   EXPECT_EQ(patient.deposits, 0) << "beacon 0 waits for it forever, beacon 1 holds";
   EXPECT_LT(patient.b0_at_source, 0);
+}
+
+// The operator's log (a run's operator.csv): every leg of every beacon in the order of the
+// thesis' cycle, each arrival made where the beacon stands and said with its position, each
+// leg's reason, every fetch with its end; here a follower that never comes is fetched and then
+// left behind.
+TEST(ScriptedOperatorTest, ItsLogTellsEveryLegWhereItEndedAndEveryFetch) {
+  ToyArena arena(100);
+  arena.frozen = {1};
+  arena.v.robots[1] = {-2.6, -0.5, 0};
+  auto op = MakeScriptedOperator(ScriptedOperatorParams());
+  arena.Run(op.get(), 1200);
+  ASSERT_FALSE(arena.notes.empty());
+  EXPECT_EQ(arena.notes[0].decision, "to_source");
+  EXPECT_EQ(arena.notes[0].beacon, 0);
+  EXPECT_EQ(arena.notes[0].detail, "start");
+  EXPECT_EQ(arena.notes[0].time_s, 0);
+
+  const std::vector<std::string> cycle = {"to_source", "at_source", "to_nest", "at_nest"};
+  const std::set<std::string> to_nest_why = {"done", "source_wait_some", "source_wait_max",
+                                             "source_empty", "end_game"};
+  const std::set<std::string> to_source_why = {"start", "turn", "delivered", "nest_wait_max"};
+  std::vector<size_t> legs(2, 0);
+  std::vector<int> herding(2, -1);
+  int fetched_1 = 0, left_1 = 0;
+  double b0_first_back = -1, b1_first_out = -1, b0_first_arrival = -1;
+  double last_time = 0;
+  for (size_t i = 0; i < arena.notes.size(); ++i) {
+    const OperatorNote& n = arena.notes[i];
+    const Pose2& at = arena.note_pose[i];
+    SCOPED_TRACE("note " + std::to_string(i) + " at " + std::to_string(n.time_s) + " s: beacon " +
+                 std::to_string(n.beacon) + " " + n.decision + " " + n.detail);
+    ASSERT_TRUE(n.beacon == 0 || n.beacon == 1);
+    EXPECT_GE(n.time_s, last_time);
+    last_time = n.time_s;
+    const size_t b = static_cast<size_t>(n.beacon);
+    const std::string& d = n.decision;
+    if (std::find(cycle.begin(), cycle.end(), d) != cycle.end()) {
+      EXPECT_EQ(d, cycle[legs[b] % 4]);
+      ++legs[b];
+    }
+    if (d == "at_source" || d == "at_nest") {
+      const double mx = d == "at_source" ? 2 : -2;
+      EXPECT_LT(std::hypot(at.x - mx, at.y), 1.0) << "arrived away from the marker";
+      double x = NAN, y = NAN;
+      std::istringstream(n.detail) >> x >> y;
+      EXPECT_NEAR(x, at.x, 0.006);
+      EXPECT_NEAR(y, at.y, 0.006);
+      if (b == 0 && d == "at_source" && b0_first_arrival < 0) b0_first_arrival = n.time_s;
+    }
+    if (d == "to_nest") EXPECT_EQ(to_nest_why.count(n.detail), 1u);
+    if (d == "to_source") EXPECT_EQ(to_source_why.count(n.detail), 1u);
+    if (d == "to_nest" && b == 0 && b0_first_back < 0) b0_first_back = n.time_s;
+    if (d == "to_source" && b == 1 && b1_first_out < 0) b1_first_out = n.time_s;
+    if (d == "herd") {
+      EXPECT_EQ(herding[b], -1) << "a fetch began before the last one ended";
+      EXPECT_TRUE(n.detail == "lost" || n.detail == "lagging");
+      herding[b] = n.robot;
+      fetched_1 += n.robot == 1;
+    }
+    if (d == "herd_end") {
+      EXPECT_EQ(n.robot, herding[b]);
+      herding[b] = -1;
+      left_1 += n.robot == 1 && n.detail == "left_behind";
+    }
+  }
+  EXPECT_GE(legs[0], 8u) << "two round trips";
+  EXPECT_GE(legs[1], 8u);
+  // The thesis' alternation: beacon 1 sets out when beacon 0 heads back.
+  EXPECT_GE(b1_first_out, b0_first_back);
+  EXPECT_GT(b1_first_out, 0);
+  // The toy's own account of beacon 0's first arrival within 1 m of the source agrees.
+  EXPECT_GE(b0_first_arrival, arena.b0_at_source);
+  EXPECT_GT(fetched_1, 0);
+  EXPECT_GT(left_1, 0) << "the frozen follower is given up (herd_max)";
 }
 
 TEST(ScriptedOperatorTest, TheCrowdOperatorLeavesTheLostBehindAndDrivesEveryBeacon) {

@@ -81,6 +81,10 @@ class KeyboardOperator : public BeaconOperator {
   int beacons_known() const { return static_cast<int>(latched_.size()); }
 
   void Update(const WorldView& view, std::vector<BeaconKey>* out) override;
+  // The inner operator's decisions (the keyboard's own are its key events, in the timeline).
+  void TakeNotes(std::vector<OperatorNote>* out) override {
+    if (inner_) inner_->TakeNotes(out);
+  }
 
  private:
   bool Queue(char key, bool press);

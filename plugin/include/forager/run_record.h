@@ -27,8 +27,8 @@ namespace forager {
 class World;
 
 // The result files of a run, as they appear in its folder.
-inline constexpr const char* kResultFiles[] = {"events.csv", "metrics.json", "trajectory.csv",
-                                               "run.json"};
+inline constexpr const char* kResultFiles[] = {"events.csv",     "operator.csv", "metrics.json",
+                                               "trajectory.csv", "run.json"};
 
 // Checks, without creating or changing anything, that `dir` can be a results folder: not
 // empty, not an existing file or other non-folder, and the folder itself (when it exists) or its

@@ -48,6 +48,8 @@ struct WorldOptions {
   // Scene <custom> fields replaced or added (`forager run --set KEY=VALUE`; ReadSceneConfig).
   std::map<std::string, std::string> scene_set;
   std::string events_path;      // "" = no event log
+  // "" = no operator log; else the operator's decisions (OperatorNote), one CSV row each.
+  std::string operator_log_path;
   bool render = true;           // false: no camera (robots see a blank image); for tests
   // false: the cameras draw every face with mjr_render (CameraConfig::batched), the
   // benchmark's baseline for the batched renderer.
@@ -81,12 +83,28 @@ struct WorldView {
   int target = 0;
 };
 
+// The operator log's header line.
+inline constexpr const char* kOperatorLogHeader = "time_s,beacon,decision,robot,detail";
+
+// One decision of an operator, for the run's operator log (operator.csv, docs/CONVENTIONS.md):
+// a leg begun or ended, a follower fetched or given up, a beacon taken in hand.
+struct OperatorNote {
+  double time_s = 0;
+  int beacon = -1;       // index into the scene's beacons
+  std::string decision;  // a word of the operator's vocabulary, e.g. "to_source"
+  int robot = -1;        // the robot it concerns (index into the scene's robots), or -1
+  std::string detail;    // free text, e.g. why a leg began
+};
+
 // Moves the beacons with the keyboard's commands (beacon_keys.h). Called every control tick.
 class BeaconOperator {
  public:
   virtual ~BeaconOperator() = default;
   // Appends (beacon, move) commands to `out`; a beacon without a command keeps its last one.
   virtual void Update(const WorldView& view, std::vector<BeaconKey>* out) = 0;
+  // Moves the decisions made since the last call to the end of `out` (the world calls it after
+  // every Update). An operator that explains nothing leaves `out` as it is.
+  virtual void TakeNotes(std::vector<OperatorNote>* out) { (void)out; }
 };
 
 // Milliseconds spent in each stage, summed since the last Reset.
@@ -289,9 +307,11 @@ class World {
   double tick_period_ = 0.1;
   bool finished_ = false;
   FILE* events_ = nullptr;
+  FILE* operator_log_ = nullptr;  // options_.operator_log_path
   int events_written_ = 0;
   std::string log_error_;
   bool CheckLog(std::string* error);  // after a flush: records and reports a write error
+  void WriteOperatorNotes();           // the operator's notes of this tick, to operator_log_
   TickTiming timing_;
   TickTiming timing_at_late_;  // timing_ when deposits reached late_from_deposits()
   bool late_ = false;
