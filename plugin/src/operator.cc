@@ -68,17 +68,27 @@ class ScriptedOperator : public BeaconOperator {
       s.off_post = off;
     }
     if (p_.one_beacon_at_a_time) {
-      if (focus_ < 0 || beacons_[static_cast<size_t>(focus_)].needs_since < 0) {
+      // The beacon in hand keeps the operator's attention while it needs driving, for at most
+      // focus_max while another one needs it too; then the one that has needed it longest.
+      const bool expired = focus_ >= 0 && view.time - focus_since_ > p_.focus_max;
+      if (focus_ < 0 || beacons_[static_cast<size_t>(focus_)].needs_since < 0 || expired) {
         const int was = focus_;
         focus_ = -1;
         for (size_t b = 0; b < beacons_.size(); ++b) {
           double since = beacons_[b].needs_since;
-          if (since >= 0 &&
+          if (since >= 0 && !(expired && static_cast<int>(b) == was) &&
               (focus_ < 0 || since < beacons_[static_cast<size_t>(focus_)].needs_since)) {
             focus_ = static_cast<int>(b);
           }
         }
-        if (focus_ >= 0 && focus_ != was) Note(view.time, static_cast<size_t>(focus_), "focus");
+        // No other beacon needs driving: the one in hand stays there.
+        if (focus_ < 0 && expired && beacons_[static_cast<size_t>(was)].needs_since >= 0) {
+          focus_ = was;
+        }
+        if (focus_ >= 0 && focus_ != was) {
+          Note(view.time, static_cast<size_t>(focus_), "focus", -1, expired ? "focus_max" : "");
+          focus_since_ = view.time;
+        }
       }
     }
     for (size_t b = 0; b < beacons_.size(); ++b) {
@@ -103,11 +113,16 @@ class ScriptedOperator : public BeaconOperator {
 
   static const char* PhaseWord(Phase p) {
     switch (p) {
-      case Phase::kHold: return "hold";
-      case Phase::kToSource: return "to_source";
-      case Phase::kAtSource: return "at_source";
-      case Phase::kToNest: return "to_nest";
-      case Phase::kAtNest: return "at_nest";
+      case Phase::kHold:
+        return "hold";
+      case Phase::kToSource:
+        return "to_source";
+      case Phase::kAtSource:
+        return "at_source";
+      case Phase::kToNest:
+        return "to_nest";
+      case Phase::kAtNest:
+        return "at_nest";
     }
     return "";
   }
@@ -134,8 +149,8 @@ class ScriptedOperator : public BeaconOperator {
     double lag_waited = 0;         // time stood waiting for laggers in this leg
     std::vector<int> left_behind;  // given up for this leg (herd_max)
     BeaconMove last_move = BeaconMove::kStop;
-    bool off_post = false;         // OffPost at the last tick (for the log)
-    bool waiting = false;          // stood waiting for a lagger at the last tick (for the log)
+    bool off_post = false;       // OffPost at the last tick (for the log)
+    bool waiting = false;        // stood waiting for a lagger at the last tick (for the log)
     std::vector<int> followers;  // robots ranking this beacon's colour first
     bool ready = false;          // ready to set out for the source this tick (AdvanceWait)
     const char* ready_why = "";  // and why (for the log)
@@ -314,7 +329,7 @@ class ScriptedOperator : public BeaconOperator {
         break;
       case Phase::kAtSource: {
         bool done = p_.leave_source == "all" ? empty == 0 : holders > 0 && !AnyCanGetAPuck(view, s);
-        const char* why = done                                         ? "done"
+        const char* why = done                                          ? "done"
                           : holders > 0 && waited > p_.source_wait_some ? "source_wait_some"
                           : waited > p_.source_wait_max                 ? "source_wait_max"
                           : !view.source_present                        ? "source_empty"
@@ -436,7 +451,8 @@ class ScriptedOperator : public BeaconOperator {
   ScriptedOperatorParams p_;
   Vec nest_, source_, u_, v_;
   std::vector<BeaconState> beacons_;
-  int focus_ = -1;  // the beacon being driven (one_beacon_at_a_time)
+  int focus_ = -1;                   // the beacon being driven (one_beacon_at_a_time)
+  double focus_since_ = 0;           // since when
   std::vector<OperatorNote> notes_;  // decisions since the last TakeNotes
   double last_time_ = -1, dt_ = 0;
 };
@@ -530,6 +546,7 @@ bool ParseScriptedOperatorParams(const std::string& text, const std::string& nam
       {"wait_offset", &p.wait_offset, false},
       {"lag_wait_max", &p.lag_wait_max, false},
       {"herd_max", &p.herd_max, false},
+      {"focus_max", &p.focus_max, true},
       {"source_reach", &p.source_reach, false},
       {"source_wait_some", &p.source_wait_some, false},
       {"source_wait_max", &p.source_wait_max, false},

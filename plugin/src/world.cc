@@ -711,7 +711,8 @@ void World::UpdatePucks() {
       const double depth = GripperDepth(p, r);
       if (std::isnan(depth)) continue;
       puck_holder_[p] = static_cast<int>(r);
-      if (nearest < 0 || depth < nearest_depth) nearest = static_cast<int>(p), nearest_depth = depth;
+      if (nearest < 0 || depth < nearest_depth)
+        nearest = static_cast<int>(p), nearest_depth = depth;
     }
     if (nearest >= 0 &&
         nearest_depth + m_->geom_size[3 * c.pucks[nearest].geom] < c.rules.gripper_to) {
@@ -909,11 +910,10 @@ void World::WriteOperatorNotes() {
   for (const OperatorNote& n : notes) {
     const bool beacon = n.beacon >= 0 && n.beacon < static_cast<int>(config_.beacons.size());
     const bool robot = n.robot >= 0 && n.robot < static_cast<int>(config_.robots.size());
-    std::fprintf(operator_log_, "%.3f,%s,%s,%s,%s\n", n.time_s,
-                 beacon ? CsvCell(config_.beacons[n.beacon].name).c_str() : "",
-                 CsvCell(n.decision).c_str(),
-                 robot ? CsvCell(config_.robots[n.robot].name).c_str() : "",
-                 CsvCell(n.detail).c_str());
+    std::fprintf(
+        operator_log_, "%.3f,%s,%s,%s,%s\n", n.time_s,
+        beacon ? CsvCell(config_.beacons[n.beacon].name).c_str() : "", CsvCell(n.decision).c_str(),
+        robot ? CsvCell(config_.robots[n.robot].name).c_str() : "", CsvCell(n.detail).c_str());
   }
 }
 

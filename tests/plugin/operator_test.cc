@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <iostream>
 #include <set>
 #include <sstream>
 #include <string>
@@ -508,8 +509,12 @@ TEST(ScriptedOperatorTest, ItsLogTellsEveryLegWhereItEndedAndEveryFetch) {
       EXPECT_NEAR(y, at.y, 0.006);
       if (b == 0 && d == "at_source" && b0_first_arrival < 0) b0_first_arrival = n.time_s;
     }
-    if (d == "to_nest") EXPECT_EQ(to_nest_why.count(n.detail), 1u);
-    if (d == "to_source") EXPECT_EQ(to_source_why.count(n.detail), 1u);
+    if (d == "to_nest") {
+      EXPECT_EQ(to_nest_why.count(n.detail), 1u);
+    }
+    if (d == "to_source") {
+      EXPECT_EQ(to_source_why.count(n.detail), 1u);
+    }
     if (d == "to_nest" && b == 0 && b0_first_back < 0) b0_first_back = n.time_s;
     if (d == "to_source" && b == 1 && b1_first_out < 0) b1_first_out = n.time_s;
     if (d == "herd") {
@@ -533,6 +538,44 @@ TEST(ScriptedOperatorTest, ItsLogTellsEveryLegWhereItEndedAndEveryFetch) {
   EXPECT_GE(b0_first_arrival, arena.b0_at_source);
   EXPECT_GT(fetched_1, 0);
   EXPECT_GT(left_1, 0) << "the frozen follower is given up (herd_max)";
+}
+
+// One beacon at a time, a beacon that always needs driving keeps the operator's attention for
+// good, and the other one stands where it is (the 24-robot scale runs: one beacon fetching its
+// lost followers at the nest for 55 min while the other stood at the source with its
+// holders). Here beacon 1's follower 3 is moved far off after 600 s and never moves again, and
+// fetching it never ends (herd_until 1 cm, no herd_max): with focus_max the operator still
+// turns to beacon 0 in slices, and its subswarm goes on depositing.
+TEST(ScriptedOperatorTest, FocusMaxTurnsTheOperatorToABeaconThatWaitsForIt) {
+  auto run = [](double focus_max) {
+    ToyArena arena(100);
+    ScriptedOperatorParams p;
+    p.herd_max = 1e9;
+    p.herd_until = 0.01;
+    p.focus_max = focus_max;
+    auto op = MakeScriptedOperator(p);
+    arena.Run(op.get(), 600);
+    arena.frozen = {3};
+    arena.v.robots[3] = {0, -2.5, 0};
+    arena.v.robot_has_puck[3] = false;
+    const int before = arena.deposits_by[0];
+    arena.Run(op.get(), 2400);
+    return std::make_pair(arena, arena.deposits_by[0] - before);
+  };
+  auto [starved, starved_deposits] = run(1e9);
+  auto [shared, shared_deposits] = run(120);
+  EXPECT_EQ(starved.both_moving_ticks, 0);
+  EXPECT_EQ(shared.both_moving_ticks, 0) << "still one beacon at a time";
+  EXPECT_LE(starved_deposits, 2) << "beacon 0 is left standing";
+  EXPECT_GE(shared_deposits, starved_deposits + 4);
+  int handed = 0;
+  for (const OperatorNote& n : shared.notes) {
+    handed += n.decision == "focus" && n.detail == "focus_max";
+  }
+  EXPECT_GT(handed, 4);
+  std::cout << "deposits by beacon 0's subswarm after 600 s: " << starved_deposits
+            << " without focus_max, " << shared_deposits << " with 120 s (" << handed
+            << " hand-overs)\n";
 }
 
 TEST(ScriptedOperatorTest, TheCrowdOperatorLeavesTheLostBehindAndDrivesEveryBeacon) {
@@ -623,7 +666,7 @@ TEST(ScriptedOperatorParamsTest, TheShippedFileHoldsTheDefaults) {
   ASSERT_FALSE(text.empty()) << path;
   ScriptedOperatorParams p;
   p.lane_offset = p.source_stand_off = p.nest_stand_off = p.wait_offset = -1;
-  p.lag_wait_max = p.herd_max = p.source_reach = p.end_game_stand_off = -1;
+  p.lag_wait_max = p.herd_max = p.source_reach = p.end_game_stand_off = p.focus_max = -1;
   p.lag_share = 0.5;
   p.herd_lagging = !p.herd_lagging;  // the file must set every one of them
   p.herd_empty_to_nest = !p.herd_empty_to_nest;
@@ -657,6 +700,7 @@ TEST(ScriptedOperatorParamsTest, TheShippedFileHoldsTheDefaults) {
   EXPECT_EQ(p.leave_source, d.leave_source);
   EXPECT_EQ(p.source_reach, d.source_reach);
   EXPECT_EQ(p.end_game_stand_off, d.end_game_stand_off);
+  EXPECT_EQ(p.focus_max, d.focus_max);
 }
 
 TEST(ScriptedOperatorParamsTest, AMissingKeyKeepsItsDefaultABadOneIsNamed) {

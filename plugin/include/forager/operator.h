@@ -68,6 +68,8 @@ struct ScriptedOperatorParams {
   bool return_to_post = true;    // pushed or herded off its waiting place, a beacon drives back
   bool one_beacon_at_a_time = true; // the operator drives one beacon, the others stand still
                                     // (thesis 6.5); false: every beacon moves at once
+  double focus_max = 1e9;        // with one_beacon_at_a_time: the beacon in hand is driven for
+                                 // at most this long while another needs driving, then that one
   bool share_source = false;     // a beacon may lead its subswarm to the source while another
                                  // subswarm is there (false: it lingers at the nest meanwhile,
                                  // thesis 5.3.1.2)

@@ -27,7 +27,7 @@ namespace forager {
 class World;
 
 // The result files of a run, as they appear in its folder.
-inline constexpr const char* kResultFiles[] = {"events.csv",     "operator.csv", "metrics.json",
+inline constexpr const char* kResultFiles[] = {"events.csv", "operator.csv", "metrics.json",
                                                "trajectory.csv", "run.json"};
 
 // Checks, without creating or changing anything, that `dir` can be a results folder: not
