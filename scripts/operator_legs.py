@@ -62,12 +62,12 @@ def focus_spans(rows, end):
     """The operator's attention (one_beacon_at_a_time): (beacon, start, end) from its focus notes."""
     out, cur = [], None
     for r in rows:
-        if r["decision"] != "focus":
+        if r["decision"] not in ("focus", "released"):
             continue
         t = float(r["time_s"])
         if cur is not None:
             out.append((cur[0], cur[1], t))
-        cur = (r["beacon"], t)
+        cur = (r["beacon"], t) if r["decision"] == "focus" else None
     if cur is not None:
         out.append((cur[0], cur[1], end))
     return out

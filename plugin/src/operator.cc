@@ -88,6 +88,8 @@ class ScriptedOperator : public BeaconOperator {
         if (focus_ >= 0 && focus_ != was) {
           Note(view.time, static_cast<size_t>(focus_), "focus", -1, expired ? "focus_max" : "");
           focus_since_ = view.time;
+        } else if (focus_ < 0 && was >= 0) {
+          Note(view.time, static_cast<size_t>(was), "released");  // none needs driving
         }
       }
     }

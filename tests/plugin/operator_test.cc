@@ -483,7 +483,7 @@ TEST(ScriptedOperatorTest, ItsLogTellsEveryLegWhereItEndedAndEveryFetch) {
   const std::set<std::string> to_source_why = {"start", "turn", "delivered", "nest_wait_max"};
   std::vector<size_t> legs(2, 0);
   std::vector<int> herding(2, -1);
-  int fetched_1 = 0, left_1 = 0;
+  int fetched_1 = 0, left_1 = 0, focused = -1, released = 0;
   double b0_first_back = -1, b1_first_out = -1, b0_first_arrival = -1;
   double last_time = 0;
   for (size_t i = 0; i < arena.notes.size(); ++i) {
@@ -517,6 +517,15 @@ TEST(ScriptedOperatorTest, ItsLogTellsEveryLegWhereItEndedAndEveryFetch) {
     }
     if (d == "to_nest" && b == 0 && b0_first_back < 0) b0_first_back = n.time_s;
     if (d == "to_source" && b == 1 && b1_first_out < 0) b1_first_out = n.time_s;
+    if (d == "focus") {
+      EXPECT_NE(focused, n.beacon) << "taken in hand twice";
+      focused = n.beacon;
+    }
+    if (d == "released") {
+      EXPECT_EQ(focused, n.beacon) << "put down by a beacon not in hand";
+      focused = -1;
+      ++released;
+    }
     if (d == "herd") {
       EXPECT_EQ(herding[b], -1) << "a fetch began before the last one ended";
       EXPECT_TRUE(n.detail == "lost" || n.detail == "lagging");
@@ -538,6 +547,7 @@ TEST(ScriptedOperatorTest, ItsLogTellsEveryLegWhereItEndedAndEveryFetch) {
   EXPECT_GE(b0_first_arrival, arena.b0_at_source);
   EXPECT_GT(fetched_1, 0);
   EXPECT_GT(left_1, 0) << "the frozen follower is given up (herd_max)";
+  EXPECT_GT(released, 0) << "waits with no beacon to drive";
 }
 
 // One beacon at a time, a beacon that always needs driving keeps the operator's attention for
