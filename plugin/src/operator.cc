@@ -69,24 +69,40 @@ class ScriptedOperator : public BeaconOperator {
     }
     if (p_.one_beacon_at_a_time) {
       // The beacon in hand keeps the operator's attention while it needs driving, for at most
-      // focus_max while another one needs it too; then the one that has needed it longest.
+      // focus_max while another one needs it too, and with legs_first only until another
+      // beacon needs leading while this one only fetches or goes back to its post; then the
+      // one that has needed it longest (with legs_first, of those leading if any).
+      auto needs = [&](int b) {
+        return b >= 0 && beacons_[static_cast<size_t>(b)].needs_since >= 0;
+      };
+      auto leading = [&](int b) {
+        return needs(b) && Leading(beacons_[static_cast<size_t>(b)].phase);
+      };
+      const int n = static_cast<int>(beacons_.size());
       const bool expired = focus_ >= 0 && view.time - focus_since_ > p_.focus_max;
-      if (focus_ < 0 || beacons_[static_cast<size_t>(focus_)].needs_since < 0 || expired) {
+      bool other_leads = false;
+      for (int b = 0; b < n; ++b) other_leads |= b != focus_ && leading(b);
+      const bool preempt = p_.legs_first && needs(focus_) && !leading(focus_) && other_leads;
+      if (!needs(focus_) || expired || preempt) {
         const int was = focus_;
+        auto candidate = [&](int b) { return needs(b) && !(expired && b == was); };
+        bool legs_only = false;
+        for (int b = 0; b < n; ++b) legs_only |= p_.legs_first && candidate(b) && leading(b);
         focus_ = -1;
-        for (size_t b = 0; b < beacons_.size(); ++b) {
-          double since = beacons_[b].needs_since;
-          if (since >= 0 && !(expired && static_cast<int>(b) == was) &&
-              (focus_ < 0 || since < beacons_[static_cast<size_t>(focus_)].needs_since)) {
-            focus_ = static_cast<int>(b);
+        for (int b = 0; b < n; ++b) {
+          if (!candidate(b) || (legs_only && !leading(b))) continue;
+          if (focus_ < 0 || beacons_[static_cast<size_t>(b)].needs_since <
+                                beacons_[static_cast<size_t>(focus_)].needs_since) {
+            focus_ = b;
           }
         }
         // No other beacon needs driving: the one in hand stays there.
-        if (focus_ < 0 && expired && beacons_[static_cast<size_t>(was)].needs_since >= 0) {
-          focus_ = was;
-        }
+        if (focus_ < 0 && expired && needs(was)) focus_ = was;
         if (focus_ >= 0 && focus_ != was) {
-          Note(view.time, static_cast<size_t>(focus_), "focus", -1, expired ? "focus_max" : "");
+          Note(view.time, static_cast<size_t>(focus_), "focus", -1,
+               expired   ? "focus_max"
+               : preempt ? "legs_first"
+                         : "");
           focus_since_ = view.time;
         } else if (focus_ < 0 && was >= 0) {
           Note(view.time, static_cast<size_t>(was), "released");  // none needs driving
@@ -560,6 +576,7 @@ bool ParseScriptedOperatorParams(const std::string& text, const std::string& nam
   r.Bool("herd_empty_to_nest", &p.herd_empty_to_nest);
   r.Bool("return_to_post", &p.return_to_post);
   r.Bool("one_beacon_at_a_time", &p.one_beacon_at_a_time);
+  r.Bool("legs_first", &p.legs_first);
   r.Bool("share_source", &p.share_source);
   int leave = p.leave_source == "all" ? 1 : 0;
   if (r.Choice("leave_source", {"reachable", "all"}, &leave)) {

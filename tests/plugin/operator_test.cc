@@ -555,14 +555,16 @@ TEST(ScriptedOperatorTest, ItsLogTellsEveryLegWhereItEndedAndEveryFetch) {
 // lost followers at the nest for 55 min while the other stood at the source with its
 // holders). Here beacon 1's follower 3 is moved far off after 600 s and never moves again, and
 // fetching it never ends (herd_until 1 cm, no herd_max): with focus_max the operator still
-// turns to beacon 0 in slices, and its subswarm goes on depositing.
-TEST(ScriptedOperatorTest, FocusMaxTurnsTheOperatorToABeaconThatWaitsForIt) {
-  auto run = [](double focus_max) {
+// turns to beacon 0 in slices, with legs_first whenever beacon 0 has a leg to lead and beacon 1
+// is fetching at its post, and beacon 0's subswarm goes on depositing.
+TEST(ScriptedOperatorTest, FocusMaxAndLegsFirstTurnTheOperatorToABeaconThatWaitsForIt) {
+  auto run = [](double focus_max, bool legs_first = false) {
     ToyArena arena(100);
     ScriptedOperatorParams p;
     p.herd_max = 1e9;
     p.herd_until = 0.01;
     p.focus_max = focus_max;
+    p.legs_first = legs_first;
     auto op = MakeScriptedOperator(p);
     arena.Run(op.get(), 600);
     arena.frozen = {3};
@@ -583,8 +585,17 @@ TEST(ScriptedOperatorTest, FocusMaxTurnsTheOperatorToABeaconThatWaitsForIt) {
     handed += n.decision == "focus" && n.detail == "focus_max";
   }
   EXPECT_GT(handed, 4);
+  auto [legs, legs_deposits] = run(1e9, true);
+  int preempted = 0;
+  for (const OperatorNote& n : legs.notes) {
+    preempted += n.decision == "focus" && n.detail == "legs_first";
+  }
+  EXPECT_EQ(legs.both_moving_ticks, 0);
+  EXPECT_GE(legs_deposits, starved_deposits + 4);
+  EXPECT_GT(preempted, 4);
   std::cout << "deposits by beacon 0's subswarm after 600 s: " << starved_deposits
             << " without focus_max, " << shared_deposits << " with 120 s (" << handed
+            << " hand-overs), " << legs_deposits << " with legs_first (" << preempted
             << " hand-overs)\n";
 }
 
@@ -682,6 +693,7 @@ TEST(ScriptedOperatorParamsTest, TheShippedFileHoldsTheDefaults) {
   p.herd_empty_to_nest = !p.herd_empty_to_nest;
   p.return_to_post = !p.return_to_post;
   p.one_beacon_at_a_time = !p.one_beacon_at_a_time;
+  p.legs_first = !p.legs_first;
   p.share_source = !p.share_source;
   p.leave_source = "all";
   std::string error;
@@ -711,6 +723,7 @@ TEST(ScriptedOperatorParamsTest, TheShippedFileHoldsTheDefaults) {
   EXPECT_EQ(p.source_reach, d.source_reach);
   EXPECT_EQ(p.end_game_stand_off, d.end_game_stand_off);
   EXPECT_EQ(p.focus_max, d.focus_max);
+  EXPECT_EQ(p.legs_first, d.legs_first);
 }
 
 TEST(ScriptedOperatorParamsTest, AMissingKeyKeepsItsDefaultABadOneIsNamed) {

@@ -70,6 +70,9 @@ struct ScriptedOperatorParams {
                                     // (thesis 6.5); false: every beacon moves at once
   double focus_max = 1e9;        // with one_beacon_at_a_time: the beacon in hand is driven for
                                  // at most this long while another needs driving, then that one
+  bool legs_first = false;       // with one_beacon_at_a_time: a beacon that needs to lead its
+                                 // subswarm (a leg under way) takes the operator from one that
+                                 // only fetches a follower or goes back to its post
   bool share_source = false;     // a beacon may lead its subswarm to the source while another
                                  // subswarm is there (false: it lingers at the nest meanwhile,
                                  // thesis 5.3.1.2)
