@@ -16,6 +16,7 @@ import collections
 import csv
 import json
 import os
+import signal
 import sys
 
 LEGS = ("to_source", "at_source", "to_nest", "at_nest")
@@ -123,4 +124,5 @@ def main():
 
 
 if __name__ == "__main__":
+    signal.signal(signal.SIGPIPE, signal.SIG_DFL)  # quiet under `| head`
     main()
