@@ -862,7 +862,7 @@ bool World::ControlTick(std::string* error) {
     std::vector<BeaconKey> keys;
     operator_->Update(View(), &keys);
     for (const auto& k : keys) CommandBeacon(k.beacon, k.move);
-    if (operator_log_ != nullptr) WriteOperatorNotes();
+    WriteOperatorNotes();  // taken every tick, logged or not, so that none pile up
   }
   ApplyBeaconMoves();
   timing_.rules_ms += MsSince(t0);
@@ -907,6 +907,7 @@ bool World::ControlTick(std::string* error) {
 void World::WriteOperatorNotes() {
   std::vector<OperatorNote> notes;
   operator_->TakeNotes(&notes);
+  if (operator_log_ == nullptr) return;
   for (const OperatorNote& n : notes) {
     const bool beacon = n.beacon >= 0 && n.beacon < static_cast<int>(config_.beacons.size());
     const bool robot = n.robot >= 0 && n.robot < static_cast<int>(config_.robots.size());

@@ -311,7 +311,7 @@ class World {
   int events_written_ = 0;
   std::string log_error_;
   bool CheckLog(std::string* error);  // after a flush: records and reports a write error
-  void WriteOperatorNotes();           // the operator's notes of this tick, to operator_log_
+  void WriteOperatorNotes();           // takes the operator's notes of this tick; logs them if open
   TickTiming timing_;
   TickTiming timing_at_late_;  // timing_ when deposits reached late_from_deposits()
   bool late_ = false;
