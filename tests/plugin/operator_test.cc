@@ -291,6 +291,12 @@ struct ToyArena {
 
   static bool Moving(BeaconMove m) { return m != BeaconMove::kStop; }
 
+  // Beacon 0's follower 1 never moves, 0.6 m behind the nest marker.
+  void FreezeFollower1() {
+    frozen = {1};
+    v.robots[1] = {-2.6, -0.5, 0};
+  }
+
   void Run(BeaconOperator* op, double seconds) {
     std::vector<BeaconKey> keys;
     const double dt = 0.1;
@@ -446,15 +452,13 @@ TEST(ScriptedOperatorTest, AFollowerThatNeverComesStallsOnlyThePatientOperator) 
   // Robot 1 (beacon 0's) never moves, 0.6 m behind the nest marker: beacon 0 leaves it
   // behind, lagging and then lost.
   ToyArena arena(100);
-  arena.frozen = {1};
-  arena.v.robots[1] = {-2.6, -0.5, 0};
+  arena.FreezeFollower1();
   auto op = MakeScriptedOperator(ScriptedOperatorParams());
   arena.Run(op.get(), 1200);
   EXPECT_GE(arena.deposits, 8) << "herding it times out, and the rest go on";
 
   ToyArena patient(100);
-  patient.frozen = {1};
-  patient.v.robots[1] = {-2.6, -0.5, 0};
+  patient.FreezeFollower1();
   auto op2 = MakeScriptedOperator(Patient());
   patient.Run(op2.get(), 1200);
   EXPECT_EQ(patient.deposits, 0) << "beacon 0 waits for it forever, beacon 1 holds";
@@ -467,8 +471,7 @@ TEST(ScriptedOperatorTest, AFollowerThatNeverComesStallsOnlyThePatientOperator) 
 // left behind.
 TEST(ScriptedOperatorTest, ItsLogTellsEveryLegWhereItEndedAndEveryFetch) {
   ToyArena arena(100);
-  arena.frozen = {1};
-  arena.v.robots[1] = {-2.6, -0.5, 0};
+  arena.FreezeFollower1();
   auto op = MakeScriptedOperator(ScriptedOperatorParams());
   arena.Run(op.get(), 1200);
   ASSERT_FALSE(arena.notes.empty());
@@ -580,16 +583,16 @@ TEST(ScriptedOperatorTest, FocusMaxAndLegsFirstTurnTheOperatorToABeaconThatWaits
   EXPECT_EQ(shared.both_moving_ticks, 0) << "still one beacon at a time";
   EXPECT_LE(starved_deposits, 2) << "beacon 0 is left standing";
   EXPECT_GE(shared_deposits, starved_deposits + 4);
-  int handed = 0;
-  for (const OperatorNote& n : shared.notes) {
-    handed += n.decision == "focus" && n.detail == "focus_max";
-  }
+  // Hand-overs of the operator for `why`.
+  auto handovers = [](const ToyArena& a, const std::string& why) {
+    return std::count_if(a.notes.begin(), a.notes.end(), [&](const OperatorNote& n) {
+      return n.decision == "focus" && n.detail == why;
+    });
+  };
+  const auto handed = handovers(shared, "focus_max");
   EXPECT_GT(handed, 4);
   auto [legs, legs_deposits] = run(1e9, true);
-  int preempted = 0;
-  for (const OperatorNote& n : legs.notes) {
-    preempted += n.decision == "focus" && n.detail == "legs_first";
-  }
+  const auto preempted = handovers(legs, "legs_first");
   EXPECT_EQ(legs.both_moving_ticks, 0);
   EXPECT_GE(legs_deposits, starved_deposits + 4);
   EXPECT_GT(preempted, 4);
@@ -607,8 +610,7 @@ TEST(ScriptedOperatorTest, TheCrowdOperatorLeavesTheLostBehindAndDrivesEveryBeac
   // beacons at once.
   auto run = [](const ScriptedOperatorParams& p, double* closest) {
     ToyArena arena(100);
-    arena.frozen = {1};
-    arena.v.robots[1] = {-2.6, -0.5, 0};
+    arena.FreezeFollower1();
     auto op = MakeScriptedOperator(p);
     *closest = INFINITY;
     for (int tick = 0; tick < 30000; ++tick) {
