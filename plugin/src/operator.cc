@@ -41,6 +41,40 @@ class TimelineOperator : public BeaconOperator {
   size_t next_ = 0;
 };
 
+// Every field of ScriptedOperatorParams by its key, in the struct's (and scripted.json's)
+// order: number(key, value, positive, max) for the numbers (each must be >= 0, with positive
+// > 0, and at most max), flag(key, value) for the booleans, text(key, value) for leave_source
+// ("reachable" or "all"). One list for the parser and for Parameters().
+template <typename P, typename Number, typename Flag, typename Text>
+void VisitScriptedParams(P& p, Number number, Flag flag, Text text) {
+  constexpr double kInf = INFINITY;
+  number("lane_offset", p.lane_offset, false, kInf);
+  number("source_stand_off", p.source_stand_off, false, kInf);
+  number("nest_stand_off", p.nest_stand_off, false, kInf);
+  number("arrive_radius", p.arrive_radius, true, kInf);
+  number("heading_tolerance", p.heading_tolerance, true, kInf);
+  number("sight", p.sight, true, kInf);
+  number("keep_within", p.keep_within, true, kInf);
+  number("lag_share", p.lag_share, false, 1);
+  number("herd_until", p.herd_until, true, kInf);
+  number("wait_offset", p.wait_offset, false, kInf);
+  flag("herd_lagging", p.herd_lagging);
+  number("lag_wait_max", p.lag_wait_max, false, kInf);
+  number("herd_max", p.herd_max, false, kInf);
+  flag("herd_empty_to_nest", p.herd_empty_to_nest);
+  flag("return_to_post", p.return_to_post);
+  flag("one_beacon_at_a_time", p.one_beacon_at_a_time);
+  number("focus_max", p.focus_max, true, kInf);
+  flag("legs_first", p.legs_first);
+  flag("share_source", p.share_source);
+  text("leave_source", p.leave_source);
+  number("source_reach", p.source_reach, false, kInf);
+  number("source_wait_some", p.source_wait_some, false, kInf);
+  number("source_wait_max", p.source_wait_max, false, kInf);
+  number("nest_wait_max", p.nest_wait_max, false, kInf);
+  number("end_game_stand_off", p.end_game_stand_off, false, kInf);
+}
+
 // The thesis' strategy (Figure 5.5): each beacon leads the robots that rank its colour first
 // from the nest to the source along one lane and back along the other, waiting at each end.
 // Each tick every beacon's phase is advanced (a wait ends, a leg begins); then the beacons
@@ -124,6 +158,15 @@ class ScriptedOperator : public BeaconOperator {
     out->insert(out->end(), std::make_move_iterator(notes_.begin()),
                 std::make_move_iterator(notes_.end()));
     notes_.clear();
+  }
+
+  std::string Parameters() const override {
+    nlohmann::ordered_json j;
+    VisitScriptedParams(
+        p_, [&](const char* key, double value, bool, double) { j[key] = value; },
+        [&](const char* key, bool value) { j[key] = value; },
+        [&](const char* key, const std::string& value) { j[key] = value; });
+    return j.dump();
   }
 
  private:
@@ -543,45 +586,16 @@ bool ParseScriptedOperatorParams(const std::string& text, const std::string& nam
   JsonReader r(doc, name, "", error);
   if (!r.IsObject()) return false;
   ScriptedOperatorParams p = *out;
-  // Every field, its place, whether it must be > 0 (all must be >= 0) and its largest value.
-  constexpr double kInf = INFINITY;
-  struct Field {
-    const char* key;
-    double* value;
-    bool positive;
-    double max = kInf;
-  };
-  const Field fields[] = {
-      {"lane_offset", &p.lane_offset, false},
-      {"source_stand_off", &p.source_stand_off, false},
-      {"nest_stand_off", &p.nest_stand_off, false},
-      {"arrive_radius", &p.arrive_radius, true},
-      {"heading_tolerance", &p.heading_tolerance, true},
-      {"sight", &p.sight, true},
-      {"keep_within", &p.keep_within, true},
-      {"lag_share", &p.lag_share, false, 1},
-      {"herd_until", &p.herd_until, true},
-      {"wait_offset", &p.wait_offset, false},
-      {"lag_wait_max", &p.lag_wait_max, false},
-      {"herd_max", &p.herd_max, false},
-      {"focus_max", &p.focus_max, true},
-      {"source_reach", &p.source_reach, false},
-      {"source_wait_some", &p.source_wait_some, false},
-      {"source_wait_max", &p.source_wait_max, false},
-      {"nest_wait_max", &p.nest_wait_max, false},
-      {"end_game_stand_off", &p.end_game_stand_off, false},
-  };
-  for (const Field& f : fields) r.Number(f.key, f.value, 0, f.max, /*min_open=*/f.positive);
-  r.Bool("herd_lagging", &p.herd_lagging);
-  r.Bool("herd_empty_to_nest", &p.herd_empty_to_nest);
-  r.Bool("return_to_post", &p.return_to_post);
-  r.Bool("one_beacon_at_a_time", &p.one_beacon_at_a_time);
-  r.Bool("legs_first", &p.legs_first);
-  r.Bool("share_source", &p.share_source);
-  int leave = p.leave_source == "all" ? 1 : 0;
-  if (r.Choice("leave_source", {"reachable", "all"}, &leave)) {
-    p.leave_source = leave == 1 ? "all" : "reachable";
-  }
+  VisitScriptedParams(
+      p,
+      [&](const char* key, double& value, bool positive, double max) {
+        r.Number(key, &value, 0, max, /*min_open=*/positive);
+      },
+      [&](const char* key, bool& value) { r.Bool(key, &value); },
+      [&](const char* key, std::string& value) {
+        int leave = value == "all" ? 1 : 0;
+        if (r.Choice(key, {"reachable", "all"}, &leave)) value = leave == 1 ? "all" : "reachable";
+      });
   if (!r.Finish()) return false;
   *out = p;
   return true;

@@ -329,6 +329,11 @@ ordered_json RunJson(const World& w, const mjModel* m, const RunSpec& spec) {
   run["perception"] = w.perception();
   run["seed"] = spec.seed;
   run["operator"] = spec.op;
+  // What the operator named above plays by, every parameter resolved, so that a run of the
+  // default "scripted" says its values too (null: an operator without parameters, or none).
+  const BeaconOperator* op = w.beacon_operator();
+  const std::string params = op != nullptr ? op->Parameters() : "";
+  run["operator_params"] = params.empty() ? ordered_json(nullptr) : ordered_json::parse(params);
   run["max_time_s"] = spec.max_time_s;
   run["trajectory_s"] = spec.trajectory_s;
   run["settings"] = SettingsJson(w, m);

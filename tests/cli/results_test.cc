@@ -188,6 +188,12 @@ TEST(ResultsTest, TheScriptedOperatorsDecisionsAreLoggedWithTheRun) {
   }
   const std::string log = ReadFile(root + "/a/operator.csv");
   EXPECT_EQ(log, ReadFile(root + "/b/operator.csv"));
+  // The default operator's parameters are in run.json, every one, with the shipped file's keys.
+  const json run = ReadJsonFile(root + "/a/run.json");
+  EXPECT_EQ(run["operator"], "scripted");
+  const json shipped = ReadJsonFile("models/operator/scripted.json");
+  ASSERT_TRUE(run["operator_params"].is_object()) << run.dump(2);
+  EXPECT_EQ(run["operator_params"], shipped);
   std::istringstream in(log);
   std::string line;
   std::getline(in, line);
@@ -314,6 +320,7 @@ TEST(ResultsTest, BatchPassesEveryExperimentOptionAndRecordsIt) {
   json run = ReadJsonFile(dir + "/thesis_hsi/run_0/run.json");
   EXPECT_EQ(run["approach"], "si");
   EXPECT_EQ(run["operator"], "none");
+  EXPECT_TRUE(run["operator_params"].is_null()) << run.dump(2);
   EXPECT_EQ(run["software"]["controller_path"], lib);
   EXPECT_EQ(run["trajectory_s"].get<double>(), 0.5);
   EXPECT_EQ(run["settings"]["pucks_to_forage"], 2);

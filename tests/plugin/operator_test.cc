@@ -7,6 +7,7 @@
 #include <cmath>
 #include <fstream>
 #include <iostream>
+#include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
 #include <string>
@@ -683,6 +684,61 @@ TEST(ScriptedOperatorTest, WithTheSourceEmptyABeaconBringsItsHoldersToTheNest) {
       << "beside the marker";
 }
 
+// Every field of ScriptedOperatorParams equal.
+void ExpectSameParams(const ScriptedOperatorParams& a, const ScriptedOperatorParams& b) {
+  EXPECT_EQ(a.lane_offset, b.lane_offset);
+  EXPECT_EQ(a.source_stand_off, b.source_stand_off);
+  EXPECT_EQ(a.nest_stand_off, b.nest_stand_off);
+  EXPECT_EQ(a.arrive_radius, b.arrive_radius);
+  EXPECT_EQ(a.heading_tolerance, b.heading_tolerance);
+  EXPECT_EQ(a.sight, b.sight);
+  EXPECT_EQ(a.keep_within, b.keep_within);
+  EXPECT_EQ(a.lag_share, b.lag_share);
+  EXPECT_EQ(a.herd_until, b.herd_until);
+  EXPECT_EQ(a.wait_offset, b.wait_offset);
+  EXPECT_EQ(a.source_wait_some, b.source_wait_some);
+  EXPECT_EQ(a.source_wait_max, b.source_wait_max);
+  EXPECT_EQ(a.nest_wait_max, b.nest_wait_max);
+  EXPECT_EQ(a.herd_lagging, b.herd_lagging);
+  EXPECT_EQ(a.lag_wait_max, b.lag_wait_max);
+  EXPECT_EQ(a.herd_max, b.herd_max);
+  EXPECT_EQ(a.herd_empty_to_nest, b.herd_empty_to_nest);
+  EXPECT_EQ(a.return_to_post, b.return_to_post);
+  EXPECT_EQ(a.one_beacon_at_a_time, b.one_beacon_at_a_time);
+  EXPECT_EQ(a.share_source, b.share_source);
+  EXPECT_EQ(a.leave_source, b.leave_source);
+  EXPECT_EQ(a.source_reach, b.source_reach);
+  EXPECT_EQ(a.end_game_stand_off, b.end_game_stand_off);
+  EXPECT_EQ(a.focus_max, b.focus_max);
+  EXPECT_EQ(a.legs_first, b.legs_first);
+}
+
+TEST(ScriptedOperatorParamsTest, ParametersNameEveryFieldAndReadBackAsTheSame) {
+  // Every field away from its default: Parameters() (what run.json records) must carry each
+  // one, under the key that scripted:FILE reads it by.
+  ScriptedOperatorParams p;
+  p.lane_offset = 0.5, p.source_stand_off = 0.4, p.nest_stand_off = 0.25, p.arrive_radius = 0.2;
+  p.heading_tolerance = 0.3, p.sight = 2, p.keep_within = 1.25, p.lag_share = 0.5;
+  p.herd_until = 0.7, p.wait_offset = 0.2, p.herd_lagging = false, p.lag_wait_max = 10;
+  p.herd_max = 15, p.herd_empty_to_nest = true, p.return_to_post = false;
+  p.one_beacon_at_a_time = false, p.focus_max = 300, p.legs_first = true, p.share_source = true;
+  p.leave_source = "all", p.source_reach = 0.75, p.source_wait_some = 30;
+  p.source_wait_max = 90, p.nest_wait_max = 45, p.end_game_stand_off = 0.1;
+  const std::string text = MakeScriptedOperator(p)->Parameters();
+  const nlohmann::ordered_json j = nlohmann::ordered_json::parse(text);
+  const nlohmann::ordered_json shipped = nlohmann::ordered_json::parse(
+      ReadFile(std::string(FORAGER_SOURCE_DIR) + "/models/operator/scripted.json"));
+  std::vector<std::string> keys, shipped_keys;
+  for (auto it = j.begin(); it != j.end(); ++it) keys.push_back(it.key());
+  for (auto it = shipped.begin(); it != shipped.end(); ++it) shipped_keys.push_back(it.key());
+  EXPECT_EQ(keys, shipped_keys) << text;
+  ScriptedOperatorParams back;
+  std::string error;
+  ASSERT_TRUE(ParseScriptedOperatorParams(text, "parameters", &back, &error)) << error;
+  ExpectSameParams(back, p);
+  EXPECT_EQ(MakeTimelineOperator({})->Parameters(), "") << "a timeline has no parameters";
+}
+
 TEST(ScriptedOperatorParamsTest, TheShippedFileHoldsTheDefaults) {
   const std::string path = std::string(FORAGER_SOURCE_DIR) + "/models/operator/scripted.json";
   const std::string text = ReadFile(path);
@@ -700,32 +756,7 @@ TEST(ScriptedOperatorParamsTest, TheShippedFileHoldsTheDefaults) {
   p.leave_source = "all";
   std::string error;
   ASSERT_TRUE(ParseScriptedOperatorParams(text, path, &p, &error)) << error;
-  const ScriptedOperatorParams d;
-  EXPECT_EQ(p.lane_offset, d.lane_offset);
-  EXPECT_EQ(p.source_stand_off, d.source_stand_off);
-  EXPECT_EQ(p.nest_stand_off, d.nest_stand_off);
-  EXPECT_EQ(p.arrive_radius, d.arrive_radius);
-  EXPECT_EQ(p.heading_tolerance, d.heading_tolerance);
-  EXPECT_EQ(p.sight, d.sight);
-  EXPECT_EQ(p.keep_within, d.keep_within);
-  EXPECT_EQ(p.lag_share, d.lag_share);
-  EXPECT_EQ(p.herd_until, d.herd_until);
-  EXPECT_EQ(p.wait_offset, d.wait_offset);
-  EXPECT_EQ(p.source_wait_some, d.source_wait_some);
-  EXPECT_EQ(p.source_wait_max, d.source_wait_max);
-  EXPECT_EQ(p.nest_wait_max, d.nest_wait_max);
-  EXPECT_EQ(p.herd_lagging, d.herd_lagging);
-  EXPECT_EQ(p.lag_wait_max, d.lag_wait_max);
-  EXPECT_EQ(p.herd_max, d.herd_max);
-  EXPECT_EQ(p.herd_empty_to_nest, d.herd_empty_to_nest);
-  EXPECT_EQ(p.return_to_post, d.return_to_post);
-  EXPECT_EQ(p.one_beacon_at_a_time, d.one_beacon_at_a_time);
-  EXPECT_EQ(p.share_source, d.share_source);
-  EXPECT_EQ(p.leave_source, d.leave_source);
-  EXPECT_EQ(p.source_reach, d.source_reach);
-  EXPECT_EQ(p.end_game_stand_off, d.end_game_stand_off);
-  EXPECT_EQ(p.focus_max, d.focus_max);
-  EXPECT_EQ(p.legs_first, d.legs_first);
+  ExpectSameParams(p, ScriptedOperatorParams());
 }
 
 TEST(ScriptedOperatorParamsTest, AMissingKeyKeepsItsDefaultABadOneIsNamed) {

@@ -85,6 +85,7 @@ class KeyboardOperator : public BeaconOperator {
   void TakeNotes(std::vector<OperatorNote>* out) override {
     if (inner_) inner_->TakeNotes(out);
   }
+  std::string Parameters() const override { return inner_ ? inner_->Parameters() : ""; }
 
  private:
   bool Queue(char key, bool press);

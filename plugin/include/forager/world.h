@@ -105,6 +105,9 @@ class BeaconOperator {
   // Moves the decisions made since the last call to the end of `out` (the world calls it after
   // every Update). An operator that explains nothing leaves `out` as it is.
   virtual void TakeNotes(std::vector<OperatorNote>* out) { (void)out; }
+  // The parameters it plays by, every one resolved (defaults filled in), as the text of a JSON
+  // object, for run.json; empty for an operator without parameters.
+  virtual std::string Parameters() const { return ""; }
 };
 
 // Milliseconds spent in each stage, summed since the last Reset.
@@ -154,6 +157,7 @@ class World {
   void Finish();
 
   void SetOperator(std::unique_ptr<BeaconOperator> op) { operator_ = std::move(op); }
+  const BeaconOperator* beacon_operator() const { return operator_.get(); }  // nullptr: none
   // Called for every event as it is logged (robot index, event), e.g. by tests and viewers.
   using EventObserver = std::function<void(int robot, const forager_event& event)>;
   void SetEventObserver(EventObserver observer) { observer_ = std::move(observer); }
