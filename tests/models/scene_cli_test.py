@@ -205,6 +205,67 @@ def main():
   check(t.returncode != 0 and 'no such file' in t.stderr,
         'follower_time.py: a folder without a run is named (%s)' % t.stderr.strip())
 
+  # scripts/operator_legs.py on a hand-made operator log: beacon_0 goes out at 0 s, waits at
+  # the source from 120 s, heads back at 150 s (done) and waits at the nest from 240 s to the
+  # run's end at 300 s; one fetch of 15 s; the operator's attention on it from 0 to 240 s.
+  legs_run = os.path.join(tmp, 'legs')
+  os.makedirs(legs_run)
+  with open(os.path.join(legs_run, 'run.json'), 'w') as f:
+    json.dump({'status': 'complete', 'deposited': 2, 'sim_time_s': 300, 'operator': 'scripted'}, f)
+  with open(os.path.join(legs_run, 'operator.csv'), 'w') as f:
+    f.write('time_s,beacon,decision,robot,detail\n0.000,beacon_0,to_source,,start\n'
+            '0.000,beacon_0,focus,,\n30.000,beacon_0,herd,simbot_1,lagging\n'
+            '45.000,beacon_0,herd_end,simbot_1,reached\n120.000,beacon_0,at_source,,1 2\n'
+            '150.000,beacon_0,to_nest,,done\n240.000,beacon_0,at_nest,,3 4\n'
+            '240.000,beacon_0,released,,\n')
+  t = subprocess.run([sys.executable, os.path.join(ROOT, 'scripts', 'operator_legs.py'), legs_run],
+                     capture_output=True, text=True)
+  expected = ['complete, 2 deposited, 5.0 min, operator scripted',
+              'focus: 1 turns, longest 4.0 min (beacon_0 from 0.0 min); 0 over 10 min',
+              'to_source   1 legs, mean   2.0 min, longest   2.0, all    2.0 min   (start 1)',
+              'at_source   1 legs, mean   0.5 min', 'to_nest     1 legs, mean   1.5 min',
+              '(done 1)', 'at_nest     1 legs, mean   1.0 min',
+              'herd        1 fetches,    0.2 min in all (reached 1)']
+  check(t.returncode == 0 and all(e in t.stdout for e in expected),
+        'operator_legs.py: legs, reasons, the fetch and the turn of attention (rc %d: %s%s)'
+        % (t.returncode, t.stderr, t.stdout))
+
+  # scripts/paired_runs.py on two hand-made sets of the same seeds: seed 1 the same event log
+  # in both, seed 2 changed and 2 min faster in B, seed 3 unfinished in A, seed 4 in B alone.
+  def hand_run(root, seed, minutes, status, events):
+    folder = os.path.join(root, 'scene', 'run_%d' % seed)
+    os.makedirs(folder)
+    with open(os.path.join(folder, 'run.json'), 'w') as f:
+      json.dump({'scene': 'models/scene.xml', 'seed': seed, 'status': status,
+                 'sim_time_s': 60 * minutes, 'deposited': 3, 'returned_to_source': 1}, f)
+    with open(os.path.join(folder, 'events.csv'), 'w') as f:
+      f.write(events)
+  set_a, set_b = os.path.join(tmp, 'set_a'), os.path.join(tmp, 'set_b')
+  hand_run(set_a, 1, 10, 'complete', 'one\n')
+  hand_run(set_b, 1, 10, 'complete', 'one\n')
+  hand_run(set_a, 2, 12, 'complete', 'two\n')
+  hand_run(set_b, 2, 10, 'complete', 'two, otherwise\n')
+  hand_run(set_a, 3, 30, 'incomplete', 'three\n')
+  hand_run(set_b, 3, 14, 'complete', 'three, finished\n')
+  hand_run(set_b, 4, 9, 'complete', 'four\n')
+  paired = os.path.join(ROOT, 'scripts', 'paired_runs.py')
+  t = subprocess.run([sys.executable, paired, set_a, set_b], capture_output=True, text=True)
+  expected = ['| scene.xml | 1 | 10.0 | 3 | 1 | 10.0 | 3 | 1 | same |',
+              '| scene.xml | 2 | 12.0 | 3 | 1 | 10.0 | 3 | 1 | changed |',
+              '| scene.xml | 3 | inc (30) | 3 | 1 | 14.0 | 3 | 1 | changed |',
+              '3 pairs: 1 with the same event log, 2 changed; of the changed that both finished '
+              '(1), B took -2.0 min on average (1 faster, 0 slower).',
+              'A, total time of the paired runs that finished: 11.0 +- 1.4 (2) min',
+              'B, total time of the paired runs that finished: 11.3 +- 2.3 (3) min',
+              'only in B: scene.xml seed 4']
+  check(t.returncode == 0 and all(e in t.stdout for e in expected),
+        'paired_runs.py: pairs by seed, same or changed, the differences (rc %d: %s%s)'
+        % (t.returncode, t.stderr, t.stdout))
+  t = subprocess.run([sys.executable, paired, set_a, os.path.join(tmp, 'nowhere')],
+                     capture_output=True, text=True)
+  check(t.returncode == 2 and 'nowhere: no such folder' in t.stderr,
+        'paired_runs.py: a missing set is named, exit 2 (%s)' % t.stderr.strip())
+
   # Refusals: exit 2 and the option with its value named.
   scene = os.path.join(tmp, 'refused.xml')
   bad_colour = os.path.join(tmp, 'bad_colour.json')
