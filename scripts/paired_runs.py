@@ -8,8 +8,8 @@ SET_A and SET_B are folders holding run folders (run.json + events.csv) at any d
 file name and their seed. For each pair: total time (min, "inc" for a run that did not
 finish), deposits, pucks returned to the source, and whether the two event logs are the same
 byte for byte (a setting that never came into play leaves a run as it was). Then, over the
-pairs: how many are the same, how many changed and by how much (B - A, over the pairs where
-both finished), and each set's mean +- sd of total time over its finished runs. Runs without a
+pairs of each scene: how many are the same, how many changed and by how much (B - A, over the
+pairs where both finished), and each set's mean +- sd of total time over its finished runs. Runs without a
 partner are listed. Markdown on stdout; exit 2 when a set is missing or holds no run.
 """
 import filecmp
@@ -73,30 +73,31 @@ def main(argv):
     print("| scene | seed | A: min | A: deposited | A: returned | B: min | B: deposited "
           "| B: returned | events |")
     print("|---|---|---|---|---|---|---|---|---|")
-    same, deltas, slower, faster = 0, [], 0, 0
+    rows = {}
     for key in sorted(set(a) & set(b)):
         (fa, ra), (fb, rb) = a[key], b[key]
         identical = filecmp.cmp(os.path.join(fa, "events.csv"), os.path.join(fb, "events.csv"),
                                 shallow=False)
-        same += identical
-        if not identical and ra["status"] == rb["status"] == "complete":
-            d = minutes(rb) - minutes(ra)
-            deltas.append(d)
-            slower += d > 0
-            faster += d < 0
+        rows.setdefault(key[0], []).append((ra, rb, identical))
         print(f"| {key[0]} | {key[1]} | {cell(ra)} | {cell(rb)} | "
               f"{'same' if identical else 'changed'} |")
-    pairs = len(set(a) & set(b))
-    print(f"\n{pairs} pairs: {same} with the same event log, {pairs - same} changed", end="")
-    if deltas:
-        print(f"; of the changed that both finished ({len(deltas)}), B took "
-              f"{statistics.mean(deltas):+.1f} min on average ({faster} faster, {slower} slower)",
-              end="")
-    print(".")
-    for name, runs in (("A", a), ("B", b)):
-        done = [minutes(r) for k, (_, r) in runs.items() if k in b and k in a
-                and r["status"] == "complete"]
-        print(f"{name}, total time of the paired runs that finished: {mean_sd(done)} min")
+    print()
+    for scene, pairs in rows.items():  # one summary per scene: its runs are one experiment
+        same = sum(identical for _, _, identical in pairs)
+        deltas = [minutes(rb) - minutes(ra) for ra, rb, identical in pairs
+                  if not identical and ra["status"] == rb["status"] == "complete"]
+        print(f"{scene}: {len(pairs)} pairs: {same} with the same event log, "
+              f"{len(pairs) - same} changed", end="")
+        if deltas:
+            print(f"; of the changed that both finished ({len(deltas)}), B took "
+                  f"{statistics.mean(deltas):+.1f} min on average "
+                  f"({sum(d < 0 for d in deltas)} faster, {sum(d > 0 for d in deltas)} slower)",
+                  end="")
+        print(".")
+        for name, side in (("A", 0), ("B", 1)):
+            done = [minutes(p[side]) for p in pairs if p[side]["status"] == "complete"]
+            print(f"{scene}: {name}, total time of the paired runs that finished: "
+                  f"{mean_sd(done)} min")
     for name, mine, other in (("A", a, b), ("B", b, a)):
         alone = sorted(set(mine) - set(other))
         if alone:
