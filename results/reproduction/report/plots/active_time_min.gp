@@ -4,28 +4,29 @@
 # Rerun with: gnuplot active_time_min.gp
 $box << EOD
 # x whisker_low q1 median q3 whisker_high
-1 31.0137777778 35.1655555556 37.30125 44.6916944444 53.7518055556
-2 1.57391666667 1.66822222222 2.11586111111 2.53516666667 3.79558333333
+1 31.7848611111 35.5502916667 39.5151388889 43.3340277778 47.5604166667
+2 1.48919444444 1.65863888889 1.91613888889 2.51641666667 2.82030555556
 EOD
 $outliers << EOD
-1 63.5526388889
+2 3.90975
+2 4.13891666667
 EOD
 set title "Active time"
 set ylabel "minutes"
 set xrange [0.4:2.6]
-set xtics ("With HSI (n=15)" 1, "Without HSI (n=15)" 2)
+set xtics ("With HSI (n=15)" 1, "Without HSI (n=13)" 2)
 set offsets 0, 0, graph 0.05, graph 0.05
 set grid ytics
 set key off
 set boxwidth 0.45
 set style fill solid 0.3 border -1
 set bars 2
-set terminal pngcairo size 800,600 enhanced font ",12"
+set terminal pngcairo size 800,600 noenhanced font ",12"
 set output "active_time_min.png"
 plot $box using 1:3:2:6:5 with candlesticks whiskerbars 0.5 lc rgb "#4477aa" lw 1.5, \
      $box using 1:4:4:4:4 with candlesticks lc rgb "black" lw 2.5, \
      $outliers using 1:2 with points pt 6 ps 1.3 lc rgb "#cc3311"
-set terminal svg size 800,600 dynamic enhanced font "Arial,12"
+set terminal svg size 800,600 dynamic noenhanced font "Arial,12"
 set output "active_time_min.svg"
 replot
 unset output
