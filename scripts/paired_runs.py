@@ -9,8 +9,9 @@ file name and their seed. For each pair: total time (min, "inc" for a run that d
 finish), deposits, pucks returned to the source, and whether the two event logs are the same
 byte for byte (a setting that never came into play leaves a run as it was). Then, over the
 pairs of each scene: how many are the same, how many changed and by how much (B - A, over the
-pairs where both finished), and each set's mean +- sd of total time over its finished runs. Runs without a
-partner are listed. Markdown on stdout; exit 2 when a set is missing or holds no run.
+pairs where both finished), and each set's mean +- sd of total time over its finished runs and
+of deposits over all its paired runs (what compares runs that stopped at a time limit). Runs
+without a partner are listed. Markdown on stdout; exit 2 when a set is missing or holds no run.
 """
 import filecmp
 import json
@@ -96,8 +97,9 @@ def main(argv):
         print(".")
         for name, side in (("A", 0), ("B", 1)):
             done = [minutes(p[side]) for p in pairs if p[side]["status"] == "complete"]
+            deposited = [p[side].get("deposited", 0) for p in pairs]
             print(f"{scene}: {name}, total time of the paired runs that finished: "
-                  f"{mean_sd(done)} min")
+                  f"{mean_sd(done)} min; deposits of all its paired runs: {mean_sd(deposited)}")
     for name, mine, other in (("A", a, b), ("B", b, a)):
         alone = sorted(set(mine) - set(other))
         if alone:

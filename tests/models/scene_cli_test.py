@@ -255,7 +255,8 @@ def main():
               '| scene.xml | 3 | inc (30) | 3 | 1 | 14.0 | 3 | 1 | changed |',
               'scene.xml: 3 pairs: 1 with the same event log, 2 changed; of the changed that both '
               'finished (1), B took -2.0 min on average (1 faster, 0 slower).',
-              'scene.xml: A, total time of the paired runs that finished: 11.0 +- 1.4 (2) min',
+              'scene.xml: A, total time of the paired runs that finished: 11.0 +- 1.4 (2) min; '
+              'deposits of all its paired runs: 3.0 +- 0.0 (3)',
               'scene.xml: B, total time of the paired runs that finished: 11.3 +- 2.3 (3) min',
               'only in B: scene.xml seed 4']
   check(t.returncode == 0 and all(e in t.stdout for e in expected),
