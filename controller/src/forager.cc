@@ -230,6 +230,20 @@ Command Forager::Step(double time_s, const Percept& percept, const Sensors& sens
   if (has_puck_ && !had_puck_ && previous == Behaviour::kPickUp) {
     seat_until_s_ = time_s + p_.pick_up_seat_s;
   }
+  // Boxed in with a puck, AVOID COLLISION stops it (line 12); with boxed_with_puck_max_s it
+  // gives the puck up after that long and backs out.
+  const bool boxed = has_puck_ && !can_forwards_ && !can_left_ && !can_right_;
+  if (!boxed) {
+    boxed_since_s_ = -1;
+  } else if (boxed_since_s_ < 0) {
+    boxed_since_s_ = time_s;
+  }
+  if (boxed && p_.boxed_with_puck_max_s > 0 &&
+      time_s - boxed_since_s_ >= p_.boxed_with_puck_max_s - kTimeEpsilon) {
+    back_out_until_s_ = time_s + p_.deposit_backup_s;
+    boxed_since_s_ = -1;
+  }
+  const bool backing_out = time_s < back_out_until_s_ - kTimeEpsilon;
   const Sighting nest = Marker(percept, p_.nest_colour);
   const Sighting source = Marker(percept, p_.source_colour);
   const Sighting puck = NearestBlob(percept, p_.puck_colour);
@@ -270,7 +284,12 @@ Command Forager::Step(double time_s, const Percept& percept, const Sensors& sens
       time_s - deposit_start_s_ >= p_.deposit_backup_s + p_.deposit_leave_s - kTimeEpsilon) {
     depositing_ = false;
   }
-  if (depositing_) {
+  if (backing_out) {
+    // Giving up the puck it was boxed in with: backwards, the gripper open (a wander, as the
+    // avoidance it replaces was).
+    motion = Motion::kBackwards;
+    SetBehaviour(time_s, Behaviour::kWander, wander_event, "", false, &out);
+  } else if (depositing_) {
     // A deposit, once started, runs to its end.
     motion = Deposit(time_s);
     SetBehaviour(time_s, Behaviour::kDeposit, Event::kDeposit, "", false, &out);
@@ -321,7 +340,7 @@ Command Forager::Step(double time_s, const Percept& percept, const Sensors& sens
 
   // Act.
   SetWheels(motion, &out);
-  if (decision_.behaviour == Behaviour::kDeposit) {
+  if (decision_.behaviour == Behaviour::kDeposit || backing_out) {
     out.gripper = Gripper::kOpen;
   } else {
     out.gripper = has_puck_ ? Gripper::kClose : Gripper::kOpen;

@@ -192,6 +192,46 @@ TEST(MoveToTest, BlockedDirectionFallsBackToAvoidCollision) {
   EXPECT_MOTION(f, c, Motion::kHardTurnRight);
 }
 
+TEST(AvoidCollisionTest, BoxedInWithAPuckItStopsOrAfterBoxedWithPuckMaxBacksOutOfIt) {
+  // Holding a puck, blocked all round, heading for the nest: line 12 stops it, for good by
+  // default.
+  const Percept boxed = NestInView(0, Blocked(true, true, true));
+  Forager stays(TestParams(), 1);
+  double t = 0;
+  for (int i = 0; i < 600; ++i, t += kTick) {
+    Command c = stays.Step(t, boxed, Sensors());
+    ASSERT_EQ(stays.last_decision().motion, Motion::kStop) << "at " << t << " s";
+    ASSERT_EQ(c.gripper, Gripper::kClose);
+  }
+  // With boxed_with_puck_max_s 5: stopped for 5 s, then backwards with the gripper open for
+  // deposit_backup_s (1.5 s), whatever it sees meanwhile; then it decides afresh.
+  BehaviourParams p = TestParams();
+  p.boxed_with_puck_max_s = 5;
+  Forager backs(p, 1);
+  t = 0;
+  for (; t < 5 - 1e-9; t += kTick) {
+    backs.Step(t, boxed, Sensors());
+    ASSERT_EQ(backs.last_decision().motion, Motion::kStop) << "at " << t << " s";
+  }
+  for (; t < 6.5 - 1e-9; t += kTick) {
+    Command c = backs.Step(t, boxed, Sensors());
+    EXPECT_MOTION(backs, c, Motion::kBackwards);
+    EXPECT_EQ(c.gripper, Gripper::kOpen) << "at " << t << " s";
+  }
+  Command c = backs.Step(t, boxed, Sensors());
+  EXPECT_MOTION(backs, c, Motion::kStop);  // still boxed: the count starts again
+  // A moment unblocked resets the count.
+  Forager freed(p, 1);
+  t = 0;
+  for (int i = 0; i < 45; ++i, t += kTick) freed.Step(t, boxed, Sensors());
+  freed.Step(t, NestInView(0), Sensors());
+  t += kTick;
+  for (int i = 0; i < 45; ++i, t += kTick) {
+    freed.Step(t, boxed, Sensors());
+    ASSERT_EQ(freed.last_decision().motion, Motion::kStop) << "at " << t << " s";
+  }
+}
+
 TEST(AvoidCollisionTest, EveryBranch) {
   Forager f(TestParams(), 1);
   double t = 0;

@@ -151,6 +151,10 @@ class Forager {
   bool depositing_ = false;
   double deposit_start_s_ = 0;
 
+  // Boxed in with a puck (boxed_with_puck_max_s): since when, and the back-out's end.
+  double boxed_since_s_ = -1;
+  double back_out_until_s_ = -1e9;
+
   // Pick-up: when a centred puck was last seen, for the blind drive.
   bool pick_up_centred_ = false;
   double pick_up_last_seen_s_ = -1;

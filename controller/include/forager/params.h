@@ -79,6 +79,14 @@ struct BehaviourParams {
   double deposit_backup_s = 1.5;
   double deposit_leave_s = 1.0;
 
+  // A robot holding a puck whose three obstacle regions are all blocked stops (Algorithm 5.1,
+  // line 12), and in a corner nothing unblocks it. > 0: once it has stood so this long (s), it
+  // backs up for deposit_backup_s, gripper open, as a robot without a puck does (line 14),
+  // leaving the puck. 0 (the default): it stays stopped, as the pseudocode has it; the thesis'
+  // prose (5.1.3: "If it cannot move forwards or turn left or right, then it moves
+  // backwards") makes no exception for a puck.
+  double boxed_with_puck_max_s = 0;
+
   // Has-puck detection.
   HasPuckSource has_puck_source = HasPuckSource::kGripperImage;
   // kProximity: holds a puck when every reading listed in proximity_indices is >=
