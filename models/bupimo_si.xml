@@ -36,6 +36,7 @@
     <text name="forager_profile" data="bupimo"/>
     <text name="forager_params" data="params/bupimo.json"/>
     <text name="forager_operator" data="none"/>
+    <text name="forager_camera_sighting" data="nest_marker 0.5 source_marker 0.5"/>
     <numeric name="bupimo_0_drive" data="46 0.0833707 4.5126 0.180504 0.3 7.5"/>
     <numeric name="bupimo_1_drive" data="46 0.0833707 4.5126 0.180504 0.3 7.5"/>
     <numeric name="bupimo_2_drive" data="46 0.0833707 4.5126 0.180504 0.3 7.5"/>

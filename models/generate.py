@@ -116,6 +116,12 @@ BUPIMO_WALL_MARKER_T = 0.004
 #   build/bin/forager marker-texture --tag 1 --band 153,0,230 --out models/textures/source_marker.png
 # Ids and colours are the bupimo profile's defaults (nest yellow tag 0, source purple tag 1).
 BUPIMO_MARKER_TEXTURES = {'nest_marker': 'nest_marker.png', 'source_marker': 'source_marker.png'}
+# Their sighting range (`forager_camera_sighting`): "The Bupimos can detect both at a distance of
+# approximately 50 cm" (5.3.2.1), eye to the marker's nearest point. The doughnut camera and the
+# vision alone see the colour band from across the arena (`forager bench --mode markers
+# models/bupimo_si.xml` without it: every pose to 1.75 m) and decode the tag to 75 cm and beyond
+# (thesis 4.4.4.1 measured 75 cm for a 16h5 tag alone; BupimoTagTest).
+BUPIMO_SIGHTING = 'nest_marker 0.5 source_marker 0.5'
 
 # The Bupimo's Bubblescope as a doughnut image (thesis 4.7, Figure 4.16): `forager_camera`
 # (1024 x 768, the thesis' capture size; hfov and vfov unused) and `forager_camera_doughnut`:
@@ -909,7 +915,8 @@ def bupimo_scene(model, hsi):
   world.append(puck(1, swx + 0.20, -0.07, 'puck_green', hull=False))
   world += parked_row(2, 18, -4.25, -0.85, 'puck_green', hull=False)
   texts = [('forager_profile', 'bupimo'), ('forager_params', 'params/bupimo.json'),
-           ('forager_operator', 'scripted' if hsi else 'none')]
+           ('forager_operator', 'scripted' if hsi else 'none'),
+           ('forager_camera_sighting', BUPIMO_SIGHTING)]
   if hsi:
     for i in range(4):
       texts.append(('forager_priority_bupimo_%d' % i, 'green,cyan' if i < 2 else 'cyan,green'))
@@ -942,6 +949,9 @@ def testing_bupimo_forager():
       [('forager_pucks_to_forage', 1), ('forager_pucks_total', 2),
        ('forager_pucks_at_source', 2), ('forager_source_radius', 0.35),
        ('forager_nest_radius', 0.30), ('forager_control_hz', 10)] + bupimo_camera_numerics(),
+      # No sighting range (BUPIMO_SIGHTING): this scene tests the pick-up and the deposit, not
+      # the search. With the experiment's 50 cm the robot, 55 cm from the source wall, wanders
+      # first, and with its puck for 66 to 414 s before it sees the nest (seeds 1 to 3).
       [('forager_profile', 'bupimo'), ('forager_params', '../params/bupimo.json'),
        ('forager_operator', 'none')])
   header = [

@@ -3,8 +3,9 @@
 // Measures, in one run, what the simulation costs per control tick. Modes are entries of
 // Modes() below; each takes the prepared scene and prints its own table:
 //
-//   markers how far a flat 5 x 5 cm floor marker (the scene's nest marker) stays visible in a
-//           robot's image: its pixels at 0.2 to 2 m.
+//   markers how far the scene's nest, source and beacon markers are detected by the first
+//           camera robot's camera and vision: the share of poses at 0.25 to 3 m
+//           (forager/marker_sweep.h).
 //   camera  the spherical cameras of every camera robot: ms per tick for the whole swarm split
 //           into scene update, face renders, readback and resampling; the same for a baseline
 //           of bare mjr_render calls of the same faces (no culling, full faces, MuJoCo's default
@@ -437,8 +438,9 @@ int BenchCameraInto(const BenchArgs& a, BenchScene& b, CameraSummary* summary) {
 }
 
 // How far the robots see the markers, end to end (forager/marker_sweep.h): each marker at
-// each distance in 16 poses round the first camera robot, through the renderer and the vision;
-// a table of the share of poses in which it is detected.
+// each distance in 48 poses round the first camera robot (a marker on a wall: those of them in
+// front of it), through the renderer and the vision; a table of the share of poses in which
+// it is detected.
 int BenchMarkers(const BenchArgs& a, BenchScene& b) {
   MarkerSweepOptions o;
   o.face_size = a.face_size;
@@ -448,20 +450,25 @@ int BenchMarkers(const BenchArgs& a, BenchScene& b) {
     throw BadInput(a.scene + ": " + error);
   }
   std::printf(
-      "%s: markers detected by %s's camera and vision (share of %d poses: %zu "
-      "directions x %zu marker turns x %zu distance offsets) at each distance from its "
-      "eye\n",
-      a.scene.c_str(), b.config.robots[0].name.c_str(), sightings.empty() ? 0 : sightings[0].poses,
-      o.bearings_deg.size(), o.marker_turns_deg.size(), o.distance_offsets.size());
+      "%s: markers detected by %s's camera and vision (share of the poses tried: %zu "
+      "directions x %zu marker turns x %zu distance offsets; a marker on a wall stays, the robot "
+      "stands off its normal by the turns, poses beyond the fences left out) at each distance "
+      "from its eye\n",
+      a.scene.c_str(), b.config.robots[0].name.c_str(), o.bearings_deg.size(),
+      o.marker_turns_deg.size(), o.distance_offsets.size());
   std::printf("  %-10s %-8s", "marker", "colour");
   for (double dist : o.distances) std::printf(" %5.2fm", dist);
   std::printf("\n");
   for (const MarkerSighting& s : sightings) {
     std::printf("  %-10s %-8s", s.marker.c_str(), s.colour.c_str());
     for (size_t k = 0; k < s.distances.size(); ++k) {
-      std::printf(" %5.0f%%", 100.0 * s.seen[k] / std::max(1, s.poses));
+      if (s.poses[k] == 0) {
+        std::printf(" %6s", "-");
+      } else {
+        std::printf(" %5.0f%%", 100.0 * s.seen[k] / s.poses[k]);
+      }
     }
-    std::printf("\n");
+    std::printf("%s\n", s.hung ? "  (on a wall)" : "");
   }
   return kExitOk;
 }

@@ -97,7 +97,9 @@ TEST(BupimoLoopTest, OneBupimoPicksAtTheSourceAndDepositsAtTheNest) {
 
 // Renders bupimo_0's doughnut in the Bupimo scene with the robot placed `range` metres (eye to
 // wall) in front of a wall marker, facing it, and runs the controller's vision (bupimo.json,
-// the scene's geometry) on it.
+// the scene's geometry) on it. The camera draws the markers at every range here: what is tested
+// is the optic and the tag (thesis 4.4.4.1), not the experiment's sighting range of the markers
+// (about 50 cm, 5.3.2.1; the scene's forager_camera_sighting, MarkerSweepTest).
 class BupimoTagTest : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -110,7 +112,10 @@ class BupimoTagTest : public ::testing::Test {
     ASSERT_TRUE(sc_.camera_doughnut);
     std::vector<std::string> names;
     for (const auto& r : sc_.robots) names.push_back(r.name);
-    renderer_ = SphericalRenderer::Create(m_.get(), names, SceneCameraConfig(sc_), &error);
+    CameraConfig camera = SceneCameraConfig(sc_);
+    ASSERT_FALSE(camera.sighting.empty()) << kScene << " has no sighting range";
+    camera.sighting.clear();
+    renderer_ = SphericalRenderer::Create(m_.get(), names, camera, &error);
     ASSERT_TRUE(renderer_) << error;
     ControllerParams params;
     ASSERT_TRUE(ParseControllerParams(ReadText(sc_.params_path), &params, &error)) << error;
