@@ -91,6 +91,7 @@ struct BenchArgs {
   int windows = 4;
   std::string approach;  // loop and agreement modes: "si" or "hsi" ("": the scene's)
   int misses = 0;        // agreement mode: unmatched detections to list per span
+  std::vector<std::string> set;  // --set KEY=VALUE: the scene's <custom> fields, as `run`'s
 };
 
 // A scene ready to bench: the model (possibly with extra robots), its settings, the names of
@@ -218,7 +219,9 @@ BenchScene Prepare(const BenchArgs& a) {
   std::string error;
   b.m = LoadModel(a.scene, &error);
   if (!b.m) throw BadInput(error);
-  if (!ReadSceneConfig(b.m.get(), a.scene, &b.config, &error)) throw BadInput(error);
+  if (!ReadSceneConfig(b.m.get(), a.scene, &b.config, &error, ParseSceneSet("--set", a.set))) {
+    throw BadInput(error);
+  }
   if (b.config.robots.empty()) throw BadInput(a.scene + ": no camera robot in the scene");
   const int have = static_cast<int>(b.config.robots.size());
   const int want = a.robots > 0 ? a.robots : have;
@@ -535,6 +538,7 @@ BenchWorld MakeBenchWorld(const BenchArgs& a, const BenchScene& b, const std::st
   w.d.reset(mj_makeData(w.m.get()));
   WorldOptions o;
   o.scene_path = a.scene;
+  o.scene_set = ParseSceneSet("--set", a.set);
   o.seed = 1;
   o.events_path = "/dev/null";
   o.perception = perception;
@@ -899,6 +903,12 @@ Registrar reg("bench", "Measure the cost of a control tick (spherical cameras, .
                                "of play) or hsi (5.4); default: hsi if the scene has beacons")
                     ->check(CLI::IsMember({"si", "hsi"}));
                 AddPerceptionOption(sub, &a->perception);
+                sub.add_option("--set", a->set,
+                               "KEY=VALUE: replace or add the scene's <custom> field KEY, as "
+                               "for run (docs/CONVENTIONS.md), e.g. --set "
+                               "forager_camera_sighting= ; repeat for several")
+                    ->take_all()
+                    ->allow_extra_args(false);
                 sub.add_option("--without", a->without,
                                "optimisations to turn off: cull, crop, fast, keep_freed_memory, "
                                "single_thread_raster, ground_as_background, layered, batched")

@@ -107,6 +107,36 @@ TEST(BenchToolTest, BadModeAndValuesAreBadInput) {
   EXPECT_NE(r.err.find("--deposited 30: the run ends at 30 deposits"), std::string::npos) << r.err;
 }
 
+// --set changes the scene's settings for the bench as for a run: without the Bupimo scene's
+// sighting range its wall markers are seen from every pose to 1.75 m, with it from none beyond
+// 0.5 m (the share printed per distance, 0.25 to 1.75 m in the arena). A key that is not a
+// scene setting is bad input, named.
+TEST(BenchToolTest, SetChangesTheScenesSettingsForTheBench) {
+  const auto nest_row = [](const std::string& out) {
+    const size_t at = out.find("\n  nest ");
+    return at == std::string::npos ? std::string() : out.substr(at + 1, out.find('\n', at + 1) - at);
+  };
+  const auto count = [](const std::string& row, const std::string& what) {
+    int n = 0;
+    for (size_t at = row.find(what); at != std::string::npos; at = row.find(what, at + 1)) ++n;
+    return n;
+  };
+  auto r = Forager({"bench", "models/bupimo_si.xml", "--mode", "markers"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  std::string row = nest_row(r.out);
+  EXPECT_EQ(count(row, "100%"), 1) << r.out;
+  EXPECT_EQ(count(row, " 0%"), 5) << r.out;
+  r = Forager({"bench", "models/bupimo_si.xml", "--mode", "markers", "--set",
+               "forager_camera_sighting="});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  row = nest_row(r.out);
+  EXPECT_EQ(count(row, "100%"), 7) << r.out;
+  EXPECT_NE(row.find("(on a wall)"), std::string::npos) << r.out;
+  r = Forager({"bench", kScene, "--set", "forager_bogus=1"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--set forager_bogus: not a scene setting"), std::string::npos) << r.err;
+}
+
 // --mode loop measures the loop with faces drawn by mjr_render first, in the same run, and
 // prints the ratio.
 TEST(BenchToolTest, TheLoopIsMeasuredAgainstMjrRenderInTheSameRun) {
