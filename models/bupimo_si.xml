@@ -33,6 +33,7 @@
     <numeric name="forager_camera" data="1024 768 360 60 512"/>
     <numeric name="forager_camera_doughnut" data="511.5 383.5 100 370 -50 10"/>
     <numeric name="forager_camera_far" data="3"/>
+    <numeric name="forager_pixy" data="75 47 100 1"/>
     <text name="forager_profile" data="bupimo"/>
     <text name="forager_params" data="params/bupimo.json"/>
     <text name="forager_operator" data="none"/>

@@ -129,6 +129,12 @@ BUPIMO_SIGHTING = 'nest_marker 0.5 source_marker 0.5'
 # elevation -50 degrees at the inner radius (the floor from 14 cm out: the thesis' 15 cm blind
 # spot) to +10 at the outer. 512 px faces: sharp enough for the tags at 15-75 cm (README).
 BUPIMO_CAMERA = (1024, 768, 360, 60, 512)
+# Its Pixy (CMUcam5; thesis 3.1.1: it sees the last 15 cm before a puck), `forager_pixy`: the
+# CMUcam5 lens' 75 x 47 degrees, rendered 100 rows high (its 320 x 200 frame at half size), the
+# puck colour taught as signature 1 (bupimo.json's pixy_puck_signature). At the site
+# `bupimo_<i>_pixy`, 6 cm up at the base's front, tilted 30 degrees down, it sees the floor
+# from 4 to 53 cm ahead.
+BUPIMO_PIXY = (75, 47, 100, 1)
 BUPIMO_DOUGHNUT = (511.5, 383.5, 100, 370, -50, 10)
 
 # Bupimo (3.1, 5.3.2.1): 17 x 10 x 19 cm overall.
@@ -893,7 +899,7 @@ def bupimo_markers():
 
 def bupimo_camera_numerics():
   return [('forager_camera', BUPIMO_CAMERA), ('forager_camera_doughnut', BUPIMO_DOUGHNUT),
-          ('forager_camera_far', CAMERA_FAR)]
+          ('forager_camera_far', CAMERA_FAR), ('forager_pixy', BUPIMO_PIXY)]
 
 
 def bupimo_scene(model, hsi):

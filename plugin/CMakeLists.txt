@@ -49,7 +49,7 @@ endif()
 # Spherical camera: its own EGL context, cube faces offscreen, one equirectangular image per
 # robot (the resampling itself is forager::SphericalMap in forager_controller_core).
 target_sources(forager_plugin PRIVATE src/egl_context.cc src/spherical_renderer.cc
-                                     src/batched_faces.cc)
+                                     src/batched_faces.cc src/pixy_camera.cc)
 
 # The live viewer (forager view): a GLFW window over the experiment, the keyboard operator and
 # the operator timeline recorder. Its own library so that only it and the CLI link GLFW; the

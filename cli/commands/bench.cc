@@ -604,7 +604,8 @@ void PrintLoop(const BenchScene& b, const BenchArgs& a, int pile, const std::str
                const LoopResult& r) {
   const TickTiming& t = r.timing;
   const double n = std::max(1, t.ticks);
-  const double render = (t.scene_update_ms + t.render_ms + t.readback_ms + t.resample_ms) / n;
+  const double render =
+      (t.scene_update_ms + t.render_ms + t.readback_ms + t.resample_ms + t.pixy_ms) / n;
   const double controllers = t.controller_ms / n;
   const double rest =
       t.physics_ms / n + t.sense_ms / n + controllers + (t.rules_ms + t.logging_ms) / n;
@@ -621,10 +622,13 @@ void PrintLoop(const BenchScene& b, const BenchArgs& a, int pile, const std::str
   } else {
     std::printf(
         "  ms per tick: physics %.2f | scene update %.3f | renders %.2f | readback %.2f | "
-        "resample %.2f | vision %.2f | behaviour %.2f | rules %.3f | logging %.3f\n",
+        "resample %.2f | vision %.2f | behaviour %.2f | rules %.3f | logging %.3f",
         t.physics_ms / n, t.scene_update_ms / n, t.render_ms / n, t.readback_ms / n,
         t.resample_ms / n, r.vision_ms, std::max(0.0, controllers - r.vision_ms), t.rules_ms / n,
         t.logging_ms / n);
+    // The Pixy cameras' views and blocks (forager_pixy), counted with the rendering.
+    if (t.pixy_ms > 0) std::printf(" | pixy %.2f", t.pixy_ms / n);
+    std::printf("\n");
   }
   const double total = rest + render;
   std::printf("  physics: %.1f %% of the tick", 100 * t.physics_ms / n / std::max(total, 1e-9));

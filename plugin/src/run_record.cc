@@ -369,11 +369,11 @@ void FinishRunJson(const World& w, const std::string& status, const std::string&
   // two thirds of the target was deposited, with the pile of pucks at the nest).
   const auto per_tick = [](const TickTiming& t) {
     const double n = std::max(1, t.ticks);
-    return ordered_json{{"physics", t.physics_ms / n},       {"scene_update", t.scene_update_ms / n},
-                        {"render", t.render_ms / n},         {"readback", t.readback_ms / n},
-                        {"resample", t.resample_ms / n},     {"geometric_sensing", t.sense_ms / n},
-                        {"controllers", t.controller_ms / n},
-                        {"world_rules", t.rules_ms / n},     {"logging", t.logging_ms / n}};
+    return ordered_json{{"physics", t.physics_ms / n},   {"scene_update", t.scene_update_ms / n},
+                        {"render", t.render_ms / n},     {"readback", t.readback_ms / n},
+                        {"resample", t.resample_ms / n}, {"geometric_sensing", t.sense_ms / n},
+                        {"pixy", t.pixy_ms / n},         {"controllers", t.controller_ms / n},
+                        {"world_rules", t.rules_ms / n}, {"logging", t.logging_ms / n}};
   };
   r["ms_per_tick"] = per_tick(w.timing());
   const TickTiming late = w.late_timing();

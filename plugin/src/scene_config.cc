@@ -106,12 +106,19 @@ CameraConfig SceneCameraConfig(const SceneConfig& c) {
 
 const std::vector<std::string>& KnownSceneKeys() {
   static const std::vector<std::string> keys = [] {
-    std::vector<std::string> k = {"forager_control_hz",      "forager_camera",
-                                  "forager_camera_far",      "forager_profile",
-                                  "forager_params",          "forager_operator",
-                                  "forager_camera_doughnut", "forager_camera_tessellation",
-                                  "forager_camera_sighting", "forager_perception",
-                                  "forager_camera_renderer", "forager_beacon_contacts"};
+    std::vector<std::string> k = {"forager_control_hz",
+                                  "forager_camera",
+                                  "forager_camera_far",
+                                  "forager_profile",
+                                  "forager_params",
+                                  "forager_operator",
+                                  "forager_camera_doughnut",
+                                  "forager_camera_tessellation",
+                                  "forager_camera_sighting",
+                                  "forager_perception",
+                                  "forager_camera_renderer",
+                                  "forager_beacon_contacts",
+                                  "forager_pixy"};
     int n = 0;
     const char* const* rules = RuleKeys(&n);
     k.insert(k.end(), rules, rules + n);
@@ -285,6 +292,24 @@ bool ReadSceneConfig(const mjModel* m, const std::string& scene_path, SceneConfi
         c.doughnut.elev_inner_deg = v[4];
         c.doughnut.elev_outer_deg = v[5];
       }
+    } else if (key == "forager_pixy") {
+      if (n != 4) {
+        ok = false;
+        why = key + ": expected 4 numbers (hfov_deg vfov_deg rows signature), found " +
+              std::to_string(n);
+      } else if (!(v[0] > 0 && v[0] < 170) || !(v[1] > 0 && v[1] < 170)) {
+        ok = false;
+        why = key + ": the fields of view must lie between 0 and 170 degrees";
+      } else if (!Whole(v[2], 8, 800) || !Whole(v[3], 1, 7)) {
+        ok = false;
+        why = key + ": rows must be a whole number from 8 to 800, signature from 1 to 7";
+      } else {
+        c.pixy = true;
+        c.pixy_hfov_deg = v[0];
+        c.pixy_vfov_deg = v[1];
+        c.pixy_rows = static_cast<int>(v[2]);
+        c.pixy_signature = static_cast<int>(v[3]);
+      }
     } else {
       ok = false;
       why = "unknown numeric custom field '" + key + "' (known: see docs/CONVENTIONS.md)";
@@ -410,6 +435,13 @@ bool ReadSceneConfig(const mjModel* m, const std::string& scene_path, SceneConfi
         r.eye_site = mj_name2id(m, mjOBJ_SITE, (name + "_eye").c_str());
         if (r.eye_site < 0)
           return fail("robot '" + name + "' lacks camera site '" + name + "_eye'");
+        if (c.pixy) {
+          r.pixy_site = mj_name2id(m, mjOBJ_SITE, (name + "_pixy").c_str());
+          if (r.pixy_site < 0) {
+            return fail("forager_pixy: robot '" + name + "' lacks the Pixy's site '" + name +
+                        "_pixy'");
+          }
+        }
       }
       if (r.kind == RobotKind::kBupimo) {
         r.gripper_servo = mj_name2id(m, mjOBJ_ACTUATOR, (name + "_gripper_servo").c_str());

@@ -14,6 +14,7 @@
 #include "forager/geometric_sensor.h"
 #include "forager/install_paths.h"
 #include "forager/params.h"
+#include "forager/pixy_camera.h"
 #include "forager/spherical_renderer.h"
 #include "forager/text_file.h"
 
@@ -46,15 +47,18 @@ class SimRobotIo : public RobotIo {
   // `wheels` (left, right, m/s) is where the World keeps this robot's command for the drive,
   // which follows it every physics step (World::ApplyDrives).
   // `percept`, when set, gives the geometric sensor's detections instead of an image.
+  // `pixy`, when set, gives the robot's Pixy blocks.
   SimRobotIo(const mjModel* m, mjData* d, const RobotSpec& spec, double proximity_reach,
              std::function<forager_image()> image, std::array<double, 2>* wheels,
-             std::function<const forager_percept*()> percept = nullptr)
+             std::function<const forager_percept*()> percept = nullptr,
+             std::function<const std::vector<forager_pixy_block>&()> pixy = nullptr)
       : m_(m),
         d_(d),
         spec_(spec),
         reach_(proximity_reach),
         image_(std::move(image)),
         percept_(std::move(percept)),
+        pixy_(std::move(pixy)),
         wheels_(wheels) {}
 
   IoStatus Read(forager_observation* obs) override {
@@ -75,6 +79,12 @@ class SimRobotIo : public RobotIo {
       // to 6 (touching), over the sensors' reach (forager_proximity_reach).
       double dist = d_->sensordata[m_->sensor_adr[spec_.proximity_sensors[k]]];
       obs->proximity[k] = dist < 0 ? 0.0 : std::clamp(6.0 * (1.0 - dist / reach_), 0.0, 6.0);
+    }
+    if (pixy_) {
+      const std::vector<forager_pixy_block>& blocks = pixy_();
+      obs->num_pixy_blocks =
+          static_cast<int32_t>(std::min<size_t>(blocks.size(), FORAGER_MAX_PIXY_BLOCKS));
+      std::copy(blocks.begin(), blocks.begin() + obs->num_pixy_blocks, obs->pixy_blocks);
     }
     return IoStatus::kOk;
   }
@@ -100,6 +110,7 @@ class SimRobotIo : public RobotIo {
   double reach_;
   std::function<forager_image()> image_;
   std::function<const forager_percept*()> percept_;
+  std::function<const std::vector<forager_pixy_block>&()> pixy_;
   std::array<double, 2>* wheels_;
 };
 
@@ -119,6 +130,18 @@ Pose2 BodyPose(const mjData* d, int body) {
 // other's conaffinity, so nothing that moves can meet a beacon as long as no scene geom uses
 // the bit; one that does is refused by name.
 constexpr int kStaticContactBit = 1 << 30;
+
+// The vision parameters of the controllers' parameter file: its profile and vision section,
+// as the first robot's controller got them (the other sections are the controller's own).
+bool VisionSection(const nlohmann::ordered_json& params, VisionParams* out, std::string* why) {
+  nlohmann::ordered_json vision_only = nlohmann::ordered_json::object();
+  if (params.contains("profile")) vision_only["profile"] = params["profile"];
+  if (params.contains("vision")) vision_only["vision"] = params["vision"];
+  ControllerParams cp;
+  if (!ParseControllerParams(vision_only.dump(), &cp, why)) return false;
+  *out = cp.vision;
+  return true;
+}
 
 // Per body of `m`: 1 for a beacon's body and every body below it, else 0.
 std::vector<char> BeaconBodies(const mjModel* m, const SceneConfig& c) {
@@ -165,6 +188,7 @@ TickTiming& TickTiming::operator-=(const TickTiming& o) {
   readback_ms -= o.readback_ms;
   resample_ms -= o.resample_ms;
   sense_ms -= o.sense_ms;
+  pixy_ms -= o.pixy_ms;
   controller_ms -= o.controller_ms;
   rules_ms -= o.rules_ms;
   logging_ms -= o.logging_ms;
@@ -333,20 +357,16 @@ std::unique_ptr<World> World::CreateUnchecked(mjModel* m, mjData* d, const World
   }
   const bool geometric = w->perception_ == "geometric";
   if (geometric) {
-    // The sensor sees with the controllers' own vision parameters (colours, regions): the
-    // parameter file's profile and vision section, as the first robot's controller got them.
-    nlohmann::ordered_json vision_only = nlohmann::ordered_json::object();
-    if (params.contains("profile")) vision_only["profile"] = params["profile"];
-    if (params.contains("vision")) vision_only["vision"] = params["vision"];
-    ControllerParams cp;
+    // The sensor sees with the controllers' own vision parameters (colours, regions).
+    VisionParams vision;
     std::string why;
-    if (!ParseControllerParams(vision_only.dump(), &cp, &why)) {
+    if (!VisionSection(params, &vision, &why)) {
       *error = c.params_path + ": geometric perception reads its vision section: " + why;
       return nullptr;
     }
     std::vector<std::string> names;
     for (const auto& r : c.robots) names.push_back(r.name);
-    w->sensor_ = GeometricSensor::Create(m, names, SceneCameraConfig(c), cp.vision, error);
+    w->sensor_ = GeometricSensor::Create(m, names, SceneCameraConfig(c), vision, error);
     if (!w->sensor_) {
       *error = options.scene_path + ": forager_perception geometric: " + *error;
       return nullptr;
@@ -367,15 +387,58 @@ std::unique_ptr<World> World::CreateUnchecked(mjModel* m, mjData* d, const World
   } else {
     w->blank_image_.assign(static_cast<size_t>(c.camera_width) * c.camera_height * 3, 0);
   }
+  // The Pixy cameras, taught the colour the controllers take for a puck (its vision colour of
+  // behaviour.puck_colour).
+  if (options.render && !geometric && c.pixy) {
+    VisionParams vision;
+    std::string why;
+    if (!VisionSection(params, &vision, &why)) {
+      *error = c.params_path + ": the Pixy reads its vision section: " + why;
+      return nullptr;
+    }
+    std::string puck = "puck";
+    if (params.contains("behaviour") && params["behaviour"].contains("puck_colour") &&
+        params["behaviour"]["puck_colour"].is_string()) {
+      puck = params["behaviour"]["puck_colour"].get<std::string>();
+    }
+    PixyOptions po;
+    po.hfov_deg = c.pixy_hfov_deg;
+    po.vfov_deg = c.pixy_vfov_deg;
+    po.rows = c.pixy_rows;
+    po.signature = c.pixy_signature;
+    po.far = c.camera_far;
+    bool taught = false;
+    for (const ColourRange& colour : vision.colours) {
+      if (colour.name == puck) po.colour = colour, taught = true;
+    }
+    if (!taught) {
+      *error = c.params_path + ": forager_pixy: the vision has no colour '" + puck +
+               "' (behaviour.puck_colour) to teach the Pixy";
+      return nullptr;
+    }
+    std::vector<int> sites;
+    for (const auto& r : c.robots) sites.push_back(r.pixy_site);
+    w->pixy_ = PixyCamera::Create(m, sites, po, error);
+    if (!w->pixy_) {
+      *error = options.scene_path + ": forager_pixy: " + *error;
+      return nullptr;
+    }
+  }
   w->wheels_.assign(c.robots.size(), {0.0, 0.0});
   w->beacon_wheels_.assign(c.beacons.size(), {0.0, 0.0});
   for (size_t i = 0; i < c.robots.size(); ++i) {
     World* self = w.get();
     std::function<const forager_percept*()> percept;
     if (geometric) percept = [self, i]() { return self->GeometricPercept(static_cast<int>(i)); };
+    std::function<const std::vector<forager_pixy_block>&()> pixy;
+    if (w->pixy_) {
+      pixy = [self, i]() -> const std::vector<forager_pixy_block>& {
+        return self->PixyBlocks(static_cast<int>(i));
+      };
+    }
     w->ios_.push_back(std::make_unique<SimRobotIo>(
         m, d, c.robots[i], c.rules.proximity_reach, [self, i]() { return self->Image(i); },
-        &w->wheels_[i], std::move(percept)));
+        &w->wheels_[i], std::move(percept), std::move(pixy)));
   }
 
   // Markers and the puck supply.
@@ -501,6 +564,11 @@ forager_image World::Image(int i) const {
 
 const forager_percept* World::GeometricPercept(int i) const {
   return sensor_ ? &sensor_->percept(i) : nullptr;
+}
+
+const std::vector<forager_pixy_block>& World::PixyBlocks(int i) const {
+  static const std::vector<forager_pixy_block> kNone;
+  return pixy_ ? pixy_->blocks(i) : kNone;
 }
 
 void World::CommandBeacon(int beacon, BeaconMove move) {
@@ -879,6 +947,10 @@ bool World::ControlTick(std::string* error) {
   if (sensor_) {
     sensor_->Sense(m_, d_);
     timing_.sense_ms += sensor_->last_ms();
+  }
+  if (pixy_) {
+    if (!pixy_->Sense(m_, d_, error)) return false;
+    timing_.pixy_ms += pixy_->last_ms();
   }
 
   // Sense, control, act, per robot.

@@ -447,7 +447,8 @@ TEST_P(ModelsSceneTest, RenderingIsCheapAndColoursDoNotDependOnPose) {
 TEST_P(ModelsSceneTest, SettingsUseOnlyKnownKeysAndRequiredOnesArePresent) {
   ModelPtr m = Load(GetParam());
   ASSERT_NE(m, nullptr);
-  // forager_camera_doughnut is optional (the Bupimo scenes), so it is checked only where present.
+  // forager_camera_doughnut and forager_pixy are optional (the Bupimo scenes), so they are
+  // checked only where present.
   std::vector<std::string> numerics = {"forager_pucks_to_forage", "forager_pucks_total",
                                              "forager_pucks_at_source", "forager_source_radius",
                                              "forager_nest_radius",     "forager_control_hz",
@@ -463,6 +464,12 @@ TEST_P(ModelsSceneTest, SettingsUseOnlyKnownKeysAndRequiredOnesArePresent) {
   if (Numeric(m.get(), "forager_camera_doughnut", &doughnut_size) != nullptr) {
     EXPECT_EQ(doughnut_size, 6);
     numerics.push_back("forager_camera_doughnut");
+  }
+  int pixy_size = 0;
+  if (Numeric(m.get(), "forager_pixy", &pixy_size) != nullptr) {
+    EXPECT_EQ(pixy_size, 4);
+    EXPECT_EQ(Text(m.get(), "forager_profile"), "bupimo") << "a Pixy is the Bupimo's";
+    numerics.push_back("forager_pixy");
   }
   for (int i = 0; i < m->nnumeric; ++i) {
     const std::string name = mj_id2name(m.get(), mjOBJ_NUMERIC, i);

@@ -58,3 +58,7 @@ forager_add_test(NAME plugin_marker_sweep_test SOURCES marker_sweep_test.cc LIBS
 forager_add_test(NAME plugin_geometric_sensor_test SOURCES geometric_sensor_test.cc
                  ../common/process.cc LIBS forager_testing TIMEOUT 900)
 add_dependencies(plugin_geometric_sensor_test forager_priority)
+
+# The Bupimo's Pixy camera in simulation (forager/pixy_camera.h).
+forager_add_test(NAME plugin_pixy_camera_test SOURCES pixy_camera_test.cc
+                 LIBS forager_plugin opencv_imgcodecs LABELS plugin egl)

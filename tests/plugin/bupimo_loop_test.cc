@@ -40,7 +40,8 @@ std::string ReadText(const std::string& path) {
 
 // One Bupimo near the source (models/testing/bupimo_forager.xml): it picks a puck at the
 // source and deposits it at the nest, the events in the thesis' order, within 300 s. Through
-// the public test API (forager/testing.h), as a lab's Bupimo controller test would run.
+// the public test API (forager/testing.h), as a lab's Bupimo controller test would run. Its
+// Pixy (forager/pixy_camera.h) reports the puck it goes for before it picks it up.
 TEST(BupimoLoopTest, OneBupimoPicksAtTheSourceAndDepositsAtTheNest) {
   testing::SimOptions o;
   o.scene = "models/testing/bupimo_forager.xml";
@@ -59,8 +60,10 @@ TEST(BupimoLoopTest, OneBupimoPicksAtTheSourceAndDepositsAtTheNest) {
   // FORAGER_TEST_TRACE=S prints the robot's pose, drive targets and proximity every S seconds.
   const bool trace = std::getenv("FORAGER_TEST_TRACE") != nullptr;
   double next_trace = 0;
+  double first_pixy_block = -1;  // s
   const ::testing::AssertionResult done = sim->RunUntil(
       [&] {
+        if (first_pixy_block < 0 && !world->PixyBlocks(0).empty()) first_pixy_block = d->time;
         if (trace && d->time >= next_trace) {
           next_trace += std::atof(std::getenv("FORAGER_TEST_TRACE"));
           const auto& r = world->config().robots[0];
@@ -93,6 +96,12 @@ TEST(BupimoLoopTest, OneBupimoPicksAtTheSourceAndDepositsAtTheNest) {
   // Picked at the source (west wall, x = -0.94), deposited at the nest (east wall, x = 0.94).
   EXPECT_TRUE(sim->NoEventIn("pick_up", sim->Beyond("source", 0.7)));
   EXPECT_TRUE(sim->NoEventIn("deposit", sim->Beyond("nest", 0.6)));
+  double pick_up = -1;
+  for (const auto& e : sim->events()) {
+    if (e.event == "pick_up" && pick_up < 0) pick_up = e.time;
+  }
+  EXPECT_GE(first_pixy_block, 0) << "the Pixy never reported a block";
+  EXPECT_LE(first_pixy_block, pick_up);
 }
 
 // Renders bupimo_0's doughnut in the Bupimo scene with the robot placed `range` metres (eye to

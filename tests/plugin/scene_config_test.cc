@@ -131,6 +131,40 @@ TEST(SceneConfigTest, SightingRangesAreReadAndBadOnesNamed) {
   EXPECT_NE(with("nest_marker").find("'nest_marker' has no range"), std::string::npos);
 }
 
+// `forager_pixy`: four numbers, read into SceneConfig; every camera robot must have the Pixy's
+// site, so on the mini scene's SimBot (which has none) it is refused naming the robot and site.
+TEST(SceneConfigTest, ThePixyIsReadAndBadValuesNamed) {
+  const auto with = [&](const std::string& data) {
+    return Read(std::string(kOneOfEach) + R"(<numeric name="forager_pixy" data=")" + data +
+                R"("/>)");
+  };
+  EXPECT_EQ(with("75 47 100 1"),
+            "scene.xml: forager_pixy: robot 'simbot_0' lacks the Pixy's site 'simbot_0_pixy'");
+  EXPECT_EQ(with("75 47 100"),
+            "scene.xml: forager_pixy: expected 4 numbers (hfov_deg vfov_deg rows signature), "
+            "found 3");
+  EXPECT_NE(with("180 47 100 1").find("fields of view must lie between 0 and 170"),
+            std::string::npos);
+  EXPECT_NE(with("75 47 100 8").find("signature from 1 to 7"), std::string::npos);
+  EXPECT_NE(with("75 47 4.5 1").find("rows must be a whole number from 8 to 800"),
+            std::string::npos);
+
+  const std::string scene = std::string(FORAGER_SOURCE_DIR) + "/models/bupimo_si.xml";
+  std::string error;
+  ModelPtr m = LoadModel(scene, &error);
+  ASSERT_TRUE(m) << error;
+  SceneConfig c;
+  ASSERT_TRUE(ReadSceneConfig(m.get(), scene, &c, &error)) << error;
+  ASSERT_TRUE(c.pixy);
+  EXPECT_DOUBLE_EQ(c.pixy_hfov_deg, 75);
+  EXPECT_DOUBLE_EQ(c.pixy_vfov_deg, 47);
+  EXPECT_EQ(c.pixy_rows, 100);
+  EXPECT_EQ(c.pixy_signature, 1);
+  for (const RobotSpec& r : c.robots) {
+    EXPECT_EQ(r.pixy_site, mj_name2id(m.get(), mjOBJ_SITE, (r.name + "_pixy").c_str()));
+  }
+}
+
 // The world's rules (forager/experiment_rules.h): every key read into SceneConfig::rules, every
 // bad value refused naming its key, unknown keys refused by name.
 // `set` (forager run --set) replaces a field the scene has, adds one it lacks, and is

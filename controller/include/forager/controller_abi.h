@@ -74,6 +74,10 @@ typedef struct forager_image {
   int32_t format;      /* a forager_pixel_format */
 } forager_image;
 
+/* The Pixy's frame, pixels: blocks' x runs 0 to 319 (to the robot's right), y 0 to 199 (down). */
+#define FORAGER_PIXY_FRAME_WIDTH 320
+#define FORAGER_PIXY_FRAME_HEIGHT 200
+
 /* One colour block reported by a Pixy camera (its own frame, 320x200 pixels). */
 typedef struct forager_pixy_block {
   int32_t signature; /* 1..7, the colour signature the Pixy was trained on */

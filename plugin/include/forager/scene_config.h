@@ -34,6 +34,7 @@ struct RobotSpec {
   DriveSpec drive;        // the drive's servos and track (forager/drive.h)
   int gripper_servo = -1;  // Bupimo only, else -1
   int eye_site = -1;       // camera robots only, else -1
+  int pixy_site = -1;      // `<robot>_pixy`, with the scene's forager_pixy only, else -1
   std::vector<int> proximity_sensors;  // Bupimo rangefinders, sensor ids
   std::vector<std::string> priorities;  // beacon colours, highest first (camera robots)
   std::string marker_colour;            // beacons only: "green", "cyan", ...
@@ -69,6 +70,13 @@ struct SceneConfig {
   // controller's convention, degrees); hfov and vfov of `forager_camera` are then unused.
   bool camera_doughnut = false;
   DoughnutGeometry doughnut;
+  // `forager_pixy` (hfov_deg vfov_deg rows signature): when present every camera robot has a
+  // Pixy camera at its site `<robot>_pixy` (forager/pixy_camera.h); absent, none.
+  bool pixy = false;
+  double pixy_hfov_deg = 75;
+  double pixy_vfov_deg = 47;
+  int pixy_rows = 100;     // rendered; blocks are reported in the Pixy's 320 x 200 frame
+  int pixy_signature = 1;  // the signature the Pixy was taught the puck colour as
   std::string profile = "simbot";
   std::string params_path;  // absolute, resolved against the scene's folder
   std::string operator_spec = "scripted";

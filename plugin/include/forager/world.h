@@ -31,6 +31,7 @@
 namespace forager {
 
 class GeometricSensor;
+class PixyCamera;
 class SphericalRenderer;
 
 // How a run is set up beyond what the scene says.
@@ -121,6 +122,7 @@ struct TickTiming {
   double readback_ms = 0;
   double resample_ms = 0;
   double sense_ms = 0;       // geometric perception (forager/geometric_sensor.h)
+  double pixy_ms = 0;        // the Pixy cameras (forager/pixy_camera.h)
   double controller_ms = 0;  // vision + behaviour, through the ABI
   double rules_ms = 0;       // puck supply, deposits, operator
   double logging_ms = 0;
@@ -218,6 +220,9 @@ class World {
   const std::string& perception() const { return perception_; }
   // Robot i's detections of the last tick under geometric perception; nullptr when rendered.
   const forager_percept* GeometricPercept(int i) const;
+  // Robot i's Pixy blocks of the last tick (the scene's forager_pixy, rendered worlds); empty
+  // without a Pixy.
+  const std::vector<forager_pixy_block>& PixyBlocks(int i) const;
   std::string Describe(int i) const { return controllers_[i]->Describe(); }
   // Rows written to the event log so far.
   int events_written() const { return events_written_; }
@@ -264,6 +269,7 @@ class World {
   std::vector<std::unique_ptr<RobotIo>> ios_;
   std::unique_ptr<SphericalRenderer> renderer_;
   std::unique_ptr<GeometricSensor> sensor_;  // geometric perception, instead of renderer_
+  std::unique_ptr<PixyCamera> pixy_;         // forager_pixy, beside renderer_
   std::string perception_ = "rendered";
   std::vector<uint8_t> blank_image_;
   std::unique_ptr<BeaconOperator> operator_;
