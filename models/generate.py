@@ -122,6 +122,13 @@ BUPIMO_MARKER_TEXTURES = {'nest_marker': 'nest_marker.png', 'source_marker': 'so
 # models/bupimo_si.xml` without it: every pose to 1.75 m) and decode the tag to 75 cm and beyond
 # (thesis 4.4.4.1 measured 75 cm for a 16h5 tag alone; BupimoTagTest).
 BUPIMO_SIGHTING = 'nest_marker 0.5 source_marker 0.5'
+# The scripted operator of the HSI scene (relative to the scene's folder): the defaults' posts,
+# 0.6 m short of the source and 0.35 m of the nest, 0.3 m to the side, are where SimBots see the
+# markers from 1.5 m; a Bupimo sees them from 0.5 m, so its beacons wait 0.35 m short of each
+# marker and 0.15 m to the side (0.38 m from it, behind the pucks lying 0.2 m from the source
+# wall). With the defaults' posts (0.67 m from the source) the Bupimos round a beacon never
+# saw the source: 1 puck in 14 min (seed 7349581256179958).
+BUPIMO_OPERATOR = 'operator/bupimo.json'
 
 # The Bupimo's Bubblescope as a doughnut image (thesis 4.7, Figure 4.16): `forager_camera`
 # (1024 x 768, the thesis' capture size; hfov and vfov unused) and `forager_camera_doughnut`:
@@ -921,7 +928,7 @@ def bupimo_scene(model, hsi):
   world.append(puck(1, swx + 0.20, -0.07, 'puck_green', hull=False))
   world += parked_row(2, 18, -4.25, -0.85, 'puck_green', hull=False)
   texts = [('forager_profile', 'bupimo'), ('forager_params', 'params/bupimo.json'),
-           ('forager_operator', 'scripted' if hsi else 'none'),
+           ('forager_operator', 'scripted:' + BUPIMO_OPERATOR if hsi else 'none'),
            ('forager_camera_sighting', BUPIMO_SIGHTING)]
   if hsi:
     for i in range(4):

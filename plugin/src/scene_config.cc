@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
 #include <regex>
 #include <sstream>
 
@@ -400,6 +401,14 @@ bool ReadSceneConfig(const mjModel* m, const std::string& scene_path, SceneConfi
   c.params_path = params_rel.empty() || params_rel[0] == '/'
                       ? params_rel
                       : Folder(scene_path) + "/" + params_rel;
+  // An operator's file, as the parameter file, lies relative to the scene's folder.
+  for (const char* prefix : {"scripted:", "timeline:"}) {
+    const size_t n = std::strlen(prefix);
+    if (c.operator_spec.compare(0, n, prefix) == 0 && c.operator_spec.size() > n &&
+        c.operator_spec[n] != '/') {
+      c.operator_spec = prefix + Folder(scene_path) + "/" + c.operator_spec.substr(n);
+    }
+  }
   if (c.rules.refill_ring_outer > c.rules.source_radius) {
     std::ostringstream msg;
     msg << "forager_refill_ring: outer radius " << c.rules.refill_ring_outer

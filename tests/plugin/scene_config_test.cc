@@ -14,7 +14,9 @@
 
 #include "../common/mini_scene.h"
 #include "forager/mujoco_util.h"
+#include "forager/operator.h"
 #include "forager/run_record.h"
+#include "forager/text_file.h"
 
 namespace forager {
 namespace {
@@ -129,6 +131,42 @@ TEST(SceneConfigTest, SightingRangesAreReadAndBadOnesNamed) {
   EXPECT_NE(with("nest_marker -1").find("range of 'nest_marker'"), std::string::npos);
   EXPECT_NE(with("nest_marker nan").find("range of 'nest_marker'"), std::string::npos);
   EXPECT_NE(with("nest_marker").find("'nest_marker' has no range"), std::string::npos);
+}
+
+// `forager_operator`: an operator's file lies relative to the scene's folder, as
+// forager_params does; absolute paths and the words without a file stay as they are.
+TEST(SceneConfigTest, AnOperatorsFileIsResolvedAgainstTheScenesFolder) {
+  const auto spec = [](const std::string& value, const std::string& scene_path) {
+    std::string error;
+    ModelPtr m = LoadModelFromString(
+        Scene(std::string(kOneOfEach) + R"(<text name="forager_operator" data=")" + value +
+              R"("/>)"),
+        "scene_config_test", &error);
+    EXPECT_TRUE(m) << error;
+    SceneConfig c;
+    EXPECT_TRUE(m && ReadSceneConfig(m.get(), scene_path, &c, &error)) << error;
+    return c.operator_spec;
+  };
+  EXPECT_EQ(spec("scripted:operator/b.json", "models/x.xml"), "scripted:models/operator/b.json");
+  EXPECT_EQ(spec("timeline:t.csv", "/data/s/x.xml"), "timeline:/data/s/t.csv");
+  EXPECT_EQ(spec("scripted:/abs/b.json", "models/x.xml"), "scripted:/abs/b.json");
+  EXPECT_EQ(spec("scripted", "models/x.xml"), "scripted");
+  EXPECT_EQ(spec("none", "models/x.xml"), "none");
+  // The Bupimo HSI scene's own operator file is there and reads.
+  const std::string scene = std::string(FORAGER_SOURCE_DIR) + "/models/bupimo_hsi.xml";
+  std::string error;
+  ModelPtr m = LoadModel(scene, &error);
+  ASSERT_TRUE(m) << error;
+  SceneConfig c;
+  ASSERT_TRUE(ReadSceneConfig(m.get(), scene, &c, &error)) << error;
+  ASSERT_EQ(c.operator_spec.rfind("scripted:", 0), 0u) << c.operator_spec;
+  const std::string path = c.operator_spec.substr(9);
+  EXPECT_EQ(path, std::string(FORAGER_SOURCE_DIR) + "/models/operator/bupimo.json");
+  std::string text;
+  ASSERT_TRUE(ReadTextFile(path, &text, &error)) << error;
+  ScriptedOperatorParams p;
+  ASSERT_TRUE(ParseScriptedOperatorParams(text, path, &p, &error)) << error;
+  EXPECT_DOUBLE_EQ(p.source_stand_off, 0.35);
 }
 
 // `forager_pixy`: four numbers, read into SceneConfig; every camera robot must have the Pixy's

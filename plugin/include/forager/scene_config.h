@@ -79,6 +79,8 @@ struct SceneConfig {
   int pixy_signature = 1;  // the signature the Pixy was taught the puck colour as
   std::string profile = "simbot";
   std::string params_path;  // absolute, resolved against the scene's folder
+  // `forager_operator`: scripted, scripted:FILE, none or timeline:FILE; a relative FILE is
+  // resolved against the scene's folder, as forager_params is.
   std::string operator_spec = "scripted";
   // `forager_perception`: "rendered" (the thesis' camera: images rendered and perceived by the
   // controller's vision) or "geometric" (forager/geometric_sensor.h: the same detections
