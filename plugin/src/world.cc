@@ -407,15 +407,14 @@ std::unique_ptr<World> World::CreateUnchecked(mjModel* m, mjData* d, const World
     po.rows = c.pixy_rows;
     po.signature = c.pixy_signature;
     po.far = c.camera_far;
-    bool taught = false;
-    for (const ColourRange& colour : vision.colours) {
-      if (colour.name == puck) po.colour = colour, taught = true;
-    }
-    if (!taught) {
+    const auto taught = std::find_if(vision.colours.begin(), vision.colours.end(),
+                                     [&](const ColourRange& k) { return k.name == puck; });
+    if (taught == vision.colours.end()) {
       *error = c.params_path + ": forager_pixy: the vision has no colour '" + puck +
                "' (behaviour.puck_colour) to teach the Pixy";
       return nullptr;
     }
+    po.colour = *taught;
     std::vector<int> sites;
     for (const auto& r : c.robots) sites.push_back(r.pixy_site);
     w->pixy_ = PixyCamera::Create(m, sites, po, error);
