@@ -408,6 +408,7 @@ std::string RunGnuplot(const std::string& dir, const std::string& script) {
   if (pid < 0) return "fork failed";
   if (pid == 0) {
     if (chdir(dir.c_str()) != 0) _exit(126);
+    // Appended: a report runs gnuplot once per plot and starts the log afresh.
     FILE* f = std::freopen("gnuplot.log", "a", stdout);
     if (f == nullptr) _exit(126);
     dup2(fileno(stdout), 2);
@@ -712,6 +713,7 @@ ReportNumbers WriteReport(const ReportArgs& a, std::vector<RunRecord> all, const
   std::string error;
   std::string plots = out + "/plots";
   if (!MakeDirs(plots, &error)) throw BadInput("--out: " + error);
+  std::remove((plots + "/gnuplot.log").c_str());  // this report's plots' log only
 
   static const BoxStats kEmpty;
   auto stats_of = [&](const char* approach, int i) -> const BoxStats& {
@@ -1362,6 +1364,7 @@ void GroupedReport(const ReportArgs& a, std::vector<RunRecord> all, const std::s
   std::string error;
   const std::string plots = out + "/plots";
   if (!MakeDirs(plots, &error)) throw BadInput("--out: " + error);
+  std::remove((plots + "/gnuplot.log").c_str());
 
   std::vector<ReportGroup> groups;
   for (auto& [values, runs] : by_values) {

@@ -249,6 +249,11 @@ TEST_F(ReportTest, BoxPlotsAsPngAndSvgThroughGnuplot) {
   EXPECT_NE(ReadFile(root_ + "/rep/plots/total_time_min.svg").find("<svg"), std::string::npos);
   EXPECT_NE(ReadFile(root_ + "/rep/report.md").find("![Total time](plots/total_time_min.png)"),
             std::string::npos);
+  // The plots' log is this report's: a report made again over it does not add to it.
+  const std::string log = ReadFile(root_ + "/rep/plots/gnuplot.log");
+  r = Forager({"report", root_, "--out", root_ + "/rep"});
+  ASSERT_EQ(r.exit_code, 0) << Describe(r);
+  EXPECT_EQ(ReadFile(root_ + "/rep/plots/gnuplot.log"), log);
 }
 
 TEST_F(ReportTest, WithoutGnuplotTheTablesAreStillWritten) {

@@ -4,13 +4,13 @@
 # Rerun with: gnuplot avg_time_per_deposit_min.gp
 $box << EOD
 # x whisker_low q1 median q3 whisker_high
-1 49.3962916667 50.6897735746 51.9832554825 53.2767373904 54.5702192982
-2 58.2038888889 58.5262952899 58.8487016908 59.1711080918 59.4935144928
+1 49.3962916667 51.9832554825 54.5702192982 61.5598804825 68.5495416667
+2 58.2038888889 58.8252893519 59.4466898148 59.4701021538 59.4935144928
 EOD
 set title "Average time per deposit"
 set ylabel "minutes"
 set xrange [0.4:2.6]
-set xtics ("With HSI (n=2)" 1, "Without HSI (n=2)" 2)
+set xtics ("With HSI (n=3)" 1, "Without HSI (n=3)" 2)
 set offsets 0, 0, graph 0.05, graph 0.05
 set grid ytics
 set key off

@@ -4,13 +4,13 @@
 # Rerun with: gnuplot total_time_min.gp
 $box << EOD
 # x whisker_low q1 median q3 whisker_high
-1 147.2035 149.565166667 151.926833333 154.2885 156.650166667
-2 144.936833333 149.817666667 154.6985 159.579333333 164.460166667
+1 147.2035 151.926833333 156.650166667 177.2285 197.806833333
+2 144.936833333 154.6985 164.460166667 186.5635 208.666833333
 EOD
 set title "Total time"
 set ylabel "minutes"
 set xrange [0.4:2.6]
-set xtics ("With HSI (n=2)" 1, "Without HSI (n=2)" 2)
+set xtics ("With HSI (n=3)" 1, "Without HSI (n=3)" 2)
 set offsets 0, 0, graph 0.05, graph 0.05
 set grid ytics
 set key off

@@ -4,13 +4,13 @@
 # Rerun with: gnuplot wandering_time_min.gp
 $box << EOD
 # x whisker_low q1 median q3 whisker_high
-1 21.3526597222 21.4252673611 21.497875 21.5704826389 21.6430902778
-2 143.366895833 148.236861111 153.106826389 157.976791667 162.846756944
+1 21.3526597222 21.497875 21.6430902778 26.0330520833 30.4230138889
+2 143.366895833 153.106826389 162.846756944 184.853388889 206.860020833
 EOD
 set title "Wandering time"
 set ylabel "minutes"
 set xrange [0.4:2.6]
-set xtics ("With HSI (n=2)" 1, "Without HSI (n=2)" 2)
+set xtics ("With HSI (n=3)" 1, "Without HSI (n=3)" 2)
 set offsets 0, 0, graph 0.05, graph 0.05
 set grid ytics
 set key off
