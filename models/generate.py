@@ -127,7 +127,9 @@ BUPIMO_SIGHTING = 'nest_marker 0.5 source_marker 0.5'
 # markers from 1.5 m; a Bupimo sees them from 0.5 m, so its beacons wait 0.35 m short of each
 # marker and 0.15 m to the side (0.38 m from it, behind the pucks lying 0.2 m from the source
 # wall). With the defaults' posts (0.67 m from the source) the Bupimos round a beacon never
-# saw the source: 1 puck in 14 min (seed 7349581256179958).
+# saw the source: 1 puck in 14 min (seed 7349581256179958). With these posts the HSI runs still
+# stall: a beacon on its lane (0.7 m off the nest-source line, 0.24 m from the wall here) is
+# pressed against the wall by its followers (docs/reproduction.md, "The Bupimo scenes").
 BUPIMO_OPERATOR = 'operator/bupimo.json'
 
 # The Bupimo's Bubblescope as a doughnut image (thesis 4.7, Figure 4.16): `forager_camera`
