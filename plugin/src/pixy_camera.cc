@@ -8,6 +8,7 @@
 #include <opencv2/imgproc.hpp>
 #include <sstream>
 
+#include "fast_scene.h"
 #include "forager/egl_context.h"
 
 namespace forager {
@@ -16,6 +17,16 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 
 }  // namespace
+
+PixyOptions PixyOptionsOf(const SceneConfig& c) {
+  PixyOptions o;
+  o.hfov_deg = c.pixy_hfov_deg;
+  o.vfov_deg = c.pixy_vfov_deg;
+  o.rows = c.pixy_rows;
+  o.signature = c.pixy_signature;
+  o.far = c.camera_far;
+  return o;
+}
 
 std::unique_ptr<PixyCamera> PixyCamera::Create(const mjModel* m, const std::vector<int>& sites,
                                                const PixyOptions& options, std::string* error) {
@@ -77,11 +88,7 @@ std::unique_ptr<PixyCamera> PixyCamera::Create(const mjModel* m, const std::vect
   }
   mjv_makeScene(m, &p->scn_, 2 * (m->ngeom + m->nsite) + 1000);
   p->scene_made_ = true;
-  p->scn_.flags[mjRND_SHADOW] = 0;
-  p->scn_.flags[mjRND_REFLECTION] = 0;
-  p->scn_.flags[mjRND_SKYBOX] = 0;
-  p->scn_.flags[mjRND_FOG] = 0;
-  p->scn_.flags[mjRND_HAZE] = 0;
+  SetFastSceneFlags(&p->scn_);
   p->scn_.stereo = mjSTEREO_NONE;
   p->scn_.enabletransform = 0;
   p->strip_.assign(static_cast<size_t>(n) * p->columns_ * options.rows * 3, 0);

@@ -14,6 +14,7 @@
 #include <sstream>
 
 #include "batched_faces.h"
+#include "fast_scene.h"
 #include "forager/egl_context.h"
 #include "forager/mujoco_util.h"
 
@@ -333,13 +334,7 @@ std::unique_ptr<SphericalRenderer> SphericalRenderer::Create(
   r->face_index_.resize(maxgeom);
   r->bounds_.resize(maxgeom);
   mjv_defaultFreeCamera(m, &r->cam_);
-  if (config.fast) {
-    r->scn_.flags[mjRND_SHADOW] = 0;
-    r->scn_.flags[mjRND_REFLECTION] = 0;
-    r->scn_.flags[mjRND_SKYBOX] = 0;
-    r->scn_.flags[mjRND_FOG] = 0;
-    r->scn_.flags[mjRND_HAZE] = 0;
-  }
+  if (config.fast) SetFastSceneFlags(&r->scn_);
   r->scn_.stereo = mjSTEREO_NONE;
   r->scn_.enabletransform = 0;
 

@@ -401,12 +401,7 @@ std::unique_ptr<World> World::CreateUnchecked(mjModel* m, mjData* d, const World
         params["behaviour"]["puck_colour"].is_string()) {
       puck = params["behaviour"]["puck_colour"].get<std::string>();
     }
-    PixyOptions po;
-    po.hfov_deg = c.pixy_hfov_deg;
-    po.vfov_deg = c.pixy_vfov_deg;
-    po.rows = c.pixy_rows;
-    po.signature = c.pixy_signature;
-    po.far = c.camera_far;
+    PixyOptions po = PixyOptionsOf(c);
     const auto taught = std::find_if(vision.colours.begin(), vision.colours.end(),
                                      [&](const ColourRange& k) { return k.name == puck; });
     if (taught == vision.colours.end()) {

@@ -38,11 +38,7 @@ class PixyCameraTest : public ::testing::Test {
     std::string text;
     ASSERT_TRUE(ReadTextFile(sc_.params_path, &text, &error)) << error;
     ASSERT_TRUE(ParseControllerParams(text, &params_, &error)) << error;
-    PixyOptions o;
-    o.hfov_deg = sc_.pixy_hfov_deg;
-    o.vfov_deg = sc_.pixy_vfov_deg;
-    o.rows = sc_.pixy_rows;
-    o.signature = sc_.pixy_signature;
+    PixyOptions o = PixyOptionsOf(sc_);
     for (const ColourRange& c : params_.vision.colours) {
       if (c.name == params_.behaviour.puck_colour) o.colour = c;
     }

@@ -10,6 +10,7 @@
 #include <string_view>
 #include <vector>
 
+#include "forager/controller_abi.h"
 #include "forager/profile.h"
 #include "forager/vision_params.h"
 
@@ -99,7 +100,7 @@ struct BehaviourParams {
   // Bupimo's Pixy camera (front, tilted down) for the last centimetres of a puck approach.
   bool pixy_enabled = false;
   int pixy_puck_signature = 1;
-  double pixy_frame_width = 320;      // pixels; the centre column is half of it
+  double pixy_frame_width = FORAGER_PIXY_FRAME_WIDTH;  // pixels; the centre column is half of it
   double pixy_centre_tolerance = 20;  // pixels either side of the centre column
 };
 

@@ -33,6 +33,7 @@
 #include <vector>
 
 #include "forager/controller_abi.h"
+#include "forager/scene_config.h"
 #include "forager/vision_params.h"
 
 namespace forager {
@@ -48,6 +49,10 @@ struct PixyOptions {
   double near = 0.01;  // m, clip distances
   double far = 3.0;
 };
+
+// The scene's forager_pixy (fields of view, rows, signature) and its cameras' far distance;
+// the taught colour is the caller's to set.
+PixyOptions PixyOptionsOf(const SceneConfig& c);
 
 class PixyCamera {
  public:
