@@ -39,6 +39,7 @@
     <text name="forager_params" data="params/bupimo.json"/>
     <text name="forager_operator" data="scripted:operator/bupimo.json"/>
     <text name="forager_camera_sighting" data="nest_marker 0.5 source_marker 0.5"/>
+    <text name="forager_beacon_contacts" data="walls"/>
     <text name="forager_priority_bupimo_0" data="green,cyan"/>
     <text name="forager_priority_bupimo_1" data="green,cyan"/>
     <text name="forager_priority_bupimo_2" data="cyan,green"/>

@@ -127,10 +127,19 @@ BUPIMO_SIGHTING = 'nest_marker 0.5 source_marker 0.5'
 # markers from 1.5 m; a Bupimo sees them from 0.5 m, so its beacons wait 0.35 m short of each
 # marker and 0.15 m to the side (0.38 m from it, behind the pucks lying 0.2 m from the source
 # wall). With the defaults' posts (0.67 m from the source) the Bupimos round a beacon never
-# saw the source: 1 puck in 14 min (seed 7349581256179958). With these posts the HSI runs still
-# stall: a beacon on its lane (0.7 m off the nest-source line, 0.24 m from the wall here) is
-# pressed against the wall by its followers (docs/reproduction.md, "The Bupimo scenes").
+# saw the source: 1 puck in 14 min (seed 7349581256179958). With these posts and beacons that
+# touched everything the HSI runs stalled: a beacon on its lane (0.7 m off the nest-source
+# line, 0.24 m from the wall here) was pressed against the wall by its followers
+# (docs/reproduction.md, "The Bupimo scenes"); hence BUPIMO_BEACON_CONTACTS.
 BUPIMO_OPERATOR = 'operator/bupimo.json'
+# What the HSI scene's beacons touch (`forager_beacon_contacts`): the thesis' Bupimo beacons are
+# "visual markers [...] held and moved physically by the operator" (5.3.2.2), rested against a
+# wall or set down on wooden blocks; no robot can push one, pin it, or stop it being carried
+# over the swarm. So they touch only the walls. With the default `all`, the block on its hidden
+# drive is a BeaconBot that its followers pinned against the south wall, and the HSI runs with
+# the 50 cm marker range stalled after 1 or 2 pucks (docs/reproduction.md). The cost: a robot
+# may drive through a standing block, which a real block would have stopped.
+BUPIMO_BEACON_CONTACTS = 'walls'
 
 # The Bupimo's Bubblescope as a doughnut image (thesis 4.7, Figure 4.16): `forager_camera`
 # (1024 x 768, the thesis' capture size; hfov and vfov unused) and `forager_camera_doughnut`:
@@ -933,6 +942,7 @@ def bupimo_scene(model, hsi):
            ('forager_operator', 'scripted:' + BUPIMO_OPERATOR if hsi else 'none'),
            ('forager_camera_sighting', BUPIMO_SIGHTING)]
   if hsi:
+    texts.append(('forager_beacon_contacts', BUPIMO_BEACON_CONTACTS))
     for i in range(4):
       texts.append(('forager_priority_bupimo_%d' % i, 'green,cyan' if i < 2 else 'cyan,green'))
   custom = custom_block(

@@ -489,6 +489,10 @@ TEST_P(ModelsSceneTest, SettingsUseOnlyKnownKeysAndRequiredOnesArePresent) {
       EXPECT_GE(BodyId(m.get(), name.substr(17)), 0) << name << " names no robot";
       const std::string list = Text(m.get(), name);
       EXPECT_TRUE(list == "green,cyan" || list == "cyan,green") << name << " = " << list;
+    } else if (name == "forager_beacon_contacts") {
+      // Only the Bupimo HSI scene's beacons are carried (models/generate.py).
+      EXPECT_EQ(GetParam(), std::string("models/bupimo_hsi.xml")) << name;
+      EXPECT_EQ(Text(m.get(), name), "walls");
     } else {
       EXPECT_TRUE(name == "forager_profile" || name == "forager_params" ||
                   name == "forager_operator" || name == "forager_camera_sighting")

@@ -7,6 +7,8 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "forager/testing.h"
 
@@ -29,31 +31,36 @@ SimOptions Options(const std::string& contacts) {
   return o;
 }
 
-// What beacon_0 met driving east to the east wall through simbot_0 (facing it, its controller
-// blind: it wanders), beacon_1 and puck_00, which stand in its way.
+// What beacon_0 met driving east to the east wall through `robot` (facing it), beacon_1 and
+// `puck`, which the caller places in its way.
 struct Drive {
   Pose2 beacon0, beacon1, puck;
-  double nearest_robot = 1e9;  // beacon_0's closest approach to simbot_0, centre to centre, m
+  double nearest_robot = 1e9;  // beacon_0's closest approach to the robot, centre to centre, m
   int with_movers = 0;  // contacts of a beacon with anything that moves, summed over steps
   int with_walls = 0;   // contacts of beacon_0 with what does not move, summed over steps
 };
 
-Drive DriveEast(const std::string& contacts) {
+struct DriveSetup {
+  SimOptions options;
+  std::vector<std::pair<std::string, Pose2>> place;  // before the drive
+  std::string robot, puck;
+  double until_s = 19.0;
+};
+
+Drive DriveEast(const DriveSetup& setup) {
   Drive r;
   std::string error;
-  auto sim = Sim::Open(Options(contacts), &error);
+  auto sim = Sim::Open(setup.options, &error);
   EXPECT_NE(sim, nullptr) << error;
   if (!sim) return r;
-  EXPECT_TRUE(sim->Place("simbot_0", {0.25, 0.9, M_PI}));
-  EXPECT_TRUE(sim->Place("beacon_1", {0.6, 0.9, 0}));
-  EXPECT_TRUE(sim->Place("puck_00", {1.2, 0.9, 0}));
+  for (const auto& [name, pose] : setup.place) EXPECT_TRUE(sim->Place(name, pose));
   sim->PressKey(0.1, 'w');
   const mjModel* m = sim->model();
   const mjData* d = sim->data();
   const int b0 = mj_name2id(m, mjOBJ_BODY, "beacon_0");
   const int b1 = mj_name2id(m, mjOBJ_BODY, "beacon_1");
-  const int robot = mj_name2id(m, mjOBJ_BODY, "simbot_0");
-  EXPECT_TRUE(sim->RunTo(19.0, [&] {
+  const int robot = mj_name2id(m, mjOBJ_BODY, setup.robot.c_str());
+  EXPECT_TRUE(sim->RunTo(setup.until_s, [&] {
     r.nearest_robot = std::min(r.nearest_robot, std::hypot(d->xpos[3 * b0] - d->xpos[3 * robot],
                                                            d->xpos[3 * b0 + 1] - d->xpos[3 * robot + 1]));
     for (int c = 0; c < d->ncon; ++c) {
@@ -71,8 +78,17 @@ Drive DriveEast(const std::string& contacts) {
   }));
   r.beacon0 = *sim->Where("beacon_0");
   r.beacon1 = *sim->Where("beacon_1");
-  r.puck = *sim->Where("puck_00");
+  r.puck = *sim->Where(setup.puck);
   return r;
+}
+
+// split.xml: simbot_0 (its controller blind: it wanders), beacon_1 and puck_00 stand in the way.
+Drive DriveEast(const std::string& contacts) {
+  return DriveEast(
+      {Options(contacts),
+       {{"simbot_0", {0.25, 0.9, M_PI}}, {"beacon_1", {0.6, 0.9, 0}}, {"puck_00", {1.2, 0.9, 0}}},
+       "simbot_0",
+       "puck_00"});
 }
 
 TEST(BeaconContactsTest, WallsBeaconsPassThroughWhatMovesAndStopAtTheWall) {
@@ -95,6 +111,42 @@ TEST(BeaconContactsTest, AllBeaconsPushWhatTheyMeetAsTheThesisBeaconBot) {
   EXPECT_GT(r.nearest_robot, 0.09) << "the robot and beacon_0 never overlap";
   // The robot in its way (its drive holding it) keeps beacon_0 far from the wall.
   EXPECT_LT(r.beacon0.x, 2.0);
+}
+
+// The Bupimo HSI scene's beacons are markers the operator carries (thesis 5.3.2.2), and the
+// scene says so (forager_beacon_contacts walls, models/generate.py): a Bupimo in the way does
+// not stop one, and followers round it cannot pin it. Its east fence is at 0.94, a block's
+// half-side 5 cm; bupimo_0 faces the beacon, the others stand where the scene puts them.
+DriveSetup BupimoDrive() {
+  SimOptions o;
+  o.scene = "models/bupimo_hsi.xml";
+  o.controller = kController;
+  o.render = false;
+  o.operator_spec = "none";
+  return {o,
+          {{"beacon_0", {-0.5, -0.7, 0}},
+           {"bupimo_0", {-0.25, -0.7, M_PI}},
+           {"beacon_1", {0.0, -0.7, 0}},
+           {"puck_00", {0.3, -0.7, 0}}},
+          "bupimo_0",
+          "puck_00",
+          12.0};
+}
+
+TEST(BeaconContactsTest, TheBupimoScenesCarriedBeaconsPassThroughTheRobots) {
+  const Drive r = DriveEast(BupimoDrive());
+  EXPECT_NEAR(r.beacon0.x, 0.89, 0.02);
+  EXPECT_NEAR(r.beacon0.y, -0.7, 0.02);
+  EXPECT_GT(r.with_walls, 0);
+  EXPECT_EQ(r.with_movers, 0);
+  EXPECT_LT(r.nearest_robot, 0.05);
+  EXPECT_NEAR(r.puck.x, 0.3, 0.005);
+  // The same scene with beacons that touch everything: the Bupimo in the way holds it back.
+  DriveSetup all = BupimoDrive();
+  all.options.scene_set = {{"forager_beacon_contacts", "all"}};
+  const Drive a = DriveEast(all);
+  EXPECT_GT(a.with_movers, 0);
+  EXPECT_LT(a.beacon0.x, 0.6);
 }
 
 TEST(BeaconContactsTest, BadValuesAndAClashingContactBitAreRefusedByName) {
