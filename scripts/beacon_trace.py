@@ -9,6 +9,11 @@ and to the nest marker (m), how many of its own followers (the robots that rank 
 first, run.json settings.robots) are within --sight of it (default 1.5 m, the scripted
 operator's sight), and how far its farthest follower is. The markers' positions come from the
 run's scene file (geoms nest_marker and source_marker). Prints a Markdown table.
+
+With --near METRES it also prints how often a robot's centre lay within METRES of a beacon's,
+over every (robot, beacon) pair and trajectory sample, split by whether the beacon stood (moved
+less than 1 cm since the sample before) or moved: with beacons that touch only the walls
+(forager_beacon_contacts walls) this is how much the robots drove through them.
 """
 import argparse
 import csv
@@ -46,6 +51,7 @@ def main():
   ap.add_argument('run_dir')
   ap.add_argument('--every', type=float, default=60)
   ap.add_argument('--sight', type=float, default=1.5)
+  ap.add_argument('--near', type=float, default=None)
   a = ap.parse_args()
   run_json = os.path.join(a.run_dir, 'run.json')
   traj = os.path.join(a.run_dir, 'trajectory.csv')
@@ -89,6 +95,31 @@ def main():
                       math.hypot(bx - nest[0], by - nest[1]),
                       sum(d <= a.sight for d in ds), len(ds), max(ds) if ds else float('nan')))
     print('| %.1f |' % (t / 60) + ''.join(cells))
+  if a.near is not None:
+    print()
+    print(near_share(frames, [name for name, _ in beacons],
+                     [r['name'] for r in settings['robots']], a.near))
+
+
+def near_share(frames, beacons, robots, near):
+  """The --near line: robot-beacon samples within `near`, while the beacon stood and moved."""
+  counts = {True: [0, 0], False: [0, 0]}  # stood: [near, all]
+  times = sorted(frames)
+  for before, t in zip(times, times[1:]):
+    for b in beacons:
+      if b not in frames[t] or b not in frames[before]:
+        continue
+      stood = math.dist(frames[t][b], frames[before][b]) < 0.01
+      for r in robots:
+        if r in frames[t]:
+          counts[stood][0] += math.dist(frames[t][b], frames[t][r]) < near
+          counts[stood][1] += 1
+
+  def share(c):
+    return '%d of %d (%.1f %%)' % (c[0], c[1], 100.0 * c[0] / c[1] if c[1] else 0.0)
+
+  return ('Robots within %g m of a beacon: %s robot-beacon samples while it stood, %s while it '
+          'moved.' % (near, share(counts[True]), share(counts[False])))
 
 
 if __name__ == '__main__':

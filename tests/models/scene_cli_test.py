@@ -205,6 +205,32 @@ def main():
   check(t.returncode != 0 and 'no such file' in t.stderr,
         'follower_time.py: a folder without a run is named (%s)' % t.stderr.strip())
 
+  # scripts/beacon_trace.py --near on a hand-made trajectory of the Bupimo HSI scene: beacon_0
+  # stands at (0, 0) for samples 0-2 s and moves 0.1 m a sample from 3 s; robot a sits 5 cm
+  # from it at 1 s and 4 s (stood, moved), robot b always 1 m away. Pairs: 4 stood samples
+  # (1 s, 2 s for a and b), 4 moved (3 s, 4 s); 1 near in each.
+  near = os.path.join(tmp, 'near')
+  os.makedirs(near)
+  with open(os.path.join(near, 'run.json'), 'w') as f:
+    json.dump({'scene': os.path.join(ROOT, 'models', 'bupimo_hsi.xml'), 'seed': 1,
+               'perception': 'rendered',
+               'settings': {'robots': [{'name': 'a', 'priorities': ['green']},
+                                       {'name': 'b', 'priorities': ['green']}],
+                            'beacons': [{'name': 'beacon_0', 'colour': 'green'}]}}, f)
+  beacon_x = [0, 0, 0, 0.1, 0.2]
+  a_x = [0.5, 0.05, 0.5, 0.5, 0.25]
+  with open(os.path.join(near, 'trajectory.csv'), 'w') as f:
+    f.write('time_s,kind,name,x,y,heading_rad,state\n')
+    for i in range(5):
+      f.write('%d,beacon,beacon_0,%g,0,0,\n%d,robot,a,%g,0,0,\n%d,robot,b,%g,1,0,\n'
+              % (i, beacon_x[i], i, a_x[i], i, beacon_x[i]))
+  t = subprocess.run([sys.executable, os.path.join(ROOT, 'scripts', 'beacon_trace.py'), near,
+                      '--near', '0.12'], capture_output=True, text=True)
+  check(t.returncode == 0 and 'Robots within 0.12 m of a beacon: 1 of 4 (25.0 %) robot-beacon '
+        'samples while it stood, 1 of 4 (25.0 %) while it moved.' in t.stdout,
+        'beacon_trace.py --near: shares while the beacon stood and moved (rc %d: %s%s)'
+        % (t.returncode, t.stderr.strip(), t.stdout[-300:]))
+
   # scripts/operator_legs.py on a hand-made operator log: beacon_0 goes out at 0 s, waits at
   # the source from 120 s, heads back at 150 s (done) and waits at the nest from 240 s to the
   # run's end at 300 s; one fetch of 15 s; the operator's attention on it from 0 to 240 s.
