@@ -4,12 +4,13 @@
 # Rerun with: gnuplot active_time_min.gp
 $box << EOD
 # x whisker_low q1 median q3 whisker_high
-2 1.13129166667 1.20557291667 1.27985416667 1.35413541667 1.42841666667
+1 9.62558333333 12.9130833333 16.2005833333 19.4880833333 22.7755833333
+2 1.13129166667 1.14525 1.15920833333 1.2938125 1.42841666667
 EOD
 set title "Active time"
 set ylabel "minutes"
 set xrange [0.4:2.6]
-set xtics ("With HSI (n=0)" 1, "Without HSI (n=2)" 2)
+set xtics ("With HSI (n=2)" 1, "Without HSI (n=3)" 2)
 set offsets 0, 0, graph 0.05, graph 0.05
 set grid ytics
 set key off

@@ -4,12 +4,13 @@
 # Rerun with: gnuplot avg_time_per_deposit_min.gp
 $box << EOD
 # x whisker_low q1 median q3 whisker_high
-2 4.13008333333 4.49285813492 4.85563293651 5.2184077381 5.58118253968
+1 2.21410416667 2.35342534722 2.49274652778 2.63206770833 2.77138888889
+2 4.08979861111 4.10994097222 4.13008333333 4.85563293651 5.58118253968
 EOD
 set title "Average time per deposit"
 set ylabel "minutes"
 set xrange [0.4:2.6]
-set xtics ("With HSI (n=0)" 1, "Without HSI (n=2)" 2)
+set xtics ("With HSI (n=2)" 1, "Without HSI (n=3)" 2)
 set offsets 0, 0, graph 0.05, graph 0.05
 set grid ytics
 set key off

@@ -4,12 +4,13 @@
 # Rerun with: gnuplot deposits_per_robot.gp
 $box << EOD
 # x whisker_low q1 median q3 whisker_high
+1 5 5 5 5 5
 2 5 5 5 5 5
 EOD
 set title "Deposits per robot"
 set ylabel "pucks per robot"
 set xrange [0.4:2.6]
-set xtics ("With HSI (n=0)" 1, "Without HSI (n=2)" 2)
+set xtics ("With HSI (n=2)" 1, "Without HSI (n=3)" 2)
 set offsets 0, 0, graph 0.05, graph 0.05
 set grid ytics
 set key off

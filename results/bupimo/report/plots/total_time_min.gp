@@ -4,12 +4,13 @@
 # Rerun with: gnuplot total_time_min.gp
 $box << EOD
 # x whisker_low q1 median q3 whisker_high
-2 22.5118333333 22.6755833333 22.8393333333 23.0030833333 23.1668333333
+1 11.6551666667 15.4701666667 19.2851666667 23.1001666667 26.9151666667
+2 22.5118333333 22.6385 22.7651666667 22.966 23.1668333333
 EOD
 set title "Total time"
 set ylabel "minutes"
 set xrange [0.4:2.6]
-set xtics ("With HSI (n=0)" 1, "Without HSI (n=2)" 2)
+set xtics ("With HSI (n=2)" 1, "Without HSI (n=3)" 2)
 set offsets 0, 0, graph 0.05, graph 0.05
 set grid ytics
 set key off

@@ -4,12 +4,13 @@
 # Rerun with: gnuplot wandering_time_min.gp
 $box << EOD
 # x whisker_low q1 median q3 whisker_high
-2 21.3805416667 21.4700104167 21.5594791667 21.6489479167 21.7384166667
+1 2.02958333333 2.55708333333 3.08458333333 3.61208333333 4.13958333333
+2 21.3805416667 21.49325 21.6059583333 21.6721875 21.7384166667
 EOD
 set title "Wandering time"
 set ylabel "minutes"
 set xrange [0.4:2.6]
-set xtics ("With HSI (n=0)" 1, "Without HSI (n=2)" 2)
+set xtics ("With HSI (n=2)" 1, "Without HSI (n=3)" 2)
 set offsets 0, 0, graph 0.05, graph 0.05
 set grid ytics
 set key off
