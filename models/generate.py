@@ -138,7 +138,8 @@ BUPIMO_OPERATOR = 'operator/bupimo.json'
 # over the swarm. So they touch only the walls. With the default `all`, the block on its hidden
 # drive is a BeaconBot that its followers pinned against the south wall, and the HSI runs with
 # the 50 cm marker range stalled after 1 or 2 pucks (docs/reproduction.md). The cost: a robot
-# may drive through a standing block, which a real block would have stopped.
+# may drive through a standing block, which a real block would have stopped, and without the
+# range HSI took 5 times as long (docs/reproduction.md: more Bupimos interlocked nose to nose).
 BUPIMO_BEACON_CONTACTS = 'walls'
 
 # The Bupimo's Bubblescope as a doughnut image (thesis 4.7, Figure 4.16): `forager_camera`
