@@ -8,7 +8,7 @@
 
 namespace forager {
 
-// No shadows, reflections, skybox, fog or haze; one eye.
+// No shadows, reflections, skybox, fog or haze (each caller sets its own stereo and transform).
 inline void SetFastSceneFlags(mjvScene* scn) {
   scn->flags[mjRND_SHADOW] = 0;
   scn->flags[mjRND_REFLECTION] = 0;
