@@ -39,7 +39,7 @@
     <text name="forager_params" data="params/bupimo.json"/>
     <text name="forager_operator" data="scripted:operator/bupimo.json"/>
     <text name="forager_camera_sighting" data="nest_marker 0.5 source_marker 0.5"/>
-    <text name="forager_beacon_contacts" data="walls"/>
+    <text name="forager_beacon_contacts" data="held"/>
     <text name="forager_priority_bupimo_0" data="green,cyan"/>
     <text name="forager_priority_bupimo_1" data="green,cyan"/>
     <text name="forager_priority_bupimo_2" data="cyan,green"/>
@@ -48,8 +48,8 @@
     <numeric name="bupimo_1_drive" data="46 0.0833707 4.5126 0.180504 0.3 7.5"/>
     <numeric name="bupimo_2_drive" data="46 0.0833707 4.5126 0.180504 0.3 7.5"/>
     <numeric name="bupimo_3_drive" data="46 0.0833707 4.5126 0.180504 0.3 7.5"/>
-    <numeric name="beacon_0_drive" data="20 0.0333333 1.962 0.07848 0.3 7.5"/>
-    <numeric name="beacon_1_drive" data="20 0.0333333 1.962 0.07848 0.3 7.5"/>
+    <numeric name="beacon_0_drive" data="2000 3.33333 196.2 7.848 0.3 7.5"/>
+    <numeric name="beacon_1_drive" data="2000 3.33333 196.2 7.848 0.3 7.5"/>
   </custom>
   <worldbody>
     <body name="arena">
@@ -223,7 +223,7 @@
       <joint name="beacon_0_x" type="slide" axis="-1 -1.22465e-16 0" ref="0" damping="0"/>
       <joint name="beacon_0_y" type="slide" axis="1.22465e-16 -1 0" ref="0.45" damping="0"/>
       <joint name="beacon_0_yaw" type="hinge" axis="0 0 1" ref="3.14159" damping="0"/>
-      <inertial pos="0 0 0.025" mass="0.2" diaginertia="0.0002 0.0002 0.000333333"/>
+      <inertial pos="0 0 0.025" mass="20" diaginertia="0.02 0.02 0.0333333"/>
       <site name="beacon_0_left_wheel_contact" class="drive" pos="0 0.04 0"/>
       <site name="beacon_0_right_wheel_contact" class="drive" pos="0 -0.04 0"/>
       <geom name="beacon_0_block" pos="0 0 0.025" size="0.05 0.05 0.015" material="wood"/>
@@ -235,7 +235,7 @@
       <joint name="beacon_1_x" type="slide" axis="-1 -1.22465e-16 0" ref="0" damping="0"/>
       <joint name="beacon_1_y" type="slide" axis="1.22465e-16 -1 0" ref="-0.45" damping="0"/>
       <joint name="beacon_1_yaw" type="hinge" axis="0 0 1" ref="3.14159" damping="0"/>
-      <inertial pos="0 0 0.025" mass="0.2" diaginertia="0.0002 0.0002 0.000333333"/>
+      <inertial pos="0 0 0.025" mass="20" diaginertia="0.02 0.02 0.0333333"/>
       <site name="beacon_1_left_wheel_contact" class="drive" pos="0 0.04 0"/>
       <site name="beacon_1_right_wheel_contact" class="drive" pos="0 -0.04 0"/>
       <geom name="beacon_1_block" pos="0 0 0.025" size="0.05 0.05 0.015" material="wood"/>

@@ -134,13 +134,21 @@ BUPIMO_SIGHTING = 'nest_marker 0.5 source_marker 0.5'
 BUPIMO_OPERATOR = 'operator/bupimo.json'
 # What the HSI scene's beacons touch (`forager_beacon_contacts`): the thesis' Bupimo beacons are
 # "visual markers [...] held and moved physically by the operator" (5.3.2.2), rested against a
-# wall or set down on wooden blocks; no robot can push one, pin it, or stop it being carried
-# over the swarm. So they touch only the walls. With the default `all`, the block on its hidden
-# drive is a BeaconBot that its followers pinned against the south wall, and the HSI runs with
-# the 50 cm marker range stalled after 1 or 2 pucks (docs/reproduction.md). The cost: a robot
-# may drive through a standing block, which a real block would have stopped, and without the
-# range HSI took 5 times as long (docs/reproduction.md: more Bupimos interlocked nose to nose).
-BUPIMO_BEACON_CONTACTS = 'walls'
+# wall or set down on wooden blocks. So they are `held`: carried over the swarm while they move
+# (touching only the walls), set down where nothing that moves lies, and there they stand,
+# touching everything, where no robot can push or pin them (the world pins a held beacon; its
+# mass, BUPIMO_BEACON_MASS, is what the contact solver sees). Measured on the HSI runs with the
+# 50 cm marker range (docs/reproduction.md): with `all` (a light block on its hidden drive, a
+# BeaconBot) followers pinned a beacon against the south wall and the runs stalled after 1 or 2
+# pucks; with `walls` (always carried) robots drove through standing blocks, pairs of Bupimos
+# interlocked nose to nose round them, and 2 of 4 runs did not finish.
+BUPIMO_BEACON_CONTACTS = 'held'
+# The block's mass (ours): the person's hand. 100 times a 0.2 kg block, so that within a
+# physics step a Bupimo pushing it (its traction, 4.6 N) moves it 2 mm/s rather than the block
+# giving way; the world's pin then undoes that creep. Its drive scales with the mass
+# (robot_frame()), so the operator moves it as before. A follower pressing on a pinned 0.2 kg
+# block sank 1.6 cm into it; into this one 1 mm, as into one it could push (BeaconContactsTest).
+BUPIMO_BEACON_MASS = 20.0
 
 # The Bupimo's Bubblescope as a doughnut image (thesis 4.7, Figure 4.16): `forager_camera`
 # (1024 x 768, the thesis' capture size; hfov and vfov unused) and `forager_camera_doughnut`:
@@ -720,7 +728,7 @@ def hand_beacon(i, colour, x, y, yaw, actuators):
   p = 'beacon_%d' % i
   bx, by, bz = SB_BODY
   top = SB_BODY_Z0 + bz
-  mass = 0.2
+  mass = BUPIMO_BEACON_MASS
   return E('body', ('name', p), ('childclass', 'bupimo'), ('pos', (x, y, 0)),
            ('quat', yaw_quat(yaw)), children=robot_frame(
                p, x, y, yaw, mass, box_izz(mass, bx, by), SB_BODY_Z0 + bz / 2, actuators) + [
@@ -1293,9 +1301,10 @@ def scene_parser():
                  help='each robot\'s priority list (default split, as the thesis)')
   p.add_argument('--operator', default=None, help='forager_operator (default scripted with '
                  'beacons, none without)')
-  p.add_argument('--beacon-contacts', choices=('all', 'walls'), default='all',
-                 help='forager_beacon_contacts: all (default, the thesis\' BeaconBot) or walls '
-                 '(beacons pass through robots and pucks)')
+  p.add_argument('--beacon-contacts', choices=('all', 'walls', 'held'), default='all',
+                 help='forager_beacon_contacts: all (default, the thesis\' BeaconBot), walls '
+                 '(beacons pass through robots and pucks) or held (carried so while they move, '
+                 'set down where nothing lies and pinned there while they stand)')
   p.add_argument('--out', required=True, help='the scene file to write')
   return p
 

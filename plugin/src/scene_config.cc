@@ -348,8 +348,8 @@ bool ReadSceneConfig(const mjModel* m, const std::string& scene_path, SceneConfi
       }
       c.perception = value;
     } else if (key == "forager_beacon_contacts") {
-      if (value != "all" && value != "walls") {
-        return fail(key + ": expected 'all' or 'walls', found '" + value + "'");
+      if (value != "all" && value != "walls" && value != "held") {
+        return fail(key + ": expected 'all', 'walls' or 'held', found '" + value + "'");
       }
       c.beacon_contacts = value;
     } else if (key == "forager_camera_sighting") {

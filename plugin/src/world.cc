@@ -233,6 +233,11 @@ void World::PlaceRobot(int i, const Pose2& pose, bool beacon) {
   q[2] = pose.heading;
   std::fill(d_->qvel + r.qvel_adr, d_->qvel + r.qvel_adr + 3, 0.0);
   mj_forward(m_, d_);
+  if (beacon && beacons_in_play_ && i < static_cast<int>(beacon_held_.size())) {
+    // Carried to its new place and set down there if it fits.
+    SetBeaconHeld(i, false);
+    UpdateHeldBeacons();
+  }
 }
 
 void World::ParkBeacons() {
@@ -516,7 +521,24 @@ std::unique_ptr<World> World::CreateUnchecked(mjModel* m, mjData* d, const World
   for (auto& bits : w->puck_contact_bits_) {
     if (!(bits[0] | bits[1])) bits = *touching;
   }
-  if (c.beacon_contacts == "walls" && !BeaconsTouchOnlyWalls(m, c, options.scene_path, error)) {
+  if (c.beacon_contacts == "held") {
+    // Each beacon's contact geoms with the scene's bits, before they become the walls' ones.
+    const std::vector<char> beacon = BeaconBodies(m, c);
+    w->held_geoms_.resize(c.beacons.size());
+    w->geom_beacon_.assign(m->ngeom, -1);
+    for (int g = 0; g < m->ngeom; ++g) {
+      if (!beacon[m->geom_bodyid[g]] || !(m->geom_contype[g] | m->geom_conaffinity[g])) continue;
+      const int root = m->body_rootid[m->geom_bodyid[g]];
+      for (size_t b = 0; b < c.beacons.size(); ++b) {
+        if (c.beacons[b].body != root) continue;
+        w->held_geoms_[b].push_back({g, m->geom_contype[g], m->geom_conaffinity[g]});
+        w->geom_beacon_[g] = static_cast<int>(b);
+      }
+    }
+    w->beacon_held_.assign(c.beacons.size(), 0);
+    w->held_qpos_.resize(c.beacons.size());
+  }
+  if (c.beacon_contacts != "all" && !BeaconsTouchOnlyWalls(m, c, options.scene_path, error)) {
     return nullptr;
   }
   w->RefillSource();
@@ -524,6 +546,7 @@ std::unique_ptr<World> World::CreateUnchecked(mjModel* m, mjData* d, const World
   mj_forward(m, d);
 
   w->beacon_moves_.assign(c.beacons.size(), BeaconMove::kStop);
+  w->UpdateHeldBeacons();
   w->tick_period_ = 1.0 / c.control_hz;
   w->next_tick_ = d->time;
 
@@ -568,6 +591,64 @@ const std::vector<forager_pixy_block>& World::PixyBlocks(int i) const {
 void World::CommandBeacon(int beacon, BeaconMove move) {
   if (beacons_in_play_ && beacon >= 0 && beacon < static_cast<int>(beacon_moves_.size())) {
     beacon_moves_[beacon] = move;
+  }
+}
+
+void World::SetBeaconHeld(int b, bool held) {
+  for (const BeaconGeom& g : held_geoms_[b]) {
+    m_->geom_contype[g.geom] = held ? g.contype : 0;
+    m_->geom_conaffinity[g.geom] = held ? g.conaffinity : kStaticContactBit;
+  }
+  beacon_held_[b] = held;
+  if (held) {
+    const mjtNum* q = d_->qpos + config_.beacons[b].qpos_adr;
+    held_qpos_[b] = {q[0], q[1], q[2]};
+  }
+}
+
+void World::UpdateHeldBeacons() {
+  if (held_geoms_.empty() || !beacons_in_play_) return;
+  std::vector<char> trying(held_geoms_.size(), 0);
+  bool any = false;
+  for (size_t b = 0; b < held_geoms_.size(); ++b) {
+    const bool stands = beacon_moves_[b] == BeaconMove::kStop;
+    if (!stands && beacon_held_[b]) SetBeaconHeld(static_cast<int>(b), false);
+    if (stands && !beacon_held_[b]) {
+      SetBeaconHeld(static_cast<int>(b), true);
+      trying[b] = 1;
+      any = true;
+    }
+  }
+  if (!any) return;
+  // The poses after the last step (mjData's geom poses are those before it); the next step
+  // computes the same again, so this changes nothing else.
+  mj_kinematics(m_, d_);
+  mj_collision(m_, d_);
+  std::vector<char> overlaps(held_geoms_.size(), 0);
+  for (int c = 0; c < d_->ncon; ++c) {
+    const int g1 = d_->contact[c].geom1, g2 = d_->contact[c].geom2;
+    for (const auto& [mine, other] : {std::pair{g1, g2}, std::pair{g2, g1}}) {
+      const int b = geom_beacon_[mine];
+      if (b >= 0 && m_->body_weldid[m_->geom_bodyid[other]] != 0) overlaps[b] = 1;
+    }
+  }
+  bool refused = false;
+  for (size_t b = 0; b < held_geoms_.size(); ++b) {
+    if (trying[b] && overlaps[b]) {
+      SetBeaconHeld(static_cast<int>(b), false);
+      refused = true;
+    }
+  }
+  // The contacts in mjData are then those of the bits in force, as after a step.
+  if (refused) mj_collision(m_, d_);
+}
+
+void World::PinHeldBeacons() {
+  for (size_t b = 0; b < beacon_held_.size(); ++b) {
+    if (!beacon_held_[b]) continue;
+    const RobotSpec& r = config_.beacons[b];
+    std::copy(held_qpos_[b].begin(), held_qpos_[b].end(), d_->qpos + r.qpos_adr);
+    std::fill(d_->qvel + r.qvel_adr, d_->qvel + r.qvel_adr + 3, 0.0);
   }
 }
 
@@ -963,6 +1044,10 @@ bool World::ControlTick(std::string* error) {
     WriteEvents(static_cast<int>(i), cmd);
     timing_.logging_ms += MsSince(tl);
   }
+  // Last, so that this tick's images and rules saw the poses every tick sees.
+  auto th = Clock::now();
+  UpdateHeldBeacons();
+  timing_.rules_ms += MsSince(th);
   auto tl = Clock::now();
   if (!CheckLog(error)) return false;
   timing_.logging_ms += MsSince(tl);
@@ -1035,6 +1120,7 @@ bool World::Step(std::string* error) {
   auto t0 = Clock::now();
   mj_step(m_, d_);
   PinParked();
+  PinHeldBeacons();
   timing_.physics_ms += MsSince(t0);
   ++timing_.physics_steps;
   if (d_->warning[mjWARN_BADQACC].number > 0) {

@@ -127,6 +127,8 @@ def main():
        {'simbot_%d' % i: rotated(['green', 'cyan'], i // 12) for i in range(24)}, 24, 2),
       ('walls6', ['--robots', '6', '--beacons', '2', '--beacon-contacts', 'walls'],
        {'simbot_%d' % i: rotated(['green', 'cyan'], i // 3) for i in range(6)}, 6, 2),
+      ('held6', ['--robots', '6', '--beacons', '2', '--beacon-contacts', 'held'],
+       {'simbot_%d' % i: rotated(['green', 'cyan'], i // 3) for i in range(6)}, 6, 2),
   ]
   for name, args, expected, n_robots, n_beacons in cases:
     scene = os.path.join(tmp, name + '.xml')
@@ -148,7 +150,8 @@ def main():
           '%s: run.json: the world runs those priorities' % name)
     check(len(settings['robots']) == n_robots and len(settings['beacons']) == n_beacons,
           '%s: run.json: %d robots, %d beacons' % (name, n_robots, n_beacons))
-    contacts = 'walls' if '--beacon-contacts' in args else 'all'
+    contacts = (args[args.index('--beacon-contacts') + 1] if '--beacon-contacts' in args
+                else 'all')
     check(settings.get('beacon_contacts') == contacts,
           '%s: run.json: beacon_contacts %s (%s)' % (name, contacts, settings.get('beacon_contacts')))
     poses = start_poses(os.path.join(out, 'trajectory.csv'))

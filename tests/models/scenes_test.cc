@@ -490,9 +490,9 @@ TEST_P(ModelsSceneTest, SettingsUseOnlyKnownKeysAndRequiredOnesArePresent) {
       const std::string list = Text(m.get(), name);
       EXPECT_TRUE(list == "green,cyan" || list == "cyan,green") << name << " = " << list;
     } else if (name == "forager_beacon_contacts") {
-      // Only the Bupimo HSI scene's beacons are carried (models/generate.py).
+      // Only the Bupimo HSI scene's beacons are held (models/generate.py).
       EXPECT_EQ(GetParam(), std::string("models/bupimo_hsi.xml")) << name;
-      EXPECT_EQ(Text(m.get(), name), "walls");
+      EXPECT_EQ(Text(m.get(), name), "held");
     } else {
       EXPECT_TRUE(name == "forager_profile" || name == "forager_params" ||
                   name == "forager_operator" || name == "forager_camera_sighting")

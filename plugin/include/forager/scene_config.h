@@ -87,9 +87,12 @@ struct SceneConfig {
   // computed from the geoms, no pixels).
   std::string perception = "rendered";
   // `forager_beacon_contacts`: "all" (the thesis' BeaconBot is a SimBot without gripper and
-  // camera, so it touches robots, pucks and walls) or "walls" (the beacons touch only what
+  // camera, so it touches robots, pucks and walls), "walls" (the beacons touch only what
   // does not move, the walls: they pass through robots and pucks as a marker carried over the
-  // swarm would, while the robots still see them and their bodies).
+  // swarm would, while the robots still see them and their bodies) or "held" (a marker in the
+  // operator's hand: carried as "walls" while it moves, set down where nothing that moves
+  // overlaps it, then it touches everything and stays where it was set down, whatever pushes
+  // it, until the operator moves it again; World::beacon_held()).
   std::string beacon_contacts = "all";
 
   // Layout.

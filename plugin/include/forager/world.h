@@ -176,6 +176,12 @@ class World {
   // so the world parks them out of play at the start (kParkingOffset south of where the scene
   // puts them, touching nothing), drives none and runs no operator. True otherwise.
   bool beacons_in_play() const { return beacons_in_play_; }
+  // Under `forager_beacon_contacts held`: whether beacon `b` is held now (standing where the
+  // operator set it down, touching everything, pinned there); false while it is carried (it
+  // moves, or stands over something that moves, touching only the walls) and in other modes.
+  bool beacon_held(int b) const {
+    return b >= 0 && b < static_cast<int>(beacon_held_.size()) && beacon_held_[b];
+  }
 
   const SceneConfig& config() const { return config_; }
   const WorldOptions& options() const { return options_; }
@@ -250,6 +256,19 @@ class World {
   void RestoreSource();  // after RemoveSource, when a returned puck refills the source
   double source_marker_z_ = 0;
   void ApplyBeaconMoves();
+  // forager_beacon_contacts held: each tick, a beacon that moves is carried; one that stands
+  // is held if it overlaps nothing that moves with the contacts it had in the scene (MuJoCo's
+  // collision on the current poses), else it stays carried and is tried again next tick.
+  void UpdateHeldBeacons();
+  void SetBeaconHeld(int b, bool held);
+  void PinHeldBeacons();  // after each step: a held beacon stays where it was set down
+  struct BeaconGeom {
+    int geom, contype, conaffinity;  // the scene's bits, which a held beacon has
+  };
+  std::vector<std::vector<BeaconGeom>> held_geoms_;  // per beacon; empty unless held mode
+  std::vector<int> geom_beacon_;                     // per geom: its beacon, or -1
+  std::vector<char> beacon_held_;
+  std::vector<std::array<mjtNum, 3>> held_qpos_;  // where each held beacon was set down
   // The drives follow the wheel commands every physics step (forager/drive.h).
   void ApplyDrives();
   std::vector<std::array<double, 2>> wheels_;         // robots' (left, right), m/s
