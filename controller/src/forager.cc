@@ -243,6 +243,19 @@ Command Forager::Step(double time_s, const Percept& percept, const Sensors& sens
     back_out_until_s_ = time_s + p_.deposit_backup_s;
     boxed_since_s_ = -1;
   }
+  // Blocked ahead without a puck (blocked_ahead_max_s): the same back-out, counted afresh
+  // after each one and whenever the way ahead clears or a puck is held.
+  const bool blocked_ahead = !has_puck_ && !can_forwards_;
+  if (!blocked_ahead || time_s < back_out_until_s_ - kTimeEpsilon) {
+    blocked_ahead_since_s_ = -1;
+  } else if (blocked_ahead_since_s_ < 0) {
+    blocked_ahead_since_s_ = time_s;
+  }
+  if (blocked_ahead && p_.blocked_ahead_max_s > 0 && blocked_ahead_since_s_ >= 0 &&
+      time_s - blocked_ahead_since_s_ >= p_.blocked_ahead_max_s - kTimeEpsilon) {
+    back_out_until_s_ = time_s + p_.deposit_backup_s;
+    blocked_ahead_since_s_ = -1;
+  }
   const bool backing_out = time_s < back_out_until_s_ - kTimeEpsilon;
   const Sighting nest = Marker(percept, p_.nest_colour);
   const Sighting source = Marker(percept, p_.source_colour);
@@ -293,8 +306,7 @@ Command Forager::Step(double time_s, const Percept& percept, const Sensors& sens
     // A deposit, once started, runs to its end.
     motion = Deposit(time_s);
     SetBehaviour(time_s, Behaviour::kDeposit, Event::kDeposit, "", false, &out);
-  } else if (has_puck_ && previous == Behaviour::kPickUp &&
-             time_s < seat_until_s_ - kTimeEpsilon) {
+  } else if (has_puck_ && previous == Behaviour::kPickUp && time_s < seat_until_s_ - kTimeEpsilon) {
     // The puck just entered the gripper: drive on to seat it before turning anywhere.
     motion = can_forwards_ ? Motion::kForwards : AvoidCollision();
     SetBehaviour(time_s, Behaviour::kPickUp, Event::kPickUp, "", false, &out);

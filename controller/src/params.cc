@@ -58,6 +58,7 @@ bool ParseBehaviourParams(const nlohmann::json& j, BehaviourParams* out, std::st
   s.Number("deposit_backup_s", &p.deposit_backup_s, 0, 60);
   s.Number("deposit_leave_s", &p.deposit_leave_s, 0, 60);
   s.Number("boxed_with_puck_max_s", &p.boxed_with_puck_max_s, 0, 3600);
+  s.Number("blocked_ahead_max_s", &p.blocked_ahead_max_s, 0, 3600);
 
   int source = static_cast<int>(p.has_puck_source);
   s.Choice("has_puck_source", {"gripper_image", "proximity"}, &source);

@@ -232,6 +232,59 @@ TEST(AvoidCollisionTest, BoxedInWithAPuckItStopsOrAfterBoxedWithPuckMaxBacksOutO
   }
 }
 
+TEST(AvoidCollisionTest, BlockedAheadWithoutAPuckTurnsOnOrAfterBlockedAheadMaxBacksOut) {
+  // No puck, the way ahead blocked, the sides free, heading for the source: it turns, for good
+  // by default (two Bupimos meshed nose to nose turn so against each other).
+  const Percept stuck = SourceInView(0, Blocked(true, false, false));
+  Forager turns(TestParams(), 1);
+  double t = 0;
+  for (int i = 0; i < 600; ++i, t += kTick) {
+    turns.Step(t, stuck, Sensors());
+    ASSERT_EQ(turns.last_decision().motion, Motion::kHardTurnRight) << "at " << t << " s";
+  }
+  // With blocked_ahead_max_s 5: turning for 5 s, then backwards with the gripper open for
+  // deposit_backup_s (1.5 s); then it decides afresh and the count starts again.
+  BehaviourParams p = TestParams();
+  p.blocked_ahead_max_s = 5;
+  Forager backs(p, 1);
+  t = 0;
+  for (; t < 5 - 1e-9; t += kTick) {
+    backs.Step(t, stuck, Sensors());
+    ASSERT_EQ(backs.last_decision().motion, Motion::kHardTurnRight) << "at " << t << " s";
+  }
+  for (; t < 6.5 - 1e-9; t += kTick) {
+    Command c = backs.Step(t, stuck, Sensors());
+    EXPECT_MOTION(backs, c, Motion::kBackwards);
+    EXPECT_EQ(c.gripper, Gripper::kOpen) << "at " << t << " s";
+  }
+  const double again = t;
+  for (; t < again + 5 - 1e-9; t += kTick) {
+    backs.Step(t, stuck, Sensors());
+    ASSERT_EQ(backs.last_decision().motion, Motion::kHardTurnRight) << "at " << t << " s";
+  }
+  backs.Step(t, stuck, Sensors());
+  EXPECT_EQ(backs.last_decision().motion, Motion::kBackwards) << "5 s after the last back-out";
+  // A moment with the way ahead free resets the count.
+  Forager freed(p, 1);
+  t = 0;
+  for (int i = 0; i < 45; ++i, t += kTick) freed.Step(t, stuck, Sensors());
+  freed.Step(t, SourceInView(0), Sensors());
+  t += kTick;
+  for (int i = 0; i < 45; ++i, t += kTick) {
+    freed.Step(t, stuck, Sensors());
+    ASSERT_EQ(freed.last_decision().motion, Motion::kHardTurnRight) << "at " << t << " s";
+  }
+  // Holding a puck, blocked ahead, heading for the nest: the rule is not for it.
+  Percept holding = NestInView(0, Blocked(true, false, false));
+  holding.gripper_filled = true;
+  Forager holder(p, 1);
+  t = 0;
+  for (int i = 0; i < 100; ++i, t += kTick) {
+    holder.Step(t, holding, Sensors());
+    ASSERT_EQ(holder.last_decision().motion, Motion::kHardTurnRight) << "at " << t << " s";
+  }
+}
+
 TEST(AvoidCollisionTest, EveryBranch) {
   Forager f(TestParams(), 1);
   double t = 0;

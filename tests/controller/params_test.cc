@@ -53,7 +53,7 @@ TEST(ParamsTest, EveryBehaviourKeyIsRead) {
       "wander_hold_ticks": 4, "at_nest_distance": 0.31, "at_source_distance": 0.45,
       "at_beacon_distance": 0.46, "pick_up_centre_bearing": 0.08,
       "pick_up_blind_drive_s": 0.7, "deposit_backup_s": 2.0, "deposit_leave_s": 0.5,
-      "boxed_with_puck_max_s": 20, "has_puck_source": "proximity", "proximity_indices": [0, 5],
+      "boxed_with_puck_max_s": 20, "blocked_ahead_max_s": 12, "has_puck_source": "proximity", "proximity_indices": [0, 5],
       "proximity_threshold": 4.5, "pixy_enabled": true, "pixy_puck_signature": 3,
       "pixy_frame_width": 316, "pixy_centre_tolerance": 12}})";
   ControllerParams p;
@@ -77,6 +77,7 @@ TEST(ParamsTest, EveryBehaviourKeyIsRead) {
   EXPECT_EQ(b.deposit_backup_s, 2.0);
   EXPECT_EQ(b.deposit_leave_s, 0.5);
   EXPECT_EQ(b.boxed_with_puck_max_s, 20);
+  EXPECT_EQ(b.blocked_ahead_max_s, 12);
   EXPECT_EQ(b.has_puck_source, HasPuckSource::kProximity);
   EXPECT_EQ(b.proximity_indices, (std::vector<int>{0, 5}));
   EXPECT_EQ(b.proximity_threshold, 4.5);

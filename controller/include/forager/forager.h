@@ -153,6 +153,7 @@ class Forager {
 
   // Boxed in with a puck (boxed_with_puck_max_s): since when, and the back-out's end.
   double boxed_since_s_ = -1;
+  double blocked_ahead_since_s_ = -1;  // blocked_ahead_max_s: since when, without a puck
   double back_out_until_s_ = -1e9;
 
   // Pick-up: when a centred puck was last seen, for the blind drive.

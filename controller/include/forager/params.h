@@ -87,6 +87,13 @@ struct BehaviourParams {
   // prose (5.1.3: "If it cannot move forwards or turn left or right, then it moves
   // backwards") makes no exception for a puck.
   double boxed_with_puck_max_s = 0;
+  // A robot without a puck whose forward region stays blocked while its turns are free keeps
+  // turning (Algorithms 5.1 and 5.2), and when what blocks it holds its turns too (two
+  // Bupimos nose to nose, each one's gripper arm in the other's mouth) nothing in the
+  // pseudocode frees it. > 0: once its forward region has been blocked so long (s) without a
+  // break, it backs up for deposit_backup_s, gripper open, as line 14 backs up a robot blocked
+  // all round; 0 (the default): it turns on, as the pseudocode has it.
+  double blocked_ahead_max_s = 0;
 
   // Has-puck detection.
   HasPuckSource has_puck_source = HasPuckSource::kGripperImage;
@@ -101,7 +108,7 @@ struct BehaviourParams {
   bool pixy_enabled = false;
   int pixy_puck_signature = 1;
   double pixy_frame_width = FORAGER_PIXY_FRAME_WIDTH;  // pixels; the centre column is half of it
-  double pixy_centre_tolerance = 20;  // pixels either side of the centre column
+  double pixy_centre_tolerance = 20;                   // pixels either side of the centre column
 };
 
 // The built-in behaviour defaults of a profile: the struct's initialisers are the simbot's;
