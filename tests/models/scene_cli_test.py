@@ -234,6 +234,31 @@ def main():
         'beacon_trace.py --near: shares while the beacon stood and moved (rc %d: %s%s)'
         % (t.returncode, t.stderr.strip(), t.stdout[-300:]))
 
+  # scripts/interlocks.py on a hand-made trajectory: robot a at the origin facing east; b 18 cm
+  # east of it facing west (nose to nose) at 0-30 s, 1 m away at 40 s, back at 50 s (the end);
+  # c 15 cm north of a facing it, but a does not face c. One episode of 40 s is printed; the
+  # one at the end, 0 s long, is below --min-s.
+  locks = os.path.join(tmp, 'locks')
+  os.makedirs(locks)
+  with open(os.path.join(locks, 'trajectory.csv'), 'w') as f:
+    f.write('time_s,kind,name,x,y,heading_rad,state\n')
+    for t in range(0, 60, 10):
+      f.write('%d,robot,a,0,0,0,\n%d,robot,b,%g,0,%g,\n%d,robot,c,0,0.15,%g,\n'
+              '%d,beacon,beacon_0,0.09,0,0,green\n'
+              % (t, t, 1.0 if t == 40 else 0.18, math.pi, t, -math.pi / 2, t))
+  t = subprocess.run([sys.executable, os.path.join(ROOT, 'scripts', 'interlocks.py'), locks],
+                     capture_output=True, text=True)
+  check(t.returncode == 0 and t.stdout == 'a and b nose to nose from 0.0 s to 40.0 s (40.0 s)\n'
+        'Robot pairs nose to nose for 40.0 s in episodes of at least 30 s, in a trajectory of '
+        '50.0 s.\n', 'interlocks.py: the 40 s episode of a and b (rc %d: %s%s)'
+        % (t.returncode, t.stderr.strip(), t.stdout))
+  t = subprocess.run([sys.executable, os.path.join(ROOT, 'scripts', 'interlocks.py'), locks,
+                      '--min-s', '0', '--facing', '100'], capture_output=True, text=True)
+  check(t.returncode == 0 and 'a and c nose to nose from 0.0 s to 50.0 s (to the end)' in t.stdout
+        and 'a and b nose to nose from 50.0 s to 50.0 s (to the end) (0.0 s)' in t.stdout,
+        'interlocks.py --facing 100 --min-s 0: a and c too, and the episode at the end (%s)'
+        % t.stdout)
+
   # scripts/operator_legs.py on a hand-made operator log: beacon_0 goes out at 0 s, waits at
   # the source from 120 s, heads back at 150 s (done) and waits at the nest from 240 s to the
   # run's end at 300 s; one fetch of 15 s; the operator's attention on it from 0 to 240 s.
