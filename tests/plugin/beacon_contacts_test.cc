@@ -170,7 +170,7 @@ struct Held {
 };
 
 // bupimo_0 (green first) faces beacon_0 (green) 30 cm away, renders, follows it for `stand_s`;
-// then the operator drives beacon_0 east (through bupimo_0) for 4 s and stops it.
+// then the operator drives beacon_0 east, through bupimo_0, for 4 s.
 Held FollowHeldBeacon(const std::string& contacts, double stand_s) {
   Held r;
   SimOptions o;
@@ -185,7 +185,6 @@ Held FollowHeldBeacon(const std::string& contacts, double stand_s) {
   EXPECT_TRUE(sim->Place("beacon_0", {-0.5, -0.7, 0}));
   EXPECT_TRUE(sim->Place("bupimo_0", {-0.2, -0.7, M_PI}));
   sim->PressKey(stand_s, 'w');
-  sim->PressKey(stand_s + 4.0, 'q');
   const mjModel* m = sim->model();
   const mjData* d = sim->data();
   const int b0 = mj_name2id(m, mjOBJ_BODY, "beacon_0");
