@@ -143,17 +143,19 @@ bool VisionSection(const nlohmann::ordered_json& params, VisionParams* out, std:
   return true;
 }
 
-// Per body of `m`: 1 for a beacon's body and every body below it, else 0.
-std::vector<char> BeaconBodies(const mjModel* m, const SceneConfig& c) {
-  std::vector<char> beacon(m->nbody, 0);
-  for (const RobotSpec& b : c.beacons) beacon[b.body] = 1;
-  for (int b = 1; b < m->nbody; ++b) beacon[b] = beacon[b] || beacon[m->body_parentid[b]];
+// Per body of `m`: the index of the beacon whose body it is or lies below, else -1.
+std::vector<int> BeaconBodies(const mjModel* m, const SceneConfig& c) {
+  std::vector<int> beacon(m->nbody, -1);
+  for (size_t i = 0; i < c.beacons.size(); ++i) beacon[c.beacons[i].body] = static_cast<int>(i);
+  for (int b = 1; b < m->nbody; ++b) {
+    if (beacon[b] < 0) beacon[b] = beacon[m->body_parentid[b]];
+  }
   return beacon;
 }
 
 bool BeaconsTouchOnlyWalls(mjModel* m, const SceneConfig& c, const std::string& scene,
                            std::string* error) {
-  const std::vector<char> beacon = BeaconBodies(m, c);
+  const std::vector<int> beacon = BeaconBodies(m, c);
   for (int g = 0; g < m->ngeom; ++g) {
     int& type = m->geom_contype[g];
     int& affinity = m->geom_conaffinity[g];
@@ -169,7 +171,7 @@ bool BeaconsTouchOnlyWalls(mjModel* m, const SceneConfig& c, const std::string& 
     const int body = m->geom_bodyid[g];
     if (m->body_weldid[body] == 0) {
       type |= kStaticContactBit;
-    } else if (beacon[body]) {
+    } else if (beacon[body] >= 0) {
       type = 0;
       affinity = kStaticContactBit;
     }
@@ -245,9 +247,9 @@ void World::ParkBeacons() {
     d_->qpos[b.qpos_adr + 1] -= kParkingOffset;
     std::fill(d_->qvel + b.qvel_adr, d_->qvel + b.qvel_adr + 3, 0.0);
   }
-  const std::vector<char> beacon = BeaconBodies(m_, config_);
+  const std::vector<int> beacon = BeaconBodies(m_, config_);
   for (int g = 0; g < m_->ngeom; ++g) {
-    if (beacon[m_->geom_bodyid[g]]) m_->geom_contype[g] = m_->geom_conaffinity[g] = 0;
+    if (beacon[m_->geom_bodyid[g]] >= 0) m_->geom_contype[g] = m_->geom_conaffinity[g] = 0;
   }
 }
 
@@ -523,17 +525,14 @@ std::unique_ptr<World> World::CreateUnchecked(mjModel* m, mjData* d, const World
   }
   if (c.beacon_contacts == "held") {
     // Each beacon's contact geoms with the scene's bits, before they become the walls' ones.
-    const std::vector<char> beacon = BeaconBodies(m, c);
+    const std::vector<int> beacon = BeaconBodies(m, c);
     w->held_geoms_.resize(c.beacons.size());
     w->geom_beacon_.assign(m->ngeom, -1);
     for (int g = 0; g < m->ngeom; ++g) {
-      if (!beacon[m->geom_bodyid[g]] || !(m->geom_contype[g] | m->geom_conaffinity[g])) continue;
-      const int root = m->body_rootid[m->geom_bodyid[g]];
-      for (size_t b = 0; b < c.beacons.size(); ++b) {
-        if (c.beacons[b].body != root) continue;
-        w->held_geoms_[b].push_back({g, m->geom_contype[g], m->geom_conaffinity[g]});
-        w->geom_beacon_[g] = static_cast<int>(b);
-      }
+      const int b = beacon[m->geom_bodyid[g]];
+      if (b < 0 || !(m->geom_contype[g] | m->geom_conaffinity[g])) continue;
+      w->held_geoms_[b].push_back({g, m->geom_contype[g], m->geom_conaffinity[g]});
+      w->geom_beacon_[g] = b;
     }
     w->beacon_held_.assign(c.beacons.size(), 0);
     w->held_qpos_.resize(c.beacons.size());
