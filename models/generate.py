@@ -142,7 +142,8 @@ BUPIMO_OPERATOR = 'operator/bupimo.json'
 # BeaconBot) followers pinned a beacon against the south wall and the runs stalled after 1 or 2
 # pucks; with `walls` (always carried) robots drove through standing blocks. Both with `walls`
 # and with `held`, pairs of Bupimos locked each other nose to nose (fork grippers meshed), which
-# the controller's blocked_ahead_max_s breaks (results/bupimo_blocked_ahead: 5 of 5 finish).
+# the controller's blocked_ahead_max_s breaks (results/bupimo_blocked_ahead: 5 of 5 finish), 10 s
+# in params/bupimo.json.
 BUPIMO_BEACON_CONTACTS = 'held'
 # The block's mass (ours): the person's hand. 100 times a 0.2 kg block, so that within a
 # physics step a Bupimo pushing it (its traction, 4.6 N) moves it 2 mm/s rather than the block

@@ -3,6 +3,7 @@
 // and real libapriltag decoding the wall markers' 16h5 tags in that image.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -102,6 +103,59 @@ TEST(BupimoLoopTest, OneBupimoPicksAtTheSourceAndDepositsAtTheNest) {
   }
   EXPECT_GE(first_pixy_block, 0) << "the Pixy never reported a block";
   EXPECT_LE(first_pixy_block, pick_up);
+}
+
+// Two Bupimos locked nose to nose (docs/reproduction.md, "The Bupimo scenes"): the poses of
+// the HSI scene's run 0 (batch seed 1, seed 7349581256179958, held beacons, no back-out) at
+// 300 s, when bupimo_2 and bupimo_3 had stood so since 118 s, each one's gripper arm in the
+// other's mouth. With the scene's own parameters (models/params/bupimo.json:
+// blocked_ahead_max_s 10) the pair parts; with the back-out off (the pseudocode) it revolves
+// together for the whole time, which is what the test's second half holds, so that the first
+// cannot pass by the pair parting on its own.
+TEST(BupimoLoopTest, TheBupimoScenesParametersPartTwoLockedBupimos) {
+  struct Placed {
+    const char* name;
+    Pose2 pose;
+  };
+  const Placed poses[] = {
+      {"bupimo_0", {-0.5799, -0.4662, 1.7364}}, {"bupimo_1", {-0.3347, -0.2454, 2.1408}},
+      {"bupimo_2", {0.0538, -0.6997, -0.1968}}, {"bupimo_3", {0.2333, -0.7205, 2.7037}},
+      {"beacon_0", {-0.5993, -0.2973, 1.7373}}, {"beacon_1", {0.6141, 0.2908, -1.5459}}};
+  const std::string dir = testing::MakeTempDir("lock");
+  const std::string no_backout = dir + "/bupimo_no_backout.json";
+  {
+    nlohmann::ordered_json p = nlohmann::ordered_json::parse(ReadText("models/params/bupimo.json"));
+    ASSERT_EQ(p["behaviour"]["blocked_ahead_max_s"], 10) << "the scene's parameters changed";
+    p["behaviour"]["blocked_ahead_max_s"] = 0;
+    testing::WriteFile(no_backout, p.dump(2));
+  }
+  // The pair's distance, closest and farthest, over 20 s from the placed poses.
+  const auto run = [&](const std::string& params, double* nearest, double* farthest) {
+    testing::SimOptions o;
+    o.scene = "models/bupimo_hsi.xml";
+    o.controller = kController;
+    o.params = params;
+    std::string error;
+    auto sim = testing::Sim::Open(o, &error);
+    ASSERT_TRUE(sim) << error;
+    for (const Placed& p : poses) ASSERT_TRUE(sim->Place(p.name, p.pose));
+    *nearest = 1e9;
+    *farthest = 0;
+    for (double t = 0.5; t <= 20; t += 0.5) {
+      ASSERT_TRUE(sim->RunTo(t));
+      const double d = sim->Distance("bupimo_2", "bupimo_3");
+      *nearest = std::min(*nearest, d);
+      *farthest = std::max(*farthest, d);
+    }
+  };
+  double nearest = 0, farthest = 0;
+  run("", &nearest, &farthest);
+  std::printf("scene's parameters: bupimo_2 to bupimo_3 %.3f to %.3f m over 20 s\n", nearest,
+              farthest);
+  EXPECT_GT(farthest, 0.3) << "the locked pair did not part";
+  run(no_backout, &nearest, &farthest);
+  std::printf("no back-out: bupimo_2 to bupimo_3 %.3f to %.3f m over 20 s\n", nearest, farthest);
+  EXPECT_LT(farthest, 0.25) << "the pair parted without the back-out: the poses no longer lock";
 }
 
 // Renders bupimo_0's doughnut in the Bupimo scene with the robot placed `range` metres (eye to
