@@ -17,8 +17,8 @@ namespace {
 
 constexpr float kPi = 3.14159265358979323846f;
 // Per vertex of the frame: world position, world normal (not unit), rgba, emission /
-// specular / shininess.
-constexpr int kVertexFloats = 3 + 3 + 4 + 3;
+// specular / shininess, texture coordinates (s, t; 0 for an untextured geom).
+constexpr int kVertexFloats = 3 + 3 + 4 + 3 + 2;
 constexpr int kMaxLights = 8;  // as OpenGL's fixed function
 
 // The vertex stage: OpenGL's fixed-function lighting per vertex (see batched_faces.h). Two
@@ -30,6 +30,7 @@ layout(location = 0) in vec3 position;  // world frame
 layout(location = 1) in vec3 normal;    // world frame, not unit
 layout(location = 2) in vec4 rgba;
 layout(location = 3) in vec3 material;  // emission, specular, shininess (0-128)
+layout(location = 4) in vec2 texcoord;
 uniform mat4 view_proj;
 uniform vec3 eye;
 uniform int nlight;
@@ -40,7 +41,9 @@ uniform vec3 light_specular[8];
 uniform float global_ambient;
 uniform vec3 ambient;       // global ambient + every light's ambient (SPECULAR 0)
 out vec4 colour;
+out vec2 st;
 void main() {
+  st = texcoord;
   vec3 n = normalize(normal);
 #if SPECULAR
   vec3 c = (material.x + global_ambient) * rgba.rgb;
@@ -69,6 +72,16 @@ const char* const kFragmentShader = R"(#version 330 core
 in vec4 colour;
 layout(location = 0) out vec4 frag;
 void main() { frag = colour; }
+)";
+
+// A textured geom's: GL_MODULATE, as mjr_render sets the texture environment, the lit colour
+// times the texel. A program of its own, made only for a scene with textures.
+const char* const kTexturedFragmentShader = R"(#version 330 core
+in vec4 colour;
+in vec2 st;
+uniform sampler2D tex;
+layout(location = 0) out vec4 frag;
+void main() { frag = colour * texture(tex, st); }
 )";
 
 // Unit meshes as indexed triangles, 6 floats a vertex (position, normal), as MuJoCo's render
@@ -287,6 +300,7 @@ struct BatchedFaces::Gl {
   PFNGLDELETEBUFFERSPROC delete_buffers = nullptr;
   PFNGLVERTEXATTRIBPOINTERPROC vertex_attrib_pointer = nullptr;
   PFNGLENABLEVERTEXATTRIBARRAYPROC enable_vertex_attrib_array = nullptr;
+  PFNGLACTIVETEXTUREPROC active_texture = nullptr;
 
   template <typename F>
   bool Get(const char* name, F* f, std::string* missing) {
@@ -322,6 +336,7 @@ struct BatchedFaces::Gl {
     Get("glDeleteBuffers", &delete_buffers, missing);
     Get("glVertexAttribPointer", &vertex_attrib_pointer, missing);
     Get("glEnableVertexAttribArray", &enable_vertex_attrib_array, missing);
+    Get("glActiveTexture", &active_texture, missing);
     return missing->empty();
   }
 
@@ -396,6 +411,47 @@ std::vector<BatchedFaces::PlaneGrid> BatchedFaces::PlaneGridsOf(const mjModel* m
   return grids;
 }
 
+bool BatchedFaces::MakeProgram(int specular, bool textured, std::string* error) {
+  Gl& gl = *gl_;
+  Program& p = programs_[specular + (textured ? 2 : 0)];
+  const std::string source = std::string("#version 330 core\n#define SPECULAR ") +
+                             (specular ? "1" : "0") + "\n" + kVertexShader;
+  const unsigned vs = gl.Compile(GL_VERTEX_SHADER, source.c_str(), error);
+  if (!vs) return false;
+  const unsigned fs =
+      gl.Compile(GL_FRAGMENT_SHADER, textured ? kTexturedFragmentShader : kFragmentShader, error);
+  if (!fs) {
+    gl.delete_shader(vs);
+    return false;
+  }
+  p.id = gl.create_program();
+  gl.attach_shader(p.id, vs);
+  gl.attach_shader(p.id, fs);
+  gl.link_program(p.id);
+  gl.delete_shader(vs);
+  gl.delete_shader(fs);
+  GLint linked = 0;
+  gl.get_program_iv(p.id, GL_LINK_STATUS, &linked);
+  if (!linked) {
+    char log[1024] = {0};
+    gl.get_program_info_log(p.id, sizeof(log), nullptr, log);
+    *error = std::string("shader program does not link: ") + log;
+    return false;
+  }
+  const auto uniform = [&](const char* name) { return gl.get_uniform_location(p.id, name); };
+  p.view_proj = uniform("view_proj");
+  p.eye = uniform("eye");
+  p.nlight = uniform("nlight");
+  p.light_dir = uniform("light_dir");
+  p.light_ambient = uniform("light_ambient");
+  p.light_diffuse = uniform("light_diffuse");
+  p.light_specular = uniform("light_specular");
+  p.global_ambient = uniform("global_ambient");
+  p.ambient = uniform("ambient");
+  p.tex = uniform("tex");
+  return true;
+}
+
 std::unique_ptr<BatchedFaces> BatchedFaces::Create(int slices, int stacks,
                                                    const std::vector<PlaneGrid>& planes,
                                                    std::string* error) {
@@ -413,40 +469,7 @@ std::unique_ptr<BatchedFaces> BatchedFaces::Create(int slices, int stacks,
     return nullptr;
   }
   for (int specular = 0; specular < 2; ++specular) {
-    Program& p = b->programs_[specular];
-    const std::string source = std::string("#version 330 core\n#define SPECULAR ") +
-                               (specular ? "1" : "0") + "\n" + kVertexShader;
-    const unsigned vs = gl.Compile(GL_VERTEX_SHADER, source.c_str(), error);
-    if (!vs) return nullptr;
-    const unsigned fs = gl.Compile(GL_FRAGMENT_SHADER, kFragmentShader, error);
-    if (!fs) {
-      gl.delete_shader(vs);
-      return nullptr;
-    }
-    p.id = gl.create_program();
-    gl.attach_shader(p.id, vs);
-    gl.attach_shader(p.id, fs);
-    gl.link_program(p.id);
-    gl.delete_shader(vs);
-    gl.delete_shader(fs);
-    GLint linked = 0;
-    gl.get_program_iv(p.id, GL_LINK_STATUS, &linked);
-    if (!linked) {
-      char log[1024] = {0};
-      gl.get_program_info_log(p.id, sizeof(log), nullptr, log);
-      *error = std::string("shader program does not link: ") + log;
-      return nullptr;
-    }
-    const auto uniform = [&](const char* name) { return gl.get_uniform_location(p.id, name); };
-    p.view_proj = uniform("view_proj");
-    p.eye = uniform("eye");
-    p.nlight = uniform("nlight");
-    p.light_dir = uniform("light_dir");
-    p.light_ambient = uniform("light_ambient");
-    p.light_diffuse = uniform("light_diffuse");
-    p.light_specular = uniform("light_specular");
-    p.global_ambient = uniform("global_ambient");
-    p.ambient = uniform("ambient");
+    if (!b->MakeProgram(specular, /*textured=*/false, error)) return nullptr;
   }
 
   // The meshes, each with its own vertices (indices from 0).
@@ -484,9 +507,9 @@ std::unique_ptr<BatchedFaces> BatchedFaces::Create(int slices, int stacks,
   gl.bind_buffer(GL_ARRAY_BUFFER, b->vbo_);
   gl.bind_buffer(GL_ELEMENT_ARRAY_BUFFER, b->ibo_);
   const GLsizei stride = kVertexFloats * sizeof(float);
-  const int sizes[4] = {3, 3, 4, 3};
-  const int offsets[4] = {0, 3, 6, 10};
-  for (int a = 0; a < 4; ++a) {
+  const int sizes[5] = {3, 3, 4, 3, 2};
+  const int offsets[5] = {0, 3, 6, 10, 13};
+  for (int a = 0; a < 5; ++a) {
     gl.vertex_attrib_pointer(a, sizes[a], GL_FLOAT, GL_FALSE, stride,
                              reinterpret_cast<const void*>(offsets[a] * sizeof(float)));
     gl.enable_vertex_attrib_array(a);
@@ -518,8 +541,12 @@ int BatchedFaces::MeshOf(const mjvGeom& g) const {
   return shape;
 }
 
-bool BatchedFaces::Supported(const mjvScene& scn, const float* eyes, int neyes,
-                             std::string* why) const {
+bool BatchedFaces::Textured(const mjvGeom& g, const mjrContext& con) {
+  return g.texid >= 0 && con.ntexture > 0;
+}
+
+bool BatchedFaces::Supported(const mjvScene& scn, const mjrContext& con, const float* eyes,
+                             int neyes, std::string* why) const {
   std::ostringstream msg;
   const mjtByte* f = scn.flags;
   if (f[mjRND_SHADOW] || f[mjRND_WIREFRAME] || f[mjRND_REFLECTION] || f[mjRND_FOG] ||
@@ -545,10 +572,9 @@ bool BatchedFaces::Supported(const mjvScene& scn, const float* eyes, int neyes,
     const char* problem = nullptr;
     if (ShapeOf(g.type) == kUnsupported) {
       problem = "is of a type it does not draw";
-    } else if (g.texid >= 0) {
-      problem = "is textured";
-    } else if (g.rgba[3] < 0.995f) {
-      problem = "is transparent";
+    } else if (Textured(g, con) && (g.type != mjGEOM_BOX || g.texcoord || g.texid >= con.ntexture ||
+                                    con.textureType[g.texid] != mjTEXTURE_2D)) {
+      problem = "is textured, and not a box with a 2D texture";
     } else if (g.type == mjGEOM_PLANE && g.dataid >= 0 &&
                (g.dataid >= static_cast<int>(plane_finite_.size()) || !plane_finite_[g.dataid])) {
       problem = "is an infinite plane (or one of another model)";
@@ -567,8 +593,10 @@ bool BatchedFaces::Supported(const mjvScene& scn, const float* eyes, int neyes,
   return true;
 }
 
-void BatchedFaces::Begin(const mjvScene& scn) {
+void BatchedFaces::Begin(const mjvScene& scn, const mjrContext& con) {
   geoms_ = scn.geoms;
+  con_ = &con;
+  segments_.clear();
   geom_base_.assign(scn.ngeom, -1);
   vertices_.clear();
   indices_.clear();
@@ -631,45 +659,82 @@ void BatchedFaces::AddFace(const int* geoms, int count, const mjvGLCamera& cam,
   Mul4(proj, view, vp);
   for (int i = 0; i < 16; ++i) face.view_proj[i] = static_cast<float>(vp[i]);
 
-  // The face's geoms in mjr_render's drawing order (which wins a depth tie).
-  face.first = static_cast<int>(indices_.size());
+  // The face's geoms in mjr_render's drawing order (which wins a depth tie), in runs of one
+  // texture (or none) and blending each: the opaque geoms in the scene's order, then the
+  // transparent ones (rgba alpha < 0.995) sorted by their distance to the eye less their
+  // bounding radius, nearest first, and again farthest first (mjr_render: "front to back",
+  // then "back to front"), blended, without depth writes.
+  face.first_segment = static_cast<int>(segments_.size());
+  transparent_.clear();
   for (int k = 0; k < count; ++k) {
     const int i = geoms[k];
-    const Shape shape = ShapeOf(geoms_[i].type);
-    if (shape == kUnsupported) continue;
-    const uint32_t base = static_cast<uint32_t>(WorldVertices(i));
-    // Only the triangles that face the eye and are not wholly outside one side of the
-    // frustum: OpenGL would drop the others after shading, clipping and setting them up,
-    // which is most of what a face costs llvmpipe.
-    const int mesh_id = MeshOf(geoms_[i]);
-    const int nv = mesh_vertex_count_[mesh_id];
-    outcodes_.resize(nv);
-    for (int v = 0; v < nv; ++v) {
-      const float* p = vertices_.data() + kVertexFloats * (base + v);
-      const float* m = face.view_proj;
-      const float x = m[0] * p[0] + m[4] * p[1] + m[8] * p[2] + m[12];
-      const float y = m[1] * p[0] + m[5] * p[1] + m[9] * p[2] + m[13];
-      const float z = m[2] * p[0] + m[6] * p[1] + m[10] * p[2] + m[14];
-      const float w = m[3] * p[0] + m[7] * p[1] + m[11] * p[2] + m[15];
-      outcodes_[v] = (x < -w) | (x > w) << 1 | (y < -w) << 2 | (y > w) << 3 | (z < -w) << 4;
-    }
-    const std::vector<uint32_t>& mesh = mesh_indices_[mesh_id];
-    for (size_t t = 0; t + 2 < mesh.size(); t += 3) {
-      if (outcodes_[mesh[t]] & outcodes_[mesh[t + 1]] & outcodes_[mesh[t + 2]]) continue;
-      const float* p0 = vertices_.data() + kVertexFloats * (base + mesh[t]);
-      const float* p1 = vertices_.data() + kVertexFloats * (base + mesh[t + 1]);
-      const float* p2 = vertices_.data() + kVertexFloats * (base + mesh[t + 2]);
-      const float a[3] = {p1[0] - p0[0], p1[1] - p0[1], p1[2] - p0[2]};
-      const float b[3] = {p2[0] - p0[0], p2[1] - p0[1], p2[2] - p0[2]};
-      const float e[3] = {cam.pos[0] - p0[0], cam.pos[1] - p0[1], cam.pos[2] - p0[2]};
-      const float facing = e[0] * (a[1] * b[2] - a[2] * b[1]) + e[1] * (a[2] * b[0] - a[0] * b[2]) +
-                           e[2] * (a[0] * b[1] - a[1] * b[0]);
-      if (!(facing > 0)) continue;
-      indices_.insert(indices_.end(), {base + mesh[t], base + mesh[t + 1], base + mesh[t + 2]});
+    if (ShapeOf(geoms_[i].type) == kUnsupported) continue;
+    if (IsTransparent(geoms_[i])) {
+      transparent_.push_back(i);
+    } else {
+      AddGeom(i, cam, &face, false);
     }
   }
-  face.count = static_cast<int>(indices_.size()) - face.first;
+  if (!transparent_.empty()) {
+    std::vector<std::pair<float, int>>& order = transparent_order_;
+    order.clear();
+    for (int i : transparent_) {
+      const mjvGeom& g = geoms_[i];
+      const float dx = g.pos[0] - cam.pos[0], dy = g.pos[1] - cam.pos[1],
+                  dz = g.pos[2] - cam.pos[2];
+      order.push_back({std::sqrt(dx * dx + dy * dy + dz * dz) - g.modelrbound, i});
+    }
+    std::sort(order.begin(), order.end());
+    for (const auto& [dist, i] : order) AddGeom(i, cam, &face, true);
+    for (auto it = order.rbegin(); it != order.rend(); ++it) AddGeom(it->second, cam, &face, true);
+  }
+  face.segments = static_cast<int>(segments_.size()) - face.first_segment;
   faces_.push_back(face);
+}
+
+bool BatchedFaces::IsTransparent(const mjvGeom& g) { return g.rgba[3] < 0.995f; }
+
+void BatchedFaces::AddGeom(int i, const mjvGLCamera& cam, Face* face, bool blend) {
+  const uint32_t base = static_cast<uint32_t>(WorldVertices(i));
+  // Only the triangles that face the eye and are not wholly outside one side of the
+  // frustum: OpenGL would drop the others after shading, clipping and setting them up,
+  // which is most of what a face costs llvmpipe.
+  const int mesh_id = MeshOf(geoms_[i]);
+  const int nv = mesh_vertex_count_[mesh_id];
+  outcodes_.resize(nv);
+  for (int v = 0; v < nv; ++v) {
+    const float* p = vertices_.data() + kVertexFloats * (base + v);
+    const float* m = face->view_proj;
+    const float x = m[0] * p[0] + m[4] * p[1] + m[8] * p[2] + m[12];
+    const float y = m[1] * p[0] + m[5] * p[1] + m[9] * p[2] + m[13];
+    const float z = m[2] * p[0] + m[6] * p[1] + m[10] * p[2] + m[14];
+    const float w = m[3] * p[0] + m[7] * p[1] + m[11] * p[2] + m[15];
+    outcodes_[v] = (x < -w) | (x > w) << 1 | (y < -w) << 2 | (y > w) << 3 | (z < -w) << 4;
+  }
+  const std::vector<uint32_t>& mesh = mesh_indices_[mesh_id];
+  const int start = static_cast<int>(indices_.size());
+  for (size_t t = 0; t + 2 < mesh.size(); t += 3) {
+    if (outcodes_[mesh[t]] & outcodes_[mesh[t + 1]] & outcodes_[mesh[t + 2]]) continue;
+    const float* p0 = vertices_.data() + kVertexFloats * (base + mesh[t]);
+    const float* p1 = vertices_.data() + kVertexFloats * (base + mesh[t + 1]);
+    const float* p2 = vertices_.data() + kVertexFloats * (base + mesh[t + 2]);
+    const float a[3] = {p1[0] - p0[0], p1[1] - p0[1], p1[2] - p0[2]};
+    const float b[3] = {p2[0] - p0[0], p2[1] - p0[1], p2[2] - p0[2]};
+    const float e[3] = {cam.pos[0] - p0[0], cam.pos[1] - p0[1], cam.pos[2] - p0[2]};
+    const float facing = e[0] * (a[1] * b[2] - a[2] * b[1]) + e[1] * (a[2] * b[0] - a[0] * b[2]) +
+                         e[2] * (a[0] * b[1] - a[1] * b[0]);
+    if (!(facing > 0)) continue;
+    indices_.insert(indices_.end(), {base + mesh[t], base + mesh[t + 1], base + mesh[t + 2]});
+  }
+  const int end = static_cast<int>(indices_.size());
+  if (end == start) return;
+  const int tex = Textured(geoms_[i], *con_) ? geoms_[i].texid : -1;
+  if (static_cast<int>(segments_.size()) > face->first_segment && segments_.back().texid == tex &&
+      segments_.back().blend == blend && segments_.back().first + segments_.back().count == start) {
+    segments_.back().count = end - segments_.back().first;
+  } else {
+    segments_.push_back(Segment{start, end - start, tex, blend});
+  }
 }
 
 int BatchedFaces::WorldVertices(int i) {
@@ -685,6 +750,21 @@ int BatchedFaces::WorldVertices(int i) {
   const double scale[3] = {mesh_id >= kShapeCount ? 1.0 : g.size[0],
                            mesh_id >= kShapeCount ? 1.0 : g.size[1],
                            shape == kPlane ? 1.0 : g.size[2]};
+  // A 2D texture as mjr_render maps it (render_gl3.c, settexture): GL_OBJECT_LINEAR texture
+  // coordinates of the unit mesh's vertices, planes (0.5 r0, 0, 0, -0.5) for s and
+  // (0, -0.5 r1, 0, -0.5) for t, r the material's texrepeat, times the size for texuniform
+  // (Supported(): boxes only, whose mesh is in unit coordinates).
+  float plane_s[2] = {0, 0}, plane_t[2] = {0, 0};
+  if (Textured(g, *con_)) {
+    float scl[2] = {g.texrepeat[0], g.texrepeat[1]};
+    for (int k = 0; k < 2; ++k) {
+      if (g.texuniform && g.size[k] > 0) scl[k] *= g.size[k];
+    }
+    plane_s[0] = static_cast<float>(0.5 * scl[0]);
+    plane_s[1] = -0.5f;
+    plane_t[0] = static_cast<float>(-0.5 * scl[1]);
+    plane_t[1] = -0.5f;
+  }
   const float* mesh = mesh_vertices_.data() + 6 * mesh_first_vertex_[mesh_id];
   for (int v = 0; v < mesh_vertex_count_[mesh_id]; ++v, mesh += 6) {
     float out[kVertexFloats];
@@ -701,6 +781,8 @@ int BatchedFaces::WorldVertices(int i) {
     out[10] = g.emission;
     out[11] = g.specular;
     out[12] = g.shininess * 128.0f;
+    out[13] = plane_s[0] * mesh[0] + plane_s[1];
+    out[14] = plane_t[0] * mesh[1] + plane_t[1];
     vertices_.insert(vertices_.end(), out, out + kVertexFloats);
   }
   return base;
@@ -709,12 +791,19 @@ int BatchedFaces::WorldVertices(int i) {
 bool BatchedFaces::Prepare(bool clear_all, std::string* error) {
   Gl& gl = *gl_;
   while (glGetError() != GL_NO_ERROR) continue;
-  // Without specular colour in any light, the variant without specular terms.
+  // Without specular colour in any light, the variant without specular terms; the textured
+  // variant beside it when a face draws a textured geom (made on the first such frame).
   bool specular = false;
   for (int i = 0; i < 3 * nlight_; ++i) specular = specular || light_specular_[i] > 0;
-  program_ = &programs_[specular ? 1 : 0];
-  const Program& p = *program_;
-  gl.use_program(p.id);
+  bool textured = false;
+  for (const Segment& seg : segments_) textured = textured || seg.texid >= 0;
+  const int plain = specular ? 1 : 0;
+  if (textured && programs_[plain + 2].id == 0 && !MakeProgram(plain, true, error)) {
+    *error = "batched faces: the textured program: " + *error;
+    return false;
+  }
+  frame_programs_[0] = plain;
+  frame_programs_[1] = textured ? plain + 2 : -1;
   gl.bind_vertex_array(vao_);
   gl.bind_buffer(GL_ARRAY_BUFFER, vbo_);
   gl.buffer_data(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(vertices_.size() * sizeof(float)),
@@ -726,12 +815,24 @@ bool BatchedFaces::Prepare(bool clear_all, std::string* error) {
   for (int i = 0; i < nlight_; ++i) {
     for (int k = 0; k < 3; ++k) ambient[k] += light_ambient_[3 * i + k];
   }
-  gl.uniform1i(p.nlight, nlight_);
-  gl.uniform1f(p.global_ambient, global_ambient_);
-  gl.uniform3fv(p.ambient, 1, ambient);
-  gl.uniform3fv(p.light_ambient, kMaxLights, light_ambient_);
-  gl.uniform3fv(p.light_diffuse, kMaxLights, light_diffuse_);
-  gl.uniform3fv(p.light_specular, kMaxLights, light_specular_);
+  for (int k = 1; k >= 0; --k) {  // the plain program current at the end
+    if (frame_programs_[k] < 0) continue;
+    const Program& p = programs_[frame_programs_[k]];
+    gl.use_program(p.id);
+    gl.uniform1i(p.nlight, nlight_);
+    gl.uniform1f(p.global_ambient, global_ambient_);
+    gl.uniform3fv(p.ambient, 1, ambient);
+    gl.uniform3fv(p.light_ambient, kMaxLights, light_ambient_);
+    gl.uniform3fv(p.light_diffuse, kMaxLights, light_diffuse_);
+    gl.uniform3fv(p.light_specular, kMaxLights, light_specular_);
+    if (p.tex >= 0) gl.uniform1i(p.tex, 0);
+    face_uniforms_[k] = nullptr;
+  }
+  current_program_ = 0;
+  gl.active_texture(GL_TEXTURE0);
+  bound_texture_ = -1;
+  blending_ = false;
+  glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
   glDisable(GL_BLEND);
   glDisable(GL_LIGHTING);
   glEnable(GL_DEPTH_TEST);
@@ -760,28 +861,65 @@ bool BatchedFaces::Prepare(bool clear_all, std::string* error) {
 void BatchedFaces::DrawFace(const Face& face, bool clear) {
   Gl& gl = *gl_;
   glViewport(face.left, face.bottom, face.width, face.height);
+  // Each face starts opaque: with depth writes off, glClear would leave the depth buffer.
+  if (blending_) {
+    glDisable(GL_BLEND);
+    glDepthMask(GL_TRUE);
+    blending_ = false;
+  }
   if (clear) {
     glScissor(face.left, face.bottom, face.width, face.height);
     glEnable(GL_SCISSOR_TEST);
     glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
     glDisable(GL_SCISSOR_TEST);
   }
-  if (face.count == 0) return;
-  const Program& p = *program_;
-  gl.uniform_matrix4fv(p.view_proj, 1, GL_FALSE, face.view_proj);
-  gl.uniform3fv(p.eye, 1, face.eye);
+  if (face.segments == 0) return;
   float dirs[3 * kMaxLights];
   std::memcpy(dirs, light_dir_, sizeof(dirs));
   for (int i = 0; i < nlight_; ++i) {
     if (is_headlight_[i]) std::memcpy(dirs + 3 * i, face.headlight, 3 * sizeof(float));
   }
-  gl.uniform3fv(p.light_dir, kMaxLights, dirs);
-  glDrawElements(GL_TRIANGLES, face.count, GL_UNSIGNED_INT,
-                 reinterpret_cast<const void*>(face.first * sizeof(uint32_t)));
+  for (int k = face.first_segment; k < face.first_segment + face.segments; ++k) {
+    const Segment& seg = segments_[k];
+    const int which = seg.texid >= 0 ? 1 : 0;
+    const Program& p = programs_[frame_programs_[which]];
+    if (which != current_program_) {
+      gl.use_program(p.id);
+      current_program_ = which;
+    }
+    if (face_uniforms_[which] != &face) {
+      gl.uniform_matrix4fv(p.view_proj, 1, GL_FALSE, face.view_proj);
+      gl.uniform3fv(p.eye, 1, face.eye);
+      gl.uniform3fv(p.light_dir, kMaxLights, dirs);
+      face_uniforms_[which] = &face;
+    }
+    if (seg.texid >= 0 && seg.texid != bound_texture_) {
+      glBindTexture(GL_TEXTURE_2D, con_->texture[seg.texid]);
+      bound_texture_ = seg.texid;
+    }
+    if (seg.blend != blending_) {
+      if (seg.blend) {
+        glEnable(GL_BLEND);
+      } else {
+        glDisable(GL_BLEND);
+      }
+      glDepthMask(seg.blend ? GL_FALSE : GL_TRUE);
+      blending_ = seg.blend;
+    }
+    glDrawElements(GL_TRIANGLES, seg.count, GL_UNSIGNED_INT,
+                   reinterpret_cast<const void*>(seg.first * sizeof(uint32_t)));
+  }
 }
 
 void BatchedFaces::Finish() {
   Gl& gl = *gl_;
+  if (bound_texture_ >= 0) glBindTexture(GL_TEXTURE_2D, 0);
+  bound_texture_ = -1;
+  if (blending_) {
+    glDisable(GL_BLEND);
+    glDepthMask(GL_TRUE);
+  }
+  blending_ = false;
   gl.bind_vertex_array(0);
   gl.bind_buffer(GL_ARRAY_BUFFER, 0);
   gl.use_program(0);

@@ -20,9 +20,17 @@
 //   - glFrustum's projection of the face camera (mjvGLCamera), gluLookAt's view, back faces
 //     culled, depth test LEQUAL with the geoms in mjr_render's order (the later wins a tie),
 //     clear colour 0 0 0 0.
+//   - transparent geoms (alpha < 0.995) as mjr_render draws them: after the opaque ones, by
+//     distance to the eye less bounding radius, nearest first and then farthest first, alpha
+//     blended, without depth writes (a tie in that distance may be ordered otherwise);
+//   - 2D textures on boxes as mjr_render maps them (object-linear texture coordinates of the
+//     unit box, texrepeat and texuniform; GL_MODULATE), sampled from the render context's own
+//     texture objects, so with their filtering and mipmaps; a face draws its geoms in runs of
+//     one texture, in mjr_render's order.
 // What it does not draw (Supported() says no, and the renderer uses mjr_render for that
-// frame): textures, meshes, height fields, capsules, decor (lines, arrows, labels),
-// transparency, spot and point lights, planes seen from behind or without a finite size.
+// frame): other textured geoms (cube textures, textures on other shapes), meshes, height
+// fields, capsules, decor (lines, arrows, labels), spot and point lights, planes seen from
+// behind or without a finite size.
 //
 // Internal to forager_plugin; needs the caller's OpenGL 3.3+ context current.
 #ifndef FORAGER_PLUGIN_SRC_BATCHED_FACES_H_
@@ -33,6 +41,7 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace forager {
@@ -59,13 +68,16 @@ class BatchedFaces {
   BatchedFaces& operator=(const BatchedFaces&) = delete;
 
   // Whether every geom and light of `scn` can be drawn by it, seen from each of the `neyes`
-  // eyes (xyz each); else false with *why naming the first geom or light that cannot.
-  bool Supported(const mjvScene& scn, const float* eyes, int neyes, std::string* why) const;
+  // eyes (xyz each), with `con` the render context that holds the model's textures; else false
+  // with *why naming the first geom or light that cannot.
+  bool Supported(const mjvScene& scn, const mjrContext& con, const float* eyes, int neyes,
+                 std::string* why) const;
 
   // One frame: Begin(), then AddFace() for every face in order (`geoms`: indices into
   // scn.geoms, in the order mjr_render would draw them), then Draw(), which draws face k after
-  // calling bind(k) to make its target current (its framebuffer layer).
-  void Begin(const mjvScene& scn);
+  // calling bind(k) to make its target current (its framebuffer layer). `con` (its texture
+  // objects) must outlive the frame.
+  void Begin(const mjvScene& scn, const mjrContext& con);
   // `headlight_dir`: unit, towards the headlight (minus the face's forward axis); the
   // viewport's size and its bottom left corner in the target.
   void AddFace(const int* geoms, int count, const mjvGLCamera& camera,
@@ -92,7 +104,13 @@ class BatchedFaces {
     float eye[3];
     float headlight[3];   // unit, towards the headlight
     int width, height, left, bottom;
-    int first, count;     // its indices in the frame's index buffer
+    int first_segment, segments;  // its runs in segments_
+  };
+  // A run of a face's triangles, indices [first, first + count) of the frame's index buffer,
+  // with one texture (the render context's texture id) or none (-1).
+  struct Segment {
+    int first, count, texid;
+    bool blend;  // a transparent geom's: alpha blending on, depth writes off
   };
 
   BatchedFaces() = default;
@@ -100,6 +118,12 @@ class BatchedFaces {
   void DrawFace(const Face& face, bool clear);
   void Finish();
   static Shape ShapeOf(int geom_type);
+  // Whether mjr_render would texture the geom (a texture id and a context with textures), and
+  // whether it draws it as transparent (after the opaque ones, blended).
+  static bool Textured(const mjvGeom& g, const mjrContext& con);
+  static bool IsTransparent(const mjvGeom& g);
+  // Adds geom i's triangles that can show in the face, as a run of `blend` or not.
+  void AddGeom(int i, const mjvGLCamera& cam, Face* face, bool blend);
   // The frame's vertices of scene geom i (world frame), made on its first use in a face.
   int WorldVertices(int i);
 
@@ -108,10 +132,14 @@ class BatchedFaces {
   struct Program {
     unsigned id = 0;
     int view_proj = -1, eye = -1, nlight = -1, light_dir = -1, light_ambient = -1,
-        light_diffuse = -1, light_specular = -1, global_ambient = -1, ambient = -1;
+        light_diffuse = -1, light_specular = -1, global_ambient = -1, ambient = -1, tex = -1;
   };
-  Program programs_[2];                // without, with specular terms
-  const Program* program_ = nullptr;   // this frame's
+  // Without, with specular terms; the same, textured (made on the first textured frame).
+  Program programs_[4];
+  bool MakeProgram(int specular, bool textured, std::string* error);
+  int frame_programs_[2] = {0, -1};  // this frame's plain and textured program (-1: none)
+  int current_program_ = 0;          // while drawing: 0 plain, 1 textured
+  const Face* face_uniforms_[2] = {nullptr, nullptr};  // the face whose uniforms each holds
   unsigned vao_ = 0, vbo_ = 0, ibo_ = 0;
   // The unit meshes: 6 floats a vertex (position, normal); each shape's indices.
   std::vector<float> mesh_vertices_;
@@ -127,6 +155,12 @@ class BatchedFaces {
   std::vector<float> vertices_;     // kVertexFloats each: position, normal, rgba, material
   std::vector<uint32_t> indices_;   // every face's, one after the other
   std::vector<Face> faces_;
+  std::vector<Segment> segments_;
+  const mjrContext* con_ = nullptr;  // this frame's
+  int bound_texture_ = -1;           // while drawing: the texture id bound, -1 none
+  bool blending_ = false;            // while drawing: blending on
+  std::vector<int> transparent_;     // scratch: a face's transparent geoms
+  std::vector<std::pair<float, int>> transparent_order_;  // scratch: (distance, geom)
   std::vector<uint8_t> outcodes_;   // scratch: per vertex of a geom, the frustum sides it is out of
   int nlight_ = 0;
   bool is_headlight_[8] = {};

@@ -699,11 +699,11 @@ bool SphericalRenderer::Render(const mjModel* m, mjData* d, std::string* error) 
         eyes_[3 * k + i] = static_cast<float>(d->site_xpos[3 * robots_[k].eye_site + i]);
       }
     }
-    batched = batch_->Supported(scn_, eyes_.data(), num_robots(), &batched_fallback_);
+    batched = batch_->Supported(scn_, con_, eyes_.data(), num_robots(), &batched_fallback_);
   }
   batched_frame_ = batched;
   if (batched) {
-    batch_->Begin(scn_);
+    batch_->Begin(scn_, con_);
     batch_layers_.clear();
   }
   for (int k = 0; k < num_robots(); ++k) {

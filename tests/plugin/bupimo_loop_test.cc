@@ -296,6 +296,98 @@ TEST_F(BupimoTagTest, BothMarkerTagsAreDecodedFrom15To75cm) {
   }
 }
 
+// The batched renderer draws the Bupimo scene's textured markers (2D textures on boxes,
+// plugin/src/batched_faces.h) as mjr_render does: bupimo_0 before each marker at 15 to 75 cm,
+// to the side and turned, with the other robots (their transparent Bubblescopes too) scattered
+// over the arena. The doughnuts agree but for the odd pixel by a level or two (a few more on
+// silhouettes), no face falls back to mjr_render, and the controller's vision finds the same
+// tags, blobs and obstacle regions in both.
+TEST_F(BupimoTagTest, TheBatchedFacesGiveMuJoCosImagesAndTags) {
+  ASSERT_TRUE(renderer_->batched()) << renderer_->batched_note();
+  std::vector<std::string> names;
+  for (const auto& r : sc_.robots) names.push_back(r.name);
+  CameraConfig camera = SceneCameraConfig(sc_);
+  camera.sighting.clear();
+  camera.batched = false;
+  std::string error;
+  auto mujoco = SphericalRenderer::Create(m_.get(), names, camera, &error);
+  ASSERT_TRUE(mujoco) << error;
+  uint64_t lcg = 3;
+  const auto uniform = [&lcg](double lo, double hi) {
+    lcg = lcg * 6364136223846793005ull + 1442695040888963407ull;
+    return lo + (hi - lo) * static_cast<double>(lcg >> 11) / 9007199254740992.0;
+  };
+  const int pixels = renderer_->width() * renderer_->height();
+  int images = 0, differ = 0, beyond_two = 0, max_level = 0, tags = 0, blobs = 0;
+  double worst_shift = 0;
+  for (int pose = 0; pose < 16; ++pose) {
+    SCOPED_TRACE("pose " + std::to_string(pose));
+    mj_resetData(m_.get(), d_.get());
+    for (size_t i = 1; i < sc_.robots.size(); ++i) {
+      double* q = d_->qpos + sc_.robots[i].qpos_adr;
+      q[0] = uniform(-0.8, 0.8);
+      q[1] = uniform(-0.8, 0.8);
+      q[2] = uniform(-kPi, kPi);
+    }
+    const bool nest = pose % 2 == 0;
+    double* q = d_->qpos + sc_.robots[0].qpos_adr;
+    q[0] = (nest ? 0.94 : -0.94) + (nest ? -1 : 1) * uniform(0.15, 0.75);
+    q[1] = uniform(-0.25, 0.25);
+    q[2] = (nest ? 0.0 : kPi) + uniform(-0.5, 0.5);
+    mj_forward(m_.get(), d_.get());
+    ASSERT_TRUE(renderer_->Render(m_.get(), d_.get(), &error)) << error;
+    ASSERT_TRUE(mujoco->Render(m_.get(), d_.get(), &error)) << error;
+    EXPECT_EQ(renderer_->last_timing().faces_batched, renderer_->last_timing().faces)
+        << renderer_->batched_fallback();
+    EXPECT_EQ(mujoco->last_timing().faces_batched, 0);
+    for (int i = 0; i < renderer_->num_robots(); ++i, ++images) {
+      const uint8_t* a = renderer_->Image(i);
+      const uint8_t* b = mujoco->Image(i);
+      for (int k = 0; k < pixels; ++k) {
+        int level = 0;
+        for (int c = 0; c < 3; ++c) level = std::max(level, std::abs(a[3 * k + c] - b[3 * k + c]));
+        if (level == 0) continue;
+        ++differ;
+        max_level = std::max(max_level, level);
+        beyond_two += level > 2;
+      }
+      Percept pa, pb;
+      cv::Mat ia(renderer_->height(), renderer_->width(), CV_8UC3, const_cast<uint8_t*>(a));
+      cv::Mat ib(renderer_->height(), renderer_->width(), CV_8UC3, const_cast<uint8_t*>(b));
+      ASSERT_TRUE(vision_->Perceive(ia, PixelOrder::kRgb, &pa, &error)) << error;
+      ASSERT_TRUE(vision_->Perceive(ib, PixelOrder::kRgb, &pb, &error)) << error;
+      ASSERT_EQ(pa.tags.size(), pb.tags.size()) << "robot " << i;
+      for (size_t t = 0; t < pa.tags.size(); ++t, ++tags) {
+        EXPECT_EQ(pa.tags[t].id, pb.tags[t].id);
+        worst_shift = std::max(
+            worst_shift, std::hypot(pa.tags[t].x - pb.tags[t].x, pa.tags[t].y - pb.tags[t].y));
+      }
+      for (const auto& [colour, list] : pb.blobs) {
+        const auto it = pa.blobs.find(colour);
+        const size_t na = it == pa.blobs.end() ? 0 : it->second.size();
+        ASSERT_EQ(na, list.size()) << "robot " << i << ", " << colour << " blobs";
+        for (size_t k = 0; k < list.size(); ++k, ++blobs) {
+          worst_shift = std::max(
+              worst_shift, std::hypot(it->second[k].x - list[k].x, it->second[k].y - list[k].y));
+          EXPECT_EQ(it->second[k].tag_id, list[k].tag_id) << colour;
+        }
+      }
+      EXPECT_EQ(pa.can_move_forwards, pb.can_move_forwards);
+      EXPECT_EQ(pa.can_turn_left, pb.can_turn_left);
+      EXPECT_EQ(pa.can_turn_right, pb.can_turn_right);
+    }
+  }
+  std::printf(
+      "bupimo doughnuts: %d images, %d pixels differ (%.4f %%), %d by more than 2 levels (at "
+      "most %d); %d tags, %d blobs, largest centre shift %.3f px\n",
+      images, differ, 100.0 * differ / (static_cast<double>(images) * pixels), beyond_two,
+      max_level, tags, blobs, worst_shift);
+  EXPECT_GE(tags, 16) << "every pose faces a marker";
+  EXPECT_LT(differ, images * pixels / 1000);
+  EXPECT_LT(beyond_two, 4 * images);
+  EXPECT_LE(worst_shift, 1.0);
+}
+
 // The committed marker textures are what `forager marker-texture` writes from libapriltag's
 // 16h5 family (nest: id 0 over yellow; source: id 1 over purple).
 TEST(BupimoMarkerTextureTest, CommittedTexturesMatchTheGenerator) {

@@ -851,9 +851,71 @@ TEST_F(SphericalRendererTest, BatchedFacesLightEveryShapeAsMjrRender) {
   EXPECT_LT(differ, 5 * 512 * 256 * 3 / 5000) << "at most 0.02 % of channel values differ";
 }
 
-// A frame with something the batched renderer does not draw (here a capsule; the Bupimo scenes'
-// AprilTag textures likewise) is drawn by mjr_render, whose images it then is exactly; the
-// renderer says why.
+// Textured boxes (a 2D texture with texrepeat, and with texuniform) and transparent geoms (a
+// cylinder in front of a sphere, both in front of an opaque wall) drawn by the batched
+// renderer against mjr_render, round the robot: the same images but where a texel's edge falls
+// a rounding step apart (the texture coordinates are interpolated from other clip
+// coordinates), and no face falls back to mjr_render.
+TEST_F(SphericalRendererTest, BatchedFacesDrawTexturedAndTransparentGeomsAsMjrRender) {
+  const std::string extra = R"(
+    <light name="sun" directional="true" pos="0 0 3" dir="0.3 0.2 -1" diffuse="0.5 0.5 0.5"
+           specular="0 0 0" ambient="0.1 0.1 0.1"/>
+    <geom name="panel" type="box" size="0.2 0.15 0.01" pos="0.9 0.7 0.15" xyaxes="0 -1 0 0 0 1"
+          material="tiles"/>
+    <geom name="slab" type="box" size="0.3 0.1 0.15" pos="-0.9 -0.4 0.1" euler="0 0 0.4"
+          material="metres"/>
+    <geom name="glass" type="cylinder" size="0.08 0.12" pos="0.6 -0.6 0.1"
+          rgba="0.6 0.7 0.8 0.35"/>
+    <geom name="bubble" type="sphere" size="0.1" pos="0.9 -0.9 0.12" rgba="1 0.5 0 0.5"/>
+    <geom name="wall" type="box" size="0.05 0.6 0.2" pos="1.3 -0.8 0.2" euler="0 0 -0.7"
+          rgba="0.2 0.8 0.2 1"/>)";
+  std::string xml = Scene(10, 0.05, extra);
+  const std::string assets = R"(<asset>
+    <texture name="checker" type="2d" builtin="checker" width="64" height="64" rgb1="1 1 1"
+             rgb2="0.1 0.2 0.6"/>
+    <material name="tiles" texture="checker" texrepeat="2 3"/>
+    <material name="metres" texture="checker" texrepeat="4 4" texuniform="true"/>
+  </asset>
+  <worldbody>)";
+  xml.replace(xml.find("<worldbody>"), std::string("<worldbody>").size(), assets);
+  ASSERT_NO_FATAL_FAILURE(Make(xml, CameraConfig{}));
+  ASSERT_TRUE(renderer_->batched()) << renderer_->batched_note();
+  CameraConfig mujoco;
+  mujoco.batched = false;
+  std::string error;
+  auto other = SphericalRenderer::Create(m_.get(), {"bot_0"}, mujoco, &error);
+  ASSERT_TRUE(other) << error;
+  constexpr int kValues = 512 * 256 * 3;
+  int differ = 0, beyond_two = 0, white = 0, blue = 0, images = 0;
+  for (double az : {100.0, 175.0, -120.0}) {
+    ASSERT_NO_FATAL_FAILURE(PlaceAndRender(10, az, -5));
+    EXPECT_EQ(renderer_->last_timing().faces_batched, renderer_->last_timing().faces)
+        << renderer_->batched_fallback();
+    ASSERT_TRUE(other->Render(m_.get(), d_.get(), &error)) << error;
+    EXPECT_EQ(other->last_timing().faces_batched, 0);
+    ++images;
+    const uint8_t* a = renderer_->Image(0);
+    const uint8_t* b = other->Image(0);
+    for (int k = 0; k < kValues; ++k) {
+      const int level = std::abs(a[k] - b[k]);
+      differ += level > 0;
+      beyond_two += level > 2;
+    }
+    for (int k = 0; k < kValues; k += 3) {
+      white += b[k] > 200 && b[k + 1] > 200 && b[k + 2] > 200;
+      blue += b[k + 2] > 2 * b[k] + 20 && b[k + 2] > b[k + 1] + 20;
+    }
+  }
+  std::printf("%d channel values differ, %d by more than 2 levels; %d white and %d blue pixels\n",
+              differ, beyond_two, white, blue);
+  EXPECT_GT(white, 500) << "the checker textures must show";
+  EXPECT_GT(blue, 500);
+  EXPECT_LT(beyond_two, images * kValues / 20000) << "at most 0.005 % of channel values";
+  EXPECT_LT(differ, images * kValues / 2000) << "at most 0.05 % of channel values";
+}
+
+// A frame with something the batched renderer does not draw (here a capsule; a cube texture
+// likewise) is drawn by mjr_render, whose images it then is exactly; the renderer says why.
 TEST_F(SphericalRendererTest, AFrameTheBatchedRendererCannotDrawIsDrawnByMjrRender) {
   const std::string extra = R"(
     <geom name="pill" type="capsule" size="0.04 0.1" pos="-1 0.5 0.2" rgba="0 1 1 1"/>)";
