@@ -152,7 +152,7 @@ class BatchedFaces {
   // Per frame.
   const mjvGeom* geoms_ = nullptr;  // the whole scene's, as at Begin()
   std::vector<int> geom_base_;      // per scene geom: its first vertex in vertices_, or -1
-  std::vector<float> vertices_;     // kVertexFloats each: position, normal, rgba, material
+  std::vector<float> vertices_;     // kVertexFloats each: position, normal, rgba, material, st
   std::vector<uint32_t> indices_;   // every face's, one after the other
   std::vector<Face> faces_;
   std::vector<Segment> segments_;

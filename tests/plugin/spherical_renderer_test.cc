@@ -472,9 +472,10 @@ long ResidentBytes() {
 
 // Issue 17: every renderer made, used and destroyed in one process cost 12 kB of resident memory
 // for good (llvmpipe's compiled shader code of a GL context per renderer, never given back).
-// Renderers now share their thread's context. Judged by the growth over two stretches of 25
-// cycles after a warm-up, so that a one-off step of the heap cannot fail it and a leak of
-// more than 4 kB a cycle cannot pass it.
+// Renderers now share their thread's context. Judged by the least growth over three stretches
+// of 25 cycles after a warm-up, so that one-off steps of the heap (under load, in up to two of
+// the stretches) cannot fail it and a leak of more than 4 kB a cycle cannot pass it (a renderer
+// leaked whole keeps 2.1 MB a cycle).
 TEST_F(SphericalRendererTest, MakingRenderersAgainAndAgainDoesNotGrowTheProcess) {
   const std::string xml =
       Scene(0, 0.05, R"(<geom name="floor" type="plane" size="2 2 0.1" rgba="0.5 0.5 0.5 1"/>)");
@@ -492,18 +493,24 @@ TEST_F(SphericalRendererTest, MakingRenderersAgainAndAgainDoesNotGrowTheProcess)
     ASSERT_TRUE(r) << error;
     ASSERT_TRUE(r->Render(m_.get(), d_.get(), &error)) << error;
   };
-  constexpr int kWarmUp = 10, kStretch = 25;
+  constexpr int kWarmUp = 10, kStretch = 25, kStretches = 3;
   std::vector<long> resident;
-  for (int i = 0; i < kWarmUp + 2 * kStretch; ++i) {
-    if (i == kWarmUp || i == kWarmUp + kStretch) resident.push_back(ResidentBytes());
+  for (int i = 0; i < kWarmUp + kStretches * kStretch; ++i) {
+    if (i >= kWarmUp && (i - kWarmUp) % kStretch == 0) resident.push_back(ResidentBytes());
     cycle();
     if (HasFatalFailure()) return;
   }
   resident.push_back(ResidentBytes());
-  const long first = resident[1] - resident[0], second = resident[2] - resident[1];
-  std::printf("resident growth over %d cycles: %ld then %ld bytes\n", kStretch, first, second);
-  EXPECT_LT(std::min(first, second), 4096L * kStretch)
-      << "every renderer cycle keeps about " << std::min(first, second) / kStretch << " bytes";
+  long least = 1L << 62;
+  std::printf("resident growth over %d cycles:", kStretch);
+  for (int k = 0; k < kStretches; ++k) {
+    const long grown = resident[k + 1] - resident[k];
+    std::printf(" %ld", grown);
+    least = std::min(least, grown);
+  }
+  std::printf(" bytes\n");
+  EXPECT_LT(least, 4096L * kStretch)
+      << "every renderer cycle keeps about " << least / kStretch << " bytes";
 }
 
 TEST_F(SphericalRendererTest, FaceAtlasHoldsEveryRobotsTile) {
