@@ -420,9 +420,11 @@ TEST(BupimoLoopTest, LostPortPausesTheLoopAndItResumesWhenThePortReturns) {
   std::thread runner([&] { loop.Run(stop); });
 
   ASSERT_TRUE(WaitFor([&] { return zumo1->num_commands() >= 5; }, 10));
-  // Unplug.
+  // Unplug: the peer and its name disappear (ZumoLinkTest.LostPortThenReconnectAtTheSamePath
+  // says why the name goes too).
   zumo1.reset();
   pty1.reset();
+  ASSERT_EQ(unlink(link.c_str()), 0);
   ASSERT_TRUE(WaitFor([&] { return loop.paused(); }, 5));
   EXPECT_EQ(loop.pauses(), 1u);
   const uint64_t ticks = loop.ticks();

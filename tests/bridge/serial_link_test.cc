@@ -218,9 +218,12 @@ TEST(ZumoLinkTest, LostPortThenReconnectAtTheSamePath) {
   ASSERT_TRUE(WaitFor(
       [&] { return link.SendWheels(100, 100) == IoStatus::kOk && zumo1->left() == 100; }, 2));
 
-  // Unplug: the peer disappears, the symlink dangles.
+  // Unplug: the peer disappears and so does its name, as udev removes /dev/zumo. (A dangling
+  // link would point at a /dev/pts number that the next pty of any process, e.g. a test
+  // running beside this one, is given: the link could reconnect to that.)
   zumo1.reset();
   pty1.reset();
+  ASSERT_EQ(unlink(device.c_str()), 0);
   ASSERT_TRUE(WaitFor(
       [&] {
         link.SendWheels(100, 100);
