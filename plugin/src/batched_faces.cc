@@ -436,6 +436,8 @@ bool BatchedFaces::MakeProgram(int specular, bool textured, std::string* error) 
     char log[1024] = {0};
     gl.get_program_info_log(p.id, sizeof(log), nullptr, log);
     *error = std::string("shader program does not link: ") + log;
+    gl.delete_program(p.id);
+    p.id = 0;
     return false;
   }
   const auto uniform = [&](const char* name) { return gl.get_uniform_location(p.id, name); };
