@@ -129,6 +129,16 @@ class SphericalRendererTest : public ::testing::Test {
     ASSERT_TRUE(renderer_) << error;
   }
 
+  // A second renderer of bot_0 in the same model, its faces drawn by mjr_render (the batched
+  // renderer's reference); fails the test if it cannot be made.
+  void MakeMjrRenderer(std::unique_ptr<SphericalRenderer>* other) {
+    CameraConfig mujoco;
+    mujoco.batched = false;
+    std::string error;
+    *other = SphericalRenderer::Create(m_.get(), {"bot_0"}, mujoco, &error);
+    ASSERT_TRUE(*other) << error;
+  }
+
   // Puts the target `dist` m from bot_0's eye along (az, el) in the robot's frame, renders.
   void PlaceAndRender(double yaw_deg, double az, double el, double dist = 1.0) {
     const Eigen::Vector3d eye(0, 0, 0.1);
@@ -828,11 +838,9 @@ TEST_F(SphericalRendererTest, BatchedFacesLightEveryShapeAsMjrRender) {
   CameraConfig batched;
   ASSERT_NO_FATAL_FAILURE(Make(Scene(10, 0.05, extra), batched));
   ASSERT_TRUE(renderer_->batched()) << renderer_->batched_note();
-  CameraConfig mujoco;
-  mujoco.batched = false;
+  std::unique_ptr<SphericalRenderer> other;
+  ASSERT_NO_FATAL_FAILURE(MakeMjrRenderer(&other));
   std::string error;
-  auto other = SphericalRenderer::Create(m_.get(), {"bot_0"}, mujoco, &error);
-  ASSERT_TRUE(other) << error;
   int differ = 0, beyond_two = 0, max_level = 0, lit = 0;
   for (double az : {40.0, 120.0, -100.0, 175.0, -20.0}) {
     ASSERT_NO_FATAL_FAILURE(PlaceAndRender(10, az, -5));
@@ -887,11 +895,9 @@ TEST_F(SphericalRendererTest, BatchedFacesDrawTexturedAndTransparentGeomsAsMjrRe
   xml.replace(xml.find("<worldbody>"), std::string("<worldbody>").size(), assets);
   ASSERT_NO_FATAL_FAILURE(Make(xml, CameraConfig{}));
   ASSERT_TRUE(renderer_->batched()) << renderer_->batched_note();
-  CameraConfig mujoco;
-  mujoco.batched = false;
+  std::unique_ptr<SphericalRenderer> other;
+  ASSERT_NO_FATAL_FAILURE(MakeMjrRenderer(&other));
   std::string error;
-  auto other = SphericalRenderer::Create(m_.get(), {"bot_0"}, mujoco, &error);
-  ASSERT_TRUE(other) << error;
   constexpr int kValues = 512 * 256 * 3;
   int differ = 0, beyond_two = 0, white = 0, blue = 0, images = 0;
   for (double az : {100.0, 175.0, -120.0}) {
@@ -928,11 +934,9 @@ TEST_F(SphericalRendererTest, AFrameTheBatchedRendererCannotDrawIsDrawnByMjrRend
     <geom name="pill" type="capsule" size="0.04 0.1" pos="-1 0.5 0.2" rgba="0 1 1 1"/>)";
   ASSERT_NO_FATAL_FAILURE(Make(Scene(10, 0.05, extra), CameraConfig{}));
   ASSERT_TRUE(renderer_->batched());
-  CameraConfig mujoco;
-  mujoco.batched = false;
+  std::unique_ptr<SphericalRenderer> other;
+  ASSERT_NO_FATAL_FAILURE(MakeMjrRenderer(&other));
   std::string error;
-  auto other = SphericalRenderer::Create(m_.get(), {"bot_0"}, mujoco, &error);
-  ASSERT_TRUE(other) << error;
   ASSERT_NO_FATAL_FAILURE(PlaceAndRender(10, 40, -5));
   ASSERT_TRUE(other->Render(m_.get(), d_.get(), &error)) << error;
   EXPECT_EQ(renderer_->last_timing().faces_batched, 0);
