@@ -4,13 +4,13 @@
 # Rerun with: gnuplot active_time_min.gp
 $box << EOD
 # x whisker_low q1 median q3 whisker_high
-1 97.88796875 99.9945399306 102.101111111 103.662838542 105.224565972
+1 97.88796875 99.6602256944 100.852881944 102.101111111 105.224565972
 2 0.113263888889 0.120217013889 0.127170138889 0.142326388889 0.157482638889
 EOD
 set title "Active time"
 set ylabel "minutes"
 set xrange [0.4:2.6]
-set xtics ("With HSI (n=3)" 1, "Without HSI (n=3)" 2)
+set xtics ("With HSI (n=5)" 1, "Without HSI (n=3)" 2)
 set offsets 0, 0, graph 0.05, graph 0.05
 set grid ytics
 set key off

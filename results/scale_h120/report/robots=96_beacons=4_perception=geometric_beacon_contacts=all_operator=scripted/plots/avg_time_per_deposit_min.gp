@@ -4,13 +4,13 @@
 # Rerun with: gnuplot avg_time_per_deposit_min.gp
 $box << EOD
 # x whisker_low q1 median q3 whisker_high
-1 40.33 52.9816666667 65.6333333333 76.4129166667 87.1925
+1 40.33 65.6333333333 85.5125 87.1925 94.2975
 2 86.4133333333 88.1750641026 89.9367948718 90.2929588394 90.649122807
 EOD
 set title "Average time per deposit"
 set ylabel "minutes"
 set xrange [0.4:2.6]
-set xtics ("With HSI (n=3)" 1, "Without HSI (n=3)" 2)
+set xtics ("With HSI (n=5)" 1, "Without HSI (n=3)" 2)
 set offsets 0, 0, graph 0.05, graph 0.05
 set grid ytics
 set key off

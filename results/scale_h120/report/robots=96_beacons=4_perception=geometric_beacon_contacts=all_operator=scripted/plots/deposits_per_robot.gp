@@ -4,13 +4,16 @@
 # Rerun with: gnuplot deposits_per_robot.gp
 $box << EOD
 # x whisker_low q1 median q3 whisker_high
-1 0.0104166666667 0.015625 0.0208333333333 0.0208333333333 0.0208333333333
+1 0.0208333333333 0.0208333333333 0.0208333333333 0.0208333333333 0.0208333333333
 2 0.114583333333 0.125 0.135416666667 0.166666666667 0.197916666667
+EOD
+$outliers << EOD
+1 0.0104166666667
 EOD
 set title "Deposits per robot"
 set ylabel "pucks per robot"
 set xrange [0.4:2.6]
-set xtics ("With HSI (n=3)" 1, "Without HSI (n=3)" 2)
+set xtics ("With HSI (n=5)" 1, "Without HSI (n=3)" 2)
 set offsets 0, 0, graph 0.05, graph 0.05
 set grid ytics
 set key off
@@ -20,7 +23,8 @@ set bars 2
 set terminal pngcairo size 800,600 noenhanced font ",12"
 set output "deposits_per_robot.png"
 plot $box using 1:3:2:6:5 with candlesticks whiskerbars 0.5 lc rgb "#4477aa" lw 1.5, \
-     $box using 1:4:4:4:4 with candlesticks lc rgb "black" lw 2.5
+     $box using 1:4:4:4:4 with candlesticks lc rgb "black" lw 2.5, \
+     $outliers using 1:2 with points pt 6 ps 1.3 lc rgb "#cc3311"
 set terminal svg size 800,600 dynamic noenhanced font "Arial,12"
 set output "deposits_per_robot.svg"
 replot

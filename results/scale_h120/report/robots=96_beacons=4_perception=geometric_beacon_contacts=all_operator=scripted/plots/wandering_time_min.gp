@@ -4,13 +4,13 @@
 # Rerun with: gnuplot wandering_time_min.gp
 $box << EOD
 # x whisker_low q1 median q3 whisker_high
-1 14.7754340278 16.3371614583 17.8988888889 20.0054600694 22.11203125
+1 14.7754340278 17.8988888889 19.1471180556 20.3397743056 22.11203125
 2 119.842517361 119.857673611 119.872829861 119.879782986 119.886736111
 EOD
 set title "Wandering time"
 set ylabel "minutes"
 set xrange [0.4:2.6]
-set xtics ("With HSI (n=3)" 1, "Without HSI (n=3)" 2)
+set xtics ("With HSI (n=5)" 1, "Without HSI (n=3)" 2)
 set offsets 0, 0, graph 0.05, graph 0.05
 set grid ytics
 set key off

@@ -4,13 +4,13 @@
 # Rerun with: gnuplot active_time_min.gp
 $box << EOD
 # x whisker_low q1 median q3 whisker_high
-1 52.9028645833 53.1322916667 53.36171875 53.6790364583 53.9963541667
+1 51.5752777778 51.7728645833 52.9028645833 53.36171875 53.9963541667
 2 0.0428298611111 0.0445225694444 0.0462152777778 0.0567708333333 0.0673263888889
 EOD
 set title "Active time"
 set ylabel "minutes"
 set xrange [0.4:2.6]
-set xtics ("With HSI (n=3)" 1, "Without HSI (n=3)" 2)
+set xtics ("With HSI (n=5)" 1, "Without HSI (n=3)" 2)
 set offsets 0, 0, graph 0.05, graph 0.05
 set grid ytics
 set key off

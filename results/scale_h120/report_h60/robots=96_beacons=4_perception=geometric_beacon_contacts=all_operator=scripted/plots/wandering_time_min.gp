@@ -4,13 +4,13 @@
 # Rerun with: gnuplot wandering_time_min.gp
 $box << EOD
 # x whisker_low q1 median q3 whisker_high
-1 6.00364583333 6.32096354167 6.63828125 6.86770833333 7.09713541667
+1 6.00364583333 6.63828125 7.09713541667 8.22713541667 8.42472222222
 2 59.9326736111 59.9432291667 59.9537847222 59.9554774306 59.9571701389
 EOD
 set title "Wandering time"
 set ylabel "minutes"
 set xrange [0.4:2.6]
-set xtics ("With HSI (n=3)" 1, "Without HSI (n=3)" 2)
+set xtics ("With HSI (n=5)" 1, "Without HSI (n=3)" 2)
 set offsets 0, 0, graph 0.05, graph 0.05
 set grid ytics
 set key off
