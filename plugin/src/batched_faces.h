@@ -57,6 +57,10 @@ class BatchedFaces {
   };
   static std::vector<PlaneGrid> PlaneGridsOf(const mjModel* m);
 
+  // Whether mjr_render draws the geom as transparent (rgba alpha below 0.995): after the opaque
+  // ones, blended, without depth writes.
+  static bool IsTransparent(const mjvGeom& g);
+
   // Compiles the shaders and builds the meshes (the built-in shapes at `slices` and `stacks`,
   // the model's planes as `planes`); nullptr with *error naming the missing OpenGL entry point
   // or the shader problem.
@@ -118,10 +122,8 @@ class BatchedFaces {
   void DrawFace(const Face& face, bool clear);
   void Finish();
   static Shape ShapeOf(int geom_type);
-  // Whether mjr_render would texture the geom (a texture id and a context with textures), and
-  // whether it draws it as transparent (after the opaque ones, blended).
+  // Whether mjr_render would texture the geom (a texture id and a context with textures).
   static bool Textured(const mjvGeom& g, const mjrContext& con);
-  static bool IsTransparent(const mjvGeom& g);
   // Adds geom i's triangles that can show in the face, as a run of `blend` or not.
   void AddGeom(int i, const mjvGLCamera& cam, Face* face, bool blend);
   // The frame's vertices of scene geom i (world frame), made on its first use in a face.

@@ -439,7 +439,8 @@ void SphericalRenderer::ComputeBounds(const mjModel* m) {
       case mjGEOM_PLANE:
         b.infinite = true;
         // Facing up: its normal, the geom's z axis (column 2 of the row-major matrix), is +z.
-        b.ground = g.mat[2] == 0 && g.mat[5] == 0 && g.mat[8] == 1 && g.rgba[3] >= 0.995f;
+        b.ground =
+            g.mat[2] == 0 && g.mat[5] == 0 && g.mat[8] == 1 && !BatchedFaces::IsTransparent(g);
         b.radius = (g.size[0] > 0 && g.size[1] > 0) ? std::hypot(g.size[0], g.size[1])
                                                      : static_cast<float>(4 * config_.far);
         break;
@@ -644,7 +645,7 @@ bool SphericalRenderer::Render(const mjModel* m, mjData* d, std::string* error) 
   int grounds = 0;
   for (int i = 0; i < all_ngeom && may_skip_ground; ++i) {
     grounds += bounds_[i].ground;
-    may_skip_ground = all_geoms[i].rgba[3] >= 0.995f;
+    may_skip_ground = !BatchedFaces::IsTransparent(all_geoms[i]);
   }
   // And it must look uniform: untextured, lit only by directional lights (the headlight),
   // without specular highlights.
