@@ -145,6 +145,27 @@ std::unique_ptr<GeometricSensor> GeometricSensor::Create(const mjModel* m,
       region_top = std::min(region_top, RegionToPixels(*r, camera.width, camera.height).y);
     }
   }
+  // Per column, the rows of the regions over it (their hull): all that an obstacle or gripper
+  // colour that is not also a blob colour can change.
+  s->region_lo_.assign(camera.width, camera.height);
+  s->region_hi_.assign(camera.width, -1);
+  const RegionRect* region_rects[4] = {nullptr, nullptr, nullptr, nullptr};
+  if (s->obstacle_colour_ >= 0) {
+    region_rects[0] = &vision.obstacle.ahead;
+    region_rects[1] = &vision.obstacle.left;
+    region_rects[2] = &vision.obstacle.right;
+  }
+  if (s->gripper_colour_ >= 0) region_rects[3] = &vision.gripper.region;
+  for (const RegionRect* r : region_rects) {
+    if (r == nullptr) continue;
+    const cv::Rect px = RegionToPixels(*r, camera.width, camera.height);
+    if (px.area() <= 0) continue;
+    for (int col = std::max(0, px.x); col < std::min(camera.width, px.x + px.width); ++col) {
+      s->region_lo_[col] = std::min(s->region_lo_[col], std::max(0, px.y));
+      s->region_hi_[col] =
+          std::max(s->region_hi_[col], std::min(camera.height, px.y + px.height) - 1);
+    }
+  }
   region_top = std::max(0, region_top - 3);  // a face pixel's worth of rows above it
   s->region_tan_ = std::tan((0.5 - (region_top + 0.5) / camera.height) * camera.vfov_deg * kDegToRad);
   s->col_lo_.assign(camera.width, camera.height);
@@ -354,6 +375,12 @@ void GeometricSensor::SenseRobot(int robot, const mjData* d) {
     Near n;
     if (Place(g, eye, heading_cs, &n)) near_.push_back(n);
   }
+  if (exhaustive_) {
+    for (Near& n : near_) {
+      n.target = true;
+      n.region_only = false;
+    }
+  }
   for (const Near& n : near_) {
     if (n.target) AddHits(n, eye, /*targets=*/true);
   }
@@ -365,7 +392,7 @@ void GeometricSensor::SenseRobot(int robot, const mjData* d) {
     targets_far_ = std::max(targets_far_, col_far_[col]);
   }
   for (const Near& n : near_) {
-    if (!n.target) AddHits(n, eye, /*targets=*/false);
+    if (!n.target || n.region_only) AddHits(n, eye, /*targets=*/false);
   }
   Detect(robot);
 }
@@ -424,6 +451,7 @@ bool GeometricSensor::Place(int g, const double eye[3], const double heading_cs[
       near_h = std::sqrt(du * du + dv * dv);
     }
     n->target = p.z0 - eye[2] <= region_tan_ * near_h;
+    n->region_only = n->target;
   }
   return true;
 }
@@ -493,6 +521,7 @@ void GeometricSensor::AddHits(const Near& n, const double eye[3], bool targets) 
   for (int k = k0; k <= k1; ++k) {
     const int col = ((k % width) + width) % width;
     if (!targets && col_hi_[col] < 0) continue;
+    if (targets && n.region_only && region_hi_[col] < 0) continue;
     const double dx = col_dx_[col], dy = col_dy_[col];
     double t0, t1;
     if (p.circle) {
@@ -527,17 +556,33 @@ void GeometricSensor::AddHits(const Near& n, const double eye[3], bool targets) 
     // this column's plane (tan(elevation) decreases down the column).
     const double tan_top = zt / (zt > 0 ? t0 : t1), tan_bot = zb / (zb < 0 ? t0 : t1);
     const double* te = tan_el_.data() + static_cast<size_t>(col) * height;
-    const int top = FirstRowAtOrBelow(te, height, tan_top);
-    const int bottom = FirstRowBelow(te, height, tan_bot) - 1;
+    int top = FirstRowAtOrBelow(te, height, tan_top);
+    int bottom = FirstRowBelow(te, height, tan_bot) - 1;
     if (top > bottom) continue;
+    // A region colour's own pixels count only in the regions' rows; the first pass traced it
+    // there (rows r0 .. r1 of this column), the second traces the rest of it as an occluder.
+    const int r0 = n.region_only ? std::max(top, region_lo_[col]) : 0;
+    const int r1 = n.region_only ? std::min(bottom, region_hi_[col]) : -1;
     if (targets) {
+      if (n.region_only) {
+        if (r0 > r1) continue;
+        top = r0;
+        bottom = r1;
+      }
       col_lo_[col] = std::min(col_lo_[col], top);
       col_hi_[col] = std::max(col_hi_[col], bottom);
       col_far_[col] = std::max(col_far_[col], t1);
       hits_.push_back(Hit{col, t0, t1, top, bottom, g});
     } else if (bottom >= col_lo_[col] && top <= col_hi_[col]) {
       // Only the rows where it may hide a target matter.
-      hits_.push_back(Hit{col, t0, t1, std::max(top, col_lo_[col]), std::min(bottom, col_hi_[col]), g});
+      top = std::max(top, col_lo_[col]);
+      bottom = std::min(bottom, col_hi_[col]);
+      if (r0 <= r1) {
+        if (top < r0) hits_.push_back(Hit{col, t0, t1, top, std::min(bottom, r0 - 1), g});
+        if (bottom > r1) hits_.push_back(Hit{col, t0, t1, std::max(top, r1 + 1), bottom, g});
+      } else {
+        hits_.push_back(Hit{col, t0, t1, top, bottom, g});
+      }
     }
   }
 }

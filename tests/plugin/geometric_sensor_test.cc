@@ -252,6 +252,81 @@ TEST(GeometricSensorTest, BeaconsSplitTheSwarmWithoutPixels) {
   EXPECT_FALSE(sim->Events("", "follow_beacon").empty()) << sim->Report();
 }
 
+// What the sensor skips (geoms that cannot hide a target; region colours outside the regions'
+// rows) changes nothing it reports: on states of real runs, a crowded 48-robot scene packed
+// round the nest among them, every robot's percept equals the exhaustive sensor's, which
+// traces every geom in range over every column and row it spans.
+void ExpectCulledEqualsExhaustive(const std::string& scene, double seconds, double every_s,
+                                  int* percepts, int* blobs, int* blocked) {
+  auto sim = OpenGeometric(scene);
+  ASSERT_TRUE(sim);
+  const SceneConfig& c = sim->world().config();
+  std::vector<std::string> names;
+  for (const RobotSpec& r : c.robots) names.push_back(r.name);
+  const CameraConfig cam = SceneCameraConfig(c);
+  const ControllerParams params = SceneParams(c);
+  std::string error;
+  auto culled = GeometricSensor::Create(sim->model(), names, cam, params.vision, &error);
+  ASSERT_TRUE(culled) << error;
+  auto exhaustive = GeometricSensor::Create(sim->model(), names, cam, params.vision, &error);
+  ASSERT_TRUE(exhaustive) << error;
+  exhaustive->set_exhaustive(true);
+  int differ = 0;
+  std::string first;
+  double next = every_s;
+  ASSERT_TRUE(sim->RunTo(seconds, [&] {
+    if (sim->data()->time < next) return;
+    next += every_s;
+    mj_forward(sim->model(), sim->data());
+    culled->Sense(sim->model(), sim->data());
+    exhaustive->Sense(sim->model(), sim->data());
+    for (int i = 0; i < culled->num_robots(); ++i) {
+      const forager_percept& a = culled->percept(i);
+      const forager_percept& b = exhaustive->percept(i);
+      ++*percepts;
+      *blobs += b.num_blobs;
+      *blocked += !b.can_move_forwards + !b.can_turn_left + !b.can_turn_right;
+      bool same = a.can_move_forwards == b.can_move_forwards &&
+                  a.can_turn_left == b.can_turn_left && a.can_turn_right == b.can_turn_right &&
+                  a.gripper_filled == b.gripper_filled && a.num_blobs == b.num_blobs;
+      for (int k = 0; same && k < b.num_blobs; ++k) {
+        same = std::strcmp(a.blobs[k].colour, b.blobs[k].colour) == 0 &&
+               a.blobs[k].x == b.blobs[k].x && a.blobs[k].y == b.blobs[k].y &&
+               a.blobs[k].area == b.blobs[k].area;
+      }
+      if (!same && differ++ == 0) {
+        first = names[i] + " at t=" + std::to_string(sim->data()->time) + ": culled " +
+                std::to_string(a.num_blobs) + " blobs, regions " +
+                std::to_string(a.can_move_forwards) + std::to_string(a.can_turn_left) +
+                std::to_string(a.can_turn_right) + ", gripper " + std::to_string(a.gripper_filled) +
+                "; exhaustive " + std::to_string(b.num_blobs) + " blobs, regions " +
+                std::to_string(b.can_move_forwards) + std::to_string(b.can_turn_left) +
+                std::to_string(b.can_turn_right) + ", gripper " + std::to_string(b.gripper_filled);
+      }
+    }
+  }));
+  EXPECT_EQ(differ, 0) << scene << ": first difference: " << first;
+}
+
+TEST(GeometricSensorTest, CullingChangesNoPercept) {
+  int percepts = 0, blobs = 0, blocked = 0;
+  ExpectCulledEqualsExhaustive("models/thesis_hsi.xml", 60, 1.0, &percepts, &blobs, &blocked);
+  const std::string dir = testing::MakeTempDir("culling_crowd");
+  const std::string scene = dir + "/scale_48.xml";
+  const auto g = testing::RunProcess(
+      {"/usr/bin/env", "python3", std::string(FORAGER_SOURCE_DIR) + "/models/generate.py", "scene",
+       "--robots", "48", "--beacons", "2", "--density", "0.24", "--pucks", "80", "--at-source",
+       "24", "--start", "nest", "--out", scene});
+  ASSERT_EQ(g.exit_code, 0) << g.err;
+  ExpectCulledEqualsExhaustive(scene, 30, 1.0, &percepts, &blobs, &blocked);
+  std::printf("culled = exhaustive: %d percepts, %d blobs, %d blocked regions\n", percepts, blobs,
+              blocked);
+  // Enough of what the culling could get wrong for the comparison to mean something.
+  EXPECT_EQ(percepts, 6 * 60 + 48 * 30);  // every camera robot every second
+  EXPECT_GE(blobs, 2000);
+  EXPECT_GE(blocked, 1000);
+}
+
 // What it does not model is refused by name: the Bupimo's doughnut camera (and its tags), and
 // a perception that does not exist.
 TEST(GeometricSensorTest, WhatItDoesNotModelIsRefused) {

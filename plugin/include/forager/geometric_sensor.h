@@ -33,12 +33,13 @@
 //
 // Cost: a uniform grid over the floor gives each robot the geoms within its farthest sighting
 // range; per geom only the image columns it spans are visited; the geoms the vision reports
-// (blob colours, and obstacle or gripper colours near enough to reach their regions) are traced
-// first, the others only where they may hide one of those (the rows and depths of that column's
-// targets); rows that sample one cube-face pixel share one depth test; a geom's columns come
-// from a polynomial atan2 (plugin/src/fast_atan.h) over an interval widened past its error, so
-// that they hold every column the exact angles give and the columns' own ray tests decide, as
-// before. Work buffers are kept between calls. Thread-compatible.
+// (blob colours, and obstacle or gripper colours near enough to reach their regions, these only
+// in the regions' rows) are traced first, the others only where they may hide one of those (the
+// rows and depths of that column's targets); rows that sample one cube-face pixel share one
+// depth test (set_exhaustive turns the culling off, and the tests find every percept the same);
+// a geom's columns come from a polynomial atan2 (plugin/src/fast_atan.h) over an interval
+// widened past its error, so that they hold every column the exact angles give and the columns'
+// own ray tests decide. Work buffers are kept between calls. Thread-compatible.
 #ifndef FORAGER_GEOMETRIC_SENSOR_H_
 #define FORAGER_GEOMETRIC_SENSOR_H_
 
@@ -79,6 +80,9 @@ class GeometricSensor {
   int height() const { return camera_.height; }
   // The colours of the vision parameters (bit k: colour k) geom g belongs to; 0 for none.
   uint32_t geom_colours(int g) const { return geoms_[g].colours; }
+  // With `on`, Sense traces every geom within sighting range in every column and row it spans,
+  // culling nothing: the reference the culled sensor must equal (tests), and slower.
+  void set_exhaustive(bool on) { exhaustive_ = on; }
   // Wall time of the last Sense, milliseconds, and the geoms it looked at summed over robots.
   double last_ms() const { return last_ms_; }
   int last_geoms_considered() const { return last_considered_; }
@@ -128,6 +132,9 @@ class GeometricSensor {
     double px = 0, py = 0, ux = 0, uy = 0, vx = 0, vy = 0;
     double dist = 0, eu = 0, ev = 0;
     bool target = false;
+    // A target only for the obstacle or gripper regions (not a blob colour): traced as a
+    // target in the regions' rows, elsewhere only where it may hide one.
+    bool region_only = false;
   };
   // Geom g seen from `eye` (heading_cs: cos and sin of the robot's heading); false when it is
   // beyond its sighting range.
@@ -151,6 +158,7 @@ class GeometricSensor {
   std::vector<int> drawn_;  // geoms drawn, in id order
   std::vector<Prism> prisms_;
   double max_range_ = 0;
+  bool exhaustive_ = false;
 
   // The floor grid: cells of cell_ m from (grid_x0_, grid_y0_), each listing the geoms whose
   // bounding circle overlaps it.
@@ -165,6 +173,7 @@ class GeometricSensor {
   std::vector<int> col_start_;
   std::vector<int> candidates_;     // geoms near the robot being sensed
   std::vector<Near> near_;          // ... those within their sighting range
+  std::vector<int> region_lo_, region_hi_;  // per column: the regions' rows (hi < 0: none)
   std::vector<int> col_lo_, col_hi_;  // per column: the rows targets were hit in (hi < 0: none)
   std::vector<double> col_far_;       // ... and the depth the farthest target ends at
   std::vector<int> target_cols_;      // columns [0, c) holding a target, for c = 0 .. width
