@@ -187,10 +187,12 @@ std::unique_ptr<GeometricSensor> GeometricSensor::Create(const mjModel* m,
   s->col_az_.resize(camera.width);
   s->col_dx_.resize(camera.width);
   s->col_dy_.resize(camera.width);
-  s->tan_el_.resize(static_cast<size_t>(camera.width) * camera.height);
-  s->inv_tan_el_.resize(s->tan_el_.size());
-  s->same_until_.resize(s->tan_el_.size());
+  s->group_begin_.assign(camera.width + 1, 0);
+  s->col_tan0_.resize(camera.width);
+  s->col_inv_step_.resize(camera.width);
+  s->row_group_.resize(static_cast<size_t>(camera.width) * camera.height);
   for (int col = 0; col < camera.width; ++col) {
+    s->group_begin_[col] = static_cast<int>(s->group_tan_.size());
     for (int row = 0; row < camera.height; ++row) {
       const Eigen::Vector3d ray = OutputPixelDirection(mc, col + 0.5, row + 0.5);
       const FacePoint fp = DirectionToFace(ray);
@@ -198,22 +200,28 @@ std::unique_ptr<GeometricSensor> GeometricSensor::Create(const mjModel* m,
       const double xc = face_centre(fp.x), yc = -face_centre(-fp.y);
       const Eigen::Vector3d seen = FaceToDirection(fp.face, xc, yc);
       const double horizontal = std::hypot(seen.x(), seen.y());
-      const size_t at = static_cast<size_t>(col) * camera.height + row;
-      s->tan_el_[at] = seen.z() / horizontal;
-      s->inv_tan_el_[at] = seen.z() != 0 ? horizontal / seen.z() : 0;
+      const double tan_el = seen.z() / horizontal;
+      if (row == 0 || tan_el != s->group_tan_.back()) {
+        s->group_tan_.push_back(tan_el);
+        s->group_inv_tan_.push_back(seen.z() != 0 ? horizontal / seen.z() : 0);
+        s->group_first_.push_back(row);
+        s->group_last_.push_back(row);
+      }
+      s->group_last_.back() = row;
+      s->row_group_[static_cast<size_t>(col) * camera.height + row] =
+          static_cast<uint16_t>(s->group_tan_.size() - 1 - s->group_begin_[col]);
       if (row == camera.height / 2) {
         s->col_az_[col] = std::atan2(seen.y(), seen.x());
         s->col_dx_[col] = seen.x() / horizontal;
         s->col_dy_[col] = seen.y() / horizontal;
       }
     }
-    int* same = s->same_until_.data() + static_cast<size_t>(col) * camera.height;
-    const double* te = s->tan_el_.data() + static_cast<size_t>(col) * camera.height;
-    same[camera.height - 1] = camera.height - 1;
-    for (int row = camera.height - 2; row >= 0; --row) {
-      same[row] = te[row] == te[row + 1] ? same[row + 1] : row;
-    }
+    const int first = s->group_begin_[col], groups = static_cast<int>(s->group_tan_.size()) - first;
+    s->col_tan0_[col] = s->group_tan_[first];
+    const double spread = s->group_tan_[first] - s->group_tan_.back();
+    s->col_inv_step_[col] = groups > 1 && spread > 0 ? (groups - 1) / spread : 0;
   }
+  s->group_begin_[camera.width] = static_cast<int>(s->group_tan_.size());
   return s;
 }
 
@@ -555,9 +563,12 @@ void GeometricSensor::AddHits(const Near& n, const double eye[3], bool targets) 
     // The rows whose samples' elevation lies between the geom's lowest and highest point in
     // this column's plane (tan(elevation) decreases down the column).
     const double tan_top = zt / (zt > 0 ? t0 : t1), tan_bot = zb / (zb < 0 ? t0 : t1);
-    const double* te = tan_el_.data() + static_cast<size_t>(col) * height;
-    int top = FirstRowAtOrBelow(te, height, tan_top);
-    int bottom = FirstRowBelow(te, height, tan_bot) - 1;
+    const int g0 = group_begin_[col], groups = group_begin_[col + 1] - g0;
+    const double* gt = group_tan_.data() + g0;
+    const int jt = FirstGroupBy<true>(gt, groups, col_tan0_[col], col_inv_step_[col], tan_top);
+    const int jb = FirstGroupBy<false>(gt, groups, col_tan0_[col], col_inv_step_[col], tan_bot);
+    int top = jt < groups ? group_first_[g0 + jt] : height;
+    int bottom = (jb < groups ? group_first_[g0 + jb] : height) - 1;
     if (top > bottom) continue;
     // A region colour's own pixels count only in the regions' rows; the first pass traced it
     // there (rows r0 .. r1 of this column), the second traces the rest of it as an occluder.
@@ -619,22 +630,23 @@ void GeometricSensor::Detect(int robot) {
       const Hit& h = hits_[i];
       const Prism& p = prisms_[h.geom];
       const double zb = p.z0 - eye_z_, zt = p.z1 - eye_z_;
-      const size_t base = static_cast<size_t>(col) * height;
-      const double* tan_el = tan_el_.data() + base;
-      const double* inv_tan = inv_tan_el_.data() + base;
-      const int* same_until = same_until_.data() + base;
+      const int g0 = group_begin_[col];
+      const double* tan_el = group_tan_.data() + g0;
+      const double* inv_tan = group_inv_tan_.data() + g0;
+      const int* group_last = group_last_.data() + g0;
       // Rows sampling one face pixel look the same way: one entry depth for each such group.
-      for (int row = h.top; row <= h.bottom;) {
-        const int last = std::min(h.bottom, same_until[row]);
-        const double k = tan_el[row];
+      int j = row_group_[static_cast<size_t>(col) * height + h.top];
+      for (int row = h.top; row <= h.bottom; ++j) {
+        const int last = std::min(h.bottom, group_last[j]);
+        const double k = tan_el[j];
         double enter = h.depth;
         bool covered = true;
         if (k > 1e-12) {
-          enter = std::max(enter, zb * inv_tan[row]);
-          covered = enter <= std::min(h.depth_far, zt * inv_tan[row]);
+          enter = std::max(enter, zb * inv_tan[j]);
+          covered = enter <= std::min(h.depth_far, zt * inv_tan[j]);
         } else if (k < -1e-12) {
-          enter = std::max(enter, zt * inv_tan[row]);
-          covered = enter <= std::min(h.depth_far, zb * inv_tan[row]);
+          enter = std::max(enter, zt * inv_tan[j]);
+          covered = enter <= std::min(h.depth_far, zb * inv_tan[j]);
         } else {
           covered = zb <= 0 && zt >= 0;
         }

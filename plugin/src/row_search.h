@@ -3,29 +3,24 @@
 #ifndef FORAGER_PLUGIN_SRC_ROW_SEARCH_H_
 #define FORAGER_PLUGIN_SRC_ROW_SEARCH_H_
 
+#include <cmath>
+
 namespace forager {
 
-// In a column's tan(elevation), non-increasing down the rows (n >= 1): the first row whose
-// value is at most v (kAt: std::lower_bound with std::greater) or below v (std::upper_bound
-// with std::greater); n if none. Without branches on the data, which the sensor's column loop
-// cannot predict.
+// In a column's groups of rows (the rows that sample one face pixel share its tan(elevation)),
+// `tan` holding one value per group, decreasing down the column (n >= 1 groups): the first
+// group whose value is at most v (kAt: std::lower_bound with std::greater) or below v
+// (std::upper_bound with std::greater); n if none. The values lie nearly evenly spaced (a
+// face's pixel rows do), so the group is guessed from the first value `tan0` and the inverse of
+// the spacing `inv_step`, then stepped to; the answer does not depend on the guess.
 template <bool kAt>
-inline int FirstRowBy(const double* te, int n, double v) {
+inline int FirstGroupBy(const double* tan, int n, double tan0, double inv_step, double v) {
   const auto past = [v](double t) { return kAt ? t > v : t >= v; };
-  const double* base = te;
-  for (int len = n; len > 1;) {
-    const int half = len / 2;
-    base = past(base[half]) ? base + half : base;
-    len -= half;
-  }
-  return static_cast<int>(base - te) + past(*base);
-}
-
-inline int FirstRowAtOrBelow(const double* te, int n, double v) {
-  return FirstRowBy<true>(te, n, v);
-}
-inline int FirstRowBelow(const double* te, int n, double v) {
-  return FirstRowBy<false>(te, n, v);
+  const double guess = std::ceil((tan0 - v) * inv_step);
+  int j = guess > 0 ? (guess < n ? static_cast<int>(guess) : n) : 0;  // NaN: 0
+  while (j > 0 && !past(tan[j - 1])) --j;
+  while (j < n && past(tan[j])) ++j;
+  return j;
 }
 
 }  // namespace forager

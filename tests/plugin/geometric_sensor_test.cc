@@ -8,22 +8,23 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
-#include <functional>
-#include <initializer_list>
 #include <cstdio>
 #include <cstring>
+#include <functional>
+#include <initializer_list>
+#include <limits>
 #include <map>
 #include <memory>
 #include <string>
 #include <vector>
 
+#include "../../plugin/src/fast_atan.h"
+#include "../../plugin/src/row_search.h"
+#include "../common/process.h"
 #include "forager/params.h"
 #include "forager/perception_agreement.h"
 #include "forager/scene_config.h"
 #include "forager/spherical_renderer.h"
-#include "../common/process.h"
-#include "../../plugin/src/fast_atan.h"
-#include "../../plugin/src/row_search.h"
 #include "forager/testing.h"
 #include "forager/text_file.h"
 #include "forager/vision.h"
@@ -103,32 +104,44 @@ TEST(GeometricSensorTest, AgreesWithTheRenderedCameraOnAScaleScene) {
 }
 
 // The vision's colour boxes decide what each geom is, as they decide what each pixel is.
-// The column loop's row searches give what std::lower_bound and std::upper_bound give on a
-// non-increasing column, for every length up to two columns of rows, repeated values, and
-// values between, on and beyond the column's.
+// The column loop's group searches give what std::lower_bound and std::upper_bound give on a
+// decreasing column, for every number of groups up to two columns of rows, values between, on
+// and beyond the column's, with the sensor's guess, and with guesses that are far off, zero,
+// negative or huge; and for infinite values.
 TEST(GeometricSensorTest, RowSearchesAreTheStandardOnes) {
   uint64_t lcg = 3;
   const auto next = [&lcg](int n) {
     lcg = lcg * 6364136223846793005ull + 1442695040888963407ull;
     return static_cast<int>((lcg >> 33) % static_cast<uint64_t>(n));
   };
+  const double inf = std::numeric_limits<double>::infinity();
   int checked = 0;
   for (int n = 1; n <= 512; ++n) {
     for (int trial = 0; trial < 40; ++trial) {
+      // Decreasing, steps of 0.01 to 0.2 apart: uneven as well as even spacing.
       std::vector<double> te(n);
-      for (double& v : te) v = next(41) / 10.0 - 2.0;  // steps of 0.1: many repeats
-      std::sort(te.begin(), te.end(), std::greater<double>());
-      const double v = trial % 3 == 0 ? te[next(n)] : next(47) / 10.0 - 2.35;
+      te[0] = next(41) / 10.0 - 2.0;
+      for (int i = 1; i < n; ++i) te[i] = te[i - 1] - (trial % 2 ? 0.05 : (1 + next(20)) / 100.0);
+      const double spread = te[0] - te[n - 1];
+      const double good = n > 1 ? (n - 1) / spread : 0;
+      const double inv_steps[] = {good, 0, -good, good * 3.7, good / 5.3, 1e12};
+      const double v = trial % 3 == 0   ? te[next(n)]
+                       : trial % 7 == 1 ? (trial % 2 ? inf : -inf)
+                                        : te[0] + 0.3 - next(1000) * (spread + 0.6) / 1000;
       const int lower = static_cast<int>(
           std::lower_bound(te.begin(), te.end(), v, std::greater<double>()) - te.begin());
       const int upper = static_cast<int>(
           std::upper_bound(te.begin(), te.end(), v, std::greater<double>()) - te.begin());
-      ASSERT_EQ(FirstRowAtOrBelow(te.data(), n, v), lower) << "n " << n << " v " << v;
-      ASSERT_EQ(FirstRowBelow(te.data(), n, v), upper) << "n " << n << " v " << v;
-      ++checked;
+      for (const double inv_step : inv_steps) {
+        ASSERT_EQ(FirstGroupBy<true>(te.data(), n, te[0], inv_step, v), lower)
+            << "n " << n << " v " << v << " inv_step " << inv_step;
+        ASSERT_EQ(FirstGroupBy<false>(te.data(), n, te[0], inv_step, v), upper)
+            << "n " << n << " v " << v << " inv_step " << inv_step;
+        ++checked;
+      }
     }
   }
-  EXPECT_EQ(checked, 512 * 40);
+  EXPECT_EQ(checked, 512 * 40 * 6);
 }
 
 // The column ranges are widened by ten times the bound (kAzimuthSlack): a larger error would
