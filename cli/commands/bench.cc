@@ -611,9 +611,9 @@ void PrintLoop(const BenchScene& b, const BenchArgs& a, int pile, const std::str
       t.physics_ms / n + t.sense_ms / n + controllers + (t.rules_ms + t.logging_ms) / n;
   std::printf(
       "full loop (%s perception), %zu camera robots, %zu beacons, %d pucks in a pile at the "
-      "nest (%d counted deposited), %.0f s simulated at %.0f Hz (%d physics steps per tick)\n",
+      "nest (%d counted deposited), %.0f s simulated at %.0f Hz (%.0f physics steps per tick)\n",
       perception.c_str(), b.config.robots.size(), b.config.beacons.size(), pile, r.deposited,
-      a.seconds, b.config.control_hz, t.physics_steps / std::max(1, t.ticks));
+      a.seconds, b.config.control_hz, t.physics_steps / n);
   if (perception == "geometric") {
     std::printf(
         "  ms per tick: physics %.2f | geometric sensing %.2f | controllers %.2f | rules %.3f | "
