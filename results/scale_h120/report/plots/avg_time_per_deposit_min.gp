@@ -15,7 +15,7 @@ $s3 << EOD
 EOD
 $s4 << EOD
 48 58.1369959728 6.01635226957 5
-96 76.7295155945 4.78471157602 3
+96 78.4925491003 4.27038298343 5
 EOD
 $s5 << EOD
 48 73.4301526608 4.32318233847 5
@@ -35,7 +35,7 @@ $s11 << EOD
 96 88.9997503374 2.26804264972 3
 EOD
 $s12 << EOD
-48 63.7181666667 1.32645375409 2
+48 59.5601644282 4.42770748054 5
 EOD
 set title "Average time per deposit against robots (mean and sd over runs)\nperception=geometric in every line"
 set xlabel "robots"

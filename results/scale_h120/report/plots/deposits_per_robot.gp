@@ -15,7 +15,7 @@ $s3 << EOD
 EOD
 $s4 << EOD
 48 1.1375 0.0652186493437 5
-96 0.267361111111 0.0573705265342 3
+96 0.283333333333 0.0462340437941 5
 EOD
 $s5 << EOD
 48 0.558333333333 0.0970484558238 5
@@ -35,7 +35,7 @@ $s11 << EOD
 96 0.149305555556 0.0433680416555 3
 EOD
 $s12 << EOD
-48 0.78125 0.0441941738242 2
+48 0.808333333333 0.14083703151 5
 EOD
 set title "Deposits per robot against robots (mean and sd over runs)\nperception=geometric in every line"
 set xlabel "robots"

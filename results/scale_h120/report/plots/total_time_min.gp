@@ -15,7 +15,7 @@ $s3 << EOD
 EOD
 $s4 << EOD
 48 120 0 5
-96 120 0 3
+96 120 0 5
 EOD
 $s5 << EOD
 48 120 0 5
@@ -35,7 +35,7 @@ $s11 << EOD
 96 120 0 3
 EOD
 $s12 << EOD
-48 120 0 2
+48 120 0 5
 EOD
 set title "Total time against robots (mean and sd over runs)\nperception=geometric in every line"
 set xlabel "robots"

@@ -15,7 +15,7 @@ $s3 << EOD
 EOD
 $s4 << EOD
 48 48.1702361111 1.74275992963 5
-96 70.7931018519 1.03077610995 3
+96 71.1934201389 1.1148962081 5
 EOD
 $s5 << EOD
 48 119.641236111 0.0655889846426 5
@@ -35,7 +35,7 @@ $s11 << EOD
 96 119.867361111 0.022610946084 3
 EOD
 $s12 << EOD
-48 17.0478298611 2.84254470805 2
+48 15.9662847222 2.21512078355 5
 EOD
 set title "Wandering time against robots (mean and sd over runs)\nperception=geometric in every line"
 set xlabel "robots"

@@ -15,7 +15,7 @@ $s3 << EOD
 EOD
 $s4 << EOD
 48 38.6979312963 2.61297891475 5
-96 39.1162615741 7.12435230216 3
+96 39.0934712302 5.21667482745 5
 EOD
 $s5 << EOD
 48 46.3905324675 3.29609852456 5
@@ -35,7 +35,7 @@ $s11 << EOD
 96 50.7866666667 10.2907606889 2
 EOD
 $s12 << EOD
-48 39.3653072917 0.141502378889 2
+48 39.0492534022 2.52100211617 5
 EOD
 set title "Average time per deposit against robots (mean and sd over runs)\nperception=geometric in every line"
 set xlabel "robots"

@@ -17,7 +17,7 @@ $s3 << EOD
 EOD
 $s4 << EOD
 48 60 0 5
-96 60 0 3
+96 60 0 5
 EOD
 $s5 << EOD
 48 60 0 5
@@ -37,7 +37,7 @@ $s11 << EOD
 96 60 0 3
 EOD
 $s12 << EOD
-48 60 0 2
+48 60 0 5
 EOD
 set title "Total time against robots (mean and sd over runs)\nperception=geometric in every line"
 set xlabel "robots"

@@ -17,7 +17,7 @@ $s3 << EOD
 EOD
 $s4 << EOD
 48 21.9521666667 1.25796123713 5
-96 31.3530902778 1.88074415898 3
+96 31.4104027778 1.42987376428 5
 EOD
 $s5 << EOD
 48 59.8247708333 0.0560962490631 5
@@ -37,7 +37,7 @@ $s11 << EOD
 96 59.9478761574 0.0132741599327 3
 EOD
 $s12 << EOD
-48 8.40362847222 1.04772109978 2
+48 8.07248611111 1.15859755263 5
 EOD
 set title "Wandering time against robots (mean and sd over runs)\nperception=geometric in every line"
 set xlabel "robots"

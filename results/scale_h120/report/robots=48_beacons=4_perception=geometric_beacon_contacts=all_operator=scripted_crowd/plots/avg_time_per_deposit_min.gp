@@ -4,12 +4,12 @@
 # Rerun with: gnuplot avg_time_per_deposit_min.gp
 $box << EOD
 # x whisker_low q1 median q3 whisker_high
-1 62.7802222222 63.2491944444 63.7181666667 64.1871388889 64.6561111111
+1 54.7036594203 55.3292929293 60.3315364583 62.7802222222 64.6561111111
 EOD
 set title "Average time per deposit"
 set ylabel "minutes"
 set xrange [0.4:2.6]
-set xtics ("With HSI (n=2)" 1, "Without HSI (n=0)" 2)
+set xtics ("With HSI (n=5)" 1, "Without HSI (n=0)" 2)
 set offsets 0, 0, graph 0.05, graph 0.05
 set grid ytics
 set key off

@@ -4,12 +4,12 @@
 # Rerun with: gnuplot deposits_per_robot.gp
 $box << EOD
 # x whisker_low q1 median q3 whisker_high
-1 0.75 0.765625 0.78125 0.796875 0.8125
+1 0.604166666667 0.75 0.8125 0.916666666667 0.958333333333
 EOD
 set title "Deposits per robot"
 set ylabel "pucks per robot"
 set xrange [0.4:2.6]
-set xtics ("With HSI (n=2)" 1, "Without HSI (n=0)" 2)
+set xtics ("With HSI (n=5)" 1, "Without HSI (n=0)" 2)
 set offsets 0, 0, graph 0.05, graph 0.05
 set grid ytics
 set key off

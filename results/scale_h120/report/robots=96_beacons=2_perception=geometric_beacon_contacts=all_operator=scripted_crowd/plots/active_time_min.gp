@@ -4,12 +4,12 @@
 # Rerun with: gnuplot active_time_min.gp
 $box << EOD
 # x whisker_low q1 median q3 whisker_high
-1 48.2880902778 48.6495746528 49.0110590278 49.6663020833 50.3215451389
+1 47.2991666667 48.2880902778 49.0110590278 49.1130381944 50.3215451389
 EOD
 set title "Active time"
 set ylabel "minutes"
 set xrange [0.4:2.6]
-set xtics ("With HSI (n=3)" 1, "Without HSI (n=0)" 2)
+set xtics ("With HSI (n=5)" 1, "Without HSI (n=0)" 2)
 set offsets 0, 0, graph 0.05, graph 0.05
 set grid ytics
 set key off

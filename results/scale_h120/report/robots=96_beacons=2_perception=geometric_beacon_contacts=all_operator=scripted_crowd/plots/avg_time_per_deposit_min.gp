@@ -4,12 +4,12 @@
 # Rerun with: gnuplot avg_time_per_deposit_min.gp
 $box << EOD
 # x whisker_low q1 median q3 whisker_high
-1 72.6989912281 74.0856067251 75.4722222222 78.7447777778 82.0173333333
+1 72.6989912281 75.4722222222 79.7504487179 82.0173333333 82.52375
 EOD
 set title "Average time per deposit"
 set ylabel "minutes"
 set xrange [0.4:2.6]
-set xtics ("With HSI (n=3)" 1, "Without HSI (n=0)" 2)
+set xtics ("With HSI (n=5)" 1, "Without HSI (n=0)" 2)
 set offsets 0, 0, graph 0.05, graph 0.05
 set grid ytics
 set key off

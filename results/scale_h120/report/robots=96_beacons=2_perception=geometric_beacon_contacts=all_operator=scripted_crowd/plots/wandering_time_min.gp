@@ -4,12 +4,12 @@
 # Rerun with: gnuplot wandering_time_min.gp
 $box << EOD
 # x whisker_low q1 median q3 whisker_high
-1 69.6784548611 70.3336979167 70.9889409722 71.3504253472 71.7119097222
+1 69.6784548611 70.8869618056 70.9889409722 71.7119097222 72.7008333333
 EOD
 set title "Wandering time"
 set ylabel "minutes"
 set xrange [0.4:2.6]
-set xtics ("With HSI (n=3)" 1, "Without HSI (n=0)" 2)
+set xtics ("With HSI (n=5)" 1, "Without HSI (n=0)" 2)
 set offsets 0, 0, graph 0.05, graph 0.05
 set grid ytics
 set key off

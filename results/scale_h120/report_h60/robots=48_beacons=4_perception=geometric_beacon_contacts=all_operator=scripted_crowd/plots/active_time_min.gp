@@ -4,12 +4,12 @@
 # Rerun with: gnuplot active_time_min.gp
 $box << EOD
 # x whisker_low q1 median q3 whisker_high
-1 50.8555208333 51.2259461806 51.5963715278 51.966796875 52.3372222222
+1 50.8555208333 51.0897569444 51.6226736111 52.3372222222 53.7323958333
 EOD
 set title "Active time"
 set ylabel "minutes"
 set xrange [0.4:2.6]
-set xtics ("With HSI (n=2)" 1, "Without HSI (n=0)" 2)
+set xtics ("With HSI (n=5)" 1, "Without HSI (n=0)" 2)
 set offsets 0, 0, graph 0.05, graph 0.05
 set grid ytics
 set key off

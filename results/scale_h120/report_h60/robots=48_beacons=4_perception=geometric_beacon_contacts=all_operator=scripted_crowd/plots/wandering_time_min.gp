@@ -4,12 +4,12 @@
 # Rerun with: gnuplot wandering_time_min.gp
 $box << EOD
 # x whisker_low q1 median q3 whisker_high
-1 7.66277777778 8.033203125 8.40362847222 8.77405381944 9.14447916667
+1 6.26760416667 7.66277777778 8.37732638889 8.91024305556 9.14447916667
 EOD
 set title "Wandering time"
 set ylabel "minutes"
 set xrange [0.4:2.6]
-set xtics ("With HSI (n=2)" 1, "Without HSI (n=0)" 2)
+set xtics ("With HSI (n=5)" 1, "Without HSI (n=0)" 2)
 set offsets 0, 0, graph 0.05, graph 0.05
 set grid ytics
 set key off
