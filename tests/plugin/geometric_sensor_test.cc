@@ -103,7 +103,6 @@ TEST(GeometricSensorTest, AgreesWithTheRenderedCameraOnAScaleScene) {
   EXPECT_GE(a.Rate(a.gripper_agree, a.poses), 0.95) << a.Summary();
 }
 
-// The vision's colour boxes decide what each geom is, as they decide what each pixel is.
 // The column loop's group searches give what std::lower_bound and std::upper_bound give on a
 // decreasing column, for every number of groups up to two columns of rows, values between, on
 // and beyond the column's, with the sensor's guess, and with guesses that are far off, zero,
@@ -175,6 +174,7 @@ TEST(GeometricSensorTest, FastAtan2IsWithinItsBound) {
               checked, kFastAtan2MaxError);
 }
 
+// The vision's colour boxes decide what each geom is, as they decide what each pixel is.
 TEST(GeometricSensorTest, GeomsTakeTheVisionsColours) {
   SimOptions o;
   o.scene = "models/thesis_hsi.xml";
