@@ -188,7 +188,6 @@ std::unique_ptr<GeometricSensor> GeometricSensor::Create(const mjModel* m,
   s->col_dx_.resize(camera.width);
   s->col_dy_.resize(camera.width);
   s->group_begin_.assign(camera.width + 1, 0);
-  s->col_tan0_.resize(camera.width);
   s->col_inv_step_.resize(camera.width);
   s->row_group_.resize(static_cast<size_t>(camera.width) * camera.height);
   for (int col = 0; col < camera.width; ++col) {
@@ -217,7 +216,6 @@ std::unique_ptr<GeometricSensor> GeometricSensor::Create(const mjModel* m,
       }
     }
     const int first = s->group_begin_[col], groups = static_cast<int>(s->group_tan_.size()) - first;
-    s->col_tan0_[col] = s->group_tan_[first];
     const double spread = s->group_tan_[first] - s->group_tan_.back();
     s->col_inv_step_[col] = groups > 1 && spread > 0 ? (groups - 1) / spread : 0;
   }
@@ -565,8 +563,8 @@ void GeometricSensor::AddHits(const Near& n, const double eye[3], bool targets) 
     const double tan_top = zt / (zt > 0 ? t0 : t1), tan_bot = zb / (zb < 0 ? t0 : t1);
     const int g0 = group_begin_[col], groups = group_begin_[col + 1] - g0;
     const double* gt = group_tan_.data() + g0;
-    const int jt = FirstGroupBy<true>(gt, groups, col_tan0_[col], col_inv_step_[col], tan_top);
-    const int jb = FirstGroupBy<false>(gt, groups, col_tan0_[col], col_inv_step_[col], tan_bot);
+    const int jt = FirstGroupBy<true>(gt, groups, col_inv_step_[col], tan_top);
+    const int jb = FirstGroupBy<false>(gt, groups, col_inv_step_[col], tan_bot);
     int top = jt < groups ? group_first_[g0 + jt] : height;
     int bottom = (jb < groups ? group_first_[g0 + jb] : height) - 1;
     if (top > bottom) continue;

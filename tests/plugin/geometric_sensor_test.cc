@@ -132,9 +132,9 @@ TEST(GeometricSensorTest, RowSearchesAreTheStandardOnes) {
       const int upper = static_cast<int>(
           std::upper_bound(te.begin(), te.end(), v, std::greater<double>()) - te.begin());
       for (const double inv_step : inv_steps) {
-        ASSERT_EQ(FirstGroupBy<true>(te.data(), n, te[0], inv_step, v), lower)
+        ASSERT_EQ(FirstGroupBy<true>(te.data(), n, inv_step, v), lower)
             << "n " << n << " v " << v << " inv_step " << inv_step;
-        ASSERT_EQ(FirstGroupBy<false>(te.data(), n, te[0], inv_step, v), upper)
+        ASSERT_EQ(FirstGroupBy<false>(te.data(), n, inv_step, v), upper)
             << "n " << n << " v " << v << " inv_step " << inv_step;
         ++checked;
       }

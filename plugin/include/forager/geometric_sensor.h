@@ -191,13 +191,13 @@ class GeometricSensor {
   std::vector<double> col_az_, col_dx_, col_dy_;
   // The rows of a column that sample one face pixel row form a group: per group (column c's
   // are group_begin_[c] .. group_begin_[c + 1] - 1, top to bottom) its tan(elevation), its
-  // inverse (0 at the horizon) and its first and last rows; per column the first group's tan
-  // and the inverse of the mean spacing, to guess a group from a tan (row_search.h); per pixel
+  // inverse (0 at the horizon) and its first and last rows; per column the inverse of the mean
+  // spacing of its groups' tans, to guess a group from a tan (row_search.h); per pixel
   // (col * height + row) its group within its column.
   std::vector<int> group_begin_;
   std::vector<double> group_tan_, group_inv_tan_;
   std::vector<int> group_first_, group_last_;
-  std::vector<double> col_tan0_, col_inv_step_;
+  std::vector<double> col_inv_step_;
   std::vector<uint16_t> row_group_;
   std::vector<double> row_depth_;  // one column's nearest entry depth per row
   std::vector<int> row_geom_;      // ... and its geom, -1 for none
