@@ -7,11 +7,12 @@
 #include <cstdio>
 #include <cstring>
 #include <functional>
+#include <limits>
 #include <numeric>
 #include <opencv2/imgproc.hpp>
 
-#include "forager/vision_colour.h"
 #include "fast_atan.h"
+#include "forager/vision_colour.h"
 #include "row_search.h"
 
 namespace forager {
@@ -173,6 +174,9 @@ std::unique_ptr<GeometricSensor> GeometricSensor::Create(const mjModel* m,
   s->col_far_.assign(camera.width, 0.0);
   s->target_cols_.assign(camera.width + 1, 0);
   s->prisms_.resize(m->ngeom);
+  // No pose yet: NaNs, which no pose of a running simulation holds.
+  s->last_pose_.assign(static_cast<size_t>(12) * m->ngeom,
+                       std::numeric_limits<mjtNum>::quiet_NaN());
   s->seen_stamp_.assign(m->ngeom, 0);
   s->percepts_.resize(s->robots_.size());
   s->cell_ = std::max(0.25, s->max_range_ / 3);
@@ -228,6 +232,15 @@ void GeometricSensor::UpdatePrisms(const mjModel* m, const mjData* d) {
     Prism& p = prisms_[g];
     const mjtNum* pos = d->geom_xpos + 3 * g;
     const mjtNum* mat = d->geom_xmat + 9 * g;  // row-major: column k is local axis k
+    // A geom that has not moved since the last Sense keeps its prism: the walls, the pucks
+    // parked out of play or lying still. The same pose gives the same prism, bit for bit.
+    mjtNum* last = last_pose_.data() + 12 * g;
+    if (!exhaustive_ && std::memcmp(last, pos, 3 * sizeof(mjtNum)) == 0 &&
+        std::memcmp(last + 3, mat, 9 * sizeof(mjtNum)) == 0) {
+      continue;
+    }
+    std::memcpy(last, pos, 3 * sizeof(mjtNum));
+    std::memcpy(last + 3, mat, 9 * sizeof(mjtNum));
     const mjtNum* size = m->geom_size + 3 * g;
     double half[3] = {size[0], size[1], size[2]};
     const int type = m->geom_type[g];

@@ -36,7 +36,8 @@
 // (blob colours, and obstacle or gripper colours near enough to reach their regions, these only
 // in the regions' rows) are traced first, the others only where they may hide one of those (the
 // rows and depths of that column's targets); rows that sample one cube-face pixel share one
-// depth test (set_exhaustive turns the culling off, and the tests find every percept the same);
+// depth test; a geom that has not moved since the last Sense keeps its prism (set_exhaustive
+// turns the culling and that reuse off, and the tests find every percept the same);
 // a geom's columns come from a polynomial atan2 (plugin/src/fast_atan.h) over an interval
 // widened past its error, so that they hold every column the exact angles give and the columns'
 // own ray tests decide. Work buffers are kept between calls. Thread-compatible.
@@ -80,8 +81,9 @@ class GeometricSensor {
   int height() const { return camera_.height; }
   // The colours of the vision parameters (bit k: colour k) geom g belongs to; 0 for none.
   uint32_t geom_colours(int g) const { return geoms_[g].colours; }
-  // With `on`, Sense traces every geom within sighting range in every column and row it spans,
-  // culling nothing: the reference the culled sensor must equal (tests), and slower.
+  // With `on`, Sense makes every geom's prism afresh and traces every geom within sighting
+  // range in every column and row it spans, culling nothing: the reference the culled sensor
+  // must equal (tests), and slower.
   void set_exhaustive(bool on) { exhaustive_ = on; }
   // Wall time of the last Sense, milliseconds, and the geoms it looked at summed over robots.
   double last_ms() const { return last_ms_; }
@@ -157,6 +159,7 @@ class GeometricSensor {
   std::vector<GeomInfo> geoms_;
   std::vector<int> drawn_;  // geoms drawn, in id order
   std::vector<Prism> prisms_;
+  std::vector<mjtNum> last_pose_;  // per geom: the xpos and xmat its prism was made from
   double max_range_ = 0;
   bool exhaustive_ = false;
 
