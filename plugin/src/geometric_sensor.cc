@@ -45,6 +45,10 @@ void GeomRgba(const mjModel* m, int g, float rgba[4]) {
 // 12 mrad at 512 columns).
 constexpr double kAzimuthSlack = 10 * kFastAtan2MaxError;
 
+// What a body's bounds are widened by, metres: far more than the rounding of its geoms' own
+// distances, far less than anything seen.
+constexpr double kBodyMargin = 1e-6;
+
 double WrapPi(double a) {
   while (a > kPi) a -= 2 * kPi;
   while (a <= -kPi) a += 2 * kPi;
@@ -138,6 +142,27 @@ std::unique_ptr<GeometricSensor> GeometricSensor::Create(const mjModel* m,
   }
   if (s->obstacle_colour_ >= 0) s->region_colours_ |= 1u << s->obstacle_colour_;
   if (s->gripper_colour_ >= 0) s->region_colours_ |= 1u << s->gripper_colour_;
+  // The bodies judged as a whole: not the world's, no blob colour among their drawn geoms.
+  s->geom_body_.assign(m->ngeom, -1);
+  std::vector<int> body_index(m->nbody, -1);
+  std::vector<bool> has_blob(m->nbody, false);
+  for (int g : s->drawn_) {
+    if (s->geoms_[g].colours & s->blob_colours_) has_blob[m->geom_bodyid[g]] = true;
+  }
+  for (int g : s->drawn_) {
+    const int b = m->geom_bodyid[g];
+    if (b == 0 || has_blob[b]) continue;
+    if (body_index[b] < 0) {
+      body_index[b] = static_cast<int>(s->bodies_.size());
+      s->bodies_.emplace_back();
+      s->bodies_.back().body = b;
+    }
+    BodyInfo& bi = s->bodies_[body_index[b]];
+    bi.geoms.push_back(g);
+    bi.range = std::max(bi.range, s->geoms_[g].range);
+    bi.region = bi.region || (s->geoms_[g].colours & s->region_colours_) != 0;
+    s->geom_body_[g] = body_index[b];
+  }
   // The highest top row of the obstacle and gripper regions, as tan(elevation) of its centre.
   int region_top = camera.height;
   for (const RegionRect* r : {&vision.obstacle.ahead, &vision.obstacle.left, &vision.obstacle.right,
@@ -241,6 +266,7 @@ void GeometricSensor::UpdatePrisms(const mjModel* m, const mjData* d) {
     }
     std::memcpy(last, pos, 3 * sizeof(mjtNum));
     std::memcpy(last + 3, mat, 9 * sizeof(mjtNum));
+    if (geom_body_[g] >= 0) bodies_[geom_body_[g]].moved = true;
     const mjtNum* size = m->geom_size + 3 * g;
     double half[3] = {size[0], size[1], size[2]};
     const int type = m->geom_type[g];
@@ -308,6 +334,25 @@ void GeometricSensor::UpdatePrisms(const mjModel* m, const mjData* d) {
       p.z0 = pos[2] - ext[2];
       p.z1 = pos[2] + ext[2];
       p.radius = std::hypot(ext[0], ext[1]);
+    }
+  }
+  for (BodyInfo& bi : bodies_) {
+    if (!bi.moved) continue;
+    bi.moved = false;
+    bi.cx = d->xpos[3 * bi.body];
+    bi.cy = d->xpos[3 * bi.body + 1];
+    bi.radius = bi.box_radius = 0;
+    bi.region_z0 = 1e300;
+    for (int g : bi.geoms) {
+      const Prism& p = prisms_[g];
+      const double off =
+          std::sqrt((p.cx - bi.cx) * (p.cx - bi.cx) + (p.cy - bi.cy) * (p.cy - bi.cy));
+      bi.radius = std::max(bi.radius, off + p.radius);
+      // Any point of its bounding box lies within the box's half diagonal of its centre.
+      bi.box_radius = std::max(
+          bi.box_radius,
+          off + std::sqrt(p.half[0] * p.half[0] + p.half[1] * p.half[1] + p.half[2] * p.half[2]));
+      if (geoms_[g].colours & region_colours_) bi.region_z0 = std::min(bi.region_z0, p.z0);
     }
   }
 }
@@ -390,9 +435,22 @@ void GeometricSensor::SenseRobot(int robot, const mjData* d) {
   const double heading_cs[2] = {std::cos(heading), std::sin(heading)};
   // Each candidate in the camera frame, once; those out of sighting range dropped.
   near_.clear();
+  sequence_.clear();
   for (int g : candidates_) {
+    const int b = geom_body_[g];
+    if (!exhaustive_ && b >= 0) {
+      const int verdict = BodyVerdict(b, eye, heading_cs);
+      if (verdict == kBodyOut) continue;
+      if (verdict == kBodyDeferred) {
+        sequence_.push_back(-1 - g);
+        continue;
+      }
+    }
     Near n;
-    if (Place(g, eye, heading_cs, &n)) near_.push_back(n);
+    if (Place(g, eye, heading_cs, &n)) {
+      sequence_.push_back(static_cast<int>(near_.size()));
+      near_.push_back(n);
+    }
   }
   if (exhaustive_) {
     for (Near& n : near_) {
@@ -410,10 +468,76 @@ void GeometricSensor::SenseRobot(int robot, const mjData* d) {
     target_cols_[col + 1] = target_cols_[col] + (col_hi_[col] >= 0);
     targets_far_ = std::max(targets_far_, col_far_[col]);
   }
-  for (const Near& n : near_) {
-    if (!n.target || n.region_only) AddHits(n, eye, /*targets=*/false);
+  // The occluders, in the candidates' order (the order they had before the bodies' verdicts).
+  for (const int entry : sequence_) {
+    if (entry >= 0) {
+      const Near& n = near_[entry];
+      if (!n.target || n.region_only) AddHits(n, eye, /*targets=*/false);
+      continue;
+    }
+    const int g = -1 - entry;
+    Near n;
+    if (BodyMayHide(geom_body_[g]) && Place(g, eye, heading_cs, &n)) {
+      assert(!n.target);
+      AddHits(n, eye, /*targets=*/false);
+    }
   }
   Detect(robot);
+}
+
+int GeometricSensor::BodyVerdict(int b, const double eye[3], const double heading_cs[2]) {
+  BodyInfo& bi = bodies_[b];
+  if (bi.stamp == stamp_) return bi.verdict;
+  bi.stamp = stamp_;
+  const double dx = bi.cx - eye[0], dy = bi.cy - eye[1];
+  bi.dist = std::sqrt(dx * dx + dy * dy);
+  bi.lo = bi.dist - bi.radius - kBodyMargin;
+  bi.px = heading_cs[0] * dx + heading_cs[1] * dy;
+  bi.py = -heading_cs[1] * dx + heading_cs[0] * dy;
+  if (bi.dist - bi.box_radius - kBodyMargin > bi.range) {
+    // Every geom's bounding box lies beyond its sighting range (Place's test).
+    bi.verdict = kBodyOut;
+  } else if (bi.region && !(region_tan_ < 0 && bi.lo > (bi.region_z0 - eye[2]) / region_tan_)) {
+    // A region-colour geom of it may reach the regions' rows (Place's target test).
+    bi.verdict = kBodyPlaced;
+  } else {
+    bi.verdict = kBodyDeferred;
+  }
+  return bi.verdict;
+}
+
+bool GeometricSensor::BodyMayHide(int b) {
+  BodyInfo& bi = bodies_[b];
+  if (bi.hides_stamp == stamp_) return bi.hides;
+  bi.hides_stamp = stamp_;
+  bi.hides = true;
+  // AddHits' tests for an occluder, for all of the body's geoms at once: each of them begins
+  // beyond lo in every column, and spans columns within its circle's.
+  if (bi.lo >= targets_far_) {
+    bi.hides = false;
+  } else if (bi.dist > bi.radius + kBodyMargin) {
+    const int width = camera_.width;
+    const double hfov = camera_.hfov_deg * kDegToRad;
+    const double sign = camera_.mirror ? 1.0 : -1.0;
+    const bool wraps = camera_.hfov_deg >= 360;
+    const double az = FastAtan2(bi.py, bi.px);  // its error is within the slack below
+    const double half = std::asin(std::min(1.0, (bi.radius + kBodyMargin) / bi.dist)) +
+                        3 * hfov / width + 2 * kAzimuthSlack;
+    double u0 = (sign * (az - half) / hfov + 0.5) * width;
+    double u1 = (sign * (az + half) / hfov + 0.5) * width;
+    if (u0 > u1) std::swap(u0, u1);
+    int k0 = static_cast<int>(std::floor(u0)) - 2, k1 = static_cast<int>(std::ceil(u1)) + 2;
+    if (!wraps || k1 - k0 + 1 >= width) {
+      k0 = std::max(k0, 0);
+      k1 = std::min(k1, width - 1);
+    }
+    bi.hides = false;
+    for (int k = k0; k <= k1 && !bi.hides; ++k) {
+      const int col = ((k % width) + width) % width;
+      bi.hides = col_hi_[col] >= 0 && col_far_[col] > bi.lo;
+    }
+  }
+  return bi.hides;
 }
 
 bool GeometricSensor::AnyTargetColumn(int k0, int k1, bool wraps) const {

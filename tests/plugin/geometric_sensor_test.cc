@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -15,6 +16,7 @@
 #include <limits>
 #include <map>
 #include <memory>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -265,78 +267,154 @@ TEST(GeometricSensorTest, BeaconsSplitTheSwarmWithoutPixels) {
   EXPECT_FALSE(sim->Events("", "follow_beacon").empty()) << sim->Report();
 }
 
-// What the sensor skips (geoms that cannot hide a target; region colours outside the regions'
-// rows) changes nothing it reports: on states of real runs, a crowded 48-robot scene packed
-// round the nest among them, every robot's percept equals the exhaustive sensor's, which
-// traces every geom in range over every column and row it spans.
-void ExpectCulledEqualsExhaustive(const std::string& scene, double seconds, double every_s,
-                                  int* percepts, int* blobs, int* blocked) {
-  auto sim = OpenGeometric(scene);
-  ASSERT_TRUE(sim);
-  const SceneConfig& c = sim->world().config();
+// Whether two percepts are the same, field by field; if not, what each held.
+bool SamePercept(const forager_percept& a, const forager_percept& b) {
+  bool same = a.can_move_forwards == b.can_move_forwards && a.can_turn_left == b.can_turn_left &&
+              a.can_turn_right == b.can_turn_right && a.gripper_filled == b.gripper_filled &&
+              a.num_blobs == b.num_blobs;
+  for (int k = 0; same && k < b.num_blobs; ++k) {
+    same = std::strcmp(a.blobs[k].colour, b.blobs[k].colour) == 0 && a.blobs[k].x == b.blobs[k].x &&
+           a.blobs[k].y == b.blobs[k].y && a.blobs[k].area == b.blobs[k].area;
+  }
+  return same;
+}
+
+std::string DescribePercepts(const forager_percept& a, const forager_percept& b) {
+  const auto one = [](const forager_percept& p) {
+    return std::to_string(p.num_blobs) + " blobs, regions " + std::to_string(p.can_move_forwards) +
+           std::to_string(p.can_turn_left) + std::to_string(p.can_turn_right) + ", gripper " +
+           std::to_string(p.gripper_filled);
+  };
+  return "culled " + one(a) + "; exhaustive " + one(b);
+}
+
+// Both sensors of one scene: the culled one and the exhaustive reference.
+struct SensorPair {
+  std::unique_ptr<Sim> sim;
   std::vector<std::string> names;
-  for (const RobotSpec& r : c.robots) names.push_back(r.name);
+  std::unique_ptr<GeometricSensor> culled, exhaustive;
+};
+
+SensorPair OpenSensorPair(const std::string& scene) {
+  SensorPair s;
+  s.sim = OpenGeometric(scene);
+  if (!s.sim) return s;
+  const SceneConfig& c = s.sim->world().config();
+  for (const RobotSpec& r : c.robots) s.names.push_back(r.name);
   const CameraConfig cam = SceneCameraConfig(c);
   const ControllerParams params = SceneParams(c);
   std::string error;
-  auto culled = GeometricSensor::Create(sim->model(), names, cam, params.vision, &error);
-  ASSERT_TRUE(culled) << error;
-  auto exhaustive = GeometricSensor::Create(sim->model(), names, cam, params.vision, &error);
-  ASSERT_TRUE(exhaustive) << error;
-  exhaustive->set_exhaustive(true);
+  s.culled = GeometricSensor::Create(s.sim->model(), s.names, cam, params.vision, &error);
+  EXPECT_TRUE(s.culled) << error;
+  s.exhaustive = GeometricSensor::Create(s.sim->model(), s.names, cam, params.vision, &error);
+  EXPECT_TRUE(s.exhaustive) << error;
+  if (s.exhaustive) s.exhaustive->set_exhaustive(true);
+  return s;
+}
+
+// Senses the current state with both; counts the percepts, the exhaustive one's blobs and
+// blocked regions, and the robots whose percepts differ (the first described in *first).
+void CompareOnce(SensorPair& s, const std::string& when, int* percepts, int* blobs, int* blocked,
+                 int* differ, std::string* first) {
+  mj_forward(s.sim->model(), s.sim->data());
+  s.culled->Sense(s.sim->model(), s.sim->data());
+  s.exhaustive->Sense(s.sim->model(), s.sim->data());
+  for (int i = 0; i < s.culled->num_robots(); ++i) {
+    const forager_percept& a = s.culled->percept(i);
+    const forager_percept& b = s.exhaustive->percept(i);
+    ++*percepts;
+    *blobs += b.num_blobs;
+    *blocked += !b.can_move_forwards + !b.can_turn_left + !b.can_turn_right;
+    if (!SamePercept(a, b) && (*differ)++ == 0) {
+      *first = s.names[i] + " " + when + ": " + DescribePercepts(a, b);
+    }
+  }
+}
+
+// What the sensor skips (geoms that cannot hide a target; region colours outside the regions'
+// rows; bodies too far to matter, judged as a whole; prisms of geoms that did not move)
+// changes nothing it reports: on states of real runs, a crowded 48-robot scene packed round
+// the nest among them, every robot's percept equals the exhaustive sensor's, which makes every
+// prism afresh and traces every geom in range over every column and row it spans.
+void ExpectCulledEqualsExhaustive(const std::string& scene, double seconds, double every_s,
+                                  int* percepts, int* blobs, int* blocked) {
+  SensorPair s = OpenSensorPair(scene);
+  ASSERT_TRUE(s.sim && s.culled && s.exhaustive);
   int differ = 0;
   std::string first;
   double next = every_s;
-  ASSERT_TRUE(sim->RunTo(seconds, [&] {
-    if (sim->data()->time < next) return;
+  ASSERT_TRUE(s.sim->RunTo(seconds, [&] {
+    if (s.sim->data()->time < next) return;
     next += every_s;
-    mj_forward(sim->model(), sim->data());
-    culled->Sense(sim->model(), sim->data());
-    exhaustive->Sense(sim->model(), sim->data());
-    for (int i = 0; i < culled->num_robots(); ++i) {
-      const forager_percept& a = culled->percept(i);
-      const forager_percept& b = exhaustive->percept(i);
-      ++*percepts;
-      *blobs += b.num_blobs;
-      *blocked += !b.can_move_forwards + !b.can_turn_left + !b.can_turn_right;
-      bool same = a.can_move_forwards == b.can_move_forwards &&
-                  a.can_turn_left == b.can_turn_left && a.can_turn_right == b.can_turn_right &&
-                  a.gripper_filled == b.gripper_filled && a.num_blobs == b.num_blobs;
-      for (int k = 0; same && k < b.num_blobs; ++k) {
-        same = std::strcmp(a.blobs[k].colour, b.blobs[k].colour) == 0 &&
-               a.blobs[k].x == b.blobs[k].x && a.blobs[k].y == b.blobs[k].y &&
-               a.blobs[k].area == b.blobs[k].area;
-      }
-      if (!same && differ++ == 0) {
-        first = names[i] + " at t=" + std::to_string(sim->data()->time) + ": culled " +
-                std::to_string(a.num_blobs) + " blobs, regions " +
-                std::to_string(a.can_move_forwards) + std::to_string(a.can_turn_left) +
-                std::to_string(a.can_turn_right) + ", gripper " + std::to_string(a.gripper_filled) +
-                "; exhaustive " + std::to_string(b.num_blobs) + " blobs, regions " +
-                std::to_string(b.can_move_forwards) + std::to_string(b.can_turn_left) +
-                std::to_string(b.can_turn_right) + ", gripper " + std::to_string(b.gripper_filled);
-      }
-    }
+    CompareOnce(s, "at t=" + std::to_string(s.sim->data()->time), percepts, blobs, blocked, &differ,
+                &first);
   }));
   EXPECT_EQ(differ, 0) << scene << ": first difference: " << first;
 }
 
-TEST(GeometricSensorTest, CullingChangesNoPercept) {
-  int percepts = 0, blobs = 0, blocked = 0;
-  ExpectCulledEqualsExhaustive("models/thesis_hsi.xml", 60, 1.0, &percepts, &blobs, &blocked);
-  const std::string dir = testing::MakeTempDir("culling_crowd");
+// A scene of the scale study's kind, 48 robots packed round the nest.
+std::string MakeCrowdScene(const std::string& tag) {
+  const std::string dir = testing::MakeTempDir(tag);
   const std::string scene = dir + "/scale_48.xml";
   const auto g = testing::RunProcess(
       {"/usr/bin/env", "python3", std::string(FORAGER_SOURCE_DIR) + "/models/generate.py", "scene",
        "--robots", "48", "--beacons", "2", "--density", "0.24", "--pucks", "80", "--at-source",
        "24", "--start", "nest", "--out", scene});
-  ASSERT_EQ(g.exit_code, 0) << g.err;
+  EXPECT_EQ(g.exit_code, 0) << g.err;
+  return scene;
+}
+
+TEST(GeometricSensorTest, CullingChangesNoPercept) {
+  int percepts = 0, blobs = 0, blocked = 0;
+  ExpectCulledEqualsExhaustive("models/thesis_hsi.xml", 60, 1.0, &percepts, &blobs, &blocked);
+  const std::string scene = MakeCrowdScene("culling_crowd");
   ExpectCulledEqualsExhaustive(scene, 30, 1.0, &percepts, &blobs, &blocked);
   std::printf("culled = exhaustive: %d percepts, %d blobs, %d blocked regions\n", percepts, blobs,
               blocked);
   // Enough of what the culling could get wrong for the comparison to mean something.
   EXPECT_EQ(percepts, 6 * 60 + 48 * 30);  // every camera robot every second
   EXPECT_GE(blobs, 2000);
+  EXPECT_GE(blocked, 1000);
+}
+
+// The same on poses no run would reach: the 48 robots thrown at random round the nest, at any
+// heading, overlapping one another or not, so that bodies stand at every distance and
+// bearing from every eye, also just at the edges of the bodies' bounds.
+TEST(GeometricSensorTest, CullingChangesNoPerceptInRandomCrowds) {
+  SensorPair s = OpenSensorPair(MakeCrowdScene("culling_random"));
+  ASSERT_TRUE(s.sim && s.culled && s.exhaustive);
+  const mjModel* m = s.sim->model();
+  mjData* d = s.sim->data();
+  std::vector<std::array<int, 3>> adr;  // per robot: the qpos of its x, y and yaw joints
+  for (const std::string& name : s.names) {
+    std::array<int, 3> a{};
+    const char* suffix[3] = {"_x", "_y", "_yaw"};
+    for (int k = 0; k < 3; ++k) {
+      const int j = mj_name2id(m, mjOBJ_JOINT, (name + suffix[k]).c_str());
+      ASSERT_GE(j, 0) << name << suffix[k];
+      a[k] = m->jnt_qposadr[j];
+    }
+    adr.push_back(a);
+  }
+  std::mt19937_64 rng(20261225);
+  std::uniform_real_distribution<double> offset(-1.2, 1.2), yaw(-3.2, 3.2);
+  int percepts = 0, blobs = 0, blocked = 0, differ = 0;
+  std::string first;
+  const int trials = 60;
+  for (int t = 0; t < trials; ++t) {
+    for (const auto& a : adr) {
+      d->qpos[a[0]] = m->qpos0[a[0]] + offset(rng);
+      d->qpos[a[1]] = m->qpos0[a[1]] + offset(rng);
+      d->qpos[a[2]] = m->qpos0[a[2]] + yaw(rng);
+    }
+    CompareOnce(s, "in random crowd " + std::to_string(t), &percepts, &blobs, &blocked, &differ,
+                &first);
+  }
+  std::printf("culled = exhaustive in random crowds: %d percepts, %d blobs, %d blocked regions\n",
+              percepts, blobs, blocked);
+  EXPECT_EQ(differ, 0) << "first difference: " << first;
+  EXPECT_EQ(percepts, 48 * trials);
+  EXPECT_GE(blobs, 1000);
   EXPECT_GE(blocked, 1000);
 }
 

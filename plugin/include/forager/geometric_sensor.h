@@ -35,12 +35,14 @@
 // range; per geom only the image columns it spans are visited; the geoms the vision reports
 // (blob colours, and obstacle or gripper colours near enough to reach their regions, these only
 // in the regions' rows) are traced first, the others only where they may hide one of those (the
-// rows and depths of that column's targets); rows that sample one cube-face pixel share one
-// depth test; a geom that has not moved since the last Sense keeps its prism (set_exhaustive
-// turns the culling and that reuse off, and the tests find every percept the same);
-// a geom's columns come from a polynomial atan2 (plugin/src/fast_atan.h) over an interval
-// widened past its error, so that they hold every column the exact angles give and the columns'
-// own ray tests decide. Work buffers are kept between calls. Thread-compatible.
+// rows and depths of that column's targets); a body without a blob colour (a robot) is judged
+// whole first, so that one lying beyond every target of its columns costs one test, not one
+// per geom; rows that sample one cube-face pixel share one depth test; a geom that has not
+// moved since the last Sense keeps its prism (set_exhaustive turns the culling and that reuse
+// off, and the tests find every percept the same); a geom's columns come from a polynomial
+// atan2 (plugin/src/fast_atan.h) over an interval widened past its error, so that they hold
+// every column the exact angles give and the columns' own ray tests decide. Work buffers are
+// kept between calls. Thread-compatible.
 #ifndef FORAGER_GEOMETRIC_SENSOR_H_
 #define FORAGER_GEOMETRIC_SENSOR_H_
 
@@ -138,6 +140,35 @@ class GeometricSensor {
     // target in the regions' rows, elsewhere only where it may hide one.
     bool region_only = false;
   };
+  // A body other than the world's whose drawn geoms carry no blob colour: seen from afar it can
+  // only hide targets, so it is judged as a whole first (its geoms' bounding circle about its
+  // origin) and its geoms placed only when it may matter. Per Sense its circle; per robot
+  // sensed (stamps) its verdict.
+  struct BodyInfo {
+    int body = 0;            // its MuJoCo id
+    std::vector<int> geoms;  // its drawn geoms
+    double range = 0;        // the farthest sighting range among them
+    bool region = false;     // one of them has an obstacle or gripper colour
+    bool moved = true;       // a geom of it got a new prism this Sense
+    // Its origin; the horizontal radius about it that holds its geoms' prisms, and the one that
+    // holds their bounding boxes (which the sighting ranges are measured to).
+    double cx = 0, cy = 0, radius = 0, box_radius = 0;
+    double region_z0 = 0;  // the lowest bottom of its region-colour geoms
+    int stamp = 0;         // the robot stamp_ its verdict is for
+    int verdict = 0;       // kBodyOut, kBodyDeferred or kBodyPlaced
+    // Its origin's distance on the floor, less than that of any point of its prisms (lo), and
+    // its origin in the camera frame.
+    double dist = 0, lo = 0, px = 0, py = 0;
+    int hides_stamp = 0;
+    bool hides = false;  // whether it may hide a target (after the targets are traced)
+  };
+  enum { kBodyPlaced = 0, kBodyOut = 1, kBodyDeferred = 2 };
+  // Body b's verdict for the robot being sensed: beyond every sighting range of its geoms, too
+  // far to reach the regions (deferred), or to place geom by geom.
+  int BodyVerdict(int b, const double eye[3], const double heading_cs[2]);
+  // Whether deferred body b may hide a target: a column of its circle holds one that ends
+  // beyond the body's nearest point.
+  bool BodyMayHide(int b);
   // Geom g seen from `eye` (heading_cs: cos and sin of the robot's heading); false when it is
   // beyond its sighting range.
   bool Place(int g, const double eye[3], const double heading_cs[2], Near* n) const;
@@ -160,6 +191,8 @@ class GeometricSensor {
   std::vector<int> drawn_;  // geoms drawn, in id order
   std::vector<Prism> prisms_;
   std::vector<mjtNum> last_pose_;  // per geom: the xpos and xmat its prism was made from
+  std::vector<BodyInfo> bodies_;   // per deferrable body
+  std::vector<int> geom_body_;     // per geom: its index in bodies_, -1 for none
   double max_range_ = 0;
   bool exhaustive_ = false;
 
@@ -176,6 +209,9 @@ class GeometricSensor {
   std::vector<int> col_start_;
   std::vector<int> candidates_;     // geoms near the robot being sensed
   std::vector<Near> near_;          // ... those within their sighting range
+  // The candidates left after the bodies' verdicts, in order: an index into near_, or -1 - g
+  // for geom g of a deferred body, placed only if its body may hide a target.
+  std::vector<int> sequence_;
   std::vector<int> region_lo_, region_hi_;  // per column: the regions' rows (hi < 0: none)
   std::vector<int> col_lo_, col_hi_;  // per column: the rows targets were hit in (hi < 0: none)
   std::vector<double> col_far_;       // ... and the depth the farthest target ends at
