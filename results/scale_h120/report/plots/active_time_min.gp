@@ -36,7 +36,7 @@ $s11 << EOD
 EOD
 $s12 << EOD
 48 104.033715278 2.21512078355 5
-96 97.9561892361 2.55033528596 2
+96 96.6499722222 2.46162847824 5
 EOD
 set title "Active time against robots (mean and sd over runs)\nperception=geometric in every line"
 set xlabel "robots"

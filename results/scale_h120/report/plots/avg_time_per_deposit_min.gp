@@ -36,7 +36,7 @@ $s11 << EOD
 EOD
 $s12 << EOD
 48 59.5601644282 4.42770748054 5
-96 73.7325833333 0.891072395425 2
+96 73.1084748538 1.86459809676 5
 EOD
 set title "Average time per deposit against robots (mean and sd over runs)\nperception=geometric in every line"
 set xlabel "robots"

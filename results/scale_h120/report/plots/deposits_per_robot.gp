@@ -36,7 +36,7 @@ $s11 << EOD
 EOD
 $s12 << EOD
 48 0.808333333333 0.14083703151 5
-96 0.234375 0.0220970869121 2
+96 0.214583333333 0.0334308469498 5
 EOD
 set title "Deposits per robot against robots (mean and sd over runs)\nperception=geometric in every line"
 set xlabel "robots"

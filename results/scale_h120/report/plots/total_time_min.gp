@@ -36,7 +36,7 @@ $s11 << EOD
 EOD
 $s12 << EOD
 48 120 0 5
-96 120 0 2
+96 120 0 5
 EOD
 set title "Total time against robots (mean and sd over runs)\nperception=geometric in every line"
 set xlabel "robots"

@@ -36,7 +36,7 @@ $s11 << EOD
 EOD
 $s12 << EOD
 48 15.9662847222 2.21512078355 5
-96 22.0438107639 2.55033528596 2
+96 23.3500277778 2.46162847824 5
 EOD
 set title "Wandering time against robots (mean and sd over runs)\nperception=geometric in every line"
 set xlabel "robots"

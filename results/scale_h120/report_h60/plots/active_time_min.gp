@@ -38,7 +38,7 @@ $s11 << EOD
 EOD
 $s12 << EOD
 48 51.9275138889 1.15859755263 5
-96 48.3327690972 2.36388497706 2
+96 47.9393576389 1.87226197096 5
 EOD
 set title "Active time against robots (mean and sd over runs)\nperception=geometric in every line"
 set xlabel "robots"

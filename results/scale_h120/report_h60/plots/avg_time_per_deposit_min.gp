@@ -36,7 +36,7 @@ $s11 << EOD
 EOD
 $s12 << EOD
 48 39.0492534022 2.52100211617 5
-96 40.32625 0.873866130416 2
+96 40.2824212963 3.95890842136 5
 EOD
 set title "Average time per deposit against robots (mean and sd over runs)\nperception=geometric in every line"
 set xlabel "robots"

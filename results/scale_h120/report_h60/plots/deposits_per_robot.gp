@@ -38,7 +38,7 @@ $s11 << EOD
 EOD
 $s12 << EOD
 48 0.35 0.0851367364238 5
-96 0.078125 0.00736569563736 2
+96 0.0729166666667 0.0164701961467 5
 EOD
 set title "Deposits per robot against robots (mean and sd over runs)\nperception=geometric in every line"
 set xlabel "robots"

@@ -38,7 +38,7 @@ $s11 << EOD
 EOD
 $s12 << EOD
 48 8.07248611111 1.15859755263 5
-96 11.6672309028 2.36388497706 2
+96 12.0606423611 1.87226197096 5
 EOD
 set title "Wandering time against robots (mean and sd over runs)\nperception=geometric in every line"
 set xlabel "robots"
