@@ -267,7 +267,7 @@ TEST(GeometricSensorTest, BeaconsSplitTheSwarmWithoutPixels) {
   EXPECT_FALSE(sim->Events("", "follow_beacon").empty()) << sim->Report();
 }
 
-// Whether two percepts are the same, field by field; if not, what each held.
+// Whether two percepts are the same, field by field.
 bool SamePercept(const forager_percept& a, const forager_percept& b) {
   bool same = a.can_move_forwards == b.can_move_forwards && a.can_turn_left == b.can_turn_left &&
               a.can_turn_right == b.can_turn_right && a.gripper_filled == b.gripper_filled &&
@@ -279,6 +279,7 @@ bool SamePercept(const forager_percept& a, const forager_percept& b) {
   return same;
 }
 
+// What the culled (a) and the exhaustive (b) percept hold, for a failure's message.
 std::string DescribePercepts(const forager_percept& a, const forager_percept& b) {
   const auto one = [](const forager_percept& p) {
     return std::to_string(p.num_blobs) + " blobs, regions " + std::to_string(p.can_move_forwards) +
