@@ -5,12 +5,15 @@
 $box << EOD
 # x whisker_low q1 median q3 whisker_high
 1 49.3962916667 51.9832554825 54.5702192982 61.5598804825 68.5495416667
-2 58.2038888889 58.8252893519 59.4466898148 59.4701021538 59.4935144928
+2 58.2038888889 56.0894665404 58.8252893519 59.4583959843 59.4935144928
+EOD
+$outliers << EOD
+2 49.7461994949
 EOD
 set title "Average time per deposit"
 set ylabel "minutes"
 set xrange [0.4:2.6]
-set xtics ("With HSI (n=3)" 1, "Without HSI (n=3)" 2)
+set xtics ("With HSI (n=3)" 1, "Without HSI (n=4)" 2)
 set offsets 0, 0, graph 0.05, graph 0.05
 set grid ytics
 set key off
@@ -20,7 +23,8 @@ set bars 2
 set terminal pngcairo size 800,600 noenhanced font ",12"
 set output "avg_time_per_deposit_min.png"
 plot $box using 1:3:2:6:5 with candlesticks whiskerbars 0.5 lc rgb "#4477aa" lw 1.5, \
-     $box using 1:4:4:4:4 with candlesticks lc rgb "black" lw 2.5
+     $box using 1:4:4:4:4 with candlesticks lc rgb "black" lw 2.5, \
+     $outliers using 1:2 with points pt 6 ps 1.3 lc rgb "#cc3311"
 set terminal svg size 800,600 dynamic noenhanced font "Arial,12"
 set output "avg_time_per_deposit_min.svg"
 replot

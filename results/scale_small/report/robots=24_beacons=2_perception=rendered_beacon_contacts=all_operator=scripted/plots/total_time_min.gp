@@ -5,12 +5,15 @@
 $box << EOD
 # x whisker_low q1 median q3 whisker_high
 1 147.2035 151.926833333 156.650166667 177.2285 197.806833333
-2 144.936833333 154.6985 164.460166667 186.5635 208.666833333
+2 144.936833333 153.731833333 160.561833333 175.511833333 164.460166667
+EOD
+$outliers << EOD
+2 208.666833333
 EOD
 set title "Total time"
 set ylabel "minutes"
 set xrange [0.4:2.6]
-set xtics ("With HSI (n=3)" 1, "Without HSI (n=3)" 2)
+set xtics ("With HSI (n=3)" 1, "Without HSI (n=4)" 2)
 set offsets 0, 0, graph 0.05, graph 0.05
 set grid ytics
 set key off
@@ -20,7 +23,8 @@ set bars 2
 set terminal pngcairo size 800,600 noenhanced font ",12"
 set output "total_time_min.png"
 plot $box using 1:3:2:6:5 with candlesticks whiskerbars 0.5 lc rgb "#4477aa" lw 1.5, \
-     $box using 1:4:4:4:4 with candlesticks lc rgb "black" lw 2.5
+     $box using 1:4:4:4:4 with candlesticks lc rgb "black" lw 2.5, \
+     $outliers using 1:2 with points pt 6 ps 1.3 lc rgb "#cc3311"
 set terminal svg size 800,600 dynamic noenhanced font "Arial,12"
 set output "total_time_min.svg"
 replot

@@ -5,12 +5,15 @@
 $box << EOD
 # x whisker_low q1 median q3 whisker_high
 1 21.3526597222 21.497875 21.6430902778 26.0330520833 30.4230138889
-2 143.366895833 153.106826389 162.846756944 184.853388889 206.860020833
+2 143.366895833 152.0166875 158.873354167 173.850072917 162.846756944
+EOD
+$outliers << EOD
+2 206.860020833
 EOD
 set title "Wandering time"
 set ylabel "minutes"
 set xrange [0.4:2.6]
-set xtics ("With HSI (n=3)" 1, "Without HSI (n=3)" 2)
+set xtics ("With HSI (n=3)" 1, "Without HSI (n=4)" 2)
 set offsets 0, 0, graph 0.05, graph 0.05
 set grid ytics
 set key off
@@ -20,7 +23,8 @@ set bars 2
 set terminal pngcairo size 800,600 noenhanced font ",12"
 set output "wandering_time_min.png"
 plot $box using 1:3:2:6:5 with candlesticks whiskerbars 0.5 lc rgb "#4477aa" lw 1.5, \
-     $box using 1:4:4:4:4 with candlesticks lc rgb "black" lw 2.5
+     $box using 1:4:4:4:4 with candlesticks lc rgb "black" lw 2.5, \
+     $outliers using 1:2 with points pt 6 ps 1.3 lc rgb "#cc3311"
 set terminal svg size 800,600 dynamic noenhanced font "Arial,12"
 set output "wandering_time_min.svg"
 replot
