@@ -518,13 +518,11 @@ bool GeometricSensor::BodyMayHide(int b) {
   } else if (bi.dist > bi.radius + kBodyMargin) {
     const int width = camera_.width;
     const double hfov = camera_.hfov_deg * kDegToRad;
-    const double sign = camera_.mirror ? 1.0 : -1.0;
     const bool wraps = camera_.hfov_deg >= 360;
     const double az = FastAtan2(bi.py, bi.px);  // its error is within the slack below
     const double half = std::asin(std::min(1.0, (bi.radius + kBodyMargin) / bi.dist)) +
                         3 * hfov / width + 2 * kAzimuthSlack;
-    double u0 = (sign * (az - half) / hfov + 0.5) * width;
-    double u1 = (sign * (az + half) / hfov + 0.5) * width;
+    double u0 = ColumnOf(az - half), u1 = ColumnOf(az + half);
     if (u0 > u1) std::swap(u0, u1);
     int k0 = static_cast<int>(std::floor(u0)) - 2, k1 = static_cast<int>(std::ceil(u1)) + 2;
     if (!wraps || k1 - k0 + 1 >= width) {
@@ -538,6 +536,12 @@ bool GeometricSensor::BodyMayHide(int b) {
     }
   }
   return bi.hides;
+}
+
+double GeometricSensor::ColumnOf(double azimuth) const {
+  const double hfov = camera_.hfov_deg * kDegToRad;
+  const double sign = camera_.mirror ? 1.0 : -1.0;  // mirrored: the column grows with azimuth
+  return (sign * azimuth / hfov + 0.5) * camera_.width;
 }
 
 bool GeometricSensor::AnyTargetColumn(int k0, int k1, bool wraps) const {
@@ -607,7 +611,6 @@ void GeometricSensor::AddHits(const Near& n, const double eye[3], bool targets) 
 
   const int width = camera_.width;
   const double hfov = camera_.hfov_deg * kDegToRad;
-  const double sign = camera_.mirror ? 1.0 : -1.0;
   const bool wraps = camera_.hfov_deg >= 360;
   // Cheap tests first: an occluder beyond every target hides nothing.
   if (!targets && dist - p.radius >= targets_far_) return;
@@ -619,8 +622,7 @@ void GeometricSensor::AddHits(const Near& n, const double eye[3], bool targets) 
     if (dist > p.radius) {
       // Two columns' margin.
       const double half = std::asin(p.radius / dist) + 2 * hfov / width + kAzimuthSlack;
-      double u0 = (sign * (az_c - half) / hfov + 0.5) * width;
-      double u1 = (sign * (az_c + half) / hfov + 0.5) * width;
+      double u0 = ColumnOf(az_c - half), u1 = ColumnOf(az_c + half);
       if (u0 > u1) std::swap(u0, u1);
       if (!AnyTargetColumn(static_cast<int>(std::floor(u0)), static_cast<int>(std::ceil(u1)),
                            wraps)) {
@@ -652,7 +654,7 @@ void GeometricSensor::AddHits(const Near& n, const double eye[3], bool targets) 
 
   // Columns whose centre azimuth lies in it. Mirrored: the column grows with azimuth.
   const int height = camera_.height;
-  double u0 = (sign * a0 / hfov + 0.5) * width, u1 = (sign * a1 / hfov + 0.5) * width;
+  double u0 = ColumnOf(a0), u1 = ColumnOf(a1);
   if (u0 > u1) std::swap(u0, u1);
   // One column more on each side: a column's sample looks a little off its centre.
   int k0 = static_cast<int>(std::ceil(u0 - 0.5)) - 1, k1 = static_cast<int>(std::floor(u1 - 0.5)) + 1;

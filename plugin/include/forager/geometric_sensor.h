@@ -217,6 +217,8 @@ class GeometricSensor {
   std::vector<double> col_far_;       // ... and the depth the farthest target ends at
   std::vector<int> target_cols_;      // columns [0, c) holding a target, for c = 0 .. width
   double targets_far_ = 0;            // the largest col_far_
+  // The image column (fractional, unwrapped) that camera-frame azimuth `azimuth` falls in.
+  double ColumnOf(double azimuth) const;
   // Whether columns k0 .. k1 (unwrapped, as AddHits counts them) hold a target.
   bool AnyTargetColumn(int k0, int k1, bool wraps) const;
   uint32_t blob_colours_ = 0;        // colour bits reported as blobs
