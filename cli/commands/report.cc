@@ -490,41 +490,52 @@ std::string GnuplotScript(const MetricInfo& m, const std::map<std::string, Group
   return s.str();
 }
 
-// The provenance of each approach's averaged runs, one Markdown row per distinct provenance
-// (one per approach unless --pool mixed several).
-std::vector<std::string> ProvenanceRows(const std::map<std::string, Group>& groups) {
+// The distinct provenances of an approach's averaged runs (`averaged`) or of its other runs,
+// each with how many runs have it.
+std::map<std::vector<std::string>, int> DistinctProvenance(const Group& g, bool averaged) {
+  std::map<std::vector<std::string>, int> distinct;
+  for (const RunRecord* r : g.runs) {
+    if (r->used != averaged) continue;
+    auto get = [&](const char* key) {
+      auto v = r->config.find(key);
+      if (v == r->config.end()) return std::string("–");
+      std::string t = v->second;
+      if (t.size() >= 2 && t.front() == '"') t = t.substr(1, t.size() - 2);
+      return t;
+    };
+    std::string commit = get("provenance.git_commit");
+    if (commit.size() > 12) commit = commit.substr(0, 12);
+    std::string dirty = get("provenance.git_dirty");
+    auto sha = [&](const char* role) {
+      std::string v = get((std::string("provenance.sha256.") + role).c_str());
+      return v.size() > 12 ? v.substr(0, 12) : v;
+    };
+    if (r->config.count("provenance")) {  // a run.json without provenance
+      distinct[{"none recorded", "–", "–", "–", "–", "–"}]++;
+      continue;
+    }
+    distinct[{commit + (dirty == "true"    ? " (dirty)"
+                        : dirty == "false" ? ""
+                                           : " (?)"),
+              get("provenance.mujoco_version"), get("provenance.gl_renderer"), sha("scene"),
+              sha("controller"), sha("params")}]++;
+  }
+  return distinct;
+}
+
+// One Markdown row per distinct provenance and approach, with its count of runs: of the
+// averaged runs (one row per approach unless --pool mixed several), or, with `unaveraged`, of
+// the runs found but not averaged whose provenance none of that approach's averaged runs has
+// (e.g. an unfinished run of another build), so that every build a folder holds is named.
+std::vector<std::string> ProvenanceRows(const std::map<std::string, Group>& groups,
+                                        bool unaveraged = false) {
   std::vector<std::string> rows;
   for (const char* ap : kApproaches) {
     auto it = groups.find(ap);
     if (it == groups.end()) continue;
-    std::map<std::vector<std::string>, int> distinct;
-    for (const RunRecord* r : it->second.runs) {
-      if (!r->used) continue;
-      auto get = [&](const char* key) {
-        auto v = r->config.find(key);
-        if (v == r->config.end()) return std::string("–");
-        std::string t = v->second;
-        if (t.size() >= 2 && t.front() == '"') t = t.substr(1, t.size() - 2);
-        return t;
-      };
-      std::string commit = get("provenance.git_commit");
-      if (commit.size() > 12) commit = commit.substr(0, 12);
-      std::string dirty = get("provenance.git_dirty");
-      auto sha = [&](const char* role) {
-        std::string v = get((std::string("provenance.sha256.") + role).c_str());
-        return v.size() > 12 ? v.substr(0, 12) : v;
-      };
-      if (r->config.count("provenance")) {  // a run.json without provenance
-        distinct[{"none recorded", "–", "–", "–", "–", "–"}]++;
-        continue;
-      }
-      distinct[{commit + (dirty == "true"    ? " (dirty)"
-                          : dirty == "false" ? ""
-                                             : " (?)"),
-                get("provenance.mujoco_version"), get("provenance.gl_renderer"), sha("scene"),
-                sha("controller"), sha("params")}]++;
-    }
-    for (const auto& [cols, n] : distinct) {
+    const auto averaged = DistinctProvenance(it->second, true);
+    for (const auto& [cols, n] : unaveraged ? DistinctProvenance(it->second, false) : averaged) {
+      if (unaveraged && averaged.count(cols)) continue;
       std::string row = std::string("| ") + ap;
       for (const auto& c : cols) row += " | " + MdCell(c);
       rows.push_back(row + " | " + std::to_string(n) + " |");
@@ -838,6 +849,14 @@ ReportNumbers WriteReport(const ReportArgs& a, std::vector<RunRecord> all, const
         "--- |\n";
   for (const auto& row : ProvenanceRows(groups)) md << row << "\n";
   md << "\n";
+  if (const auto others = ProvenanceRows(groups, true); !others.empty()) {
+    md << "Runs found but not averaged, of a provenance none of their approach's averaged runs "
+          "has:\n\n| approach | commit (dirty) | MuJoCo | GL renderer | scene sha256 | "
+          "controller sha256 | params sha256 | runs |\n| --- | --- | --- | --- | --- | --- | --- "
+          "| --- |\n";
+    for (const auto& row : others) md << row << "\n";
+    md << "\n";
+  }
   if (!pooled_differences.empty()) {
     md << "**Pooled (--pool):** runs of different configurations are averaged together:\n\n";
     for (const auto& d : pooled_differences) md << "- " << MdCell(d) << "\n";
@@ -1053,6 +1072,10 @@ ReportNumbers WriteReport(const ReportArgs& a, std::vector<RunRecord> all, const
       "\nprovenance (approach | commit | MuJoCo | GL renderer | scene | controller | "
       "params | runs):");
   for (const auto& row : ProvenanceRows(groups)) std::printf("\n  %s", row.c_str());
+  if (const auto others = ProvenanceRows(groups, true); !others.empty()) {
+    std::printf("\nprovenance of runs not averaged, none of their approach's averaged runs':");
+    for (const auto& row : others) std::printf("\n  %s", row.c_str());
+  }
   for (const auto& d : pooled_differences) std::printf("\npooled (--pool): %s", d.c_str());
   std::printf("\n%-26s %22s %22s %8s %8s\n", "metric", "with HSI", "without HSI", "HSI/SI",
               "thesis");

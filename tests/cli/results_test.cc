@@ -509,6 +509,49 @@ TEST(ResultsTest, ReportRefusesToAverageRunsOfOtherSettingsOrProvenanceUnlessPoo
   EXPECT_NE(r.err.find("provenance.git_commit"), std::string::npos) << r.err;
 }
 
+TEST(ResultsTest, ReportNamesTheBuildOfRunsNotAveragedWhenNoAveragedRunShares) {
+  const std::string root = MakeTempDir("results_unaveraged");
+  const json settings = {{"profile", "simbot"}};
+  // Runs 0 and 1 complete and run 2 unfinished by build aaaa; run 3 unfinished by build bbbb.
+  for (int k = 0; k < 4; ++k) {
+    const std::string dir = root + "/runs/run_" + std::to_string(k);
+    MakeCompleteRun(dir, "hsi", k + 1, settings, 40 + k);
+    json run = ReadJsonFile(dir + "/run.json");
+    if (k >= 2) run["status"] = "incomplete";
+    run["provenance"] = {{"git_commit", k == 3 ? "bbbb" : "aaaa"},
+                         {"git_dirty", false},
+                         {"mujoco_version", "2.2.2"},
+                         {"gl_renderer", "llvmpipe"},
+                         {"files", json::array()}};
+    WriteFile(dir + "/run.json", run.dump(2));
+  }
+  ProcessResult r = Forager({"report", root + "/runs", "--out", root + "/r"});
+  ASSERT_EQ(r.exit_code, 0) << Describe(r);
+  EXPECT_NE(r.out.find("hsi: 2 complete of 4"), std::string::npos) << r.out;
+  const std::string md = ReadFile(root + "/r/report.md");
+  const size_t table = md.find("## Provenance");
+  const size_t others = md.find("Runs found but not averaged, of a provenance");
+  ASSERT_NE(table, std::string::npos) << md;
+  ASSERT_NE(others, std::string::npos) << md;
+  // The averaged runs' row counts the two complete runs only; the unfinished run of build aaaa
+  // is not listed again, the one of build bbbb is.
+  const std::string averaged = md.substr(table, others - table);
+  const std::string rest = md.substr(others, md.find("## Runs") - others);
+  EXPECT_NE(averaged.find("| hsi | aaaa | 2.2.2 | llvmpipe | – | – | – | 2 |"), std::string::npos)
+      << averaged;
+  EXPECT_EQ(averaged.find("bbbb"), std::string::npos) << averaged;
+  EXPECT_NE(rest.find("| hsi | bbbb | 2.2.2 | llvmpipe | – | – | – | 1 |"), std::string::npos)
+      << rest;
+  EXPECT_EQ(rest.find("aaaa"), std::string::npos) << rest;
+  EXPECT_NE(r.out.find("provenance of runs not averaged"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("| hsi | bbbb |"), std::string::npos) << r.out;
+  // Without runs of another build, no such table.
+  fs::remove_all(root + "/runs/run_3");
+  r = Forager({"report", root + "/runs", "--out", root + "/r"});
+  ASSERT_EQ(r.exit_code, 0) << Describe(r);
+  EXPECT_EQ(ReadFile(root + "/r/report.md").find("Runs found but not averaged"), std::string::npos);
+}
+
 TEST(ResultsTest, RunJsonRecordsProvenanceAndReportPrintsIt) {
   const std::string dir = MakeTempDir("results_prov") + "/out";
   ProcessResult r = Forager({"run", kScene, "--seed", "5", "--max-time", "300", "--out", dir});

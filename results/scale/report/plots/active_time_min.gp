@@ -35,13 +35,13 @@ set title "Active time against robots (mean and sd over runs)"
 set xlabel "robots"
 set ylabel "minutes"
 set grid
-set key top left
+set key below left Left reverse
 set bars 1.5
 set xtics ("6" 6, "12" 12, "24" 24, "48" 48)
 set logscale x 2
 set xrange [4.8:60]
 set offsets 0, 0, graph 0.05, graph 0.05
-set terminal pngcairo size 800,600 enhanced font ",12"
+set terminal pngcairo size 800,720 noenhanced font ",12"
 set output "active_time_min.png"
 plot $s0 using ($1*0.928767346747):2:3 with yerrorlines lw 1.5 lc rgb "#4477aa" dt 1 pt 7 title "With HSI, beacons=2, perception=geometric", \
      $s1 using ($1*0.95663036715):2:3 with yerrorlines lw 1.5 lc rgb "#4477aa" dt 2 pt 5 title "Without HSI, beacons=2, perception=geometric", \
@@ -49,7 +49,7 @@ plot $s0 using ($1*0.928767346747):2:3 with yerrorlines lw 1.5 lc rgb "#4477aa" 
      $s3 using ($1*1.01488915651):2:3 with yerrorlines lw 1.5 lc rgb "#ee6677" dt 2 pt 5 title "Without HSI, beacons=2, perception=rendered", \
      $s4 using ($1*1.0453358312):2:3 with yerrorlines lw 1.5 lc rgb "#228833" dt 1 pt 7 title "With HSI, beacons=4, perception=geometric", \
      $s5 using ($1*1.07669590614):2:3 with yerrorlines lw 1.5 lc rgb "#228833" dt 2 pt 5 title "Without HSI, beacons=4, perception=geometric"
-set terminal svg size 800,600 dynamic enhanced font "Arial,12"
+set terminal svg size 800,720 dynamic noenhanced font "Arial,12"
 set output "active_time_min.svg"
 replot
 unset output

@@ -21,12 +21,12 @@ set key off
 set boxwidth 0.45
 set style fill solid 0.3 border -1
 set bars 2
-set terminal pngcairo size 800,600 enhanced font ",12"
+set terminal pngcairo size 800,600 noenhanced font ",12"
 set output "active_time_min.png"
 plot $box using 1:3:2:6:5 with candlesticks whiskerbars 0.5 lc rgb "#4477aa" lw 1.5, \
      $box using 1:4:4:4:4 with candlesticks lc rgb "black" lw 2.5, \
      $outliers using 1:2 with points pt 6 ps 1.3 lc rgb "#cc3311"
-set terminal svg size 800,600 dynamic enhanced font "Arial,12"
+set terminal svg size 800,600 dynamic noenhanced font "Arial,12"
 set output "active_time_min.svg"
 replot
 unset output
