@@ -2,12 +2,14 @@
 // left of physics"): steps FULL and REDUCED (the same scene with the planar joints of every
 // puck from the K-th on deleted, written by scripts/reduced_model.sh) with the same random
 // forces on the robots' and beacons' planar dofs, compares every joint the reduced model has
-// bit for bit after each step, then times an idle step of each, alternating.
+// bit for bit after each step (as compiled, then with the solver's scale matched), then times
+// an idle step of each, alternating.
 //
 //   reduced_model FULL.xml REDUCED.xml STEPS ROUNDS
 #include <mujoco/mujoco.h>
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -63,27 +65,45 @@ int main(int argc, char** argv) {
   }
   std::printf("dofs: full %d, reduced %d\n", full->nv, reduced->nv);
 
-  mjData* a = mj_makeData(full);
-  mjData* b = mj_makeData(reduced);
-  std::mt19937_64 rng(7);
-  std::normal_distribution<double> force(0, 0.3);
-  int most_contacts = 0, parted = -1;
-  for (int s = 0; s < steps && parted < 0; ++s) {
-    for (const auto& [fa, fb] : driven) a->qfrc_applied[fa] = b->qfrc_applied[fb] = force(rng);
-    mj_step(full, a);
-    mj_step(reduced, b);
-    most_contacts = std::max(most_contacts, b->ncon);
-    for (const auto& [qa, qb] : qpos) {
-      if (std::memcmp(&a->qpos[qa], &b->qpos[qb], sizeof(mjtNum)) != 0) {
-        std::printf("parted at step %d (qpos %d): %.17g against %.17g, %d contacts\n", s, qa,
-                    a->qpos[qa], b->qpos[qb], b->ncon);
-        parted = s;
-        break;
+  // As compiled, and with the reduced model's mean inertia set so that meaninertia * nv equals
+  // the full model's: MuJoCo's solver scales its cost and gradient by 1 / (meaninertia * nv)
+  // before comparing them with its tolerances.
+  const double compiled_inertia = reduced->stat.meaninertia;
+  for (int matched = 0; matched < 2; ++matched) {
+    if (matched) {
+      const double target = full->stat.meaninertia * full->nv;
+      double x = target / reduced->nv;
+      for (int k = 0; k < 64 && x * reduced->nv != target; ++k) {
+        x = std::nextafter(x, x * reduced->nv < target ? 1e300 : -1e300);
+      }
+      reduced->stat.meaninertia = x;
+      std::printf("meaninertia * nv matched (%s): ", x * reduced->nv == target ? "exactly" : "nearly");
+    } else {
+      std::printf("as compiled (meaninertia %.6g, full %.6g): ", compiled_inertia,
+                  full->stat.meaninertia);
+    }
+    mjData* a = mj_makeData(full);
+    mjData* b = mj_makeData(reduced);
+    std::mt19937_64 rng(7);
+    std::normal_distribution<double> force(0, 0.3);
+    int most_contacts = 0, parted = -1;
+    for (int s = 0; s < steps && parted < 0; ++s) {
+      for (const auto& [fa, fb] : driven) a->qfrc_applied[fa] = b->qfrc_applied[fb] = force(rng);
+      mj_step(full, a);
+      mj_step(reduced, b);
+      most_contacts = std::max(most_contacts, b->ncon);
+      for (const auto& [qa, qb] : qpos) {
+        if (std::memcmp(&a->qpos[qa], &b->qpos[qb], sizeof(mjtNum)) != 0) {
+          std::printf("parted at step %d (qpos %d): %.17g against %.17g, %d contacts\n", s, qa,
+                      a->qpos[qa], b->qpos[qb], b->ncon);
+          parted = s;
+          break;
+        }
       }
     }
-  }
-  if (parted < 0) {
-    std::printf("identical over %d steps (up to %d contacts)\n", steps, most_contacts);
+    if (parted < 0) std::printf("identical over %d steps (up to %d contacts)\n", steps, most_contacts);
+    mj_deleteData(a);
+    mj_deleteData(b);
   }
 
   const int idle_steps = std::max(1, 400000 / full->nv);
@@ -91,8 +111,6 @@ int main(int argc, char** argv) {
     const double f = IdleStepUs(full, idle_steps), g = IdleStepUs(reduced, idle_steps);
     std::printf("idle step: full %.1f us, reduced %.1f us, ratio %.2f\n", f, g, g / f);
   }
-  mj_deleteData(a);
-  mj_deleteData(b);
   mj_deleteModel(full);
   mj_deleteModel(reduced);
   return 0;
