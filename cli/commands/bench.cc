@@ -102,6 +102,7 @@ struct BenchScene {
   std::vector<std::string> robots;
   int steps_per_tick = 1;
   std::string description;
+  std::string xml;  // the MJCF text m was compiled from when robots were added ("": the file)
 };
 
 // The text of <body name="NAME" ...> ... </body>, nested bodies included, or "".
@@ -237,6 +238,7 @@ BenchScene Prepare(const BenchArgs& a) {
     b.m = LoadModelFromString(big, a.scene + " (+" + std::to_string(want - have) + " robots)",
                               &error, dir);
     if (!b.m) throw BadInput(error);
+    b.xml = big;
   }
   const double tick = 1.0 / b.config.control_hz;
   b.steps_per_tick = std::max(1, static_cast<int>(std::lround(tick / b.m->opt.timestep)));
@@ -520,6 +522,7 @@ struct LoopResult {
   TickTiming timing;
   double wall_ms = 0, cpu_ms = 0, vision_ms = 0;
   int deposited = 0;
+  int awake_pucks = 0, pucks = 0, dofs = 0;  // at the end of the measurement
 };
 
 // The bench's run of the scene: a copy of its model (the world changes the model it runs:
@@ -531,7 +534,7 @@ struct BenchWorld {
   std::unique_ptr<World> world;
 };
 BenchWorld MakeBenchWorld(const BenchArgs& a, const BenchScene& b, const std::string& perception,
-                          bool batched = true) {
+                          bool batched = true, bool dormant = true) {
   BenchWorld w;
   std::string error;
   w.m.reset(mj_copyModel(nullptr, b.m.get()));
@@ -544,6 +547,8 @@ BenchWorld MakeBenchWorld(const BenchArgs& a, const BenchScene& b, const std::st
   o.perception = perception;
   o.approach = a.approach;
   o.batched_faces = batched;
+  o.scene_xml = b.xml;
+  o.dormant_pucks = dormant;
   w.world = World::Create(w.m.get(), w.d.get(), o, &error);
   if (!w.world) throw BadInput(error);
   w.world->SetOperator(
@@ -552,9 +557,9 @@ BenchWorld MakeBenchWorld(const BenchArgs& a, const BenchScene& b, const std::st
 }
 
 LoopResult MeasureLoop(const BenchArgs& a, BenchScene& b, int deposited,
-                       const std::string& perception, bool batched = true) {
+                       const std::string& perception, bool batched = true, bool dormant = true) {
   std::string error;
-  BenchWorld bw = MakeBenchWorld(a, b, perception, batched);
+  BenchWorld bw = MakeBenchWorld(a, b, perception, batched, dormant);
   World* world = bw.world.get();
   mjModel* m = bw.m.get();
   if (deposited >= world->target()) {
@@ -580,6 +585,9 @@ LoopResult MeasureLoop(const BenchArgs& a, BenchScene& b, int deposited,
   r.cpu_ms = CpuMs() - cpu0;
   r.timing = world->timing();
   r.deposited = world->deposited();
+  r.awake_pucks = world->awake_pucks();
+  r.pucks = static_cast<int>(world->config().pucks.size());
+  r.dofs = m->nv;
 
   // Vision alone, in-process on the robots' last images, to split the controllers' time.
   ControllerParams params;
@@ -598,6 +606,13 @@ LoopResult MeasureLoop(const BenchArgs& a, BenchScene& b, int deposited,
     r.vision_ms = MsSince(v0) / reps;
   }
   return r;
+}
+
+// Physics' share of a tick: of the sum of the tick's parts, as the loop's table splits it.
+double PhysicsShare(const TickTiming& t) {
+  const double parts = t.physics_ms + t.sense_ms + t.controller_ms + t.rules_ms + t.logging_ms +
+                       t.scene_update_ms + t.render_ms + t.readback_ms + t.resample_ms + t.pixy_ms;
+  return t.physics_ms / std::max(parts, 1e-9);
 }
 
 void PrintLoop(const BenchScene& b, const BenchArgs& a, int pile, const std::string& perception,
@@ -631,7 +646,7 @@ void PrintLoop(const BenchScene& b, const BenchArgs& a, int pile, const std::str
     std::printf("\n");
   }
   const double total = rest + render;
-  std::printf("  physics: %.1f %% of the tick", 100 * t.physics_ms / n / std::max(total, 1e-9));
+  std::printf("  physics: %.1f %% of the tick", 100 * PhysicsShare(t));
   if (perception == "rendered") {
     std::printf("; everything but rendering / rendering: %.2f (%.0f %% of the tick is not "
                 "rendering)",
@@ -641,6 +656,25 @@ void PrintLoop(const BenchScene& b, const BenchArgs& a, int pile, const std::str
               "%.3f ms wall per robot)\n",
               a.seconds * 1e3 / r.wall_ms, a.seconds * 1e3 / r.cpu_ms, r.wall_ms / n, r.cpu_ms / n,
               r.wall_ms / n / std::max<size_t>(1, b.config.robots.size()));
+  std::printf("  pucks with joints at the end: %d of %d (%d dofs stepped)\n", r.awake_pucks,
+              r.pucks, r.dofs);
+}
+
+// The same loop with every puck's joints (WorldOptions::dormant_pucks off), after `r`, as the
+// baseline of the dormant pucks' saving in the same run.
+void CompareDormant(const BenchArgs& a, BenchScene& b, int pile, const std::string& perception,
+                    const LoopResult& r) {
+  if (a.no_baseline || r.awake_pucks == r.pucks) return;
+  const LoopResult full = MeasureLoop(a, b, pile, perception, true, /*dormant=*/false);
+  const double rn = std::max(1, r.timing.ticks), fn = std::max(1, full.timing.ticks);
+  std::printf(
+      "  dormant pucks against every puck's joints (%d dofs), same run: physics %.3f ms "
+      "against %.3f ms a tick (%.2fx faster), %.1f %% of the tick against %.1f %%, the "
+      "loop %.2fx\n",
+      full.dofs, r.timing.physics_ms / rn, full.timing.physics_ms / fn,
+      (full.timing.physics_ms / fn) / std::max(1e-9, r.timing.physics_ms / rn),
+      100 * PhysicsShare(r.timing), 100 * PhysicsShare(full.timing),
+      (full.wall_ms / fn) / std::max(1e-9, r.wall_ms / rn));
 }
 
 int BenchLoop(const BenchArgs& a, BenchScene& b) {
@@ -660,6 +694,7 @@ int BenchLoop(const BenchArgs& a, BenchScene& b) {
                   "per tick %.2f ms against %.2f ms)\n",
                   (rendered.wall_ms / rn) / std::max(1e-9, geometric.wall_ms / gn),
                   geometric.wall_ms / gn, rendered.wall_ms / rn);
+      CompareDormant(a, b, pile, "geometric", geometric);
       results.push_back(geometric);
       continue;
     }
@@ -677,11 +712,13 @@ int BenchLoop(const BenchArgs& a, BenchScene& b) {
                   (plain.timing.render_ms / pn) / std::max(1e-9, r.timing.render_ms / rn),
                   (plain.wall_ms / pn) / std::max(1e-9, r.wall_ms / rn), r.wall_ms / rn,
                   plain.wall_ms / pn);
+      CompareDormant(a, b, pile, perception, r);
       results.push_back(r);
       continue;
     }
     const LoopResult r = MeasureLoop(a, b, pile, perception);
     PrintLoop(b, a, pile, perception, r);
+    CompareDormant(a, b, pile, perception, r);
     results.push_back(r);
   }
   if (results.size() > 1) {

@@ -4,6 +4,7 @@
 
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <fstream>
 #include <mutex>
 #include <regex>
@@ -93,6 +94,29 @@ ModelPtr LoadModelFromString(const std::string& xml, const std::string& name, st
   unlink(tmpl);
   if (m == nullptr) {
     *error = name + ": " + (buf[0] ? OneLine(buf) : "MuJoCo could not compile the model");
+    return nullptr;
+  }
+  return ModelPtr(m);
+}
+
+ModelPtr CompileAs(const std::string& path, const std::string& xml, std::string* error) {
+  // The loader looks every file up in the VFS first, by its name without the folder: the main
+  // file is found there, its includes and assets on disk beside it.
+  const size_t slash = path.find_last_of('/');
+  const std::string base = slash == std::string::npos ? path : path.substr(slash + 1);
+  mjVFS vfs;
+  mj_defaultVFS(&vfs);
+  if (mj_makeEmptyFileVFS(&vfs, base.c_str(), static_cast<int>(xml.size())) != 0) {
+    *error = path + ": cannot hold the model's text in MuJoCo's virtual file system";
+    return nullptr;
+  }
+  const int f = mj_findFileVFS(&vfs, base.c_str());
+  std::memcpy(vfs.filedata[f], xml.data(), xml.size());
+  char buf[1024] = {0};
+  mjModel* m = mj_loadXML(path.c_str(), &vfs, buf, sizeof(buf));
+  mj_deleteVFS(&vfs);
+  if (m == nullptr) {
+    *error = path + ": " + (buf[0] ? OneLine(buf) : "MuJoCo could not compile the model");
     return nullptr;
   }
   return ModelPtr(m);

@@ -48,6 +48,8 @@ forager_plugin* forager_plugin_attach(mjModel* m, mjData* d, const char* scene_p
   options.scene_path = scene_path != nullptr ? scene_path : "(scene)";
   options.seed = seed;
   options.events_path = events_path != nullptr ? events_path : "";
+  // m and d are the host's, and so are their sizes: every puck keeps its joints.
+  options.dormant_pucks = false;
   std::string message;
   auto world = forager::World::Create(m, d, options, &message);
   if (!world) {

@@ -365,6 +365,11 @@ void FinishRunJson(const World& w, const std::string& status, const std::string&
   r["returned_dropped_pushed"] = w.returned_dropped_pushed();
   r["returned_stuck_at_wall"] = w.returned_stuck();
   r["mujoco_warnings"] = MujocoWarnings().size();
+  // Dormant pucks (WorldOptions::dormant_pucks): how many pucks had joints at the end, and why
+  // none or no longer any was dormant if one should have been.
+  r["pucks_with_joints"] = w.awake_pucks();
+  r["dormant_pucks_problem"] =
+      w.dormancy_problem().empty() ? ordered_json(nullptr) : ordered_json(w.dormancy_problem());
   // Where the wall time went, per control tick: over the run, and over its late part (after
   // two thirds of the target was deposited, with the pile of pucks at the nest).
   const auto per_tick = [](const TickTiming& t) {

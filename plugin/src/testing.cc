@@ -75,6 +75,8 @@ std::unique_ptr<Sim> Sim::Open(const SimOptions& options, std::string* error) {
   w.events_path = o.events_path;
   w.render = o.render;
   w.perception = o.perception;
+  w.scene_xml = o.scene_xml;
+  w.dormant_pucks = o.dormant_pucks;
   sim->world_ = World::Create(sim->m_.get(), sim->d_.get(), w, error);
   if (!sim->world_) return nullptr;
 
@@ -157,7 +159,11 @@ int Sim::PuckIndex(const std::string& name) const {
     return ::testing::AssertionFailure()
            << "MovePuck: '" << name << "' is no puck of " << options_.scene;
   }
+  world_->WakePuck(p);
   const PuckSpec& ps = world_->config().pucks[p];
+  if (ps.qpos_adr < 0) {
+    return ::testing::AssertionFailure() << "MovePuck: '" << name << "' is dormant";
+  }
   mjtNum* q = d_->qpos + ps.qpos_adr;
   q[0] = x;
   q[1] = y;

@@ -1,5 +1,7 @@
 #include "forager/world.h"
 
+#include <mujoco/mjxmacro.h>
+
 #include <algorithm>
 #include <cerrno>
 #include <chrono>
@@ -8,11 +10,13 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <type_traits>
 
 #include "forager/csv.h"
 #include "forager/drive.h"
 #include "forager/geometric_sensor.h"
 #include "forager/install_paths.h"
+#include "forager/mujoco_util.h"
 #include "forager/params.h"
 #include "forager/pixy_camera.h"
 #include "forager/spherical_renderer.h"
@@ -179,6 +183,111 @@ bool BeaconsTouchOnlyWalls(mjModel* m, const SceneConfig& c, const std::string& 
   return true;
 }
 
+// ---- Dormant pucks (World::SetAwake) ----
+
+// The scene's text with the planar joints of pucks `from` on deleted: each puck's body element
+// `<body name="NAME" ...> ... </body>` (no body inside it) loses its three `<joint .../>`
+// elements. False when the text is not laid out so.
+bool WithoutPuckJoints(const std::string& text, const mjModel* m,
+                       const std::vector<PuckSpec>& pucks, int from, std::string* out) {
+  *out = text;
+  for (int p = static_cast<int>(pucks.size()) - 1; p >= from; --p) {
+    const char* name = mj_id2name(m, mjOBJ_BODY, pucks[p].body);
+    if (name == nullptr) return false;
+    const std::string open = std::string("<body name=\"") + name + "\"";
+    const size_t begin = out->find(open);
+    if (begin == std::string::npos || out->find(open, begin + 1) != std::string::npos) {
+      return false;
+    }
+    const size_t end = out->find("</body>", begin);
+    if (end == std::string::npos || out->find("<body", begin + 1) < end) return false;
+    std::string body = out->substr(begin, end - begin);
+    int removed = 0;
+    for (size_t j = body.find("<joint"); j != std::string::npos; j = body.find("<joint", j)) {
+      const size_t close = body.find("/>", j);
+      const size_t next = body.find('<', j + 1);
+      if (close == std::string::npos || next < close) return false;  // not <joint .../>
+      body.erase(j, close + 2 - j);
+      ++removed;
+    }
+    if (removed != 3) return false;
+    out->replace(begin, end - begin, body);
+  }
+  return true;
+}
+
+// The fields of `from` that the run changes at run time (contact bits, the source marker's
+// place, options) or that are the same in both, copied into the model that replaces it: every
+// geom array but the names' addresses (the names buffer lacks the dormant joints' names), the
+// custom data, options and visual settings.
+void CopyModelEdits(const mjModel* from, mjModel* to) {
+#define X(type, name, nr, nc)                                                               \
+  if ((std::strcmp(#nr, "ngeom") == 0 || std::strcmp(#nr, "nnumericdata") == 0 ||           \
+       std::strcmp(#nr, "ntextdata") == 0) &&                                               \
+      std::strncmp(#name, "name_", 5) != 0) {                                               \
+    std::memcpy(to->name, from->name, sizeof(type) * static_cast<size_t>(from->nr) * (nc)); \
+  }
+  {MJMODEL_POINTERS_PREAMBLE(from) MJMODEL_POINTERS}
+#undef X
+  to->opt = from->opt;
+  to->vis = from->vis;
+}
+
+// The state and every result of the last step of `from`, copied into `to`, the data of a
+// model whose dofs begin with all of `from`'s or are all among its first: arrays of bodies,
+// geoms, sites, contacts, constraint rows, ... whole; arrays of dofs and joints for the dofs
+// and joints the two share, the rest of `to`'s left at their initial state (a dormant puck's
+// dofs are at rest on their reference pose, as a parked puck is). What the next step computes
+// anew is copied too, so that whatever reads the data before it sees what it saw before.
+void CopyData(const mjModel* mf, const mjData* from, const mjModel* mt, mjData* to) {
+  const auto shared_rows = [](const char* nr) {
+    return std::strcmp(nr, "nq") == 0 || std::strcmp(nr, "nv") == 0 || std::strcmp(nr, "njnt") == 0;
+  };
+#define X(type, name, nr, nc)                                                                \
+  {                                                                                          \
+    size_t rows_f, rows_t, cols_f, cols_t;                                                   \
+    {                                                                                        \
+      MJDATA_POINTERS_PREAMBLE(mf)                                                           \
+      rows_f = static_cast<size_t>(mf->nr);                                                  \
+      cols_f = static_cast<size_t>(nc);                                                      \
+      (void)nv;                                                                              \
+      (void)njmax;                                                                           \
+    }                                                                                        \
+    {                                                                                        \
+      MJDATA_POINTERS_PREAMBLE(mt)                                                           \
+      rows_t = static_cast<size_t>(mt->nr);                                                  \
+      cols_t = static_cast<size_t>(nc);                                                      \
+      (void)nv;                                                                              \
+      (void)njmax;                                                                           \
+    }                                                                                        \
+    if (cols_f == cols_t) {                                                                  \
+      if (shared_rows(#nr) && std::is_same_v<type, mjtNum>) {                                \
+        std::memcpy(to->name, from->name, sizeof(type) * std::min(rows_f, rows_t) * cols_f); \
+      } else if (!shared_rows(#nr) && rows_f == rows_t) {                                    \
+        std::memcpy(to->name, from->name, sizeof(type) * rows_f * cols_f);                   \
+      }                                                                                      \
+    }                                                                                        \
+  }
+  MJDATA_POINTERS
+#undef X
+  to->maxuse_stack = from->maxuse_stack;
+  to->maxuse_con = from->maxuse_con;
+  to->maxuse_efc = from->maxuse_efc;
+  to->solver_iter = from->solver_iter;
+  to->solver_nnz = from->solver_nnz;
+  to->ne = from->ne;
+  to->nf = from->nf;
+  to->nefc = from->nefc;
+  to->ncon = from->ncon;
+  to->time = from->time;
+  std::copy(std::begin(from->warning), std::end(from->warning), std::begin(to->warning));
+  std::copy(std::begin(from->timer), std::end(from->timer), std::begin(to->timer));
+  std::copy(std::begin(from->solver), std::end(from->solver), std::begin(to->solver));
+  std::copy(std::begin(from->solver_fwdinv), std::end(from->solver_fwdinv),
+            std::begin(to->solver_fwdinv));
+  std::copy(std::begin(from->energy), std::end(from->energy), std::begin(to->energy));
+}
+
 }  // namespace
 
 TickTiming& TickTiming::operator-=(const TickTiming& o) {
@@ -207,6 +316,8 @@ TickTiming World::late_timing() const {
 }
 
 void World::PlacePuck(int p, double x, double y) {
+  Wake(p);
+  if (config_.pucks[p].qpos_adr < 0) return;  // dormant and could not be woken (stderr says why)
   const PuckSpec& ps = config_.pucks[p];
   if (puck_state_[p] == PuckState::kParked || puck_state_[p] == PuckState::kCleared) {
     m_->geom_contype[ps.contact_geom] = puck_contact_bits_[p][0];
@@ -548,6 +659,7 @@ std::unique_ptr<World> World::CreateUnchecked(mjModel* m, mjData* d, const World
   w->UpdateHeldBeacons();
   w->tick_period_ = 1.0 / c.control_hz;
   w->next_tick_ = d->time;
+  w->InitDormancy();  // last use of the host's model as the scene wrote it
 
   if (!options.events_path.empty()) {
     w->events_ = std::fopen(options.events_path.c_str(), "w");
@@ -764,7 +876,9 @@ bool World::RefillInRing(int p) {
 }
 
 void World::PlaceSupplyPuck(int next, double x, double y) {
+  Wake(next);
   const PuckSpec& p = config_.pucks[next];
+  if (p.qpos_adr < 0) return;  // dormant and could not be woken (stderr says why)
   mjtNum* qpos = d_->qpos + p.qpos_adr;
   qpos[0] = x;
   qpos[1] = y;
@@ -798,6 +912,8 @@ void World::RefillSource() {
       }
     }
     if (next < 0) return;
+    Wake(next);
+    if (c.pucks[next].qpos_adr < 0) return;  // dormant and could not be woken (stderr says why)
     if (c.rules.refill_ring_outer > 0) {
       if (!RefillInRing(next)) return;
       continue;
@@ -815,6 +931,7 @@ void World::RefillSource() {
 
 void World::HoldAtParking(int p) {
   const PuckSpec& ps = config_.pucks[p];
+  if (ps.qpos_adr < 0) return;  // dormant: fixed where it is parked
   std::copy(parked_qpos_[p].begin(), parked_qpos_[p].end(), d_->qpos + ps.qpos_adr);
   std::fill(d_->qvel + ps.qvel_adr, d_->qvel + ps.qvel_adr + 3, 0.0);
 }
@@ -825,6 +942,131 @@ void World::PinParked() {
       HoldAtParking(static_cast<int>(p));
     }
   }
+}
+
+void World::InitDormancy() {
+  const int n = static_cast<int>(config_.pucks.size());
+  awake_ = n;
+  if (!options_.dormant_pucks || n == 0) return;
+  // The pucks must be the scene's last dofs, in order, three each.
+  nonpuck_nv_ = m_->nv - 3 * n;
+  const int nonpuck_nq = m_->nq - 3 * n;
+  for (int p = 0; p < n; ++p) {
+    if (config_.pucks[p].qvel_adr != nonpuck_nv_ + 3 * p ||
+        config_.pucks[p].qpos_adr != nonpuck_nq + 3 * p) {
+      wake_error_ = "the pucks' joints are not the scene's last, in the pucks' order";
+      return;
+    }
+  }
+  // The text the host compiled, which must give the host's model.
+  if (!options_.scene_xml.empty()) {
+    scene_text_ = options_.scene_xml;
+  } else {
+    std::ifstream in(options_.scene_path, std::ios::binary);
+    std::ostringstream text;
+    text << in.rdbuf();
+    if (!in) {
+      wake_error_ = options_.scene_path + ": cannot read the scene's text";
+      return;
+    }
+    scene_text_ = text.str();
+  }
+  std::string error;
+  ModelPtr again = CompileAs(options_.scene_path, scene_text_, &error);
+  if (!again || again->nq != m_->nq || again->nv != m_->nv || again->nbody != m_->nbody ||
+      again->ngeom != m_->ngeom || again->nsite != m_->nsite ||
+      std::memcmp(again->body_pos, m_->body_pos, sizeof(mjtNum) * 3 * m_->nbody) != 0 ||
+      std::memcmp(again->qpos0, m_->qpos0, sizeof(mjtNum) * m_->nq) != 0 ||
+      std::memcmp(again->dof_damping, m_->dof_damping, sizeof(mjtNum) * m_->nv) != 0 ||
+      std::memcmp(again->geom_size, m_->geom_size, sizeof(mjtNum) * 3 * m_->ngeom) != 0) {
+    wake_error_ =
+        again ? options_.scene_path + ": its text does not compile to the model run" : error;
+    return;
+  }
+  inertia_nv_ = m_->stat.meaninertia * m_->nv;
+  dormancy_ = true;
+  // Awake: every puck in play, and any parked one not on its reference pose at rest (a
+  // dormant puck's body stands where the scene puts it).
+  int k = 0;
+  for (int p = 0; p < n; ++p) {
+    const PuckSpec& ps = config_.pucks[p];
+    const bool at_reference =
+        std::equal(parked_qpos_[p].begin(), parked_qpos_[p].end(), m_->qpos0 + ps.qpos_adr) &&
+        std::equal(parked_qpos_[p].begin(), parked_qpos_[p].end(), d_->qpos + ps.qpos_adr);
+    if (puck_state_[p] != PuckState::kParked || !at_reference) k = p + 1;
+  }
+  if (!SetAwake(k, &error)) wake_error_ = error;
+}
+
+bool World::SetAwake(int k, std::string* error) {
+  const int n = static_cast<int>(config_.pucks.size());
+  if (!dormancy_) return true;
+  // As many more as keep the dof count a multiple of 4: MuJoCo's dot products sum four
+  // interleaved partial sums and a tail, and with a tail of other terms than the full model's
+  // the sums, and so the runs, would differ in the last bits.
+  int awake = std::min(std::max(k, 0), n);
+  while (awake < n && (nonpuck_nv_ + 3 * awake) % 4 != 0) ++awake;
+  if (awake == awake_) return true;
+  std::string xml = scene_text_;
+  if (awake < n && !WithoutPuckJoints(scene_text_, m_, config_.pucks, awake, &xml)) {
+    *error = options_.scene_path + ": its pucks' bodies are not laid out as " +
+             "<body name=...> with three <joint .../> each, so they cannot be made dormant";
+    dormancy_ = false;
+    return false;
+  }
+  ModelPtr next = CompileAs(options_.scene_path, xml, error);
+  if (!next) {
+    dormancy_ = false;
+    return false;
+  }
+  if (next->nv != nonpuck_nv_ + 3 * awake || next->nbody != m_->nbody || next->ngeom != m_->ngeom ||
+      next->nsite != m_->nsite || next->ncam != m_->ncam || next->nlight != m_->nlight ||
+      next->nu != m_->nu || next->na != m_->na || next->nmocap != m_->nmocap ||
+      next->nconmax != m_->nconmax || next->njmax != m_->njmax ||
+      next->nuserdata != m_->nuserdata || next->nsensordata != m_->nsensordata) {
+    *error = options_.scene_path + ": its model without the joints of pucks " +
+             std::to_string(awake) + " on is not the same model with fewer dofs";
+    dormancy_ = false;
+    return false;
+  }
+  CopyModelEdits(m_, next.get());
+  // The solver compares its cost and gradient, divided by meaninertia * nv, with its
+  // tolerances: the same product as the full model's keeps its decisions the same.
+  double inertia = inertia_nv_ / next->nv;
+  for (int i = 0; i < 64 && inertia * next->nv != inertia_nv_; ++i) {
+    inertia = std::nextafter(inertia, inertia * next->nv < inertia_nv_ ? 1e300 : -1e300);
+  }
+  next->stat.meaninertia = inertia;
+  DataPtr data(mj_makeData(next.get()));
+  CopyData(m_, d_, next.get(), data.get());
+  // The host's structs take the new contents; the old ones go with `next` and `data`.
+  std::swap(*m_, *next);
+  std::swap(*d_, *data);
+  awake_ = awake;
+  for (int p = 0; p < n; ++p) {
+    PuckSpec& ps = config_.pucks[p];
+    if (p >= awake) {
+      ps.qpos_adr = ps.qvel_adr = -1;
+      continue;
+    }
+    const int j = mj_name2id(m_, mjOBJ_JOINT, (ps.name + "_x").c_str());
+    ps.qpos_adr = m_->jnt_qposadr[j];
+    ps.qvel_adr = m_->jnt_dofadr[j];
+  }
+  return true;
+}
+
+void World::Wake(int puck) {
+  if (!dormancy_ || puck < awake_) return;
+  std::string error;
+  if (SetAwake(puck + 1, &error)) return;
+  // Carry on with every puck awake.
+  std::fprintf(stderr, "forager: %s; every puck keeps its joints from here on\n", error.c_str());
+  wake_error_ = error;
+  dormancy_ = true;
+  const int n = static_cast<int>(config_.pucks.size());
+  if (!SetAwake(n, &error)) wake_error_ += "; " + error;
+  dormancy_ = false;
 }
 
 void World::RemoveSource() {

@@ -477,3 +477,91 @@ TEST(WorldRulesSourceTest, APuckReturnedAfterTheSourceRanOutPutsTheSourceBack) {
 
 }  // namespace
 }  // namespace forager
+
+namespace forager {
+namespace {
+
+// The same run with the parked pucks' joints (WorldOptions::dormant_pucks false) and without
+// the dormant ones' (the default): every event at the same time with the robot at the same
+// pose, bit for bit, and every robot and puck where it was, while pucks wake as they are laid
+// out at the source (geometric perception: the robots forage, so refills come every minute).
+void ExpectDormantPucksChangeNothing(const std::string& scene, double seconds, int start_dofs) {
+  std::unique_ptr<testing::Sim> runs[2];
+  int awake_at_start[2] = {0, 0}, dofs_at_start[2] = {0, 0};
+  for (int k = 0; k < 2; ++k) {
+    testing::SimOptions o;
+    o.scene = scene;
+    o.controller = kController;
+    o.perception = "geometric";
+    o.operator_spec = "scene";
+    o.dormant_pucks = k == 1;
+    std::string error;
+    runs[k] = testing::Sim::Open(o, &error);
+    ASSERT_TRUE(runs[k]) << error;
+    awake_at_start[k] = runs[k]->world().awake_pucks();
+    dofs_at_start[k] = runs[k]->model()->nv;
+    ASSERT_TRUE(runs[k]->RunTo(seconds));
+  }
+  const World& full = runs[0]->world();
+  const World& dormant = runs[1]->world();
+  const int pucks = static_cast<int>(full.config().pucks.size());
+  EXPECT_EQ(awake_at_start[0], pucks);
+  EXPECT_EQ(dofs_at_start[1], start_dofs) << scene;
+  EXPECT_LT(awake_at_start[1], pucks);
+  EXPECT_GT(dormant.awake_pucks(), awake_at_start[1]) << "no puck woke: the check is weak";
+  std::printf(
+      "%s, %.0f s: %d of %d pucks awake at the start (%d dofs, against %d), %d at the "
+      "end; %d deposits, %zu events\n",
+      scene.c_str(), seconds, awake_at_start[1], pucks, dofs_at_start[1], dofs_at_start[0],
+      dormant.awake_pucks(), dormant.deposited(), runs[1]->events().size());
+  EXPECT_GE(full.deposited(), 3) << "too little happened for the check to mean much";
+  EXPECT_EQ(full.deposited(), dormant.deposited());
+  const auto& a = runs[0]->events();
+  const auto& b = runs[1]->events();
+  ASSERT_EQ(a.size(), b.size());
+  for (size_t i = 0; i < a.size(); ++i) {
+    const bool same = a[i].time == b[i].time && a[i].robot == b[i].robot &&
+                      a[i].event == b[i].event && a[i].detail == b[i].detail &&
+                      a[i].pose.x == b[i].pose.x && a[i].pose.y == b[i].pose.y &&
+                      a[i].pose.heading == b[i].pose.heading;
+    ASSERT_TRUE(same) << "event " << i << " differs: " << a[i].time << " " << a[i].robot_name << " "
+                      << a[i].event << " against " << b[i].time << " " << b[i].robot_name << " "
+                      << b[i].event;
+  }
+  // The model that replaced the host's names what the scene names.
+  const mjModel* mf = runs[0]->model();
+  const mjModel* md = runs[1]->model();
+  ASSERT_EQ(mf->ngeom, md->ngeom);
+  for (int g = 0; g < mf->ngeom; ++g) {
+    const char* nf = mj_id2name(mf, mjOBJ_GEOM, g);
+    const char* nd = mj_id2name(md, mjOBJ_GEOM, g);
+    ASSERT_EQ(nf == nullptr, nd == nullptr) << g;
+    if (nf != nullptr) {
+      ASSERT_STREQ(nf, nd) << g;
+    }
+  }
+  for (const PuckSpec& p : dormant.config().pucks) {
+    EXPECT_EQ(mj_name2id(md, mjOBJ_GEOM, p.name.c_str()), p.geom) << p.name;
+  }
+  const WorldView va = full.View(), vb = dormant.View();
+  for (size_t r = 0; r < va.robots.size(); ++r) {
+    EXPECT_EQ(va.robots[r].x, vb.robots[r].x) << r;
+    EXPECT_EQ(va.robots[r].y, vb.robots[r].y) << r;
+    EXPECT_EQ(va.robots[r].heading, vb.robots[r].heading) << r;
+  }
+  for (size_t p = 0; p < va.pucks.size(); ++p) {
+    EXPECT_EQ(va.pucks[p].x, vb.pucks[p].x) << p;
+    EXPECT_EQ(va.pucks[p].y, vb.pucks[p].y) << p;
+    EXPECT_STREQ(va.puck_states[p], vb.puck_states[p]) << p;
+  }
+}
+
+TEST(WorldDormantTest, DormantPucksChangeNothingOnTheThesisScenes) {
+  // 8 robots and 3 pucks in play on the HSI scene: 24 + 9 dofs, rounded up to 36 (4 pucks).
+  ExpectDormantPucksChangeNothing("models/thesis_hsi.xml", 600, 36);
+  // 6 robots: 18 + 9, rounded up to 36 (6 pucks).
+  ExpectDormantPucksChangeNothing("models/thesis_si.xml", 600, 36);
+}
+
+}  // namespace
+}  // namespace forager

@@ -32,6 +32,11 @@ ModelPtr LoadModel(const std::string& path, std::string* error);
 ModelPtr LoadModelFromString(const std::string& xml, const std::string& name, std::string* error,
                              const std::string& dir = ".");
 
+// Compiles `xml` as if it were the text of the file at `path`: its includes and assets
+// resolve from that file's folder, and nothing is written (MuJoCo's virtual file system holds
+// the text under the file's name). Returns nullptr with a message naming `path` on failure.
+ModelPtr CompileAs(const std::string& path, const std::string& xml, std::string* error);
+
 // Installs process-wide handlers: a MuJoCo error prints "MuJoCo error: ..." to stderr and exits
 // with status 1 (the default handler would wait on stdin); warnings are printed and counted.
 void InstallMujocoHandlers();

@@ -77,6 +77,9 @@ struct SimOptions {
   // "" = the scene's forager_perception; "rendered" or "geometric" (forager/geometric_sensor.h).
   std::string perception;
   std::string events_path;  // when not empty, events.csv is written there too
+  // false: every puck keeps its joints (WorldOptions::dormant_pucks), e.g. to check that
+  // dormant pucks change nothing.
+  bool dormant_pucks = true;
 };
 
 // An event the controller logged, with where its robot was at that tick.

@@ -57,6 +57,14 @@ struct WorldOptions {
   bool batched_faces = true;
   // "" = the scene's forager_perception; "rendered" or "geometric" overrides it (--perception).
   std::string perception;
+  // The MJCF text the model was compiled from, when it is not the file at scene_path: the
+  // world compiles its reduced models (dormant_pucks) from it.
+  std::string scene_xml;
+  // Steps a model of the scene in which the parked pucks beyond those that may come into play
+  // next have no joints (docs/performance.md, "Dormant pucks"): the same bodies, geoms and
+  // runs (identical trajectories and event logs), fewer dofs to step. false: every puck keeps
+  // its joints throughout, as the scene writes it.
+  bool dormant_pucks = true;
 };
 
 // A pose on the floor plane.
@@ -134,7 +142,10 @@ class World {
   // scene's settings, loads the controller library, creates one controller per camera robot,
   // prepares the renderer, lays out the puck supply. Returns nullptr with a message on failure;
   // with options.scene_set, a message that does not already name them ends with the fields it
-  // replaced, since any check of the scene may have failed on one of them.
+  // replaced, since any check of the scene may have failed on one of them. With
+  // options.dormant_pucks the world replaces the contents of *m and *d (the pointers stay) by
+  // those of the scene with fewer puck joints, in Create and in Step: nq and nv change, every
+  // body, geom and robot dof stays where it was.
   static std::unique_ptr<World> Create(mjModel* m, mjData* d, const WorldOptions& options,
                                        std::string* error);
   ~World();
@@ -151,6 +162,15 @@ class World {
   // Puts parked and cleared pucks back on their parking poses, at rest (what Step does after
   // mj_step). Hosts that call mj_step themselves call it every step, e.g. from mjcb_control.
   void HoldParkedPucks() { PinParked(); }
+  // Pucks 0 .. awake_pucks() - 1 have their joints in the stepped model; the others are dormant
+  // (fixed where they are parked). All of them without dormant pucks.
+  int awake_pucks() const { return awake_; }
+  // Why no puck is, or is any longer, dormant although WorldOptions::dormant_pucks asks for
+  // it ("" when none is or no puck was ever dormant for want of it).
+  const std::string& dormancy_problem() const { return wake_error_; }
+  // Gives puck `p` (and those before it) its joints if it is dormant, so that its qpos
+  // (config().pucks[p].qpos_adr, -1 while dormant) can be set; PlacePuck does it itself.
+  void WakePuck(int p) { Wake(p); }
 
   // True once the target number of pucks has been deposited.
   bool Done() const { return deposited_ >= target_; }
@@ -317,6 +337,22 @@ class World {
   std::vector<std::array<int, 2>> puck_contact_bits_;  // contype, conaffinity from the model
   void PinParked();
   void HoldAtParking(int puck);  // puts it on its parking pose, at rest
+  // Dormant pucks (WorldOptions::dormant_pucks). The host's mjModel and mjData are replaced in
+  // place (their contents swapped with those of a model compiled from the scene's text with
+  // fewer puck joints, and its data carrying the state over), so the host's pointers stay
+  // valid. The awake pucks are always pucks 0 .. awake_ - 1, the scene's last dofs, so every
+  // other dof keeps its address.
+  void InitDormancy();
+  // Makes pucks 0 .. k - 1 (and as many more as keep the dof count a multiple of 4) awake, or
+  // all of them; on failure every puck is woken and dormancy ends, the message in wake_error_.
+  bool SetAwake(int k, std::string* error);
+  void Wake(int puck);  // before puck `puck` is laid out or placed
+  bool dormancy_ = false;
+  int awake_ = 0;
+  int nonpuck_nv_ = 0;
+  double inertia_nv_ = 0;  // the full model's stat.meaninertia * nv: the solver's scale
+  std::string scene_text_;
+  std::string wake_error_;
   // Lost and stuck pucks go back to the source's stock, as the experimenter would put them
   // back: a taken puck lying idle outside the nest (dropped on the way), or a supply puck
   // lying idle against a wall (pushed where no gripper can reach it), for kReturnAfter.
