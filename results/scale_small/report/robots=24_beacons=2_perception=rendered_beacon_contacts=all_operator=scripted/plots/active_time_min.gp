@@ -4,13 +4,13 @@
 # Rerun with: gnuplot active_time_min.gp
 $box << EOD
 # x whisker_low q1 median q3 whisker_high
-1 125.850840278 130.428958333 135.007076389 151.195447917 167.383819444
+1 125.850840278 132.718017361 138.221979167 147.923616319 167.383819444
 2 1.5699375 1.60254166667 1.68847916667 1.77436458333 1.8068125
 EOD
 set title "Active time"
 set ylabel "minutes"
 set xrange [0.4:2.6]
-set xtics ("With HSI (n=3)" 1, "Without HSI (n=4)" 2)
+set xtics ("With HSI (n=4)" 1, "Without HSI (n=4)" 2)
 set offsets 0, 0, graph 0.05, graph 0.05
 set grid ytics
 set key off

@@ -4,7 +4,7 @@
 # Rerun with: gnuplot avg_time_per_deposit_min.gp
 $box << EOD
 # x whisker_low q1 median q3 whisker_high
-1 49.3962916667 51.9832554825 54.5702192982 61.5598804825 68.5495416667
+1 49.3962916667 53.2767373904 61.5598804825 70.1639996843 75.0073737374
 2 58.2038888889 56.0894665404 58.8252893519 59.4583959843 59.4935144928
 EOD
 $outliers << EOD
@@ -13,7 +13,7 @@ EOD
 set title "Average time per deposit"
 set ylabel "minutes"
 set xrange [0.4:2.6]
-set xtics ("With HSI (n=3)" 1, "Without HSI (n=4)" 2)
+set xtics ("With HSI (n=4)" 1, "Without HSI (n=4)" 2)
 set offsets 0, 0, graph 0.05, graph 0.05
 set grid ytics
 set key off

@@ -10,7 +10,7 @@ EOD
 set title "Deposits per robot"
 set ylabel "pucks per robot"
 set xrange [0.4:2.6]
-set xtics ("With HSI (n=3)" 1, "Without HSI (n=4)" 2)
+set xtics ("With HSI (n=4)" 1, "Without HSI (n=4)" 2)
 set offsets 0, 0, graph 0.05, graph 0.05
 set grid ytics
 set key off

@@ -4,16 +4,17 @@
 # Rerun with: gnuplot total_time_min.gp
 $box << EOD
 # x whisker_low q1 median q3 whisker_high
-1 147.2035 151.926833333 156.650166667 177.2285 197.806833333
+1 147.2035 154.2885 159.551 171.290583333 162.451833333
 2 144.936833333 153.731833333 160.561833333 175.511833333 164.460166667
 EOD
 $outliers << EOD
+1 197.806833333
 2 208.666833333
 EOD
 set title "Total time"
 set ylabel "minutes"
 set xrange [0.4:2.6]
-set xtics ("With HSI (n=3)" 1, "Without HSI (n=4)" 2)
+set xtics ("With HSI (n=4)" 1, "Without HSI (n=4)" 2)
 set offsets 0, 0, graph 0.05, graph 0.05
 set grid ytics
 set key off

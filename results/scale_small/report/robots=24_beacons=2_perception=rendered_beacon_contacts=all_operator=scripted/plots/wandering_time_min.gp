@@ -4,16 +4,17 @@
 # Rerun with: gnuplot wandering_time_min.gp
 $box << EOD
 # x whisker_low q1 median q3 whisker_high
-1 21.3526597222 21.497875 21.6430902778 26.0330520833 30.4230138889
+1 21.0149513889 21.2682326389 21.497875 23.8380711806 21.6430902778
 2 143.366895833 152.0166875 158.873354167 173.850072917 162.846756944
 EOD
 $outliers << EOD
+1 30.4230138889
 2 206.860020833
 EOD
 set title "Wandering time"
 set ylabel "minutes"
 set xrange [0.4:2.6]
-set xtics ("With HSI (n=3)" 1, "Without HSI (n=4)" 2)
+set xtics ("With HSI (n=4)" 1, "Without HSI (n=4)" 2)
 set offsets 0, 0, graph 0.05, graph 0.05
 set grid ytics
 set key off
