@@ -5,7 +5,6 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
-#include <fstream>
 #include <mutex>
 #include <regex>
 
@@ -74,40 +73,19 @@ ModelPtr LoadModel(const std::string& path, std::string* error) {
   return ModelPtr(m);
 }
 
-ModelPtr LoadModelFromString(const std::string& xml, const std::string& name, std::string* error,
-                             const std::string& dir) {
-  // MuJoCo 2.2.2 loads MJCF from files only: write a temporary file beside the includes.
-  char tmpl[4096];
-  std::snprintf(tmpl, sizeof(tmpl), "%s/.forager_inline_XXXXXX.xml", dir.c_str());
-  int fd = mkstemps(tmpl, 4);
-  if (fd < 0) {
-    *error = name + ": cannot create a temporary file in " + dir;
-    return nullptr;
-  }
-  {
-    std::ofstream out(tmpl);
-    out << xml;
-  }
-  close(fd);
-  char buf[1024] = {0};
-  mjModel* m = mj_loadXML(tmpl, nullptr, buf, sizeof(buf));
-  unlink(tmpl);
-  if (m == nullptr) {
-    *error = name + ": " + (buf[0] ? OneLine(buf) : "MuJoCo could not compile the model");
-    return nullptr;
-  }
-  return ModelPtr(m);
-}
+namespace {
 
-ModelPtr CompileAs(const std::string& path, const std::string& xml, std::string* error) {
-  // The loader looks every file up in the VFS first, by its name without the folder: the main
-  // file is found there, its includes and assets on disk beside it.
+// Compiles `xml` as if it were the text of the file at `path`, without writing it: MuJoCo's
+// loader looks every file up in the VFS first, by its name without the folder, so the main
+// file is found there and its includes and assets on disk beside it. Messages name `label`.
+ModelPtr CompileText(const std::string& path, const std::string& xml, const std::string& label,
+                     std::string* error) {
   const size_t slash = path.find_last_of('/');
   const std::string base = slash == std::string::npos ? path : path.substr(slash + 1);
   mjVFS vfs;
   mj_defaultVFS(&vfs);
   if (mj_makeEmptyFileVFS(&vfs, base.c_str(), static_cast<int>(xml.size())) != 0) {
-    *error = path + ": cannot hold the model's text in MuJoCo's virtual file system";
+    *error = label + ": cannot hold the model's text in MuJoCo's virtual file system";
     return nullptr;
   }
   const int f = mj_findFileVFS(&vfs, base.c_str());
@@ -116,10 +94,21 @@ ModelPtr CompileAs(const std::string& path, const std::string& xml, std::string*
   mjModel* m = mj_loadXML(path.c_str(), &vfs, buf, sizeof(buf));
   mj_deleteVFS(&vfs);
   if (m == nullptr) {
-    *error = path + ": " + (buf[0] ? OneLine(buf) : "MuJoCo could not compile the model");
+    *error = label + ": " + (buf[0] ? OneLine(buf) : "MuJoCo could not compile the model");
     return nullptr;
   }
   return ModelPtr(m);
+}
+
+}  // namespace
+
+ModelPtr LoadModelFromString(const std::string& xml, const std::string& name, std::string* error,
+                             const std::string& dir) {
+  return CompileText(dir + "/.forager_inline.xml", xml, name, error);
+}
+
+ModelPtr CompileAs(const std::string& path, const std::string& xml, std::string* error) {
+  return CompileText(path, xml, path, error);
 }
 
 }  // namespace forager

@@ -316,7 +316,7 @@ TickTiming World::late_timing() const {
 }
 
 void World::PlacePuck(int p, double x, double y) {
-  Wake(p);
+  WakePuck(p);
   if (config_.pucks[p].qpos_adr < 0) return;  // dormant and could not be woken (stderr says why)
   const PuckSpec& ps = config_.pucks[p];
   if (puck_state_[p] == PuckState::kParked || puck_state_[p] == PuckState::kCleared) {
@@ -876,7 +876,7 @@ bool World::RefillInRing(int p) {
 }
 
 void World::PlaceSupplyPuck(int next, double x, double y) {
-  Wake(next);
+  WakePuck(next);
   const PuckSpec& p = config_.pucks[next];
   if (p.qpos_adr < 0) return;  // dormant and could not be woken (stderr says why)
   mjtNum* qpos = d_->qpos + p.qpos_adr;
@@ -912,7 +912,7 @@ void World::RefillSource() {
       }
     }
     if (next < 0) return;
-    Wake(next);
+    WakePuck(next);
     if (c.pucks[next].qpos_adr < 0) return;  // dormant and could not be woken (stderr says why)
     if (c.rules.refill_ring_outer > 0) {
       if (!RefillInRing(next)) return;
@@ -958,33 +958,15 @@ void World::InitDormancy() {
       return;
     }
   }
-  // The text the host compiled, which must give the host's model.
+  // The text the host compiled; SetAwake checks that what it compiles is the host's model.
   if (!options_.scene_xml.empty()) {
     scene_text_ = options_.scene_xml;
-  } else {
-    std::ifstream in(options_.scene_path, std::ios::binary);
-    std::ostringstream text;
-    text << in.rdbuf();
-    if (!in) {
-      wake_error_ = options_.scene_path + ": cannot read the scene's text";
-      return;
-    }
-    scene_text_ = text.str();
-  }
-  std::string error;
-  ModelPtr again = CompileAs(options_.scene_path, scene_text_, &error);
-  if (!again || again->nq != m_->nq || again->nv != m_->nv || again->nbody != m_->nbody ||
-      again->ngeom != m_->ngeom || again->nsite != m_->nsite ||
-      std::memcmp(again->body_pos, m_->body_pos, sizeof(mjtNum) * 3 * m_->nbody) != 0 ||
-      std::memcmp(again->qpos0, m_->qpos0, sizeof(mjtNum) * m_->nq) != 0 ||
-      std::memcmp(again->dof_damping, m_->dof_damping, sizeof(mjtNum) * m_->nv) != 0 ||
-      std::memcmp(again->geom_size, m_->geom_size, sizeof(mjtNum) * 3 * m_->ngeom) != 0) {
-    wake_error_ =
-        again ? options_.scene_path + ": its text does not compile to the model run" : error;
+  } else if (!ReadTextFile(options_.scene_path, &scene_text_, &wake_error_, "scene")) {
     return;
   }
   inertia_nv_ = m_->stat.meaninertia * m_->nv;
   dormancy_ = true;
+  std::string error;
   // Awake: every puck in play, and any parked one not on its reference pose at rest (a
   // dormant puck's body stands where the scene puts it).
   int k = 0;
@@ -1023,9 +1005,14 @@ bool World::SetAwake(int k, std::string* error) {
       next->nsite != m_->nsite || next->ncam != m_->ncam || next->nlight != m_->nlight ||
       next->nu != m_->nu || next->na != m_->na || next->nmocap != m_->nmocap ||
       next->nconmax != m_->nconmax || next->njmax != m_->njmax ||
-      next->nuserdata != m_->nuserdata || next->nsensordata != m_->nsensordata) {
-    *error = options_.scene_path + ": its model without the joints of pucks " +
-             std::to_string(awake) + " on is not the same model with fewer dofs";
+      next->nuserdata != m_->nuserdata || next->nsensordata != m_->nsensordata ||
+      std::memcmp(next->body_pos, m_->body_pos, sizeof(mjtNum) * 3 * m_->nbody) != 0 ||
+      std::memcmp(next->geom_size, m_->geom_size, sizeof(mjtNum) * 3 * m_->ngeom) != 0 ||
+      std::memcmp(next->qpos0, m_->qpos0, sizeof(mjtNum) * std::min(next->nq, m_->nq)) != 0 ||
+      std::memcmp(next->dof_damping, m_->dof_damping,
+                  sizeof(mjtNum) * std::min(next->nv, m_->nv)) != 0) {
+    *error = options_.scene_path + ": its text without the joints of pucks " +
+             std::to_string(awake) + " on does not compile to the model run with fewer dofs";
     dormancy_ = false;
     return false;
   }
@@ -1056,7 +1043,7 @@ bool World::SetAwake(int k, std::string* error) {
   return true;
 }
 
-void World::Wake(int puck) {
+void World::WakePuck(int puck) {
   if (!dormancy_ || puck < awake_) return;
   std::string error;
   if (SetAwake(puck + 1, &error)) return;

@@ -170,7 +170,7 @@ class World {
   const std::string& dormancy_problem() const { return wake_error_; }
   // Gives puck `p` (and those before it) its joints if it is dormant, so that its qpos
   // (config().pucks[p].qpos_adr, -1 while dormant) can be set; PlacePuck does it itself.
-  void WakePuck(int p) { Wake(p); }
+  void WakePuck(int p);
 
   // True once the target number of pucks has been deposited.
   bool Done() const { return deposited_ >= target_; }
@@ -346,7 +346,6 @@ class World {
   // Makes pucks 0 .. k - 1 (and as many more as keep the dof count a multiple of 4) awake, or
   // all of them; on failure every puck is woken and dormancy ends, the message in wake_error_.
   bool SetAwake(int k, std::string* error);
-  void Wake(int puck);  // before puck `puck` is laid out or placed
   bool dormancy_ = false;
   int awake_ = 0;
   int nonpuck_nv_ = 0;
