@@ -1229,8 +1229,10 @@ def supply_places(count, source, toward, radius, placer):
 
 def priority_lists(mode, robots, colours):
   """Each robot's priority list: `split` (the thesis': the swarm in K equal blocks, block k
-  ranking colour k first), `round-robin` (robot i ranks colour i mod K first), or a JSON file
-  {"simbot_0": ["green", "cyan"], ...} naming every robot."""
+  ranking colour k first), `round-robin` (robot i ranks colour i mod K first), `same` (every
+  robot ranks the colours in the beacons' order: one swarm behind beacon 0, the others led only
+  by robots that cannot see it), or a JSON file {"simbot_0": ["green", "cyan"], ...} naming
+  every robot."""
   k = len(colours)
 
   def rotated(first):
@@ -1240,11 +1242,13 @@ def priority_lists(mode, robots, colours):
     return {r: rotated(i * k // len(robots)) for i, r in enumerate(robots)}
   if mode == 'round-robin':
     return {r: rotated(i % k) for i, r in enumerate(robots)}
+  if mode == 'same':
+    return {r: list(colours) for r in robots}
   try:
     with open(mode, encoding='utf-8') as f:
       doc = json.load(f)
   except OSError as e:
-    raise SceneError('--priorities %s: not split, round-robin or a readable file (%s)'
+    raise SceneError('--priorities %s: not split, round-robin, same or a readable file (%s)'
                      % (mode, e.strerror))
   except ValueError as e:
     raise SceneError('--priorities %s: not JSON (%s)' % (mode, e))
@@ -1299,7 +1303,7 @@ def scene_parser():
   p.add_argument('--colours', metavar='C0,C1,...',
                  help='each beacon\'s colour (default the first K of %s)'
                  % ','.join(BEACON_COLOURS))
-  p.add_argument('--priorities', metavar='split|round-robin|FILE',
+  p.add_argument('--priorities', metavar='split|round-robin|same|FILE',
                  help='each robot\'s priority list (default split, as the thesis)')
   p.add_argument('--operator', default=None, help='forager_operator (default scripted with '
                  'beacons, none without)')

@@ -5,7 +5,7 @@
 # RUNS runs with HSI and RUNS with SI (`--approach si`: the same scene and seeds, its beacons
 # parked out of play), geometric perception. Writes OUT/scenes/, OUT/N<N>.../{hsi,si}/ (forager
 # batches) and OUT/report/: `forager report --group-by robots,beacons,perception,
-# beacon_contacts,operator` over every set in OUT (groups.md, groups.csv, line plots of each
+# beacon_contacts,operator,priorities` over every set in OUT (groups.md, groups.csv, line plots of each
 # metric against the swarm's size, one full report per group).
 #
 #   scripts/scale_study.sh [OUT] [COUNTS] [RUNS] [JOBS] [DENSITY] [BEACONS] [PERCEPTION]
@@ -22,6 +22,8 @@
 # --beacon-contacts walls`; sets N<N>..._beacon_walls, scenes scale_<N>..._walls.xml).
 # OPERATOR=FILE runs both approaches with `--operator scripted:FILE` (e.g.
 # models/operator/crowd.json; sets N<N>..._op_<file stem>, on the same scenes and seeds).
+# PRIORITIES=round-robin|same|FILE gives the robots other priority lists (`generate.py scene
+# --priorities`; sets N<N>..._priorities_<name or file stem>, scenes scale_<N>..._<name>.xml).
 # APPROACHES (default "hsi si") picks the approaches run: under SI the beacons are out of play
 # and no operator acts, so an OPERATOR set's SI runs are those of the set without OPERATOR
 # (the same events), and APPROACHES=hsi leaves them out.
@@ -36,6 +38,8 @@ BEACONS=${6:-2}
 PERCEPTION=${7:-geometric}
 BEACON_CONTACTS=${BEACON_CONTACTS:-all}
 OPERATOR=${OPERATOR:-}
+PRIORITIES=${PRIORITIES:-}
+priorities_name=$(basename "$PRIORITIES" .json | tr - _)
 APPROACHES=${APPROACHES:-hsi si}
 operator_opts=()
 [ -n "$OPERATOR" ] && operator_opts=(--operator "scripted:$OPERATOR")
@@ -50,16 +54,19 @@ cp -r models/simbot models/params "$OUT/scenes/"
 
 for n in ${COUNTS//,/ }; do
   scene="$OUT/scenes/scale_$n$([ "$BEACONS" = 2 ] || echo "_b$BEACONS")"
-  scene="$scene$([ "$BEACON_CONTACTS" = all ] || echo "_$BEACON_CONTACTS").xml"
+  scene="$scene$([ "$BEACON_CONTACTS" = all ] || echo "_$BEACON_CONTACTS")"
+  scene="$scene$([ -z "$PRIORITIES" ] || echo "_$priorities_name").xml"
   set_dir="$OUT/N$n$([ "$BEACONS" = 2 ] || echo "_beacons$BEACONS")"
   set_dir="$set_dir$([ "$PERCEPTION" = geometric ] || echo "_$PERCEPTION")"
   set_dir="$set_dir$([ "$BEACON_CONTACTS" = all ] || echo "_beacon_$BEACON_CONTACTS")"
+  [ -n "$PRIORITIES" ] && set_dir="${set_dir}_priorities_$priorities_name"
   [ -n "$OPERATOR" ] && set_dir="${set_dir}_op_$(basename "$OPERATOR" .json)"
   pucks=$(((10 * n + 5) / 6))
   at_source=${AT_SOURCE:-$(((n + 1) / 2))}
   [ "$at_source" -lt 3 ] && at_source=3
   contacts=()
   [ "$BEACON_CONTACTS" = all ] || contacts=(--beacon-contacts "$BEACON_CONTACTS")
+  [ -z "$PRIORITIES" ] || contacts+=(--priorities "$PRIORITIES")
   python3 models/generate.py scene --robots "$n" --beacons "$BEACONS" --density "$DENSITY" \
     --pucks "$pucks" --at-source "$at_source" "${contacts[@]}" --out "$scene" > /dev/null
   # The scene's includes and parameter file, next to it, so that the set is self-contained.
@@ -75,8 +82,9 @@ for n in ${COUNTS//,/ }; do
 done
 
 # Every set in OUT so far (a later call with other COUNTS, BEACONS, PERCEPTION,
-# BEACON_CONTACTS or OPERATOR adds groups).
+# BEACON_CONTACTS, OPERATOR or PRIORITIES adds groups).
 sets=$(find "$OUT" -mindepth 1 -maxdepth 1 -type d -name 'N*' | sort)
 # shellcheck disable=SC2086
-"$FORAGER" report $sets --group-by robots,beacons,perception,beacon_contacts,operator "${report_opts[@]}" \
+"$FORAGER" report $sets --group-by robots,beacons,perception,beacon_contacts,operator,priorities \
+  "${report_opts[@]}" \
   --out "$OUT/report"

@@ -16,7 +16,8 @@
 //           renders, readback, resampling, vision, behaviour, world rules and logging per tick,
 //           the ratio of everything-but-rendering to rendering, and the real-time factor.
 //
-// --robots N renders N camera robots: fewer than the scene has uses the first N; more writes
+// --robots N (camera mode only; the other modes run the scene's own robots) renders N camera
+// robots: fewer than the scene has uses the first N; more writes
 // copies of the scene's first camera robot into a temporary copy of the scene, on a grid of
 // free floor cells, so that cost growth with the swarm can be measured (e.g. 6, 20, 60).
 #include <mujoco/mujoco.h>
@@ -856,14 +857,16 @@ int Bench(const BenchArgs& a) {
   for (int n : a.robot_counts) {
     if (n <= 0) throw BadInput("--robots: counts must be positive, got " + std::to_string(n));
   }
+  if (!a.robot_counts.empty() && a.mode != "camera") {
+    throw BadInput("--robots: for --mode camera only; --mode " + a.mode +
+                   " runs the scene's own robots (a scene with N robots: models/generate.py "
+                   "scene --robots N ...)");
+  }
   if (a.robot_counts.size() <= 1) {
     BenchArgs one = a;
     one.robots = a.robot_counts.empty() ? 0 : a.robot_counts[0];
     BenchScene b = Prepare(one);
     return mode->second(one, b);
-  }
-  if (a.mode != "camera") {
-    throw BadInput("--robots: several counts are for --mode camera only, got --mode " + a.mode);
   }
   // Each count in turn (the baseline, slow, only with the first), then how cost grows.
   std::vector<CameraSummary> rows;
@@ -903,8 +906,9 @@ Registrar reg("bench", "Measure the cost of a control tick (spherical cameras, .
                                "what to measure: camera, markers, loop, agreement")
                     ->capture_default_str();
                 sub.add_option("--robots", a->robot_counts,
-                               "camera robots to render (more than the scene has: copies "
-                               "added); several, e.g. 6,20,60: each in turn and how cost grows")
+                               "camera mode: camera robots to render (more than the scene has: "
+                               "copies added); several, e.g. 6,20,60: each in turn and how cost "
+                               "grows")
                     ->delimiter(',');
                 sub.add_option("--seconds", a->seconds, "simulated seconds to measure")
                     ->capture_default_str();

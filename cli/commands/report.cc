@@ -108,13 +108,55 @@ struct RunRecord {
   // What --group-by can split on besides config: "robots" and "beacons" (how many the run's
   // settings list), "perception" (rendered when run.json predates the key), "beacon_contacts"
   // (all when it predates that key), "scene" (file name), "operator" (run.json's operator with
-  // a file named by its stem: "scripted:crowd" for scripted:models/operator/crowd.json).
+  // a file named by its stem: "scripted:crowd" for scripted:models/operator/crowd.json),
+  // "priorities" (the robots' priority lists, PrioritiesLabel).
   std::map<std::string, std::string> facets;
   // An SI run whose beacons were out of play (run.json settings.beacons_in_play false): no
-  // operator acted in it, so under --group-by operator it is the SI control of every operator
-  // group that its other keys match.
+  // operator acted in it and no robot followed a beacon, so under --group-by operator or
+  // priorities it is the SI control of every group that its other keys match.
   bool operator_free = false;
 };
+
+// The robots' priority lists (settings.robots[].priorities) in robot order, each as
+// "green>cyan": the whole sequence once with its count where it is a shorter one repeated
+// ("(green>cyan, cyan>green) x3"), else its runs of equal lists with their counts
+// ("green>cyan x3, cyan>green x3"); "none" where no robot has a list, nullopt without robots.
+std::optional<std::string> PrioritiesLabel(const json& robots) {
+  if (!robots.is_array() || robots.empty()) return std::nullopt;
+  std::vector<std::string> lists;
+  bool any = false;
+  for (const auto& r : robots) {
+    std::string l;
+    if (r.is_object() && r.contains("priorities") && r["priorities"].is_array()) {
+      for (const auto& c : r["priorities"]) {
+        l += (l.empty() ? "" : ">") + (c.is_string() ? c.get<std::string>() : c.dump());
+      }
+    }
+    any = any || !l.empty();
+    lists.push_back(l.empty() ? "-" : l);
+  }
+  if (!any) return std::string("none");
+  const size_t n = lists.size();
+  size_t period = n;
+  for (size_t p = 1; p < n && period == n; ++p) {
+    if (n % p != 0) continue;
+    bool repeats = true;
+    for (size_t i = p; i < n && repeats; ++i) repeats = lists[i] == lists[i - p];
+    if (repeats) period = p;
+  }
+  std::string label;
+  if (period > 1 && period < n) {
+    for (size_t i = 0; i < period; ++i) label += (i ? ", " : "(") + lists[i];
+    return label + ") x" + std::to_string(n / period);
+  }
+  for (size_t i = 0; i < n;) {
+    size_t j = i;
+    while (j < n && lists[j] == lists[i]) ++j;
+    label += (label.empty() ? "" : ", ") + lists[i] + " x" + std::to_string(j - i);
+    i = j;
+  }
+  return label;
+}
 
 // Flattens `j` into `out` as "a.b.c" -> JSON text of the leaf.
 void Flatten(const json& j, const std::string& prefix, std::map<std::string, std::string>* out) {
@@ -276,6 +318,9 @@ RunRecord ReadRunFields(const fs::path& run_json, RunRecord r, const MetricsOpti
     for (const char* list : {"robots", "beacons"}) {
       auto it = st->find(list);
       if (it != st->end() && it->is_array()) r.facets[list] = std::to_string(it->size());
+    }
+    if (const auto robots = st->find("robots"); robots != st->end()) {
+      if (auto label = PrioritiesLabel(*robots)) r.facets["priorities"] = *label;
     }
     // Beacons touched everything before runs recorded the setting.
     r.facets["beacon_contacts"] = st->value("beacon_contacts", "all");
@@ -1339,17 +1384,22 @@ void GroupedReport(const ReportArgs& a, std::vector<RunRecord> all, const std::s
     bool any = false;
     for (const auto& r : all) any = any || (r.status != "corrupt" && FacetOf(r, k).has_value());
     if (!any) {
-      throw BadInput("--group-by: no run has '" + k +
-                     "' (a run's robots, beacons, perception, scene, or a key of its run.json "
-                     "settings such as pucks_total or camera.width)");
+      throw BadInput(
+          "--group-by: no run has '" + k +
+          "' (a run's robots, beacons, perception, priorities, scene, or a key of its run.json "
+          "settings such as pucks_total or camera.width)");
     }
   }
   std::map<std::vector<std::string>, std::vector<RunRecord>, ValuesLess> by_values;
-  // Under an operator key, runs in which no operator acted (RunRecord::operator_free) join
-  // every group of an operator that matches their other keys, and their own only where none
-  // does.
-  const auto op_key = std::find(keys.begin(), keys.end(), "operator");
-  const size_t op_at = static_cast<size_t>(op_key - keys.begin());
+  // Under an operator or priorities key, runs in which no operator acted and no robot followed
+  // a beacon (RunRecord::operator_free) join every group that matches their other keys, and
+  // their own only where none does.
+  std::vector<bool> beacons_only(keys.size(), false);
+  for (size_t k = 0; k < keys.size(); ++k) {
+    beacons_only[k] = keys[k] == "operator" || keys[k] == "priorities";
+  }
+  const bool any_beacons_only =
+      std::find(beacons_only.begin(), beacons_only.end(), true) != beacons_only.end();
   std::vector<std::pair<std::vector<std::string>, RunRecord>> shared;
   size_t runs_found = 0;
   for (auto& r : all) {
@@ -1361,7 +1411,7 @@ void GroupedReport(const ReportArgs& a, std::vector<RunRecord> all, const std::s
     ++runs_found;
     std::vector<std::string> values;
     for (const auto& k : keys) values.push_back(FacetOf(r, k).value_or("absent"));
-    if (op_key != keys.end() && r.operator_free) {
+    if (any_beacons_only && r.operator_free) {
       shared.emplace_back(std::move(values), std::move(r));
     } else {
       by_values[values].push_back(std::move(r));
@@ -1374,7 +1424,9 @@ void GroupedReport(const ReportArgs& a, std::vector<RunRecord> all, const std::s
     std::vector<std::vector<std::string>> matches;
     for (const auto& group : regular) {
       bool same = true;
-      for (size_t k = 0; k < keys.size() && same; ++k) same = k == op_at || group[k] == values[k];
+      for (size_t k = 0; k < keys.size() && same; ++k) {
+        same = beacons_only[k] || group[k] == values[k];
+      }
       if (same) matches.push_back(group);
     }
     if (matches.empty()) {
@@ -1466,7 +1518,8 @@ void GroupedReport(const ReportArgs& a, std::vector<RunRecord> all, const std::s
      << "; error bars: the sample sd). Numbers: groups.csv.\n\n";
   if (shared_joins > 0) {
     md << "SI runs with the beacons out of play (`settings.beacons_in_play` false: no operator "
-          "acted in them) are the SI runs of every operator's group with their other keys: "
+          "acted in them, no robot followed a beacon) are the SI runs of every operator's and "
+          "priority lists' group with their other keys: "
        << shared.size() << " such run" << (shared.size() == 1 ? "" : "s") << ", counted in "
        << shared_joins << " group places.\n\n";
   }
@@ -1551,11 +1604,12 @@ Registrar reg(
                      "default) or active (following; computed again from events.csv)")
           ->check(CLI::IsMember({"wandering", "active"}))
           ->capture_default_str();
-      sub.add_option("--group-by", a->group_by,
-                     "Comma-separated keys (robots, beacons, perception, beacon_contacts, "
-                     "operator, scene, or a run.json settings key such as pucks_total): one "
-                     "report per combination of their values in OUT/<group>/, and "
-                     "OUT/groups.md with line plots against the first");
+      sub.add_option(
+          "--group-by", a->group_by,
+          "Comma-separated keys (robots, beacons, perception, beacon_contacts, "
+          "operator, priorities, scene, or a run.json settings key such as pucks_total): one "
+          "report per combination of their values in OUT/<group>/, and "
+          "OUT/groups.md with line plots against the first");
       sub.add_option("--horizon", a->horizon_min,
                      "Minutes: every run's metrics over its first MIN simulated minutes (from "
                      "events.csv), averaging every run that went on that long, finished or not")

@@ -90,6 +90,16 @@ TEST(BenchToolTest, SeveralRobotCountsPrintHowCostGrows) {
   r = Forager({"bench", kScene, "--robots", "1,3", "--mode", "loop"});
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("camera only"), std::string::npos) << r.err;
+  // The other modes run the scene's own robots: one count is refused too, naming the way to a
+  // scene with that many.
+  for (const char* mode : {"loop", "agreement", "markers"}) {
+    r = Forager({"bench", kScene, "--robots", "8", "--mode", mode, "--seconds", "0.1"});
+    EXPECT_EQ(r.exit_code, 2) << mode;
+    EXPECT_NE(r.err.find("--robots: for --mode camera only; --mode " + std::string(mode) +
+                         " runs the scene's own robots"),
+              std::string::npos)
+        << r.err;
+  }
 }
 
 TEST(BenchToolTest, BadModeAndValuesAreBadInput) {

@@ -619,6 +619,57 @@ TEST(ReportGroupByTest, SiRunsWithoutBeaconsInPlayAreTheControlOfEveryOperator) 
             "2");
 }
 
+// --group-by priorities labels each run by its robots' priority lists (the generator's split,
+// round-robin and same come out as three labels), and an SI run with its beacons out of play is
+// the SI control of every priority lists' group.
+TEST(ReportGroupByTest, PriorityListsAreAGroupKeyWithTheSiRunsShared) {
+  const std::string root = MakeTempDir("report_group_priorities");
+  const auto with = [](const std::vector<std::vector<std::string>>& lists, bool parked) {
+    json j = Swarm(static_cast<int>(lists.size()), 2, "geometric", "abc");
+    for (size_t i = 0; i < lists.size(); ++i) j["settings"]["robots"][i]["priorities"] = lists[i];
+    if (parked) j["settings"]["beacons_in_play"] = false;
+    return j;
+  };
+  const std::vector<std::string> gc{"green", "cyan"}, cg{"cyan", "green"};
+  const json split = with({gc, gc, cg, cg}, false), round_robin = with({gc, cg, gc, cg}, false),
+             same = with({gc, gc, gc, gc}, false);
+  Values h10{10, 5, 2, 1, 9}, h20{20, 5, 4, 2, 18}, h30{30, 5, 6, 3, 27}, s40{40, 5, 8, 4, 36},
+      s60{60, 5, 12, 6, 54};
+  MakeRun(root + "/split/hsi/run_0", "hsi", 1, "complete", &h10, true, split);
+  MakeRun(root + "/rr/hsi/run_0", "hsi", 1, "complete", &h20, true, round_robin);
+  MakeRun(root + "/same/hsi/run_0", "hsi", 1, "complete", &h30, true, same);
+  MakeRun(root + "/split/si/run_0", "si", 1, "complete", &s40, true, with({gc, gc, cg, cg}, true));
+  MakeRun(root + "/split/si/run_1", "si", 2, "complete", &s60, true, with({gc, gc, cg, cg}, true));
+  ProcessResult r = Forager({"report", root + "/split", root + "/rr", root + "/same", "--group-by",
+                             "robots,priorities", "--out", root + "/rep"},
+                            {"FORAGER_GNUPLOT=/nonexistent/gnuplot"});
+  ASSERT_EQ(r.exit_code, 0) << Describe(r);
+  EXPECT_NE(r.out.find("5 runs found in 3 groups by robots,priorities"), std::string::npos)
+      << r.out;
+  const std::string md = ReadFile(root + "/rep/groups.md");
+  for (const char* label : {"| green>cyan x2, cyan>green x2 |", "| (green>cyan, cyan>green) x2 |",
+                            "| green>cyan x4 |"}) {
+    EXPECT_NE(md.find(label), std::string::npos) << label << "\n" << md;
+  }
+  EXPECT_NE(md.find("2 such runs, counted in 6 group places"), std::string::npos) << md;
+  int groups = 0;
+  for (const auto& e : fs::directory_iterator(root + "/rep")) {
+    if (!e.is_directory() || e.path().filename() == "plots") continue;
+    ++groups;
+    auto g = ReadSummary(e.path().string() + "/summary.csv");
+    EXPECT_EQ(g["total_time_min"]["hsi_n"], "1") << e.path();
+    EXPECT_EQ(g["total_time_min"]["si_n"], "2") << e.path();
+    EXPECT_DOUBLE_EQ(D(g["total_time_min"]["si_mean"]), 50) << e.path();
+  }
+  EXPECT_EQ(groups, 3);
+  // The HSI runs of two priority lists are two experiments: pooled under robots alone they are
+  // refused by name.
+  r = Forager({"report", root + "/split/hsi", root + "/same/hsi", "--group-by", "robots", "--out",
+               root + "/rep_mixed"});
+  EXPECT_EQ(r.exit_code, 2) << Describe(r);
+  EXPECT_NE(r.err.find("settings.robots"), std::string::npos) << r.err;
+}
+
 TEST(ReportGroupByTest, UnknownKeysAndMixedGroupsAreRefusedByName) {
   const std::string root = MakeTempDir("report_group_bad");
   Values v{10, 5, 2, 1, 9};

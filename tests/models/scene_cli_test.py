@@ -125,6 +125,8 @@ def main():
       ('spread24', ['--robots', '24', '--beacons', '2', '--density', '0.24', '--pucks', '12',
                     '--at-source', '12', '--start', 'spread'],
        {'simbot_%d' % i: rotated(['green', 'cyan'], i // 12) for i in range(24)}, 24, 2),
+      ('same6', ['--robots', '6', '--beacons', '2', '--priorities', 'same'],
+       {'simbot_%d' % i: ['green', 'cyan'] for i in range(6)}, 6, 2),
       ('walls6', ['--robots', '6', '--beacons', '2', '--beacon-contacts', 'walls'],
        {'simbot_%d' % i: rotated(['green', 'cyan'], i // 3) for i in range(6)}, 6, 2),
       ('held6', ['--robots', '6', '--beacons', '2', '--beacon-contacts', 'held'],
