@@ -5,12 +5,12 @@
 $box << EOD
 # x whisker_low q1 median q3 whisker_high
 1 29.7683420139 29.7683420139 29.7683420139 29.7683420139 29.7683420139
-2 0.00360243055556 0.00360243055556 0.00360243055556 0.00360243055556 0.00360243055556
+2 0.00188368055556 0.00345920138889 0.00450954861111 0.00557291666667 0.00573784722222
 EOD
 set title "Active time"
 set ylabel "minutes"
 set xrange [0.4:2.6]
-set xtics ("With HSI (n=1)" 1, "Without HSI (n=1)" 2)
+set xtics ("With HSI (n=1)" 1, "Without HSI (n=6)" 2)
 set offsets 0, 0, graph 0.05, graph 0.05
 set grid ytics
 set key off

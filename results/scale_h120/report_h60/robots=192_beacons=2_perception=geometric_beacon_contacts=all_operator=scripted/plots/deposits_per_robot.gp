@@ -10,7 +10,7 @@ EOD
 set title "Deposits per robot"
 set ylabel "pucks per robot"
 set xrange [0.4:2.6]
-set xtics ("With HSI (n=1)" 1, "Without HSI (n=1)" 2)
+set xtics ("With HSI (n=1)" 1, "Without HSI (n=6)" 2)
 set offsets 0, 0, graph 0.05, graph 0.05
 set grid ytics
 set key off

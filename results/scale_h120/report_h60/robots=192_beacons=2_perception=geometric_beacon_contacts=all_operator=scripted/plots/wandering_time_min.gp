@@ -5,12 +5,12 @@
 $box << EOD
 # x whisker_low q1 median q3 whisker_high
 1 30.2316579861 30.2316579861 30.2316579861 30.2316579861 30.2316579861
-2 59.9963975694 59.9963975694 59.9963975694 59.9963975694 59.9963975694
+2 59.9942621528 59.9944270833 59.9954904514 59.9965407986 59.9981163194
 EOD
 set title "Wandering time"
 set ylabel "minutes"
 set xrange [0.4:2.6]
-set xtics ("With HSI (n=1)" 1, "Without HSI (n=1)" 2)
+set xtics ("With HSI (n=1)" 1, "Without HSI (n=6)" 2)
 set offsets 0, 0, graph 0.05, graph 0.05
 set grid ytics
 set key off
