@@ -46,6 +46,7 @@
 #include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <numeric>
 #include <optional>
 #include <set>
 #include <sstream>
@@ -118,9 +119,10 @@ struct RunRecord {
 };
 
 // The robots' priority lists (settings.robots[].priorities) in robot order, each as
-// "green>cyan": the whole sequence once with its count where it is a shorter one repeated
-// ("(green>cyan, cyan>green) x3"), else its runs of equal lists with their counts
-// ("green>cyan x3, cyan>green x3"); "none" where no robot has a list, nullopt without robots.
+// "green>cyan", in words that do not depend on the swarm's size, so that a line plot joins the
+// sizes: a sequence that repeats a shorter one as "(green>cyan, cyan>green) repeated", else its
+// runs of equal lists with their shares of the swarm ("green>cyan 1/2, cyan>green 1/2"; one
+// list for all: "green>cyan all"); "none" where no robot has a list, nullopt without robots.
 std::optional<std::string> PrioritiesLabel(const json& robots) {
   if (!robots.is_array() || robots.empty()) return std::nullopt;
   std::vector<std::string> lists;
@@ -147,12 +149,15 @@ std::optional<std::string> PrioritiesLabel(const json& robots) {
   std::string label;
   if (period > 1 && period < n) {
     for (size_t i = 0; i < period; ++i) label += (i ? ", " : "(") + lists[i];
-    return label + ") x" + std::to_string(n / period);
+    return label + ") repeated";
   }
   for (size_t i = 0; i < n;) {
     size_t j = i;
     while (j < n && lists[j] == lists[i]) ++j;
-    label += (label.empty() ? "" : ", ") + lists[i] + " x" + std::to_string(j - i);
+    const size_t g = std::gcd(j - i, n);
+    const std::string share =
+        j - i == n ? "all" : std::to_string((j - i) / g) + "/" + std::to_string(n / g);
+    label += (label.empty() ? "" : ", ") + lists[i] + " " + share;
     i = j;
   }
   return label;

@@ -620,8 +620,8 @@ TEST(ReportGroupByTest, SiRunsWithoutBeaconsInPlayAreTheControlOfEveryOperator) 
 }
 
 // --group-by priorities labels each run by its robots' priority lists (the generator's split,
-// round-robin and same come out as three labels), and an SI run with its beacons out of play is
-// the SI control of every priority lists' group.
+// round-robin and same come out as three labels, the same at every swarm size), and an SI run
+// with its beacons out of play is the SI control of every priority lists' group.
 TEST(ReportGroupByTest, PriorityListsAreAGroupKeyWithTheSiRunsShared) {
   const std::string root = MakeTempDir("report_group_priorities");
   const auto with = [](const std::vector<std::vector<std::string>>& lists, bool parked) {
@@ -647,8 +647,8 @@ TEST(ReportGroupByTest, PriorityListsAreAGroupKeyWithTheSiRunsShared) {
   EXPECT_NE(r.out.find("5 runs found in 3 groups by robots,priorities"), std::string::npos)
       << r.out;
   const std::string md = ReadFile(root + "/rep/groups.md");
-  for (const char* label : {"| green>cyan x2, cyan>green x2 |", "| (green>cyan, cyan>green) x2 |",
-                            "| green>cyan x4 |"}) {
+  for (const char* label : {"| green>cyan 1/2, cyan>green 1/2 |",
+                            "| (green>cyan, cyan>green) repeated |", "| green>cyan all |"}) {
     EXPECT_NE(md.find(label), std::string::npos) << label << "\n" << md;
   }
   EXPECT_NE(md.find("2 such runs, counted in 6 group places"), std::string::npos) << md;
