@@ -5,8 +5,8 @@
 # RUNS runs with HSI and RUNS with SI (`--approach si`: the same scene and seeds, its beacons
 # parked out of play), geometric perception. Writes OUT/scenes/, OUT/N<N>.../{hsi,si}/ (forager
 # batches) and OUT/report/: `forager report --group-by robots,beacons,perception,
-# beacon_contacts,operator,priorities` over every set in OUT (groups.md, groups.csv, line plots of each
-# metric against the swarm's size, one full report per group).
+# beacon_contacts,operator,priorities` over every set in OUT (groups.md, groups.csv, line plots
+# of each metric against the swarm's size, one full report per group).
 #
 #   scripts/scale_study.sh [OUT] [COUNTS] [RUNS] [JOBS] [DENSITY] [BEACONS] [PERCEPTION]
 #       (defaults: results/scale 6,12 5 2 0.24 2 geometric)
@@ -50,7 +50,9 @@ report_opts=()
 [ "${POOL:-0}" = 1 ] && report_opts+=(--pool)
 export EGL_PLATFORM=${EGL_PLATFORM:-surfaceless}
 mkdir -p "$OUT/scenes"
-cp -r models/simbot models/params "$OUT/scenes/"
+# The robot's classes and parameters next to the scenes; a set made earlier keeps its own copies
+# (its runs' provenance names them).
+cp -rn models/simbot models/params "$OUT/scenes/"
 
 for n in ${COUNTS//,/ }; do
   scene="$OUT/scenes/scale_$n$([ "$BEACONS" = 2 ] || echo "_b$BEACONS")"
@@ -64,11 +66,11 @@ for n in ${COUNTS//,/ }; do
   pucks=$(((10 * n + 5) / 6))
   at_source=${AT_SOURCE:-$(((n + 1) / 2))}
   [ "$at_source" -lt 3 ] && at_source=3
-  contacts=()
-  [ "$BEACON_CONTACTS" = all ] || contacts=(--beacon-contacts "$BEACON_CONTACTS")
-  [ -z "$PRIORITIES" ] || contacts+=(--priorities "$PRIORITIES")
+  scene_opts=()
+  [ "$BEACON_CONTACTS" = all ] || scene_opts=(--beacon-contacts "$BEACON_CONTACTS")
+  [ -z "$PRIORITIES" ] || scene_opts+=(--priorities "$PRIORITIES")
   python3 models/generate.py scene --robots "$n" --beacons "$BEACONS" --density "$DENSITY" \
-    --pucks "$pucks" --at-source "$at_source" "${contacts[@]}" --out "$scene" > /dev/null
+    --pucks "$pucks" --at-source "$at_source" "${scene_opts[@]}" --out "$scene" > /dev/null
   # The scene's includes and parameter file, next to it, so that the set is self-contained.
   sed -i -e "s|file=\"[^\"]*simbot/simbot_classes.xml\"|file=\"simbot/simbot_classes.xml\"|" \
     -e "s|data=\"[^\"]*params/simbot.json\"|data=\"params/simbot.json\"|" "$scene"
