@@ -4,12 +4,12 @@
 # Rerun with: gnuplot deposits_per_robot.gp
 $box << EOD
 # x whisker_low q1 median q3 whisker_high
-1 0.114583333333 0.114583333333 0.114583333333 0.140625 0.166666666667
+1 0.114583333333 0.114583333333 0.166666666667 0.166666666667 0.177083333333
 EOD
 set title "Deposits per robot"
 set ylabel "pucks per robot"
 set xrange [0.4:2.6]
-set xtics ("With HSI (n=3)" 1, "Without HSI (n=0)" 2)
+set xtics ("With HSI (n=5)" 1, "Without HSI (n=0)" 2)
 set offsets 0, 0, graph 0.05, graph 0.05
 set grid ytics
 set key off

@@ -4,12 +4,15 @@
 # Rerun with: gnuplot avg_time_per_deposit_min.gp
 $box << EOD
 # x whisker_low q1 median q3 whisker_high
-1 39.8458333333 40.4435416667 41.04125 42.6828472222 44.3244444444
+1 38.0320833333 38.0320833333 39.8458333333 41.04125 44.3244444444
+EOD
+$outliers << EOD
+1 31.3722222222
 EOD
 set title "Average time per deposit"
 set ylabel "minutes"
 set xrange [0.4:2.6]
-set xtics ("With HSI (n=3)" 1, "Without HSI (n=0)" 2)
+set xtics ("With HSI (n=5)" 1, "Without HSI (n=0)" 2)
 set offsets 0, 0, graph 0.05, graph 0.05
 set grid ytics
 set key off
@@ -19,7 +22,8 @@ set bars 2
 set terminal pngcairo size 800,600 noenhanced font ",12"
 set output "avg_time_per_deposit_min.png"
 plot $box using 1:3:2:6:5 with candlesticks whiskerbars 0.5 lc rgb "#4477aa" lw 1.5, \
-     $box using 1:4:4:4:4 with candlesticks lc rgb "black" lw 2.5
+     $box using 1:4:4:4:4 with candlesticks lc rgb "black" lw 2.5, \
+     $outliers using 1:2 with points pt 6 ps 1.3 lc rgb "#cc3311"
 set terminal svg size 800,600 dynamic noenhanced font "Arial,12"
 set output "avg_time_per_deposit_min.svg"
 replot
