@@ -67,6 +67,7 @@ void VisitScriptedParams(P& p, Number number, Flag flag, Text text) {
   number("focus_max", p.focus_max, true, kInf);
   flag("legs_first", p.legs_first);
   flag("share_source", p.share_source);
+  flag("park_unfollowed", p.park_unfollowed);
   text("leave_source", p.leave_source);
   number("source_reach", p.source_reach, false, kInf);
   number("source_wait_some", p.source_wait_some, false, kInf);
@@ -213,6 +214,7 @@ class ScriptedOperator : public BeaconOperator {
     bool off_post = false;       // OffPost at the last tick (for the log)
     bool waiting = false;        // stood waiting for a lagger at the last tick (for the log)
     std::vector<int> followers;  // robots ranking this beacon's colour first
+    bool parked = false;         // out of the cycle (park_unfollowed): never driven
     bool ready = false;          // ready to set out for the source this tick (AdvanceWait)
     const char* ready_why = "";  // and why (for the log)
     double set_out = -INFINITY;  // when it last set out for the source
@@ -234,8 +236,16 @@ class ScriptedOperator : public BeaconOperator {
         }
       }
     }
-    // Beacon 0 leaves at once; the others hold at the nest until it heads back.
-    if (!beacons_.empty()) StartLeg(0, Phase::kToSource, view.time, "start");
+    // With park_unfollowed a beacon without followers is out of the cycle for the whole run.
+    lead_ = -1;
+    for (size_t b = 0; b < beacons_.size(); ++b) {
+      beacons_[b].parked = p_.park_unfollowed && beacons_[b].followers.empty();
+      if (beacons_[b].parked) Note(view.time, b, "parked", -1, "unfollowed");
+      if (!beacons_[b].parked && lead_ < 0) lead_ = static_cast<int>(b);
+    }
+    // The lead beacon (beacon 0 unless parked) leaves at once; the others hold at the nest until
+    // it heads back.
+    if (lead_ >= 0) StartLeg(static_cast<size_t>(lead_), Phase::kToSource, view.time, "start");
   }
 
   // Waypoints of a leg: out along lane +v, back along lane -v (thesis Figure 5.5 (a)); each
@@ -353,6 +363,8 @@ class ScriptedOperator : public BeaconOperator {
     return Leading(s.phase) || s.herding >= 0 || ToHerd(view, b) >= 0 || OffPost(view, b);
   }
 
+  const BeaconState& Lead() const { return beacons_[static_cast<size_t>(lead_)]; }
+
   // Ends the waits at the source and the nest: the operator's decisions that need no driving.
   void AdvanceWait(const WorldView& view, size_t b) {
     BeaconState& s = beacons_[b];
@@ -361,7 +373,8 @@ class ScriptedOperator : public BeaconOperator {
       for (int r : s.followers) n += view.robot_has_puck[r] == with_puck;
       return n;
     };
-    if (s.herding >= 0) return;  // the operator finishes herding first
+    // A parked beacon never sets out; the operator finishes herding first.
+    if (s.parked || s.herding >= 0) return;
     const int holders = count(true), empty = count(false);
     double waited = view.time - s.phase_since;
     auto other_at_source = [&]() {
@@ -375,10 +388,11 @@ class ScriptedOperator : public BeaconOperator {
     };
     switch (s.phase) {
       case Phase::kHold:
-        // Beacon 1 and up linger at the nest with their subswarm while beacon 0's goes to the
-        // source (thesis 5.3.1.2), and set out when beacon 0 heads back (and, unless
+        // The other beacons linger at the nest with their subswarm while the lead beacon's goes
+        // to the source (thesis 5.3.1.2), and set out when it heads back (and, unless
         // share_source, no other beacon is on its way to or at the source).
-        if ((beacons_[0].phase == Phase::kToNest || beacons_[0].phase == Phase::kAtNest) &&
+        // (Some beacon is not parked, this one, so lead_ >= 0.)
+        if ((Lead().phase == Phase::kToNest || Lead().phase == Phase::kAtNest) &&
             (p_.share_source || !view.source_present || !other_at_source())) {
           if (view.source_present) {
             s.ready = true;
@@ -512,6 +526,7 @@ class ScriptedOperator : public BeaconOperator {
   ScriptedOperatorParams p_;
   Vec nest_, source_, u_, v_;
   std::vector<BeaconState> beacons_;
+  int lead_ = 0;                     // the first beacon to set out: 0 unless parked
   int focus_ = -1;                   // the beacon being driven (one_beacon_at_a_time)
   double focus_since_ = 0;           // since when
   std::vector<OperatorNote> notes_;  // decisions since the last TakeNotes

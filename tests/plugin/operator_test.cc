@@ -635,6 +635,46 @@ TEST(ScriptedOperatorTest, TheCrowdOperatorLeavesTheLostBehindAndDrivesEveryBeac
   EXPECT_EQ(crowd.both_at_source_ticks, 0) << "one subswarm at the source at a time";
 }
 
+// Every robot ranks cyan (beacon 1) first, none green (beacon 0): by default beacon 0 still
+// leads its legs and takes its turns at the source; with park_unfollowed it never moves, is
+// logged as parked, and beacon 1 sets out at once and has the source to itself.
+TEST(ScriptedOperatorTest, ParkUnfollowedLeavesABeaconNoOneRanksFirstOutOfTheTurns) {
+  auto run = [](bool park) {
+    ToyArena arena(100);
+    for (auto& list : arena.v.robot_priorities) list = {"cyan", "green"};
+    ScriptedOperatorParams p;
+    p.park_unfollowed = park;
+    auto op = MakeScriptedOperator(p);
+    arena.Run(op.get(), 1200);
+    return arena;
+  };
+  const ToyArena driven = run(false), parked = run(true);
+  const Pose2 start = ScriptedView().beacons[0];
+  EXPECT_GE(std::count(driven.source_visits.begin(), driven.source_visits.end(), 0), 2);
+  EXPECT_GT(std::hypot(driven.v.beacons[0].x - start.x, driven.v.beacons[0].y - start.y), 0.1);
+
+  EXPECT_EQ(std::count(parked.source_visits.begin(), parked.source_visits.end(), 0), 0);
+  EXPECT_EQ(parked.v.beacons[0].x, start.x);
+  EXPECT_EQ(parked.v.beacons[0].y, start.y);
+  EXPECT_EQ(parked.v.beacons[0].heading, start.heading);
+  EXPECT_GT(std::count(parked.source_visits.begin(), parked.source_visits.end(), 1),
+            std::count(driven.source_visits.begin(), driven.source_visits.end(), 1))
+      << "beacon 1 goes again as soon as its subswarm has delivered";
+  EXPECT_GT(parked.deposits_by[1], driven.deposits_by[1]);
+  ASSERT_GE(parked.notes.size(), 2u);
+  EXPECT_EQ(parked.notes[0].beacon, 0);
+  EXPECT_EQ(parked.notes[0].decision, "parked");
+  EXPECT_EQ(parked.notes[0].detail, "unfollowed");
+  EXPECT_EQ(parked.notes[1].beacon, 1);
+  EXPECT_EQ(parked.notes[1].decision, "to_source");
+  EXPECT_EQ(parked.notes[1].detail, "start");
+  std::cout << "beacon 1's source visits and deposits in 1200 s: "
+            << std::count(driven.source_visits.begin(), driven.source_visits.end(), 1) << ", "
+            << driven.deposits_by[1] << " with beacon 0 driven; "
+            << std::count(parked.source_visits.begin(), parked.source_visits.end(), 1) << ", "
+            << parked.deposits_by[1] << " with it parked\n";
+}
+
 TEST(ScriptedOperatorTest, LeavesTheSourceOnceTheFollowersThatCanGetAPuckHaveOne) {
   // One puck at the source for two followers: once one has it, the other cannot get one.
   ToyArena arena(1);
@@ -711,6 +751,7 @@ void ExpectSameParams(const ScriptedOperatorParams& a, const ScriptedOperatorPar
   EXPECT_EQ(a.end_game_stand_off, b.end_game_stand_off);
   EXPECT_EQ(a.focus_max, b.focus_max);
   EXPECT_EQ(a.legs_first, b.legs_first);
+  EXPECT_EQ(a.park_unfollowed, b.park_unfollowed);
 }
 
 TEST(ScriptedOperatorParamsTest, ParametersNameEveryFieldAndReadBackAsTheSame) {
@@ -722,6 +763,7 @@ TEST(ScriptedOperatorParamsTest, ParametersNameEveryFieldAndReadBackAsTheSame) {
   p.herd_until = 0.7, p.wait_offset = 0.2, p.herd_lagging = false, p.lag_wait_max = 10;
   p.herd_max = 15, p.herd_empty_to_nest = true, p.return_to_post = false;
   p.one_beacon_at_a_time = false, p.focus_max = 300, p.legs_first = true, p.share_source = true;
+  p.park_unfollowed = true;
   p.leave_source = "all", p.source_reach = 0.75, p.source_wait_some = 30;
   p.source_wait_max = 90, p.nest_wait_max = 45, p.end_game_stand_off = 0.1;
   const std::string text = MakeScriptedOperator(p)->Parameters();
@@ -753,6 +795,7 @@ TEST(ScriptedOperatorParamsTest, TheShippedFileHoldsTheDefaults) {
   p.one_beacon_at_a_time = !p.one_beacon_at_a_time;
   p.legs_first = !p.legs_first;
   p.share_source = !p.share_source;
+  p.park_unfollowed = !p.park_unfollowed;
   p.leave_source = "all";
   std::string error;
   ASSERT_TRUE(ParseScriptedOperatorParams(text, path, &p, &error)) << error;

@@ -76,6 +76,10 @@ struct ScriptedOperatorParams {
   bool share_source = false;     // a beacon may lead its subswarm to the source while another
                                  // subswarm is there (false: it lingers at the nest meanwhile,
                                  // thesis 5.3.1.2)
+  bool park_unfollowed = false;  // a beacon whose colour no robot ranks first is never driven:
+                                 // it stands where the run starts it and takes no turn at the
+                                 // source (false: it leads its legs like the others, and draws
+                                 // those ranking it lower that see no beacon above it)
   // When a beacon leaves the source: "reachable" once some follower holds a puck and no
   // follower without one is within source_reach of a puck still at the source; "all" once
   // every follower holds one. Either way also once some hold a puck and source_wait_some has
