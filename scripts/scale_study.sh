@@ -69,11 +69,25 @@ for n in ${COUNTS//,/ }; do
   scene_opts=()
   [ "$BEACON_CONTACTS" = all ] || scene_opts=(--beacon-contacts "$BEACON_CONTACTS")
   [ -z "$PRIORITIES" ] || scene_opts+=(--priorities "$PRIORITIES")
+  # A scene made by an earlier call is kept as it is: its runs record its SHA-256, and a resumed
+  # batch refuses a scene that differs. The scene is made anew and compared; where the generator
+  # now writes another one (or other options give it another text), the call stops.
+  [ -e "$scene" ] && cp "$scene" "$scene.kept"
   python3 models/generate.py scene --robots "$n" --beacons "$BEACONS" --density "$DENSITY" \
     --pucks "$pucks" --at-source "$at_source" "${scene_opts[@]}" --out "$scene" > /dev/null
   # The scene's includes and parameter file, next to it, so that the set is self-contained.
   sed -i -e "s|file=\"[^\"]*simbot/simbot_classes.xml\"|file=\"simbot/simbot_classes.xml\"|" \
     -e "s|data=\"[^\"]*params/simbot.json\"|data=\"params/simbot.json\"|" "$scene"
+  if [ -e "$scene.kept" ]; then
+    if ! cmp -s "$scene" "$scene.kept"; then
+      mv "$scene" "$scene.new"
+      mv "$scene.kept" "$scene"
+      echo "scale_study.sh: $scene: generate.py now makes another scene there (see $scene.new);" \
+        "the one there is kept. Remove it (and the runs made on it) to make it anew." >&2
+      exit 1
+    fi
+    rm "$scene.kept"
+  fi
   for approach in $APPROACHES; do
     echo "== $n robots, $BEACONS beacons, $PERCEPTION perception, $approach"
     "$FORAGER" batch --scene "$scene" --runs "$RUNS" --jobs "$JOBS" --seed 1 --approach "$approach" \
