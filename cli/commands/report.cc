@@ -48,6 +48,7 @@
 #include <nlohmann/json.hpp>
 #include <numeric>
 #include <optional>
+#include <regex>
 #include <set>
 #include <sstream>
 #include <string>
@@ -110,7 +111,7 @@ struct RunRecord {
   // settings list), "perception" (rendered when run.json predates the key), "beacon_contacts"
   // (all when it predates that key), "scene" (file name), "operator" (run.json's operator with
   // a file named by its stem: "scripted:crowd" for scripted:models/operator/crowd.json),
-  // "priorities" (the robots' priority lists, PrioritiesLabel).
+  // "priorities" (the robots' priority lists, PrioritiesLabel), "sighting" (SightingLabel).
   std::map<std::string, std::string> facets;
   // An SI run whose beacons were out of play (run.json settings.beacons_in_play false): no
   // operator acted in it and no robot followed a beacon, so under --group-by operator or
@@ -280,6 +281,72 @@ std::optional<double> NumberAt(const json& obj, const char* key) {
 
 RunRecord ReadRunFields(const fs::path& run_json, RunRecord r, const MetricsOptions& options);
 
+// The robots' sighting ranges as a group label: "nest_marker 1.5, source_marker 1.5" (geom name
+// pattern and metres, in the key's order), "none" for none. From run.json's
+// settings.camera.sighting_m; for a run that predates it, from the --set value of
+// forager_camera_sighting, else from the scene file's, when the scene is what the run read
+// (its recorded SHA-256); nullopt when none of these tells.
+std::optional<double> AsNumber(const std::string& s);
+
+std::string SightingLabelOfText(const std::string& text) {
+  std::istringstream in(text);
+  std::vector<std::string> pairs;
+  std::string name, range;
+  while (in >> name) {
+    if (!(in >> range)) range.clear();
+    // As a number where it is one, so that "1.50" and 1.5 read alike.
+    const std::optional<double> v = AsNumber(range);
+    pairs.push_back(name + (range.empty() ? "" : " ") + (v ? Num(*v, "%g") : range));
+  }
+  // By name: run.json's object (nlohmann::json sorts keys) and the key's text then agree.
+  std::sort(pairs.begin(), pairs.end());
+  std::string label;
+  for (const std::string& p : pairs) label += (label.empty() ? "" : ", ") + p;
+  return label.empty() ? "none" : label;
+}
+
+std::optional<std::string> SightingLabel(const json& run) {
+  const json* settings = run.contains("settings") ? &run["settings"] : nullptr;
+  if (settings != nullptr && settings->is_object()) {
+    const auto cam = settings->find("camera");
+    if (cam != settings->end() && cam->is_object() && cam->contains("sighting_m") &&
+        (*cam)["sighting_m"].is_object()) {
+      std::string text;
+      for (const auto& [name, range] : (*cam)["sighting_m"].items()) {
+        text += name + " " + (range.is_number() ? Num(range.get<double>()) : range.dump()) + " ";
+      }
+      return SightingLabelOfText(text);
+    }
+    const auto set = settings->find("scene_set");
+    if (set != settings->end() && set->is_object() && set->contains("forager_camera_sighting") &&
+        (*set)["forager_camera_sighting"].is_string()) {
+      return SightingLabelOfText((*set)["forager_camera_sighting"].get<std::string>());
+    }
+  }
+  const json* prov = run.contains("provenance") ? &run["provenance"] : nullptr;
+  if (prov == nullptr || !prov->is_object() || !prov->contains("files") ||
+      !(*prov)["files"].is_array()) {
+    return std::nullopt;
+  }
+  for (const auto& f : (*prov)["files"]) {
+    if (!f.is_object() || f.value("role", "") != "scene") continue;
+    const nlohmann::ordered_json only = {
+        {"files", nlohmann::ordered_json::array({nlohmann::ordered_json::parse(f.dump())})}};
+    std::string text;
+    if (!ChangedProvenanceFiles(only).empty() || !ReadWholeFile(f.value("path", ""), &text)) {
+      return std::nullopt;
+    }
+    static const std::regex tag(R"re(<text\b[^>]*\bname\s*=\s*"forager_camera_sighting"[^>]*>)re");
+    static const std::regex data(R"re(\bdata\s*=\s*"([^"]*)")re");
+    std::smatch t, d;
+    if (!std::regex_search(text, t, tag)) return std::string("none");
+    const std::string element = t.str();
+    if (!std::regex_search(element, d, data)) return std::nullopt;
+    return SightingLabelOfText(d[1].str());
+  }
+  return std::nullopt;
+}
+
 // Reads one run; a run.json that is not JSON or has a field of the wrong type gives status
 // "corrupt" with the reason, never an exception. With options other than the defaults the
 // metrics are computed again from the run's events.csv.
@@ -319,6 +386,7 @@ RunRecord ReadRunFields(const fs::path& run_json, RunRecord r, const MetricsOpti
     }
     r.facets["operator"] = op;
   }
+  if (auto sighting = SightingLabel(*run)) r.facets["sighting"] = *sighting;
   if (const auto st = run->find("settings"); st != run->end() && st->is_object()) {
     for (const char* list : {"robots", "beacons"}) {
       auto it = st->find(list);
@@ -1609,12 +1677,12 @@ Registrar reg(
                      "default) or active (following; computed again from events.csv)")
           ->check(CLI::IsMember({"wandering", "active"}))
           ->capture_default_str();
-      sub.add_option(
-          "--group-by", a->group_by,
-          "Comma-separated keys (robots, beacons, perception, beacon_contacts, "
-          "operator, priorities, scene, or a run.json settings key such as pucks_total): one "
-          "report per combination of their values in OUT/<group>/, and "
-          "OUT/groups.md with line plots against the first");
+      sub.add_option("--group-by", a->group_by,
+                     "Comma-separated keys (robots, beacons, perception, beacon_contacts, "
+                     "operator, priorities, sighting, scene, or a run.json settings key such as "
+                     "pucks_total): one "
+                     "report per combination of their values in OUT/<group>/, and "
+                     "OUT/groups.md with line plots against the first");
       sub.add_option("--horizon", a->horizon_min,
                      "Minutes: every run's metrics over its first MIN simulated minutes (from "
                      "events.csv), averaging every run that went on that long, finished or not")

@@ -16,11 +16,13 @@ if(TARGET forager_viewer)
 endif()
 
 forager_add_test(NAME cli_batch_test SOURCES batch_test.cc
-                 LIBS forager_test_process forager_batch nlohmann_json::nlohmann_json)
+                 LIBS forager_test_process forager_batch forager_controller_core
+                      nlohmann_json::nlohmann_json)
 add_dependencies(cli_batch_test forager forager_priority)
 
 forager_add_test(NAME cli_report_test SOURCES report_test.cc
-                 LIBS forager_test_process forager_batch nlohmann_json::nlohmann_json)
+                 LIBS forager_test_process forager_batch forager_controller_core
+                      nlohmann_json::nlohmann_json)
 add_dependencies(cli_report_test forager)
 
 # forager render / forager bench (the spherical camera's tools; EGL through Mesa is enough).

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "../common/process.h"
+#include "forager/sha256.h"
 #include "report_stats.h"
 #include "thesis_results.h"
 
@@ -668,6 +669,63 @@ TEST(ReportGroupByTest, PriorityListsAreAGroupKeyWithTheSiRunsShared) {
                root + "/rep_mixed"});
   EXPECT_EQ(r.exit_code, 2) << Describe(r);
   EXPECT_NE(r.err.find("settings.robots"), std::string::npos) << r.err;
+}
+
+// --group-by sighting labels a run by its sighting ranges, by name: from run.json's
+// settings.camera.sighting_m, else (runs that predate it) from a --set of
+// forager_camera_sighting, else from the scene file's key while the scene is the file the run
+// read. The three ways to one set of ranges make one label; a scene changed since leaves the
+// run without one.
+TEST(ReportGroupByTest, SightingRangesAreAGroupKeyReadFromRunJsonOrTheScene) {
+  const std::string root = MakeTempDir("report_group_sighting");
+  const std::string scene = root + "/scene.xml", changed = root + "/changed.xml";
+  WriteFile(scene,
+            "<mujoco>\n  <custom>\n    <text name=\"forager_camera_sighting\"\n"
+            "          data=\"nest_marker 1.5 beacon_*_marker 1.75\"/>\n  </custom>\n</mujoco>\n");
+  WriteFile(changed, ReadFile(scene));
+  std::string scene_sha, changed_sha, error;
+  ASSERT_TRUE(Sha256File(scene, &scene_sha, &error)) << error;
+  ASSERT_TRUE(Sha256File(changed, &changed_sha, &error)) << error;
+  WriteFile(changed, "<mujoco/>\n");
+  const auto base = [] { return Swarm(2, 2, "geometric", "abc"); };
+  json recorded = base(), set = base(), from_scene = base(), stale = base(), none = base();
+  recorded["settings"]["camera"]["sighting_m"] = {{"nest_marker", 1.5}, {"beacon_*_marker", 1.75}};
+  set["settings"]["scene_set"]["forager_camera_sighting"] = "beacon_*_marker 1.750 nest_marker 1.5";
+  from_scene["provenance"]["files"] = {{{"role", "scene"}, {"path", scene}, {"sha256", scene_sha}}};
+  stale["provenance"]["files"] = {{{"role", "scene"}, {"path", changed}, {"sha256", changed_sha}}};
+  none["settings"]["camera"]["sighting_m"] = json::object();
+  Values h10{10, 5, 2, 1, 9}, h20{20, 5, 4, 2, 18}, h30{30, 5, 6, 3, 27}, h40{40, 5, 8, 4, 36},
+      h50{50, 5, 10, 5, 50};
+  MakeRun(root + "/runs/run_0", "hsi", 1, "complete", &h10, true, recorded);
+  MakeRun(root + "/runs/run_1", "hsi", 2, "complete", &h20, true, set);
+  MakeRun(root + "/runs/run_2", "hsi", 3, "complete", &h30, true, from_scene);
+  MakeRun(root + "/runs/run_3", "hsi", 4, "complete", &h40, true, stale);
+  MakeRun(root + "/runs/run_4", "hsi", 5, "complete", &h50, true, none);
+  ProcessResult r = Forager(
+      {"report", root + "/runs", "--group-by", "sighting", "--pool", "--out", root + "/rep"},
+      {"FORAGER_GNUPLOT=/nonexistent/gnuplot"});
+  ASSERT_EQ(r.exit_code, 0) << Describe(r);
+  EXPECT_NE(r.out.find("5 runs found in 3 groups by sighting"), std::string::npos) << r.out;
+  const std::string md = ReadFile(root + "/rep/groups.md");
+  for (const char* label : {"| beacon_*_marker 1.75, nest_marker 1.5 |", "| none |"}) {
+    EXPECT_NE(md.find(label), std::string::npos) << label << "\n" << md;
+  }
+  int groups = 0;
+  for (const auto& e : fs::directory_iterator(root + "/rep")) {
+    if (!e.is_directory() || e.path().filename() == "plots") continue;
+    ++groups;
+    const auto g = ReadSummary(e.path().string() + "/summary.csv");
+    const std::string name = e.path().filename().string();
+    if (name.find("none") != std::string::npos) {
+      EXPECT_DOUBLE_EQ(D(g.at("total_time_min").at("hsi_mean")), 50) << name;
+    } else if (name.find("nest_marker") != std::string::npos) {
+      EXPECT_EQ(g.at("total_time_min").at("hsi_n"), "3") << name;
+      EXPECT_DOUBLE_EQ(D(g.at("total_time_min").at("hsi_mean")), 20) << name;
+    } else {
+      EXPECT_DOUBLE_EQ(D(g.at("total_time_min").at("hsi_mean")), 40) << name << ": the stale scene";
+    }
+  }
+  EXPECT_EQ(groups, 3);
 }
 
 TEST(ReportGroupByTest, UnknownKeysAndMixedGroupsAreRefusedByName) {
