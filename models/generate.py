@@ -1507,6 +1507,22 @@ def build_scene(args, command):
                world, actuators, asset=asset)
 
 
+def write_atomically(path, text):
+  """Writes `text` to `path` through a temporary file beside it and a rename, so that a reader
+  (a batch loading the scene) sees the old file or the new one, never part of either."""
+  tmp = '%s.tmp.%d' % (path, os.getpid())
+  try:
+    with open(tmp, 'w', encoding='utf-8') as f:
+      f.write(text)
+      f.flush()
+      os.fsync(f.fileno())
+    os.replace(tmp, path)
+  except OSError:
+    if os.path.exists(tmp):
+      os.remove(tmp)
+    raise
+
+
 def scene_main(argv):
   args = scene_parser().parse_args(argv)
   command = ' '.join(a[2:] if a.startswith('--') else a for a in argv).replace('--', '-')
@@ -1516,8 +1532,7 @@ def scene_main(argv):
     print('generate.py scene: %s' % e, file=sys.stderr)
     return 2
   try:
-    with open(args.out, 'w', encoding='utf-8') as f:
-      f.write(text)
+    write_atomically(args.out, text)
   except OSError as e:
     print('generate.py scene: --out %s: %s' % (args.out, e.strerror), file=sys.stderr)
     return 2
@@ -1563,8 +1578,7 @@ def main():
               file=sys.stderr)
       continue
     os.makedirs(os.path.dirname(path), exist_ok=True)
-    with open(path, 'w', encoding='utf-8') as f:
-      f.write(text)
+    write_atomically(path, text)
   if stale:
     print('generate.py --check: run `python3 models/generate.py` and commit the result',
           file=sys.stderr)

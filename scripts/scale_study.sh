@@ -70,23 +70,35 @@ for n in ${COUNTS//,/ }; do
   [ "$BEACON_CONTACTS" = all ] || scene_opts=(--beacon-contacts "$BEACON_CONTACTS")
   [ -z "$PRIORITIES" ] || scene_opts+=(--priorities "$PRIORITIES")
   # A scene made by an earlier call is kept as it is: its runs record its SHA-256, and a resumed
-  # batch refuses a scene that differs. The scene is made anew and compared; where the generator
-  # now writes another one (or other options give it another text), the call stops.
-  [ -e "$scene" ] && cp "$scene" "$scene.kept"
-  python3 models/generate.py scene --robots "$n" --beacons "$BEACONS" --density "$DENSITY" \
-    --pucks "$pucks" --at-source "$at_source" "${scene_opts[@]}" --out "$scene" > /dev/null
+  # batch refuses a scene that differs. The scene is made anew (generate.py replaces the file
+  # atomically, so a batch reading it meanwhile sees the one or the other) and compared; where it
+  # differs, the earlier one is put back and the call stops. A copy of the earlier one stands
+  # beside it meanwhile, under a name of its own, so that no later call can mistake it.
+  kept=""
+  if [ -e "$scene" ]; then
+    kept=$(mktemp "$scene.kept.XXXXXX")
+    cp "$scene" "$kept"
+  fi
   # The scene's includes and parameter file, next to it, so that the set is self-contained.
-  sed -i -e "s|file=\"[^\"]*simbot/simbot_classes.xml\"|file=\"simbot/simbot_classes.xml\"|" \
-    -e "s|data=\"[^\"]*params/simbot.json\"|data=\"params/simbot.json\"|" "$scene"
-  if [ -e "$scene.kept" ]; then
-    if ! cmp -s "$scene" "$scene.kept"; then
+  if ! python3 models/generate.py scene --robots "$n" --beacons "$BEACONS" --density "$DENSITY" \
+      --pucks "$pucks" --at-source "$at_source" "${scene_opts[@]}" --out "$scene" > /dev/null ||
+    ! sed -i -e "s|file=\"[^\"]*simbot/simbot_classes.xml\"|file=\"simbot/simbot_classes.xml\"|" \
+      -e "s|data=\"[^\"]*params/simbot.json\"|data=\"params/simbot.json\"|" "$scene"; then
+    [ -z "$kept" ] || mv "$kept" "$scene"
+    echo "scale_study.sh: $scene: could not be made (above)" >&2
+    exit 1
+  fi
+  if [ -n "$kept" ]; then
+    if ! cmp -s "$scene" "$kept"; then
       mv "$scene" "$scene.new"
-      mv "$scene.kept" "$scene"
+      mv "$kept" "$scene"
       echo "scale_study.sh: $scene: generate.py now makes another scene there (see $scene.new);" \
-        "the one there is kept. Remove it (and the runs made on it) to make it anew." >&2
+        "the one there is kept. The scene's first lines record the generator's options, --out" \
+        "as given, so another spelling of OUT makes another scene too. Remove it (and the runs" \
+        "made on it) to make it anew." >&2
       exit 1
     fi
-    rm "$scene.kept"
+    rm "$kept"
   fi
   for approach in $APPROACHES; do
     echo "== $n robots, $BEACONS beacons, $PERCEPTION perception, $approach"

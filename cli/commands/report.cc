@@ -281,41 +281,71 @@ std::optional<double> NumberAt(const json& obj, const char* key) {
 
 RunRecord ReadRunFields(const fs::path& run_json, RunRecord r, const MetricsOptions& options);
 
-// The robots' sighting ranges as a group label: "nest_marker 1.5, source_marker 1.5" (geom name
-// pattern and metres, in the key's order), "none" for none. From run.json's
-// settings.camera.sighting_m; for a run that predates it, from the --set value of
-// forager_camera_sighting, else from the scene file's, when the scene is what the run read
-// (its recorded SHA-256); nullopt when none of these tells.
+// The robots' sighting ranges as a group label: "nest_marker 1.5, source_marker 1.5,
+// beacon_*_marker 1.75" (geom name pattern and metres in the key's order, which matters: a geom
+// takes the first pattern it matches), "none" for none. From run.json's settings.camera.sighting;
+// for a run that predates it, from its --set of forager_camera_sighting, else from that key in
+// the scene file or one it includes, each still the file the run read (its recorded SHA-256);
+// nullopt when none of these tells.
 std::optional<double> AsNumber(const std::string& s);
+
+std::string SightingLabelOfPairs(const std::vector<std::pair<std::string, std::string>>& pairs) {
+  std::string label;
+  for (const auto& [name, range] : pairs) {
+    // A range as a number where it is one, so that "1.50" and 1.5 read alike.
+    const std::optional<double> v = AsNumber(range);
+    label += (label.empty() ? "" : ", ") + name + (range.empty() ? "" : " ") +
+             (v ? Num(*v, "%g") : range);
+  }
+  return label.empty() ? "none" : label;
+}
 
 std::string SightingLabelOfText(const std::string& text) {
   std::istringstream in(text);
-  std::vector<std::string> pairs;
+  std::vector<std::pair<std::string, std::string>> pairs;
   std::string name, range;
   while (in >> name) {
     if (!(in >> range)) range.clear();
-    // As a number where it is one, so that "1.50" and 1.5 read alike.
-    const std::optional<double> v = AsNumber(range);
-    pairs.push_back(name + (range.empty() ? "" : " ") + (v ? Num(*v, "%g") : range));
+    pairs.emplace_back(name, range);
   }
-  // By name: run.json's object (nlohmann::json sorts keys) and the key's text then agree.
-  std::sort(pairs.begin(), pairs.end());
-  std::string label;
-  for (const std::string& p : pairs) label += (label.empty() ? "" : ", ") + p;
-  return label.empty() ? "none" : label;
+  return SightingLabelOfPairs(pairs);
+}
+
+// The key's value in one MJCF file's text: nullopt when the file does not name the key,
+// "" with *unread set when it names it in a way this does not read.
+std::optional<std::string> SightingKeyOfMjcf(const std::string& text, bool* unread) {
+  static const std::regex tag(
+      R"re(<text\b[^>]*\bname\s*=\s*["']forager_camera_sighting["'][^>]*>)re");
+  static const std::regex data(R"re(\bdata\s*=\s*(?:"([^"]*)"|'([^']*)'))re");
+  std::smatch t, d;
+  if (!std::regex_search(text, t, tag)) {
+    *unread = text.find("forager_camera_sighting") != std::string::npos;
+    return std::nullopt;
+  }
+  const std::string element = t.str();
+  if (!std::regex_search(element, d, data)) {
+    *unread = true;
+    return std::nullopt;
+  }
+  return d[1].matched ? d[1].str() : d[2].str();
 }
 
 std::optional<std::string> SightingLabel(const json& run) {
   const json* settings = run.contains("settings") ? &run["settings"] : nullptr;
   if (settings != nullptr && settings->is_object()) {
     const auto cam = settings->find("camera");
-    if (cam != settings->end() && cam->is_object() && cam->contains("sighting_m") &&
-        (*cam)["sighting_m"].is_object()) {
-      std::string text;
-      for (const auto& [name, range] : (*cam)["sighting_m"].items()) {
-        text += name + " " + (range.is_number() ? Num(range.get<double>()) : range.dump()) + " ";
+    if (cam != settings->end() && cam->is_object() && cam->contains("sighting") &&
+        (*cam)["sighting"].is_array()) {
+      std::vector<std::pair<std::string, std::string>> pairs;
+      for (const auto& r : (*cam)["sighting"]) {
+        if (!r.is_object()) return std::nullopt;
+        const auto range = r.find("range_m");
+        pairs.emplace_back(r.value("pattern", ""), range == r.end()     ? ""
+                                                   : range->is_number() ? Num(range->get<double>())
+                                                   : range->is_string() ? range->get<std::string>()
+                                                                        : range->dump());
       }
-      return SightingLabelOfText(text);
+      return SightingLabelOfPairs(pairs);
     }
     const auto set = settings->find("scene_set");
     if (set != settings->end() && set->is_object() && set->contains("forager_camera_sighting") &&
@@ -328,23 +358,39 @@ std::optional<std::string> SightingLabel(const json& run) {
       !(*prov)["files"].is_array()) {
     return std::nullopt;
   }
+  // Scene files are shared by many runs: each (path, SHA-256) is read once per report.
+  static std::map<std::pair<std::string, std::string>, std::optional<std::string>> cache;
+  bool any_scene = false;
   for (const auto& f : (*prov)["files"]) {
-    if (!f.is_object() || f.value("role", "") != "scene") continue;
-    const nlohmann::ordered_json only = {
-        {"files", nlohmann::ordered_json::array({nlohmann::ordered_json::parse(f.dump())})}};
-    std::string text;
-    if (!ChangedProvenanceFiles(only).empty() || !ReadWholeFile(f.value("path", ""), &text)) {
-      return std::nullopt;
+    if (!f.is_object()) continue;
+    const std::string role = f.value("role", "");
+    if (role != "scene" && role != "include") continue;
+    any_scene = any_scene || role == "scene";
+    const std::string path = f.value("path", "");
+    const std::string sha = f.contains("sha256") && f["sha256"].is_string() ? f["sha256"] : "";
+    const auto key = std::make_pair(path, sha);
+    auto hit = cache.find(key);
+    if (hit == cache.end()) {
+      // nullopt: the file does not name the key; "\n": it cannot tell (changed, unreadable,
+      // or a form not read here).
+      std::optional<std::string> value;
+      const nlohmann::ordered_json only = {
+          {"files", nlohmann::ordered_json::array({nlohmann::ordered_json::parse(f.dump())})}};
+      std::string text;
+      bool unread = false;
+      if (sha.empty() || !ChangedProvenanceFiles(only).empty() || !ReadWholeFile(path, &text)) {
+        value = "\n";
+      } else {
+        value = SightingKeyOfMjcf(text, &unread);
+        if (unread) value = "\n";
+      }
+      hit = cache.emplace(key, value).first;
     }
-    static const std::regex tag(R"re(<text\b[^>]*\bname\s*=\s*"forager_camera_sighting"[^>]*>)re");
-    static const std::regex data(R"re(\bdata\s*=\s*"([^"]*)")re");
-    std::smatch t, d;
-    if (!std::regex_search(text, t, tag)) return std::string("none");
-    const std::string element = t.str();
-    if (!std::regex_search(element, d, data)) return std::nullopt;
-    return SightingLabelOfText(d[1].str());
+    if (!hit->second) continue;
+    if (*hit->second == "\n") return std::nullopt;
+    return SightingLabelOfText(*hit->second);
   }
-  return std::nullopt;
+  return any_scene ? std::optional<std::string>("none") : std::nullopt;
 }
 
 // Reads one run; a run.json that is not JSON or has a field of the wrong type gives status
@@ -1459,7 +1505,8 @@ void GroupedReport(const ReportArgs& a, std::vector<RunRecord> all, const std::s
     if (!any) {
       throw BadInput(
           "--group-by: no run has '" + k +
-          "' (a run's robots, beacons, perception, priorities, scene, or a key of its run.json "
+          "' (a run's robots, beacons, perception, beacon_contacts, operator, priorities, "
+          "sighting, scene, or a key of its run.json "
           "settings such as pucks_total or camera.width)");
     }
   }

@@ -278,10 +278,12 @@ ordered_json SettingsJson(const World& w, const mjModel* m) {
   s["camera"] = {{"width", c.camera_width},         {"height", c.camera_height},
                  {"hfov_deg", c.camera_hfov_deg},   {"vfov_deg", c.camera_vfov_deg},
                  {"face_size", c.camera_face_size}, {"far_m", c.camera_far}};
-  // The sighting ranges in effect (forager_camera_sighting, after --set): geom name pattern ->
-  // metres, in the key's order; empty: every geom is seen up to far_m.
-  s["camera"]["sighting_m"] = ordered_json::object();
-  for (const auto& r : c.camera_sighting) s["camera"]["sighting_m"][r.pattern] = r.range;
+  // The sighting ranges in effect (forager_camera_sighting, after --set), in the key's order
+  // (a geom takes the first pattern it matches); empty: every geom is seen up to far_m.
+  s["camera"]["sighting"] = ordered_json::array();
+  for (const auto& r : c.camera_sighting) {
+    s["camera"]["sighting"].push_back({{"pattern", r.pattern}, {"range_m", r.range}});
+  }
   s["profile"] = c.profile;
   s["params"] = c.params_path;
   s["scene_set"] = w.options().scene_set;  // --set: the scene's fields given on the command line

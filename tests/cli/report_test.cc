@@ -671,61 +671,71 @@ TEST(ReportGroupByTest, PriorityListsAreAGroupKeyWithTheSiRunsShared) {
   EXPECT_NE(r.err.find("settings.robots"), std::string::npos) << r.err;
 }
 
-// --group-by sighting labels a run by its sighting ranges, by name: from run.json's
-// settings.camera.sighting_m, else (runs that predate it) from a --set of
-// forager_camera_sighting, else from the scene file's key while the scene is the file the run
-// read. The three ways to one set of ranges make one label; a scene changed since leaves the
-// run without one.
+// --group-by sighting labels a run by its sighting ranges in the key's order (a geom takes the
+// first pattern it matches): from run.json's settings.camera.sighting, else (runs that predate
+// it) from a --set of forager_camera_sighting, else from the scene file's key while the scene is
+// the file the run read. The three ways to one list make one label; the same ranges in another
+// order are another; a scene changed since leaves the run without one (absent).
 TEST(ReportGroupByTest, SightingRangesAreAGroupKeyReadFromRunJsonOrTheScene) {
   const std::string root = MakeTempDir("report_group_sighting");
   const std::string scene = root + "/scene.xml", changed = root + "/changed.xml";
+  // data before name, single quotes, over two lines: MJCF as a person may write it.
   WriteFile(scene,
-            "<mujoco>\n  <custom>\n    <text name=\"forager_camera_sighting\"\n"
-            "          data=\"nest_marker 1.5 beacon_*_marker 1.75\"/>\n  </custom>\n</mujoco>\n");
+            "<mujoco>\n  <custom>\n    <text data='nest_marker 1.5 beacon_*_marker 1.75'\n"
+            "          name='forager_camera_sighting'/>\n  </custom>\n</mujoco>\n");
   WriteFile(changed, ReadFile(scene));
   std::string scene_sha, changed_sha, error;
   ASSERT_TRUE(Sha256File(scene, &scene_sha, &error)) << error;
   ASSERT_TRUE(Sha256File(changed, &changed_sha, &error)) << error;
   WriteFile(changed, "<mujoco/>\n");
   const auto base = [] { return Swarm(2, 2, "geometric", "abc"); };
-  json recorded = base(), set = base(), from_scene = base(), stale = base(), none = base();
-  recorded["settings"]["camera"]["sighting_m"] = {{"nest_marker", 1.5}, {"beacon_*_marker", 1.75}};
-  set["settings"]["scene_set"]["forager_camera_sighting"] = "beacon_*_marker 1.750 nest_marker 1.5";
+  const auto ranges = [](const std::vector<std::pair<std::string, double>>& list) {
+    json a = json::array();
+    for (const auto& [pattern, range] : list)
+      a.push_back({{"pattern", pattern}, {"range_m", range}});
+    return a;
+  };
+  json recorded = base(), set = base(), from_scene = base(), stale = base(), none = base(),
+       reversed = base();
+  recorded["settings"]["camera"]["sighting"] =
+      ranges({{"nest_marker", 1.5}, {"beacon_*_marker", 1.75}});
+  reversed["settings"]["camera"]["sighting"] =
+      ranges({{"beacon_*_marker", 1.75}, {"nest_marker", 1.5}});
+  set["settings"]["scene_set"]["forager_camera_sighting"] = "nest_marker 1.50 beacon_*_marker 1.75";
   from_scene["provenance"]["files"] = {{{"role", "scene"}, {"path", scene}, {"sha256", scene_sha}}};
   stale["provenance"]["files"] = {{{"role", "scene"}, {"path", changed}, {"sha256", changed_sha}}};
-  none["settings"]["camera"]["sighting_m"] = json::object();
+  none["settings"]["camera"]["sighting"] = json::array();
   Values h10{10, 5, 2, 1, 9}, h20{20, 5, 4, 2, 18}, h30{30, 5, 6, 3, 27}, h40{40, 5, 8, 4, 36},
-      h50{50, 5, 10, 5, 50};
+      h50{50, 5, 10, 5, 50}, h60{60, 5, 12, 6, 54};
   MakeRun(root + "/runs/run_0", "hsi", 1, "complete", &h10, true, recorded);
   MakeRun(root + "/runs/run_1", "hsi", 2, "complete", &h20, true, set);
   MakeRun(root + "/runs/run_2", "hsi", 3, "complete", &h30, true, from_scene);
   MakeRun(root + "/runs/run_3", "hsi", 4, "complete", &h40, true, stale);
   MakeRun(root + "/runs/run_4", "hsi", 5, "complete", &h50, true, none);
+  MakeRun(root + "/runs/run_5", "hsi", 6, "complete", &h60, true, reversed);
   ProcessResult r = Forager(
       {"report", root + "/runs", "--group-by", "sighting", "--pool", "--out", root + "/rep"},
       {"FORAGER_GNUPLOT=/nonexistent/gnuplot"});
   ASSERT_EQ(r.exit_code, 0) << Describe(r);
-  EXPECT_NE(r.out.find("5 runs found in 3 groups by sighting"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("6 runs found in 4 groups by sighting"), std::string::npos) << r.out;
   const std::string md = ReadFile(root + "/rep/groups.md");
-  for (const char* label : {"| beacon_*_marker 1.75, nest_marker 1.5 |", "| none |"}) {
+  for (const char* label :
+       {"| nest_marker 1.5, beacon_*_marker 1.75 |", "| beacon_*_marker 1.75, nest_marker 1.5 |",
+        "| none |", "| absent |"}) {
     EXPECT_NE(md.find(label), std::string::npos) << label << "\n" << md;
   }
-  int groups = 0;
-  for (const auto& e : fs::directory_iterator(root + "/rep")) {
-    if (!e.is_directory() || e.path().filename() == "plots") continue;
-    ++groups;
-    const auto g = ReadSummary(e.path().string() + "/summary.csv");
-    const std::string name = e.path().filename().string();
-    if (name.find("none") != std::string::npos) {
-      EXPECT_DOUBLE_EQ(D(g.at("total_time_min").at("hsi_mean")), 50) << name;
-    } else if (name.find("nest_marker") != std::string::npos) {
-      EXPECT_EQ(g.at("total_time_min").at("hsi_n"), "3") << name;
-      EXPECT_DOUBLE_EQ(D(g.at("total_time_min").at("hsi_mean")), 20) << name;
-    } else {
-      EXPECT_DOUBLE_EQ(D(g.at("total_time_min").at("hsi_mean")), 40) << name << ": the stale scene";
-    }
+  const std::map<std::string, std::pair<std::string, double>> expected = {
+      {"sighting=nest_marker_1.5__beacon___marker_1.75", {"3", 20}},
+      {"sighting=beacon___marker_1.75__nest_marker_1.5", {"1", 60}},
+      {"sighting=none", {"1", 50}},
+      {"sighting=absent", {"1", 40}},  // the stale scene
+  };
+  for (const auto& [folder, n_mean] : expected) {
+    ASSERT_TRUE(fs::exists(root + "/rep/" + folder + "/summary.csv")) << folder;
+    const auto g = ReadSummary(root + "/rep/" + folder + "/summary.csv");
+    EXPECT_EQ(g.at("total_time_min").at("hsi_n"), n_mean.first) << folder;
+    EXPECT_DOUBLE_EQ(D(g.at("total_time_min").at("hsi_mean")), n_mean.second) << folder;
   }
-  EXPECT_EQ(groups, 3);
 }
 
 TEST(ReportGroupByTest, UnknownKeysAndMixedGroupsAreRefusedByName) {

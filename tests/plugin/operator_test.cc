@@ -668,6 +668,40 @@ TEST(ScriptedOperatorTest, ParkUnfollowedLeavesABeaconNoOneRanksFirstOutOfTheTur
   EXPECT_EQ(parked.notes[1].beacon, 1);
   EXPECT_EQ(parked.notes[1].decision, "to_source");
   EXPECT_EQ(parked.notes[1].detail, "start");
+  for (const OperatorNote& n : driven.notes) EXPECT_NE(n.decision, "parked");
+
+  // Three beacons, no robot ranking green (beacon 0) first: beacon 1 leads, and beacon 2 takes
+  // its turn when beacon 1 heads back (the lead beacon, not beacon 0, starts the turns).
+  ToyArena three(100, 3);
+  for (auto& list : three.v.robot_priorities) {
+    if (list[0] == "green") list = {"cyan", "green", "pink"};
+  }
+  ScriptedOperatorParams p;
+  p.park_unfollowed = true;
+  auto op = MakeScriptedOperator(p);
+  three.Run(op.get(), 1800);
+  EXPECT_EQ(std::count(three.source_visits.begin(), three.source_visits.end(), 0), 0);
+  EXPECT_GE(std::count(three.source_visits.begin(), three.source_visits.end(), 2), 2);
+  bool turn = false;
+  for (const OperatorNote& n : three.notes) {
+    turn = turn || (n.beacon == 2 && n.decision == "to_source" && n.detail == "turn");
+  }
+  EXPECT_TRUE(turn) << "beacon 2 never set out on its turn";
+  EXPECT_GE(three.deposits_by[2], 2);
+
+  // With every beacon followed, park_unfollowed changes nothing.
+  ToyArena a(100), b(100);
+  auto op_a = MakeScriptedOperator(ScriptedOperatorParams());
+  auto op_b = MakeScriptedOperator(p);
+  a.Run(op_a.get(), 600);
+  b.Run(op_b.get(), 600);
+  ASSERT_EQ(a.notes.size(), b.notes.size());
+  for (size_t i = 0; i < a.notes.size(); ++i) {
+    EXPECT_EQ(a.notes[i].time_s, b.notes[i].time_s) << i;
+    EXPECT_EQ(a.notes[i].decision, b.notes[i].decision) << i;
+  }
+  EXPECT_EQ(a.deposits, b.deposits);
+
   std::cout << "beacon 1's source visits and deposits in 1200 s: "
             << std::count(driven.source_visits.begin(), driven.source_visits.end(), 1) << ", "
             << driven.deposits_by[1] << " with beacon 0 driven; "

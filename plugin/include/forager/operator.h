@@ -78,8 +78,9 @@ struct ScriptedOperatorParams {
                                  // thesis 5.3.1.2)
   bool park_unfollowed = false;  // a beacon whose colour no robot ranks first is never driven:
                                  // it stands where the run starts it and takes no turn at the
-                                 // source (false: it leads its legs like the others, and draws
-                                 // those ranking it lower that see no beacon above it)
+                                 // source, still in play (robots that rank it lower and see no
+                                 // beacon above it go to it); false: it leads its legs like the
+                                 // others
   // When a beacon leaves the source: "reachable" once some follower holds a puck and no
   // follower without one is within source_reach of a puck still at the source; "all" once
   // every follower holds one. Either way also once some hold a puck and source_wait_some has
