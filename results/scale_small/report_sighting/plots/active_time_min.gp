@@ -42,10 +42,10 @@ set xrange [4.8:30]
 set offsets 0, 0, graph 0.05, graph 0.05
 set terminal pngcairo size 800,720 noenhanced font ",12"
 set output "active_time_min.png"
-plot $s0 using ($1*0.928767346747):2:3 with yerrorlines lw 1.5 lc rgb "#4477aa" dt 1 pt 7 title "With HSI, sighting=beacon_*_marker 1.75, nest_marker 1.5, source_marker 1.5", \
-     $s1 using ($1*0.95663036715):2:3 with yerrorlines lw 1.5 lc rgb "#4477aa" dt 2 pt 5 title "Without HSI, sighting=beacon_*_marker 1.75, nest_marker 1.5, source_marker 1.5", \
-     $s2 using ($1*0.985329278164):2:3 with yerrorlines lw 1.5 lc rgb "#ee6677" dt 1 pt 7 title "With HSI, sighting=beacon_*_marker 2.625, nest_marker 2.25, source_marker 2.25", \
-     $s3 using ($1*1.01488915651):2:3 with yerrorlines lw 1.5 lc rgb "#ee6677" dt 2 pt 5 title "Without HSI, sighting=beacon_*_marker 2.625, nest_marker 2.25, source_marker 2.25", \
+plot $s0 using ($1*0.928767346747):2:3 with yerrorlines lw 1.5 lc rgb "#4477aa" dt 1 pt 7 title "With HSI, sighting=nest_marker 1.5, source_marker 1.5, beacon_*_marker 1.75", \
+     $s1 using ($1*0.95663036715):2:3 with yerrorlines lw 1.5 lc rgb "#4477aa" dt 2 pt 5 title "Without HSI, sighting=nest_marker 1.5, source_marker 1.5, beacon_*_marker 1.75", \
+     $s2 using ($1*0.985329278164):2:3 with yerrorlines lw 1.5 lc rgb "#ee6677" dt 1 pt 7 title "With HSI, sighting=nest_marker 2.25, source_marker 2.25, beacon_*_marker 2.625", \
+     $s3 using ($1*1.01488915651):2:3 with yerrorlines lw 1.5 lc rgb "#ee6677" dt 2 pt 5 title "Without HSI, sighting=nest_marker 2.25, source_marker 2.25, beacon_*_marker 2.625", \
      $s4 using ($1*1.0453358312):2:3 with yerrorlines lw 1.5 lc rgb "#228833" dt 1 pt 7 title "With HSI, sighting=none", \
      $s5 using ($1*1.07669590614):2:3 with yerrorlines lw 1.5 lc rgb "#228833" dt 2 pt 5 title "Without HSI, sighting=none"
 set terminal svg size 800,720 dynamic noenhanced font "Arial,12"
