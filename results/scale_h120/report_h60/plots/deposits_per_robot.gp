@@ -30,12 +30,14 @@ $s6 << EOD
 EOD
 $s8 << EOD
 48 0.479166666667 0.0793309698527 5
+96 0.0770833333333 0.0261456258292 5
 EOD
 $s10 << EOD
 48 0.222222222222 0.0731642621726 3
 EOD
 $s12 << EOD
 48 0.429166666667 0.07453559925 5
+96 0.075 0.0279508497187 5
 EOD
 $s14 << EOD
 48 0.0208333333333 0.0208333333333 3
@@ -51,6 +53,10 @@ EOD
 $s18 << EOD
 48 0.35 0.0851367364238 5
 96 0.0729166666667 0.0164701961467 5
+192 0.00104166666667 0.00232923747656 5
+EOD
+$s19 << EOD
+192 0 0 5
 EOD
 set title "Deposits per robot against robots (mean and sd over runs)\nperception=geometric in every line"
 set xlabel "robots"
@@ -62,22 +68,23 @@ set xtics ("48" 48, "96" 96, "192" 192)
 set logscale x 2
 set xrange [38.4:240]
 set offsets 0, 0, graph 0.05, graph 0.05
-set terminal pngcairo size 800,860 noenhanced font ",12"
+set terminal pngcairo size 800,880 noenhanced font ",12"
 set output "deposits_per_robot.png"
-plot $s1 using ($1*0.837484256684):2:3 with yerrorlines lw 1.5 lc rgb "#4477aa" dt 2 pt 5 title "Without HSI, beacons=0, beacon_contacts=all, operator=none", \
-     $s2 using ($1*0.862608784384):2:3 with yerrorlines lw 1.5 lc rgb "#ee6677" dt 1 pt 7 title "With HSI, beacons=2, beacon_contacts=all, operator=scripted", \
-     $s3 using ($1*0.888487047916):2:3 with yerrorlines lw 1.5 lc rgb "#ee6677" dt 2 pt 5 title "Without HSI, beacons=2, beacon_contacts=all, operator=scripted", \
-     $s4 using ($1*0.915141659353):2:3 with yerrorlines lw 1.5 lc rgb "#228833" dt 1 pt 7 title "With HSI, beacons=2, beacon_contacts=all, operator=scripted:crowd", \
-     $s5 using ($1*0.942595909134):2:3 with yerrorlines lw 1.5 lc rgb "#228833" dt 2 pt 5 title "Without HSI, beacons=2, beacon_contacts=all, operator=scripted:crowd", \
-     $s6 using ($1*0.970873786408):2:3 with yerrorlines lw 1.5 lc rgb "#ccbb44" dt 1 pt 7 title "With HSI, beacons=2, beacon_contacts=all, operator=scripted:crowd_lag_share_025", \
-     $s8 using ($1*1):2:3 with yerrorlines lw 1.5 lc rgb "#66ccee" dt 1 pt 7 title "With HSI, beacons=2, beacon_contacts=all, operator=scripted:crowd_lag_share_075", \
-     $s10 using ($1*1.03):2:3 with yerrorlines lw 1.5 lc rgb "#aa3377" dt 1 pt 7 title "With HSI, beacons=2, beacon_contacts=all, operator=scripted:crowd_one_beacon", \
-     $s12 using ($1*1.0609):2:3 with yerrorlines lw 1.5 lc rgb "#bbbbbb" dt 1 pt 7 title "With HSI, beacons=2, beacon_contacts=all, operator=scripted:crowd_share_source", \
-     $s14 using ($1*1.092727):2:3 with yerrorlines lw 1.5 lc rgb "#000000" dt 1 pt 7 title "With HSI, beacons=2, beacon_contacts=walls, operator=scripted", \
-     $s16 using ($1*1.12550881):2:3 with yerrorlines lw 1.5 lc rgb "#4477aa" dt 1 pt 7 title "With HSI, beacons=4, beacon_contacts=all, operator=scripted", \
-     $s17 using ($1*1.1592740743):2:3 with yerrorlines lw 1.5 lc rgb "#4477aa" dt 2 pt 5 title "Without HSI, beacons=4, beacon_contacts=all, operator=scripted", \
-     $s18 using ($1*1.19405229653):2:3 with yerrorlines lw 1.5 lc rgb "#ee6677" dt 1 pt 7 title "With HSI, beacons=4, beacon_contacts=all, operator=scripted:crowd"
-set terminal svg size 800,860 dynamic noenhanced font "Arial,12"
+plot $s1 using ($1*0.825197758112):2:3 with yerrorlines lw 1.5 lc rgb "#4477aa" dt 2 pt 5 title "Without HSI, beacons=0, beacon_contacts=all, operator=none", \
+     $s2 using ($1*0.849953690855):2:3 with yerrorlines lw 1.5 lc rgb "#ee6677" dt 1 pt 7 title "With HSI, beacons=2, beacon_contacts=all, operator=scripted", \
+     $s3 using ($1*0.875452301581):2:3 with yerrorlines lw 1.5 lc rgb "#ee6677" dt 2 pt 5 title "Without HSI, beacons=2, beacon_contacts=all, operator=scripted", \
+     $s4 using ($1*0.901715870629):2:3 with yerrorlines lw 1.5 lc rgb "#228833" dt 1 pt 7 title "With HSI, beacons=2, beacon_contacts=all, operator=scripted:crowd", \
+     $s5 using ($1*0.928767346747):2:3 with yerrorlines lw 1.5 lc rgb "#228833" dt 2 pt 5 title "Without HSI, beacons=2, beacon_contacts=all, operator=scripted:crowd", \
+     $s6 using ($1*0.95663036715):2:3 with yerrorlines lw 1.5 lc rgb "#ccbb44" dt 1 pt 7 title "With HSI, beacons=2, beacon_contacts=all, operator=scripted:crowd_lag_share_025", \
+     $s8 using ($1*0.985329278164):2:3 with yerrorlines lw 1.5 lc rgb "#66ccee" dt 1 pt 7 title "With HSI, beacons=2, beacon_contacts=all, operator=scripted:crowd_lag_share_075", \
+     $s10 using ($1*1.01488915651):2:3 with yerrorlines lw 1.5 lc rgb "#aa3377" dt 1 pt 7 title "With HSI, beacons=2, beacon_contacts=all, operator=scripted:crowd_one_beacon", \
+     $s12 using ($1*1.0453358312):2:3 with yerrorlines lw 1.5 lc rgb "#bbbbbb" dt 1 pt 7 title "With HSI, beacons=2, beacon_contacts=all, operator=scripted:crowd_share_source", \
+     $s14 using ($1*1.07669590614):2:3 with yerrorlines lw 1.5 lc rgb "#000000" dt 1 pt 7 title "With HSI, beacons=2, beacon_contacts=walls, operator=scripted", \
+     $s16 using ($1*1.10899678332):2:3 with yerrorlines lw 1.5 lc rgb "#4477aa" dt 1 pt 7 title "With HSI, beacons=4, beacon_contacts=all, operator=scripted", \
+     $s17 using ($1*1.14226668682):2:3 with yerrorlines lw 1.5 lc rgb "#4477aa" dt 2 pt 5 title "Without HSI, beacons=4, beacon_contacts=all, operator=scripted", \
+     $s18 using ($1*1.17653468743):2:3 with yerrorlines lw 1.5 lc rgb "#ee6677" dt 1 pt 7 title "With HSI, beacons=4, beacon_contacts=all, operator=scripted:crowd", \
+     $s19 using ($1*1.21183072805):2:3 with yerrorlines lw 1.5 lc rgb "#ee6677" dt 2 pt 5 title "Without HSI, beacons=4, beacon_contacts=all, operator=scripted:crowd"
+set terminal svg size 800,880 dynamic noenhanced font "Arial,12"
 set output "deposits_per_robot.svg"
 replot
 unset output
