@@ -281,14 +281,9 @@ std::optional<double> NumberAt(const json& obj, const char* key) {
 
 RunRecord ReadRunFields(const fs::path& run_json, RunRecord r, const MetricsOptions& options);
 
-// The robots' sighting ranges as a group label: "nest_marker 1.5, source_marker 1.5,
-// beacon_*_marker 1.75" (geom name pattern and metres in the key's order, which matters: a geom
-// takes the first pattern it matches), "none" for none. From run.json's settings.camera.sighting;
-// for a run that predates it, from its --set of forager_camera_sighting, else from that key in
-// the scene file or one it includes, each still the file the run read (its recorded SHA-256);
-// nullopt when none of these tells.
 std::optional<double> AsNumber(const std::string& s);
 
+// Sighting ranges (pattern, metres) as a group label, "none" for none.
 std::string SightingLabelOfPairs(const std::vector<std::pair<std::string, std::string>>& pairs) {
   std::string label;
   for (const auto& [name, range] : pairs) {
@@ -311,25 +306,33 @@ std::string SightingLabelOfText(const std::string& text) {
   return SightingLabelOfPairs(pairs);
 }
 
-// The key's value in one MJCF file's text: nullopt when the file does not name the key,
-// "" with *unread set when it names it in a way this does not read.
-std::optional<std::string> SightingKeyOfMjcf(const std::string& text, bool* unread) {
+// What one scene file says of forager_camera_sighting.
+struct SightingKey {
+  enum Kind { kNotNamed, kUnknown, kValue } kind;  // kUnknown: changed, unreadable, or named
+                                                   // in a form not read here
+  std::string value;                               // the key's text (kValue)
+};
+
+SightingKey SightingKeyOfMjcf(const std::string& text) {
   static const std::regex tag(
       R"re(<text\b[^>]*\bname\s*=\s*["']forager_camera_sighting["'][^>]*>)re");
   static const std::regex data(R"re(\bdata\s*=\s*(?:"([^"]*)"|'([^']*)'))re");
   std::smatch t, d;
   if (!std::regex_search(text, t, tag)) {
-    *unread = text.find("forager_camera_sighting") != std::string::npos;
-    return std::nullopt;
+    const bool named = text.find("forager_camera_sighting") != std::string::npos;
+    return {named ? SightingKey::kUnknown : SightingKey::kNotNamed, ""};
   }
   const std::string element = t.str();
-  if (!std::regex_search(element, d, data)) {
-    *unread = true;
-    return std::nullopt;
-  }
-  return d[1].matched ? d[1].str() : d[2].str();
+  if (!std::regex_search(element, d, data)) return {SightingKey::kUnknown, ""};
+  return {SightingKey::kValue, d[1].matched ? d[1].str() : d[2].str()};
 }
 
+// The robots' sighting ranges as a group label: "nest_marker 1.5, source_marker 1.5,
+// beacon_*_marker 1.75" (geom name pattern and metres in the key's order, which matters: a geom
+// takes the first pattern it matches), "none" for none. From run.json's settings.camera.sighting;
+// for a run that predates it, from its --set of forager_camera_sighting, else from that key in
+// the scene file or one it includes, each still the file the run read (its recorded SHA-256);
+// nullopt when none of these tells.
 std::optional<std::string> SightingLabel(const json& run) {
   const json* settings = run.contains("settings") ? &run["settings"] : nullptr;
   if (settings != nullptr && settings->is_object()) {
@@ -359,7 +362,7 @@ std::optional<std::string> SightingLabel(const json& run) {
     return std::nullopt;
   }
   // Scene files are shared by many runs: each (path, SHA-256) is read once per report.
-  static std::map<std::pair<std::string, std::string>, std::optional<std::string>> cache;
+  static std::map<std::pair<std::string, std::string>, SightingKey> cache;
   bool any_scene = false;
   for (const auto& f : (*prov)["files"]) {
     if (!f.is_object()) continue;
@@ -371,24 +374,18 @@ std::optional<std::string> SightingLabel(const json& run) {
     const auto key = std::make_pair(path, sha);
     auto hit = cache.find(key);
     if (hit == cache.end()) {
-      // nullopt: the file does not name the key; "\n": it cannot tell (changed, unreadable,
-      // or a form not read here).
-      std::optional<std::string> value;
       const nlohmann::ordered_json only = {
           {"files", nlohmann::ordered_json::array({nlohmann::ordered_json::parse(f.dump())})}};
       std::string text;
-      bool unread = false;
-      if (sha.empty() || !ChangedProvenanceFiles(only).empty() || !ReadWholeFile(path, &text)) {
-        value = "\n";
-      } else {
-        value = SightingKeyOfMjcf(text, &unread);
-        if (unread) value = "\n";
-      }
-      hit = cache.emplace(key, value).first;
+      const bool as_read =
+          !sha.empty() && ChangedProvenanceFiles(only).empty() && ReadWholeFile(path, &text);
+      hit = cache.emplace(key, as_read ? SightingKeyOfMjcf(text)
+                                       : SightingKey{SightingKey::kUnknown, ""})
+                .first;
     }
-    if (!hit->second) continue;
-    if (*hit->second == "\n") return std::nullopt;
-    return SightingLabelOfText(*hit->second);
+    if (hit->second.kind == SightingKey::kNotNamed) continue;
+    if (hit->second.kind == SightingKey::kUnknown) return std::nullopt;
+    return SightingLabelOfText(hit->second.value);
   }
   return any_scene ? std::optional<std::string>("none") : std::nullopt;
 }
