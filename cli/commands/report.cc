@@ -308,9 +308,10 @@ std::string SightingLabelOfText(const std::string& text) {
 
 // What one scene file says of forager_camera_sighting.
 struct SightingKey {
-  enum Kind { kNotNamed, kUnknown, kValue } kind;  // kUnknown: changed, unreadable, or named
-                                                   // in a form not read here
-  std::string value;                               // the key's text (kValue)
+  // kUnknown: the file changed since the run, is unreadable, or names the key in a form not
+  // read here.
+  enum Kind { kNotNamed, kUnknown, kValue } kind;
+  std::string value;  // the key's text (kValue)
 };
 
 SightingKey SightingKeyOfMjcf(const std::string& text) {
@@ -379,8 +380,9 @@ std::optional<std::string> SightingLabel(const json& run) {
       std::string text;
       const bool as_read =
           !sha.empty() && ChangedProvenanceFiles(only).empty() && ReadWholeFile(path, &text);
-      hit = cache.emplace(key, as_read ? SightingKeyOfMjcf(text)
-                                       : SightingKey{SightingKey::kUnknown, ""})
+      hit = cache
+                .emplace(key,
+                         as_read ? SightingKeyOfMjcf(text) : SightingKey{SightingKey::kUnknown, ""})
                 .first;
     }
     if (hit->second.kind == SightingKey::kNotNamed) continue;
